@@ -1,0 +1,3 @@
+//! What each subcommand does, callable without the CLI (integration tests use both).
+pub mod dataset;
+pub mod fk_ik;

@@ -1,0 +1,134 @@
+//! The project CSV format: header `x,y,z,qx,qy,qz,qw,joint1,joint2,joint3,joint4`.
+//! Readers accept any column order and extra columns; they need only the columns they use and
+//! report missing columns, non-numeric and non-finite fields with file, line and field name.
+use crate::error::{Error, Result};
+use crate::kinematics::{CanonicalPose, Joints, Pose, PoseWarning};
+use crate::util::atomic_file::write_atomically;
+use std::path::Path;
+
+pub const HEADER: [&str; 11] = ["x", "y", "z", "qx", "qy", "qz", "qw", "joint1", "joint2", "joint3", "joint4"];
+pub const POSE_COLUMNS: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
+pub const JOINT_COLUMNS: [&str; 4] = ["joint1", "joint2", "joint3", "joint4"];
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DatasetRow {
+    pub pose: [f64; 7],
+    pub joints: Joints,
+}
+
+/// Poses read from a file, canonicalised, with the number normalised (counted as warnings).
+#[derive(Debug, Clone)]
+pub struct PoseRows {
+    pub poses: Vec<Pose>,
+    pub renormalised: usize,
+}
+
+fn open(path: &Path) -> Result<csv::Reader<std::fs::File>> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    Ok(csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(file))
+}
+
+fn column_indices(path: &Path, rdr: &mut csv::Reader<std::fs::File>, wanted: &[&str]) -> Result<Vec<usize>> {
+    let headers = rdr.headers().map_err(|e| Error::Csv { path: path.into(), message: format!("header: {e}") })?;
+    wanted
+        .iter()
+        .map(|w| {
+            headers.iter().position(|h| h == *w).ok_or_else(|| Error::Csv {
+                path: path.into(),
+                message: format!("missing column `{w}` (header is `{}`)", headers.iter().collect::<Vec<_>>().join(",")),
+            })
+        })
+        .collect()
+}
+
+/// Reads numeric columns `wanted` from every row; calls `row` with (line number, values).
+fn read_columns<const N: usize>(path: &Path, wanted: &[&str; N], mut row: impl FnMut(u64, [f64; N]) -> Result<()>) -> Result<()> {
+    let mut rdr = open(path)?;
+    let idx = column_indices(path, &mut rdr, wanted)?;
+    let mut record = csv::StringRecord::new();
+    loop {
+        let more = rdr
+            .read_record(&mut record)
+            .map_err(|e| Error::Csv { path: path.into(), message: e.to_string() })?;
+        if !more {
+            break;
+        }
+        let line = record.position().map(|p| p.line()).unwrap_or(0);
+        let mut vals = [0.0; N];
+        for (k, &c) in idx.iter().enumerate() {
+            let field = |message: String| Error::CsvField { path: path.into(), line, field: wanted[k].into(), message };
+            let text = record.get(c).ok_or_else(|| field("missing value".into()))?;
+            let v: f64 = text.parse().map_err(|_| field(format!("`{text}` is not a number")))?;
+            if !v.is_finite() {
+                return Err(field(format!("`{text}` is not finite")));
+            }
+            vals[k] = v;
+        }
+        row(line, vals)?;
+    }
+    Ok(())
+}
+
+/// Reads and canonicalises the pose columns.
+pub fn read_pose_rows(path: &Path) -> Result<PoseRows> {
+    let mut poses = Vec::new();
+    let mut renormalised = 0;
+    read_columns(path, &POSE_COLUMNS, |line, v| {
+        let c = CanonicalPose::from_array(&v).map_err(|m| Error::CsvField {
+            path: path.into(),
+            line,
+            field: "qx,qy,qz,qw".into(),
+            message: m,
+        })?;
+        if c.warning == Some(PoseWarning::Renormalised) {
+            renormalised += 1;
+        }
+        poses.push(c.pose);
+        Ok(())
+    })?;
+    Ok(PoseRows { poses, renormalised })
+}
+
+/// Reads the joint columns.
+pub fn read_joint_rows(path: &Path) -> Result<Vec<Joints>> {
+    let mut out = Vec::new();
+    read_columns(path, &JOINT_COLUMNS, |_, v| {
+        out.push(v);
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Reads full dataset rows (all 11 columns).
+pub fn read_dataset(path: &Path) -> Result<Vec<DatasetRow>> {
+    let mut out = Vec::new();
+    read_columns(path, &HEADER, |_, v| {
+        out.push(DatasetRow {
+            pose: [v[0], v[1], v[2], v[3], v[4], v[5], v[6]],
+            joints: [v[7], v[8], v[9], v[10]],
+        });
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Writes rows atomically. Floats use Rust's shortest round-trip formatting, so a file read back
+/// gives the identical numbers and the same seed gives an identical file.
+pub fn write_dataset(path: &Path, rows: &[DatasetRow]) -> Result<()> {
+    write_atomically(path, |w| {
+        let io = |e| Error::io(path, e);
+        writeln!(w, "{}", HEADER.join(",")).map_err(io)?;
+        for r in rows {
+            let mut line = String::with_capacity(200);
+            for (i, v) in r.pose.iter().chain(r.joints.iter()).enumerate() {
+                if i > 0 {
+                    line.push(',');
+                }
+                line.push_str(&format!("{v:?}"));
+            }
+            line.push('\n');
+            w.write_all(line.as_bytes()).map_err(io)?;
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,149 @@
+//! Import of a ROS 2 `ros2 topic echo --csv` recording: `kinematics_pose.csv` (sec, nanosec,
+//! frame_id, position_x..orientation_w, …) and `joint_states.csv` (sec, nanosec, frame_id,
+//! name0.., position0.., velocity0.., effort0..). Rows are paired by timestamp (mutual nearest
+//! neighbours within a tolerance); joint values are looked up by the names in the name columns, so
+//! a recording that orders its joints differently still imports correctly.
+use super::pose_csv::DatasetRow;
+use crate::error::{Error, Result};
+use crate::kinematics::{CanonicalPose, PoseWarning};
+use std::path::Path;
+
+#[derive(Debug, Clone, Default)]
+pub struct ImportReport {
+    pub pose_rows: usize,
+    pub joint_rows: usize,
+    pub imported: usize,
+    pub renormalised: usize,
+    /// (reason, count)
+    pub dropped: Vec<(String, usize)>,
+}
+
+impl ImportReport {
+    fn drop(&mut self, reason: &str) {
+        match self.dropped.iter_mut().find(|(r, _)| r == reason) {
+            Some((_, n)) => *n += 1,
+            None => self.dropped.push((reason.to_string(), 1)),
+        }
+    }
+}
+
+struct Stamped<T> {
+    t_ns: i128,
+    value: T,
+}
+
+fn header_index(path: &Path, headers: &csv::StringRecord, name: &str) -> Result<usize> {
+    headers
+        .iter()
+        .position(|h| h == name)
+        .ok_or_else(|| Error::Csv { path: path.into(), message: format!("missing column `{name}`") })
+}
+
+fn parse_field<T: std::str::FromStr>(path: &Path, rec: &csv::StringRecord, col: usize, name: &str) -> Result<T> {
+    let line = rec.position().map(|p| p.line()).unwrap_or(0);
+    let text = rec.get(col).unwrap_or("");
+    text.parse().map_err(|_| Error::CsvField {
+        path: path.into(),
+        line,
+        field: name.into(),
+        message: format!("`{text}` is not a number"),
+    })
+}
+
+fn reader(path: &Path) -> Result<(csv::Reader<std::fs::File>, csv::StringRecord)> {
+    let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut rdr = csv::ReaderBuilder::new().flexible(true).from_reader(f);
+    let headers = rdr.headers().map_err(|e| Error::Csv { path: path.into(), message: e.to_string() })?.clone();
+    Ok((rdr, headers))
+}
+
+fn stamp(path: &Path, rec: &csv::StringRecord, sec: usize, nsec: usize) -> Result<i128> {
+    let s: i64 = parse_field(path, rec, sec, "sec")?;
+    let n: i64 = parse_field(path, rec, nsec, "nanosec")?;
+    Ok(s as i128 * 1_000_000_000 + n as i128)
+}
+
+const POSE_FIELDS: [&str; 7] =
+    ["position_x", "position_y", "position_z", "orientation_x", "orientation_y", "orientation_z", "orientation_w"];
+
+/// Imports and pairs the two files. `tolerance_ns`: the largest timestamp gap accepted for a pair.
+pub fn import(kinematics_pose: &Path, joint_states: &Path, joint_names: &[String; 4], tolerance_ns: i128) -> Result<(Vec<DatasetRow>, ImportReport)> {
+    let mut report = ImportReport::default();
+
+    let (mut rdr, h) = reader(kinematics_pose)?;
+    let (sec, nsec) = (header_index(kinematics_pose, &h, "sec")?, header_index(kinematics_pose, &h, "nanosec")?);
+    let pcols: Vec<usize> = POSE_FIELDS.iter().map(|f| header_index(kinematics_pose, &h, f)).collect::<Result<_>>()?;
+    let mut poses: Vec<Stamped<[f64; 7]>> = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::Csv { path: kinematics_pose.into(), message: e.to_string() })?;
+        report.pose_rows += 1;
+        let t_ns = stamp(kinematics_pose, &rec, sec, nsec)?;
+        let mut v = [0.0; 7];
+        for k in 0..7 {
+            v[k] = parse_field(kinematics_pose, &rec, pcols[k], POSE_FIELDS[k])?;
+        }
+        match CanonicalPose::from_array(&v) {
+            Ok(c) => {
+                if c.warning == Some(PoseWarning::Renormalised) {
+                    report.renormalised += 1;
+                }
+                poses.push(Stamped { t_ns, value: c.pose.to_array() });
+            }
+            Err(_) => report.drop("pose not finite or zero quaternion"),
+        }
+    }
+
+    let (mut rdr, h) = reader(joint_states)?;
+    let (sec, nsec) = (header_index(joint_states, &h, "sec")?, header_index(joint_states, &h, "nanosec")?);
+    let name_cols: Vec<usize> = h.iter().enumerate().filter(|(_, c)| c.starts_with("name")).map(|(i, _)| i).collect();
+    let mut joints: Vec<Stamped<[f64; 4]>> = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::Csv { path: joint_states.into(), message: e.to_string() })?;
+        report.joint_rows += 1;
+        let t_ns = stamp(joint_states, &rec, sec, nsec)?;
+        let mut q = [f64::NAN; 4];
+        let mut ok = true;
+        for (k, want) in joint_names.iter().enumerate() {
+            // nameI ↔ positionI
+            let Some(slot) = name_cols.iter().find(|&&c| rec.get(c) == Some(want.as_str())) else {
+                ok = false;
+                break;
+            };
+            let suffix = &h[*slot]["name".len()..];
+            let pos_col = header_index(joint_states, &h, &format!("position{suffix}"))?;
+            q[k] = parse_field(joint_states, &rec, pos_col, &format!("position{suffix}"))?;
+        }
+        if !ok {
+            report.drop("joint_states row lacks one of the joint names");
+        } else if q.iter().any(|v| !v.is_finite()) {
+            report.drop("joint position not finite");
+        } else {
+            joints.push(Stamped { t_ns, value: q });
+        }
+    }
+
+    poses.sort_by_key(|s| s.t_ns);
+    joints.sort_by_key(|s| s.t_ns);
+    let nearest = |list: &[i128], t: i128| -> Option<usize> {
+        let i = list.partition_point(|&x| x < t);
+        [i.checked_sub(1), (i < list.len()).then_some(i)]
+            .into_iter()
+            .flatten()
+            .min_by_key(|&j| (list[j] - t).abs())
+    };
+    let pt: Vec<i128> = poses.iter().map(|p| p.t_ns).collect();
+    let jt: Vec<i128> = joints.iter().map(|j| j.t_ns).collect();
+    let mut rows = Vec::new();
+    for (pi, p) in poses.iter().enumerate() {
+        match nearest(&jt, p.t_ns) {
+            Some(ji) if (jt[ji] - p.t_ns).abs() <= tolerance_ns && nearest(&pt, jt[ji]) == Some(pi) => {
+                rows.push(DatasetRow { pose: p.value, joints: joints[ji].value });
+            }
+            Some(ji) if (jt[ji] - p.t_ns).abs() > tolerance_ns => report.drop("no joint_states row within the time tolerance"),
+            Some(_) => report.drop("joint_states row is nearer to another pose row"),
+            None => report.drop("no joint_states rows"),
+        }
+    }
+    report.imported = rows.len();
+    Ok((rows, report))
+}

@@ -1,0 +1,16 @@
+//! iknet-bench: a physics-simulator-backed benchmark harness for neural inverse kinematics on the
+//! ROBOTIS OpenManipulator-X.
+//!
+//! Data flow (one module per stage):
+//! `robot` (URDF → model) → `kinematics` (chain, FK, Jacobian) → `datasets` → `solvers` (one
+//! `IkSolver` trait: analytic, DLS, IKNets, TorchScript, upstream) → `sim` → `xai` → `stats` →
+//! `bench`/`report`. `commands` holds what each CLI subcommand does; `main.rs` only parses flags.
+pub mod commands;
+pub mod datasets;
+pub mod error;
+pub mod kinematics;
+pub mod robot;
+pub mod solvers;
+pub mod util;
+
+pub use error::{Error, Result};

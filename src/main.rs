@@ -1,0 +1,112 @@
+//! The `iknet-bench` command line: argument parsing and dispatch only.
+use clap::{Parser, Subcommand};
+use iknet_bench::commands;
+use iknet_bench::kinematics::ArmChain;
+use iknet_bench::robot::{default_urdf_path, load_urdf};
+use iknet_bench::solvers::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "iknet-bench", version, about = "Physics-backed benchmark harness for neural inverse kinematics (OpenManipulator-X)")]
+struct Cli {
+    /// Robot description (URDF); defaults to the project's OpenManipulator-X.
+    #[arg(long, global = true)]
+    urdf: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Create or convert pose–joint datasets.
+    Dataset {
+        #[command(subcommand)]
+        action: DatasetAction,
+    },
+    /// Forward kinematics: reads the joint columns of a CSV, writes the 11-column dataset CSV.
+    Fk {
+        #[arg(long)]
+        input: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Inverse kinematics: reads the pose columns of a CSV, writes joints and a status column.
+    Ik {
+        /// analytic | dls
+        #[arg(long, default_value = "analytic")]
+        method: String,
+        #[arg(long)]
+        input: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// DLS damping λ.
+        #[arg(long, default_value_t = 0.01)]
+        damping: f64,
+        /// DLS iterations per initial guess.
+        #[arg(long, default_value_t = 100)]
+        iterations: usize,
+        /// DLS position tolerance (m).
+        #[arg(long, default_value_t = 1e-6)]
+        tolerance: f64,
+    },
+}
+
+#[derive(Subcommand)]
+enum DatasetAction {
+    /// Joints uniform within the limits (ChaCha seeded) → FK → pose. Same seed ⇒ identical file.
+    Generate {
+        #[arg(long)]
+        samples: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Convert a ROS 2 `topic echo --csv` recording (kinematics_pose + joint_states) to the project format.
+    ImportRos2 {
+        #[arg(long)]
+        kinematics_pose: PathBuf,
+        #[arg(long)]
+        joint_states: PathBuf,
+        /// Largest timestamp gap for pairing rows (ms).
+        #[arg(long, default_value_t = 5.0)]
+        tolerance_ms: f64,
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    let urdf = cli.urdf.unwrap_or_else(default_urdf_path);
+    let msg = match cli.command {
+        Command::Dataset { action: DatasetAction::Generate { samples, seed, out } } => {
+            commands::dataset::generate(&urdf, samples, seed, &out)?
+        }
+        Command::Dataset { action: DatasetAction::ImportRos2 { kinematics_pose, joint_states, tolerance_ms, out } } => {
+            commands::dataset::import_ros2(&urdf, &kinematics_pose, &joint_states, tolerance_ms, &out)?
+        }
+        Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out)?,
+        Command::Ik { method, input, out, damping, iterations, tolerance } => {
+            let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
+            let solver: Box<dyn IkSolver> = match method.as_str() {
+                "analytic" => Box::new(AnalyticIk::new(chain)?),
+                "dls" => Box::new(DlsIk::new(
+                    chain,
+                    DlsConfig { damping, max_iterations: iterations, position_tolerance: tolerance, ..DlsConfig::default() },
+                )),
+                other => anyhow::bail!("unknown IK method `{other}` (expected analytic or dls)"),
+            };
+            commands::fk_ik::ik(solver.as_ref(), &input, &out)?
+        }
+    };
+    println!("{msg}");
+    Ok(())
+}

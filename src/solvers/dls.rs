@@ -1,0 +1,138 @@
+//! Damped-least-squares numerical IK: Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ W e, with e the 6-D pose error
+//! (position; orientation as the rotation vector of R* Rᵀ) weighted by W = diag(1,1,1,w,w,w).
+//! A 4-DoF arm cannot realise arbitrary orientations, so orientation is weighted below position and
+//! convergence asks for the position tolerance and an orientation tolerance.
+use super::{IkSolution, IkSolver, IkStatus};
+use crate::error::Result;
+use crate::kinematics::{ArmChain, Joints, Pose};
+use nalgebra::{Matrix6, Vector6};
+
+#[derive(Debug, Clone)]
+pub struct DlsConfig {
+    pub damping: f64,
+    pub max_iterations: usize,
+    /// Position tolerance (m).
+    pub position_tolerance: f64,
+    /// Orientation tolerance (rad).
+    pub orientation_tolerance: f64,
+    pub orientation_weight: f64,
+    /// Largest joint change per iteration (rad); keeps steps inside the linearisation's validity.
+    pub max_step: f64,
+    /// Initial guesses tried in order until one converges (deterministic restarts).
+    pub initial_guesses: Vec<Joints>,
+}
+
+impl Default for DlsConfig {
+    fn default() -> Self {
+        DlsConfig {
+            damping: 0.01,
+            max_iterations: 100,
+            position_tolerance: 1e-6,
+            orientation_tolerance: 1e-4,
+            orientation_weight: 0.2,
+            max_step: 0.3,
+            initial_guesses: vec![
+                [0.0, 0.0, 0.0, 0.0],
+                [0.0, -0.8, 0.6, 0.5],
+                [0.0, 0.6, -0.4, 0.8],
+                [0.0, 0.3, 0.9, -0.9],
+            ],
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct DlsIk {
+    chain: ArmChain,
+    pub config: DlsConfig,
+}
+
+/// Outcome of one DLS run with its final errors and iteration count.
+#[derive(Debug, Clone, Copy)]
+pub struct DlsRun {
+    pub joints: Joints,
+    pub position_error: f64,
+    pub orientation_error: f64,
+    pub iterations: usize,
+    pub converged: bool,
+}
+
+impl DlsIk {
+    pub fn new(chain: ArmChain, config: DlsConfig) -> Self {
+        DlsIk { chain, config }
+    }
+
+    fn run_from(&self, target: &Pose, q0: Joints) -> DlsRun {
+        let c = &self.config;
+        let mut q = q0;
+        let w = c.orientation_weight;
+        let weights = Vector6::new(1.0, 1.0, 1.0, w, w, w);
+        let mut it = 0;
+        loop {
+            let current = self.chain.fk(&q);
+            let dp = target.position - current.position;
+            let dr = (target.orientation * current.orientation.inverse()).scaled_axis();
+            let (pe, oe) = (dp.norm(), dr.norm());
+            if (pe <= c.position_tolerance && oe <= c.orientation_tolerance) || it >= c.max_iterations {
+                let converged = pe <= c.position_tolerance && oe <= c.orientation_tolerance;
+                return DlsRun { joints: q, position_error: pe, orientation_error: oe, iterations: it, converged };
+            }
+            let e = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z).component_mul(&weights);
+            let mut j = self.chain.jacobian(&q);
+            for r in 0..6 {
+                j.row_mut(r).scale_mut(weights[r]);
+            }
+            let jjt = j * j.transpose() + Matrix6::identity() * (c.damping * c.damping);
+            let Some(chol) = jjt.cholesky() else {
+                return DlsRun { joints: q, position_error: pe, orientation_error: oe, iterations: it, converged: false };
+            };
+            let dq = j.transpose() * chol.solve(&e);
+            let scale = (c.max_step / dq.amax()).min(1.0);
+            for k in 0..4 {
+                q[k] = (q[k] + dq[k] * scale).clamp(self.chain.lower[k], self.chain.upper[k]);
+            }
+            it += 1;
+        }
+    }
+
+    /// Runs from each initial guess until one converges; otherwise returns the run with the
+    /// smallest position error.
+    pub fn solve_detailed(&self, target: &Pose) -> DlsRun {
+        let mut best: Option<DlsRun> = None;
+        for q0 in &self.config.initial_guesses {
+            let run = self.run_from(target, *q0);
+            if run.converged {
+                return run;
+            }
+            if best.is_none_or(|b| run.position_error < b.position_error) {
+                best = Some(run);
+            }
+        }
+        best.unwrap_or(DlsRun {
+            joints: [0.0; 4],
+            position_error: f64::INFINITY,
+            orientation_error: f64::INFINITY,
+            iterations: 0,
+            converged: false,
+        })
+    }
+}
+
+impl IkSolver for DlsIk {
+    fn name(&self) -> String {
+        "dls".into()
+    }
+
+    fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+        Ok(poses
+            .iter()
+            .map(|p| {
+                let r = self.solve_detailed(p);
+                IkSolution {
+                    joints: r.joints,
+                    status: if r.converged { IkStatus::Ok } else { IkStatus::NotConverged },
+                }
+            })
+            .collect())
+    }
+}

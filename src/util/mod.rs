@@ -1,0 +1,3 @@
+//! Small shared utilities: atomic output files and seed derivation.
+pub mod atomic_file;
+pub mod seed;
