@@ -9,8 +9,10 @@ pub mod commands;
 pub mod datasets;
 pub mod error;
 pub mod kinematics;
+pub mod paper2d;
 pub mod robot;
 pub mod solvers;
+pub mod stats;
 pub mod util;
 
 pub use error::{Error, Result};

@@ -77,7 +77,7 @@ impl PlanarGeometry {
     }
 
     /// All IK branches for a pose, each with a flag telling whether it is exact and inside the limits.
-    /// Returns up to 4 candidates: (yaw facing, yaw reversed) × (elbow a, elbow b).
+    /// Returns 4 candidates: (yaw facing, yaw reversed) × (elbow a, elbow b); at most two are valid.
     pub fn candidates(&self, pose: &Pose, lower: &Joints, upper: &Joints) -> [(Joints, bool); 4] {
         let p = pose.position;
         let rel = Vector2::new(p.x - self.axis_xy.x, p.y - self.axis_xy.y);
@@ -86,15 +86,22 @@ impl PlanarGeometry {
         let yaw0 = if rel.norm() > 1e-12 {
             rel.y.atan2(rel.x)
         } else {
-            let y_axis = pose.orientation * Vector3::y();
-            (-y_axis.x).atan2(y_axis.y)
+            let y = pose.orientation * Vector3::y();
+            (-y.x).atan2(y.y)
         };
         let la = self.upper_arm.norm();
         let lb = self.forearm.norm();
         let da = self.upper_arm.y.atan2(self.upper_arm.x);
         let db = self.forearm.y.atan2(self.forearm.x);
+        // Yaw and yaw + π both put the tool on the target position, but reversing the yaw turns the
+        // tool's y axis over (a roll of π the arm cannot undo). Keep the branch whose joint-1 y axis
+        // agrees with the target's y axis.
+        let y_axis = pose.orientation * Vector3::y();
+        let agrees = |yaw: f64| -yaw.sin() * y_axis.x + yaw.cos() * y_axis.y;
+        let facing_ok = agrees(yaw0) >= agrees(wrap(yaw0 + PI));
         let mut out = [([0.0; 4], false); 4];
         for (yi, yaw) in [yaw0, wrap(yaw0 + PI)].into_iter().enumerate() {
+            let yaw_ok = (yi == 0) == facing_ok;
             let (sy, cy) = yaw.sin_cos();
             let r = rel.x * cy + rel.y * sy;
             // Tool pitch measured in this yaw's plane; the out-of-plane part of the orientation
@@ -112,7 +119,7 @@ impl PlanarGeometry {
                 let b = db - alpha - g;
                 let q = [yaw, wrap(a), wrap(b - a), wrap(c - b)];
                 let inside = (0..4).all(|k| q[k] >= lower[k] - LIMIT_TOLERANCE && q[k] <= upper[k] + LIMIT_TOLERANCE);
-                out[yi * 2 + ei] = (q, exact && inside);
+                out[yi * 2 + ei] = (q, yaw_ok && exact && inside);
             }
         }
         out
