@@ -20,10 +20,14 @@ pub struct PlanarGeometry {
     axis_xy: Vector2<f64>,
     /// Joint 2's position in the arm plane (r along the yaw direction, z up).
     shoulder: Vector2<f64>,
-    /// Joint 2 → joint 3, joint 3 → joint 4, joint 4 → tool, each in its link frame's (x, z).
-    upper_arm: Vector2<f64>,
-    forearm: Vector2<f64>,
+    /// Joint 4 → tool in its link frame's (x, z).
     tool: Vector2<f64>,
+    /// |joint 2 → joint 3| and |joint 3 → joint 4|.
+    upper_arm_len: f64,
+    forearm_len: f64,
+    /// Direction of each link vector in its own frame, atan2(z, x).
+    upper_arm_angle: f64,
+    forearm_angle: f64,
 }
 
 /// Rotation about the link y axis, as it acts on (x, z): positive angles point the link down.
@@ -33,14 +37,20 @@ fn pitch(v: Vector2<f64>, theta: f64) -> Vector2<f64> {
     Vector2::new(v.x * c + v.y * s, -v.x * s + v.y * c)
 }
 
+/// Wraps an angle into (−π, π]. Inputs here are sums of a few angles in (−π, π], so a couple of
+/// conditional shifts are exact and much cheaper than a floating-point remainder.
 #[inline]
-fn wrap(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w <= -PI {
-        w + 2.0 * PI
-    } else {
-        w
+fn wrap(mut a: f64) -> f64 {
+    if !a.is_finite() {
+        return a;
     }
+    while a > PI {
+        a -= 2.0 * PI;
+    }
+    while a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
 }
 
 impl PlanarGeometry {
@@ -67,60 +77,79 @@ impl PlanarGeometry {
             return Err(bad("tool offset must be in-plane and unrotated".into()));
         }
         let b = o1.translation.vector;
+        let (upper_arm, forearm) = (planar[1], planar[2]);
+        if upper_arm.norm() < 1e-9 || forearm.norm() < 1e-9 {
+            return Err(bad("zero-length upper arm or forearm".into()));
+        }
         Ok(PlanarGeometry {
             axis_xy: Vector2::new(b.x, b.y),
             shoulder: Vector2::new(planar[0].x, b.z + planar[0].y),
-            upper_arm: planar[1],
-            forearm: planar[2],
             tool: Vector2::new(t.translation.x, t.translation.z),
+            upper_arm_len: upper_arm.norm(),
+            forearm_len: forearm.norm(),
+            upper_arm_angle: upper_arm.y.atan2(upper_arm.x),
+            forearm_angle: forearm.y.atan2(forearm.x),
         })
     }
 
     /// All IK branches for a pose, each with a flag telling whether it is exact and inside the limits.
     /// Returns 4 candidates: (yaw facing, yaw reversed) × (elbow a, elbow b); at most two are valid.
     pub fn candidates(&self, pose: &Pose, lower: &Joints, upper: &Joints) -> [(Joints, bool); 4] {
+        let (yaw0, facing_ok) = self.yaws(pose);
+        let first = self.branch(pose, yaw0, facing_ok, lower, upper);
+        let second = self.branch(pose, wrap(yaw0 + PI), !facing_ok, lower, upper);
+        [first[0], first[1], second[0], second[1]]
+    }
+
+    /// The two elbow branches of the orientation-consistent yaw (the only ones that can be valid).
+    pub fn consistent_candidates(&self, pose: &Pose, lower: &Joints, upper: &Joints) -> [(Joints, bool); 2] {
+        let (yaw0, facing_ok) = self.yaws(pose);
+        let yaw = if facing_ok { yaw0 } else { wrap(yaw0 + PI) };
+        self.branch(pose, yaw, true, lower, upper)
+    }
+
+    /// The yaw that faces the target position, and whether it (rather than yaw + π) agrees with the
+    /// target orientation. Yaw and yaw + π both put the tool on the target position, but reversing
+    /// the yaw turns the tool's y axis over (a roll of π the arm cannot undo).
+    #[inline]
+    fn yaws(&self, pose: &Pose) -> (f64, bool) {
         let p = pose.position;
         let rel = Vector2::new(p.x - self.axis_xy.x, p.y - self.axis_xy.y);
-        let x_axis = pose.orientation * Vector3::x();
-        // On the yaw axis the position says nothing about yaw: take it from the orientation.
-        let yaw0 = if rel.norm() > 1e-12 {
-            rel.y.atan2(rel.x)
-        } else {
-            let y = pose.orientation * Vector3::y();
-            (-y.x).atan2(y.y)
-        };
-        let la = self.upper_arm.norm();
-        let lb = self.forearm.norm();
-        let da = self.upper_arm.y.atan2(self.upper_arm.x);
-        let db = self.forearm.y.atan2(self.forearm.x);
-        // Yaw and yaw + π both put the tool on the target position, but reversing the yaw turns the
-        // tool's y axis over (a roll of π the arm cannot undo). Keep the branch whose joint-1 y axis
-        // agrees with the target's y axis.
         let y_axis = pose.orientation * Vector3::y();
-        let agrees = |yaw: f64| -yaw.sin() * y_axis.x + yaw.cos() * y_axis.y;
-        let facing_ok = agrees(yaw0) >= agrees(wrap(yaw0 + PI));
-        let mut out = [([0.0; 4], false); 4];
-        for (yi, yaw) in [yaw0, wrap(yaw0 + PI)].into_iter().enumerate() {
-            let yaw_ok = (yi == 0) == facing_ok;
-            let (sy, cy) = yaw.sin_cos();
-            let r = rel.x * cy + rel.y * sy;
-            // Tool pitch measured in this yaw's plane; the out-of-plane part of the orientation
-            // (roll, or a yaw that disagrees with the position) cannot be realised by a 4-DoF arm.
-            let c = (-x_axis.z).atan2(x_axis.x * cy + x_axis.y * sy);
-            let w = Vector2::new(r, p.z) - self.shoulder - pitch(self.tool, c);
-            let w2 = w.norm_squared();
-            let cos_g = (w2 - la * la - lb * lb) / (2.0 * la * lb);
-            let exact = cos_g.abs() <= 1.0 + 1e-12;
-            let cos_g = cos_g.clamp(-1.0, 1.0);
-            for (ei, sign) in [1.0, -1.0].into_iter().enumerate() {
-                let g = sign * cos_g.acos();
-                let alpha = w.y.atan2(w.x) - (lb * g.sin()).atan2(la + lb * g.cos());
-                let a = da - alpha;
-                let b = db - alpha - g;
-                let q = [yaw, wrap(a), wrap(b - a), wrap(c - b)];
-                let inside = (0..4).all(|k| q[k] >= lower[k] - LIMIT_TOLERANCE && q[k] <= upper[k] + LIMIT_TOLERANCE);
-                out[yi * 2 + ei] = (q, yaw_ok && exact && inside);
-            }
+        // On the yaw axis the position says nothing about yaw: take it from the orientation.
+        let yaw0 = if rel.norm_squared() > 1e-24 { rel.y.atan2(rel.x) } else { (-y_axis.x).atan2(y_axis.y) };
+        let (s, c) = yaw0.sin_cos();
+        // Agreement of joint 1's y axis (−sin, cos, 0) with the target's; the reversed yaw has the
+        // opposite sign.
+        (yaw0, -s * y_axis.x + c * y_axis.y >= 0.0)
+    }
+
+    #[inline]
+    fn branch(&self, pose: &Pose, yaw: f64, yaw_ok: bool, lower: &Joints, upper: &Joints) -> [(Joints, bool); 2] {
+        let p = pose.position;
+        let x_axis = pose.orientation * Vector3::x();
+        let (sy, cy) = yaw.sin_cos();
+        let r = (p.x - self.axis_xy.x) * cy + (p.y - self.axis_xy.y) * sy;
+        // Tool pitch measured in this yaw's plane; the out-of-plane part of the orientation
+        // (roll, or a yaw that disagrees with the position) cannot be realised by a 4-DoF arm.
+        let c = (-x_axis.z).atan2(x_axis.x * cy + x_axis.y * sy);
+        let w = Vector2::new(r, p.z) - self.shoulder - pitch(self.tool, c);
+        let (la, lb) = (self.upper_arm_len, self.forearm_len);
+        let cos_g = (w.norm_squared() - la * la - lb * lb) / (2.0 * la * lb);
+        let exact = cos_g.abs() <= 1.0 + 1e-12;
+        let cos_g = cos_g.clamp(-1.0, 1.0);
+        let sin_g = (1.0 - cos_g * cos_g).sqrt();
+        let w_angle = w.y.atan2(w.x);
+        let mut out = [([0.0; 4], false); 2];
+        for (ei, sign) in [1.0, -1.0].into_iter().enumerate() {
+            let g_sin = sign * sin_g;
+            let g = g_sin.atan2(cos_g);
+            let alpha = w_angle - (lb * g_sin).atan2(la + lb * cos_g);
+            let a = self.upper_arm_angle - alpha;
+            let b = self.forearm_angle - alpha - g;
+            let q = [yaw, wrap(a), wrap(b - a), wrap(c - b)];
+            let inside = (0..4).all(|k| q[k] >= lower[k] - LIMIT_TOLERANCE && q[k] <= upper[k] + LIMIT_TOLERANCE);
+            out[ei] = (q, yaw_ok && exact && inside);
         }
         out
     }
@@ -155,8 +184,16 @@ impl AnalyticIk {
     }
 
     pub fn solve_one(&self, pose: &Pose) -> IkSolution {
-        let cands = self.geometry.candidates(pose, &self.chain.lower, &self.chain.upper);
+        let fast = self.geometry.consistent_candidates(pose, &self.chain.lower, &self.chain.upper);
         let dist = |q: &Joints| q.iter().zip(&self.preferred).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+        match fast {
+            [(q, true), (r, true)] => {
+                return IkSolution { joints: if dist(&r) < dist(&q) { r } else { q }, status: IkStatus::Ok }
+            }
+            [(q, true), _] | [_, (q, true)] => return IkSolution { joints: q, status: IkStatus::Ok },
+            _ => {}
+        }
+        let cands = self.geometry.candidates(pose, &self.chain.lower, &self.chain.upper);
         let best = cands.iter().filter(|(_, ok)| *ok).min_by(|a, b| dist(&a.0).total_cmp(&dist(&b.0)));
         match best {
             Some((q, _)) => IkSolution { joints: *q, status: IkStatus::Ok },
