@@ -8,11 +8,13 @@
 pub mod commands;
 pub mod datasets;
 pub mod error;
+pub mod evaluation;
 pub mod kinematics;
 pub mod paper2d;
 pub mod robot;
 pub mod solvers;
 pub mod stats;
 pub mod util;
+pub mod xai;
 
 pub use error::{Error, Result};

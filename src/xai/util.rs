@@ -1,0 +1,86 @@
+//! Small shared helpers: validation and deterministic seed derivation.
+
+use crate::xai::XaiError;
+use anyhow::Result;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// SplitMix64 finaliser: a bijective, well-mixing map used to derive independent
+/// per-item seeds, so parallel results never depend on scheduling.
+pub(crate) fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Seed for item `index` of a computation seeded with `seed`.
+pub(crate) fn derive_seed(seed: u64, index: u64) -> u64 {
+    splitmix64(seed ^ splitmix64(index.wrapping_mul(0xD1B5_4A32_D192_ED03)))
+}
+
+pub(crate) fn rng(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed)
+}
+
+/// Checks that `data` is a non-empty, finite matrix with rows of `width`; returns n_rows.
+pub(crate) fn check_rows(what: &'static str, data: &[f64], width: usize) -> Result<usize> {
+    if width == 0 {
+        return Err(XaiError::Invalid(format!("{what}: row width is 0")).into());
+    }
+    if data.is_empty() {
+        return Err(XaiError::Empty(what).into());
+    }
+    if data.len() % width != 0 {
+        return Err(XaiError::Ragged {
+            what,
+            len: data.len(),
+            width,
+        }
+        .into());
+    }
+    check_finite(what, data)?;
+    Ok(data.len() / width)
+}
+
+pub(crate) fn check_len(what: &'static str, data: &[f64], expected: usize) -> Result<()> {
+    if data.len() != expected {
+        return Err(XaiError::Length {
+            what,
+            expected,
+            got: data.len(),
+        }
+        .into());
+    }
+    check_finite(what, data)
+}
+
+pub(crate) fn check_finite(what: &'static str, data: &[f64]) -> Result<()> {
+    if let Some(index) = data.iter().position(|v| !v.is_finite()) {
+        return Err(XaiError::NonFinite { what, index }.into());
+    }
+    Ok(())
+}
+
+/// Per-column (min, max) of a row-major matrix.
+pub(crate) fn column_range(data: &[f64], width: usize, col: usize) -> (f64, f64) {
+    data.chunks_exact(width)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+            (lo.min(r[col]), hi.max(r[col]))
+        })
+}
+
+#[cfg(test)]
+/// Column means of a row-major `[n × width]` matrix (sequential sum: deterministic).
+pub(crate) fn column_means(data: &[f64], width: usize) -> Vec<f64> {
+    let mut acc = vec![0.0; width];
+    let mut n = 0usize;
+    for r in data.chunks_exact(width) {
+        for (a, v) in acc.iter_mut().zip(r) {
+            *a += v;
+        }
+        n += 1;
+    }
+    acc.iter_mut().for_each(|a| *a /= n.max(1) as f64);
+    acc
+}
