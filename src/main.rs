@@ -30,6 +30,23 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Attributions of one solver (exact Shapley, KernelSHAP, permutation, PDP, interactions, IG) as CSV + SVG.
+    Explain {
+        /// analytic | dls | model folder | TorchScript file | upstream
+        #[arg(long)]
+        solver: String,
+        /// exact | kernel | permutation | pdp | interaction | ig | all (comma-separated)
+        #[arg(long, default_value = "all")]
+        method: String,
+        #[arg(long, default_value_t = 50)]
+        background: usize,
+        #[arg(long, default_value_t = 20)]
+        test: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Inverse kinematics: reads the pose columns of a CSV, writes joints and a status column.
     Ik {
         /// analytic | dls
@@ -92,6 +109,18 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Dataset { action: DatasetAction::ImportRos2 { kinematics_pose, joint_states, tolerance_ms, out } } => {
             commands::dataset::import_ros2(&urdf, &kinematics_pose, &joint_states, tolerance_ms, &out)?
+        }
+        Command::Explain { solver, method, background, test, seed, out } => {
+            let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
+            let solver = iknet_bench::solvers::registry::resolve(&solver, &chain)?;
+            let methods = if method == "all" {
+                commands::explain::ALL_METHODS.iter().map(|s| s.to_string()).collect()
+            } else {
+                method.split(',').map(|s| s.trim().to_string()).collect()
+            };
+            let cfg = commands::explain::ExplainConfig { methods, background, test, seed };
+            let s = commands::explain::explain(solver.as_ref(), &chain, &cfg, &out)?;
+            format!("{}: attributions written to {} ({:?})", s.solver, out.display(), s.seconds)
         }
         Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out)?,
         Command::Ik { method, input, out, damping, iterations, tolerance } => {

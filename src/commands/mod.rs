@@ -1,3 +1,4 @@
 //! What each subcommand does, callable without the CLI (integration tests use both).
 pub mod dataset;
+pub mod explain;
 pub mod fk_ik;

@@ -2,6 +2,7 @@
 //! Every later stage — evaluation, simulation, attribution, bench — takes a `dyn IkSolver`.
 pub mod analytic;
 pub mod dls;
+pub mod registry;
 
 pub use analytic::AnalyticIk;
 pub use dls::{DlsConfig, DlsIk};
@@ -39,6 +40,12 @@ pub struct IkSolution {
 pub trait IkSolver: Send + Sync {
     fn name(&self) -> String;
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>>;
+
+    /// d joint_j / d input_i for each pose, row-major [N × 4 × 7], for solvers that are
+    /// differentiable (neural networks through autograd); `None` for the others.
+    fn jacobian(&self, _poses: &[[f64; 7]]) -> Option<Result<Vec<f64>>> {
+        None
+    }
 
     /// Canonicalises raw 7-vectors first; a non-finite or degenerate pose is an error naming its row.
     fn solve_raw(&self, raw: &[[f64; 7]]) -> Result<Vec<IkSolution>> {

@@ -21,6 +21,7 @@ pub mod model;
 pub mod pdp;
 pub mod permutation;
 pub mod shapley_exact;
+pub mod solver_model;
 mod util;
 
 pub use balance::{balance, balance_matrix, balance_with_split, shares, Balance, MatrixBalance};
