@@ -10,6 +10,7 @@ pub mod datasets;
 pub mod error;
 pub mod evaluation;
 pub mod kinematics;
+pub mod nets;
 pub mod paper2d;
 pub mod robot;
 pub mod solvers;

@@ -47,6 +47,33 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Train an IKNet (paper §3.1.4) on a seeded synthetic dataset; writes a model folder.
+    Train {
+        /// original | improved | focused
+        #[arg(long)]
+        arch: String,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, default_value_t = 50_000)]
+        samples: usize,
+        #[arg(long, default_value_t = 200)]
+        epochs: usize,
+        /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE)
+        #[arg(long, default_value = "fk")]
+        loss: String,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Accuracy and latency of any solver on a dataset CSV (all rows and rows within the limits).
+    Eval {
+        /// analytic | dls | upstream | model folder | .safetensors | .pth | TorchScript file
+        #[arg(long)]
+        model: String,
+        #[arg(long)]
+        data: PathBuf,
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Inverse kinematics: reads the pose columns of a CSV, writes joints and a status column.
     Ik {
         /// analytic | dls
@@ -121,6 +148,17 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let cfg = commands::explain::ExplainConfig { methods, background, test, seed };
             let s = commands::explain::explain(solver.as_ref(), &chain, &cfg, &out)?;
             format!("{}: attributions written to {} ({:?})", s.solver, out.display(), s.seconds)
+        }
+        Command::Train { arch, seed, samples, epochs, loss, out } => {
+            let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
+            let args = commands::train::TrainArgs { arch, seed, samples, epochs, loss, show_progress: true };
+            let report = commands::train::train_model(&chain, &args, &out)?;
+            format!("model written to {}\n{}", out.display(), report.to_text("synthetic test split"))
+        }
+        Command::Eval { model, data, json } => {
+            let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
+            let solver = iknet_bench::solvers::registry::resolve(&model, &chain)?;
+            commands::eval::eval(solver.as_ref(), &chain, &data, json.as_deref())?
         }
         Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out)?,
         Command::Ik { method, input, out, damping, iterations, tolerance } => {

@@ -1,4 +1,6 @@
 //! What each subcommand does, callable without the CLI (integration tests use both).
 pub mod dataset;
+pub mod eval;
 pub mod explain;
+pub mod train;
 pub mod fk_ik;

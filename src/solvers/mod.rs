@@ -2,6 +2,7 @@
 //! Every later stage — evaluation, simulation, attribution, bench — takes a `dyn IkSolver`.
 pub mod analytic;
 pub mod dls;
+pub mod neural;
 pub mod registry;
 
 pub use analytic::AnalyticIk;

@@ -1,24 +1,69 @@
-//! Name → solver, shared by every subcommand: `analytic`, `dls`, and neural solvers by checkpoint
-//! path, zoo name, or TorchScript file (see `resolve`).
+//! Name → solver, shared by every subcommand:
+//! - `analytic`, `dls`: the classical solvers;
+//! - `upstream` (the original IKNet weights in `../shared/reference/iknet_upstream/iknet.pth`) or
+//!   any `.pth` state_dict of that architecture;
+//! - a model folder written by `train` (`…/model.safetensors` + `model.json`), or a `.safetensors` file;
+//! - a TorchScript file (`.pt`, `.ts`, `.jit`) mapping [N,7] → [N,4].
+use super::neural::NeuralSolver;
 use super::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+pub const MODEL_FILE: &str = "model.safetensors";
+
+/// The upstream IKNet weights beside the checkout, if present.
+pub fn default_upstream_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/iknet_upstream/iknet.pth")
+}
 
 /// Resolves a solver specification. `chain` is the arm the classical solvers work on.
 pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
     match spec {
         "analytic" => Ok(Box::new(AnalyticIk::new(chain.clone())?)),
         "dls" => Ok(Box::new(DlsIk::new(chain.clone(), DlsConfig::default()))),
-        other => resolve_neural(other, chain),
+        "upstream" => load_pth(&default_upstream_path(), "upstream"),
+        other => resolve_path(Path::new(other)),
     }
 }
 
-#[allow(unused_variables)]
-fn resolve_neural(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
-    let path = Path::new(spec);
-    Err(Error::Invalid(format!(
-        "unknown solver `{spec}`: expected analytic, dls, a model folder, or a TorchScript file{}",
-        if path.exists() { "" } else { " (no such file)" }
-    )))
+fn neural_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Invalid(format!("{}: {e}", path.display()))
+}
+
+fn load_pth(path: &Path, label: &str) -> Result<Box<dyn IkSolver>> {
+    if !path.exists() {
+        return Err(Error::Invalid(format!("{}: upstream IKNet weights not found", path.display())));
+    }
+    let net = crate::nets::upstream::load_upstream(path).map_err(|e| neural_err(path, format!("{e:#}")))?;
+    Ok(Box::new(NeuralSolver { net: Box::new(net), label: label.to_string() }))
+}
+
+fn resolve_path(path: &Path) -> Result<Box<dyn IkSolver>> {
+    let label = path.file_stem().and_then(|s| s.to_str()).unwrap_or("model").to_string();
+    if path.is_dir() {
+        let weights = path.join(MODEL_FILE);
+        if !weights.exists() {
+            return Err(Error::Invalid(format!("{}: not a model folder (no {MODEL_FILE})", path.display())));
+        }
+        let (net, _) = crate::nets::checkpoint::load_checkpoint(&weights).map_err(|e| neural_err(&weights, e))?;
+        let label = path.file_name().and_then(|s| s.to_str()).unwrap_or("model").to_string();
+        return Ok(Box::new(NeuralSolver { net: Box::new(net), label }));
+    }
+    match path.extension().and_then(|e| e.to_str()) {
+        _ if !path.exists() => Err(Error::Invalid(format!(
+            "unknown solver `{}`: expected analytic, dls, upstream, a model folder, a .safetensors checkpoint, a .pth state_dict or a TorchScript file (no such file)",
+            path.display()
+        ))),
+        Some("safetensors") => {
+            let (net, _) = crate::nets::checkpoint::load_checkpoint(path).map_err(|e| neural_err(path, e))?;
+            Ok(Box::new(NeuralSolver { net: Box::new(net), label }))
+        }
+        Some("pth") => load_pth(path, &label),
+        Some("pt") | Some("ts") | Some("jit") => {
+            let net = crate::nets::torchscript::TorchScriptSolver::load(path).map_err(|e| neural_err(path, format!("{e:#}")))?;
+            Ok(Box::new(NeuralSolver { net: Box::new(net), label }))
+        }
+        _ => Err(Error::Invalid(format!("{}: unrecognised solver file (expected .safetensors, .pth, .pt/.ts)", path.display()))),
+    }
 }

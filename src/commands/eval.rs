@@ -1,0 +1,32 @@
+//! `eval`: accuracy of any solver on a dataset file, for all rows and for rows within the limits.
+use crate::datasets::pose_csv::read_dataset;
+use crate::error::{Error, Result};
+use crate::evaluation::{evaluate, EvalReport};
+use crate::kinematics::ArmChain;
+use crate::solvers::IkSolver;
+use crate::util::atomic_file::write_bytes_atomically;
+use std::path::Path;
+
+pub fn eval(solver: &dyn IkSolver, chain: &ArmChain, data: &Path, json: Option<&Path>) -> Result<String> {
+    let rows = read_dataset(data)?;
+    let inside: Vec<_> = rows.iter().copied().filter(|r| chain.within_limits(&r.joints, 0.0)).collect();
+    let all = evaluate(solver, chain, &rows)?;
+    let within = if inside.is_empty() { None } else { Some(evaluate(solver, chain, &inside)?) };
+    if let Some(path) = json {
+        #[derive(serde::Serialize)]
+        struct Out<'a> {
+            data: String,
+            all_rows: &'a EvalReport,
+            rows_within_limits: Option<&'a EvalReport>,
+        }
+        let text = serde_json::to_string_pretty(&Out { data: data.display().to_string(), all_rows: &all, rows_within_limits: within.as_ref() })
+            .map_err(|e| Error::Invalid(e.to_string()))?;
+        write_bytes_atomically(path, text.as_bytes())?;
+    }
+    let mut msg = all.to_text("all rows");
+    if let Some(w) = &within {
+        msg.push('\n');
+        msg.push_str(&w.to_text("rows within the joint limits"));
+    }
+    Ok(msg)
+}

@@ -1,0 +1,132 @@
+//! Architecture descriptions (paper §3.1, Table 1) and construction of the tch modules.
+use anyhow::{bail, Result};
+use serde::{Deserialize, Serialize};
+use tch::nn;
+
+/// Number of pose inputs (x, y, z, qx, qy, qz, qw) and joint outputs.
+pub const POSE_DIM: i64 = 7;
+pub const JOINT_DIM: i64 = 4;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Architecture {
+    Original,
+    Improved,
+    Focused,
+}
+
+/// Widths and dropout of one network.
+/// - Original: `hidden` are the fully connected widths ([400, 300, 200, 100, 50]).
+/// - Improved: `hidden[0]` is the input block width, then one residual block per entry
+///   (block i maps hidden[i-1] → hidden[i]; the first maps hidden[0] → hidden[0]).
+/// - Focused: `hidden = [branch, fc1, fc2]`; both branches have width `branch`, concatenated
+///   to 2·branch, then fc1 and fc2 (paper eq. 4 leaves fc widths open; we use 128 and 64).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArchSpec {
+    pub architecture: Architecture,
+    pub hidden: Vec<i64>,
+    pub dropout: f64,
+}
+
+impl ArchSpec {
+    pub fn original() -> Self {
+        Self { architecture: Architecture::Original, hidden: vec![400, 300, 200, 100, 50], dropout: 0.1 }
+    }
+    pub fn improved() -> Self {
+        Self { architecture: Architecture::Improved, hidden: vec![128, 64], dropout: 0.1 }
+    }
+    pub fn focused() -> Self {
+        Self { architecture: Architecture::Focused, hidden: vec![64, 128, 64], dropout: 0.05 }
+    }
+    pub fn of(architecture: Architecture) -> Self {
+        match architecture {
+            Architecture::Original => Self::original(),
+            Architecture::Improved => Self::improved(),
+            Architecture::Focused => Self::focused(),
+        }
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        if !(0.0..1.0).contains(&self.dropout) {
+            bail!("ArchSpec: dropout {} outside [0, 1)", self.dropout);
+        }
+        if self.hidden.iter().any(|&w| w <= 0 || w > 1 << 16) {
+            bail!("ArchSpec: hidden widths {:?} must be in 1..=65536", self.hidden);
+        }
+        let ok = match self.architecture {
+            Architecture::Original | Architecture::Improved => !self.hidden.is_empty(),
+            Architecture::Focused => self.hidden.len() == 3,
+        };
+        if !ok {
+            bail!("ArchSpec: {:?} cannot use hidden widths {:?}", self.architecture, self.hidden);
+        }
+        Ok(())
+    }
+
+    /// Builds the module with its variables under `p` (initialised per Table 1).
+    pub fn build(&self, p: &nn::Path) -> Result<Box<dyn nn::ModuleT>> {
+        self.validate()?;
+        Ok(match self.architecture {
+            Architecture::Original => Box::new(crate::nets::original::OriginalIkNet::new(p, &self.hidden, self.dropout)),
+            Architecture::Improved => Box::new(crate::nets::improved::ImprovedIkNet::new(p, &self.hidden, self.dropout)),
+            Architecture::Focused => Box::new(crate::nets::focused::FocusedIkNet::new(p, &self.hidden, self.dropout)),
+        })
+    }
+
+    /// Every variable name with its shape, as `build` creates them; used to validate
+    /// checkpoints before loading.
+    pub fn expected_shapes(&self) -> Result<Vec<(String, Vec<i64>)>> {
+        // Building draws initial weights from libtorch's global RNG; hold the lock so a
+        // concurrent seeded training run is not perturbed.
+        let _guard = crate::nets::model::torch_rng_lock();
+        let vs = nn::VarStore::new(tch::Device::Cpu);
+        let _m = self.build(&vs.root())?;
+        let mut v: Vec<(String, Vec<i64>)> =
+            vs.variables().into_iter().map(|(k, t)| (k, t.size())).collect();
+        v.sort();
+        Ok(v)
+    }
+}
+
+/// Kaiming-normal (fan-in, ReLU gain) weights and zero biases, as `nn.init.kaiming_normal_`
+/// followed by `zeros_` on the bias in the reference implementation of the variants.
+pub fn kaiming_linear(p: nn::Path, in_dim: i64, out_dim: i64) -> nn::Linear {
+    nn::linear(
+        p,
+        in_dim,
+        out_dim,
+        nn::LinearConfig {
+            ws_init: nn::init::DEFAULT_KAIMING_NORMAL,
+            bs_init: Some(nn::Init::Const(0.0)),
+            bias: true,
+        },
+    )
+}
+
+/// PyTorch's default nn.Linear init: weight and bias uniform in ±1/sqrt(fan_in)
+/// (kaiming_uniform with a = √5). tch's own default uses the ReLU gain instead, so it is
+/// spelled out here for the Original network.
+pub fn torch_default_linear(p: nn::Path, in_dim: i64, out_dim: i64) -> nn::Linear {
+    let bound = 1.0 / (in_dim as f64).sqrt();
+    nn::linear(
+        p,
+        in_dim,
+        out_dim,
+        nn::LinearConfig {
+            ws_init: nn::Init::Uniform { lo: -bound, up: bound },
+            bs_init: Some(nn::Init::Uniform { lo: -bound, up: bound }),
+            bias: true,
+        },
+    )
+}
+
+/// BatchNorm1d with PyTorch defaults (eps 1e-5, momentum 0.1, γ = 1, β = 0).
+pub fn batch_norm(p: nn::Path, dim: i64) -> nn::BatchNorm {
+    nn::batch_norm1d(p, dim, nn::BatchNormConfig { eps: 1e-5, momentum: 0.1, ..Default::default() })
+}
+
+impl ArchSpec {
+    pub fn architecture_name(&self) -> String {
+        format!("{:?}", self.architecture).to_lowercase()
+    }
+}

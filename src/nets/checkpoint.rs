@@ -1,0 +1,180 @@
+//! Checkpoints: `<name>.safetensors` (weights, VarStore names) + `<name>.json` (metadata).
+//! Both are written atomically (temp file in the same directory, then rename). Loading
+//! validates the metadata, the architecture, every tensor's presence and shape, and finally
+//! the weights file's sha256 recorded in the metadata (catches truncation/corruption that
+//! still parses).
+use crate::nets::arch::ArchSpec;
+use crate::nets::loss::LossConfig;
+use crate::nets::model::IkNet;
+use crate::nets::normalization::Normalization;
+use crate::nets::train::Objective;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use std::collections::{BTreeMap, HashMap};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+pub const FORMAT_VERSION: u32 = 1;
+
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: invalid metadata JSON: {source}")]
+    Json { path: PathBuf, source: serde_json::Error },
+    #[error("{path}: invalid metadata field {field}: {message}")]
+    Field { path: PathBuf, field: String, message: String },
+    #[error("{path}: cannot read safetensors weights: {message}")]
+    Weights { path: PathBuf, message: String },
+    #[error("{path}: tensor {tensor} is missing")]
+    MissingTensor { path: PathBuf, tensor: String },
+    #[error("{path}: tensor {tensor} has shape {found:?}, expected {expected:?}")]
+    Shape { path: PathBuf, tensor: String, found: Vec<i64>, expected: Vec<i64> },
+    #[error("{path}: unexpected tensor {tensor} for architecture {arch}")]
+    ExtraTensor { path: PathBuf, tensor: String, arch: String },
+    #[error("{path}: sha256 {found} differs from metadata {expected} (file corrupted or replaced)")]
+    Hash { path: PathBuf, found: String, expected: String },
+    #[error("{path}: {message}")]
+    Other { path: PathBuf, message: String },
+}
+
+/// Everything recorded next to the weights.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CheckpointMeta {
+    pub format_version: u32,
+    /// Version string of the crate that wrote the checkpoint (passed in by the caller).
+    pub crate_version: String,
+    pub name: String,
+    pub arch: ArchSpec,
+    pub normalization: Normalization,
+    pub seed: Option<u64>,
+    /// sha256 of the training data (see `train::Dataset::sha256`).
+    pub dataset_sha256: Option<String>,
+    pub objective: Option<Objective>,
+    pub loss: Option<LossConfig>,
+    pub metrics: BTreeMap<String, f64>,
+    /// sha256 of the .safetensors file; filled in by `save_checkpoint`.
+    #[serde(default)]
+    pub weights_sha256: String,
+}
+
+/// Training provenance the caller supplies when saving.
+#[derive(Clone, Debug, Default)]
+pub struct Provenance {
+    pub crate_version: String,
+    pub seed: Option<u64>,
+    pub dataset_sha256: Option<String>,
+    pub objective: Option<Objective>,
+    pub loss: Option<LossConfig>,
+    pub metrics: BTreeMap<String, f64>,
+}
+
+/// The metadata path belonging to a weights path (`x.safetensors` → `x.json`).
+pub fn metadata_path(weights: &Path) -> PathBuf {
+    weights.with_extension("json")
+}
+
+fn sha256_file(path: &Path) -> Result<String, CheckpointError> {
+    let bytes = std::fs::read(path).map_err(|e| CheckpointError::Io { path: path.into(), source: e })?;
+    Ok(format!("{:x}", Sha256::digest(&bytes)))
+}
+
+/// Writes weights and metadata atomically; `weights` must end in `.safetensors`.
+pub fn save_checkpoint(net: &IkNet, prov: &Provenance, weights: &Path) -> Result<CheckpointMeta, CheckpointError> {
+    let other = |m: String| CheckpointError::Other { path: weights.into(), message: m };
+    if weights.extension().and_then(|e| e.to_str()) != Some("safetensors") {
+        return Err(other("weights path must end in .safetensors".into()));
+    }
+    let dir = match weights.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: std::io::Error| CheckpointError::Io { path, source: e }
+    };
+    // The suffix matters: VarStore::save picks the format from the extension.
+    let tmp_w = tempfile::Builder::new().suffix(".safetensors").tempfile_in(&dir).map_err(io(&dir))?;
+    net.var_store().save(tmp_w.path()).map_err(|e| other(format!("saving weights: {e}")))?;
+    let meta = CheckpointMeta {
+        format_version: FORMAT_VERSION,
+        crate_version: prov.crate_version.clone(),
+        name: net.name_str().to_string(),
+        arch: net.spec().clone(),
+        normalization: net.normalization().clone(),
+        seed: prov.seed,
+        dataset_sha256: prov.dataset_sha256.clone(),
+        objective: prov.objective,
+        loss: prov.loss.clone(),
+        metrics: prov.metrics.clone(),
+        weights_sha256: sha256_file(tmp_w.path())?,
+    };
+    let meta_path = metadata_path(weights);
+    let mut tmp_m = tempfile::Builder::new().suffix(".json").tempfile_in(&dir).map_err(io(&dir))?;
+    let json = serde_json::to_vec_pretty(&meta).map_err(|e| CheckpointError::Json { path: meta_path.clone(), source: e })?;
+    tmp_m.write_all(&json).map_err(io(&meta_path))?;
+    tmp_m.as_file().sync_all().map_err(io(&meta_path))?;
+    tmp_w.persist(weights).map_err(|e| CheckpointError::Io { path: weights.into(), source: e.error })?;
+    tmp_m.persist(&meta_path).map_err(|e| CheckpointError::Io { path: meta_path.clone(), source: e.error })?;
+    Ok(meta)
+}
+
+/// Reads and validates the metadata only.
+pub fn load_metadata(weights: &Path) -> Result<CheckpointMeta, CheckpointError> {
+    let path = metadata_path(weights);
+    let text = std::fs::read_to_string(&path).map_err(|e| CheckpointError::Io { path: path.clone(), source: e })?;
+    let meta: CheckpointMeta = serde_json::from_str(&text).map_err(|e| CheckpointError::Json { path: path.clone(), source: e })?;
+    let field = |f: &str, m: String| CheckpointError::Field { path: path.clone(), field: f.into(), message: m };
+    if meta.format_version != FORMAT_VERSION {
+        return Err(field("format_version", format!("{} is not supported (expected {FORMAT_VERSION})", meta.format_version)));
+    }
+    meta.arch.validate().map_err(|e| field("arch", e.to_string()))?;
+    meta.normalization.validate().map_err(|e| field("normalization", e.to_string()))?;
+    Ok(meta)
+}
+
+/// Loads a checkpoint into a finalized network.
+pub fn load_checkpoint(weights: &Path) -> Result<(IkNet, CheckpointMeta), CheckpointError> {
+    let meta = load_metadata(weights)?;
+    let wpath = weights.to_path_buf();
+    if !weights.exists() {
+        return Err(CheckpointError::Io { path: wpath, source: std::io::Error::from(std::io::ErrorKind::NotFound) });
+    }
+    let tensors: HashMap<String, tch::Tensor> = tch::Tensor::read_safetensors(weights)
+        .map_err(|e| CheckpointError::Weights { path: wpath.clone(), message: e.to_string() })?
+        .into_iter()
+        .collect();
+    let expected = meta.arch.expected_shapes().map_err(|e| CheckpointError::Other { path: wpath.clone(), message: e.to_string() })?;
+    for (name, shape) in &expected {
+        let t = tensors.get(name).ok_or_else(|| CheckpointError::MissingTensor { path: wpath.clone(), tensor: name.clone() })?;
+        if &t.size() != shape {
+            return Err(CheckpointError::Shape { path: wpath.clone(), tensor: name.clone(), found: t.size(), expected: shape.clone() });
+        }
+    }
+    if let Some(extra) = tensors.keys().find(|k| !expected.iter().any(|(n, _)| n == *k)) {
+        return Err(CheckpointError::ExtraTensor { path: wpath.clone(), tensor: extra.clone(), arch: meta.arch.architecture_name() });
+    }
+    let found = sha256_file(weights)?;
+    if found != meta.weights_sha256 {
+        return Err(CheckpointError::Hash { path: wpath.clone(), found, expected: meta.weights_sha256.clone() });
+    }
+    let mut net = IkNet::new(&meta.arch, meta.normalization.clone(), meta.name.clone())
+        .map_err(|e| CheckpointError::Other { path: wpath.clone(), message: e.to_string() })?;
+    let other = |m: String| CheckpointError::Other { path: wpath.clone(), message: m };
+    {
+        let vars = net.var_store_mut().variables();
+        tch::no_grad(|| -> Result<(), CheckpointError> {
+            for (name, mut var) in vars {
+                let src = tensors[&name].to_kind(tch::Kind::Float);
+                // Non-finite weights would make every prediction NaN; reject them here.
+                if !bool::try_from(src.isfinite().all()).map_err(|e| other(e.to_string()))? {
+                    return Err(other(format!("tensor {name} contains non-finite values")));
+                }
+                var.f_copy_(&src).map_err(|e| other(format!("tensor {name}: {e}")))?;
+            }
+            Ok(())
+        })?;
+    }
+    net.finalize().map_err(|e| other(e.to_string()))?;
+    Ok((net, meta))
+}

@@ -1,0 +1,41 @@
+//! Focused IKNet (paper eq. 4): separate position (x,y,z) and orientation (quaternion)
+//! branches, concatenated, then two fully connected layers and a linear output.
+use crate::nets::arch::{kaiming_linear, JOINT_DIM};
+use tch::{nn, Tensor};
+
+#[derive(Debug)]
+pub struct FocusedIkNet {
+    pub(crate) pos: nn::Linear,
+    pub(crate) orient: nn::Linear,
+    pub(crate) fc1: nn::Linear,
+    pub(crate) fc2: nn::Linear,
+    pub(crate) output: nn::Linear,
+    dropout: f64,
+}
+
+impl FocusedIkNet {
+    /// `hidden = [branch, fc1, fc2]`.
+    pub fn new(p: &nn::Path, hidden: &[i64], dropout: f64) -> Self {
+        let (branch, w1, w2) = (hidden[0], hidden[1], hidden[2]);
+        Self {
+            pos: kaiming_linear(p / "pos", 3, branch),
+            orient: kaiming_linear(p / "orient", 4, branch),
+            fc1: kaiming_linear(p / "fc1", 2 * branch, w1),
+            fc2: kaiming_linear(p / "fc2", w1, w2),
+            output: kaiming_linear(p / "output", w2, JOINT_DIM),
+            dropout,
+        }
+    }
+}
+
+impl nn::ModuleT for FocusedIkNet {
+    fn forward_t(&self, xs: &Tensor, train: bool) -> Tensor {
+        let hp = xs.narrow(1, 0, 3).apply(&self.pos).relu().dropout(self.dropout, train);
+        let ho = xs.narrow(1, 3, 4).apply(&self.orient).relu().dropout(self.dropout, train);
+        let h = Tensor::cat(&[hp, ho], 1);
+        let h1 = h.apply(&self.fc1).relu().dropout(self.dropout, train);
+        // eq. 4 has no dropout after the second FC layer.
+        let h2 = h1.apply(&self.fc2).relu();
+        h2.apply(&self.output)
+    }
+}

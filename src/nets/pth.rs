@@ -1,0 +1,319 @@
+//! Reader for PyTorch `torch.save(state_dict)` files (zip archive + pickle protocol 2),
+//! because libtorch's C++ loaders reachable from tch expect TorchScript / `_save_parameters`
+//! archives and reject a plain pickled OrderedDict (and the upstream file's tensors are
+//! tagged `cuda:0`). Only what state_dicts use is supported: an OrderedDict of
+//! `torch._utils._rebuild_tensor_v2` tensors over Float/Double/Long/Int storages, read onto
+//! the CPU whatever their saved location.
+use anyhow::{anyhow, bail, Context, Result};
+use std::collections::HashMap;
+use std::path::Path;
+use tch::{Kind, Tensor};
+
+/// Uncompressed zip members by name. PyTorch writes stored (method 0) entries only.
+fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, &[u8]>> {
+    let u16_at = |o: usize| -> Result<u16> {
+        bytes.get(o..o + 2).map(|b| u16::from_le_bytes([b[0], b[1]])).ok_or_else(|| anyhow!("zip: truncated at byte {o}"))
+    };
+    let u32_at = |o: usize| -> Result<u32> {
+        bytes
+            .get(o..o + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .ok_or_else(|| anyhow!("zip: truncated at byte {o}"))
+    };
+    // End-of-central-directory record: last occurrence of its signature (comment ≤ 64 KiB).
+    let min = bytes.len().saturating_sub(22 + 65535);
+    let eocd = (min..bytes.len().saturating_sub(21))
+        .rev()
+        .find(|&o| bytes[o..o + 4] == [0x50, 0x4b, 0x05, 0x06])
+        .ok_or_else(|| anyhow!("zip: end-of-central-directory record not found (not a zip / truncated)"))?;
+    let count = u16_at(eocd + 10)? as usize;
+    let mut off = u32_at(eocd + 16)? as usize;
+    if count == 0xffff || off == 0xffff_ffff {
+        bail!("zip: ZIP64 archives are not supported");
+    }
+    let mut out = HashMap::new();
+    for _ in 0..count {
+        if u32_at(off)? != 0x0201_4b50 {
+            bail!("zip: bad central directory entry at byte {off}");
+        }
+        let method = u16_at(off + 10)?;
+        let csize = u32_at(off + 20)? as usize;
+        let usize_ = u32_at(off + 24)? as usize;
+        let (nlen, elen, clen) = (u16_at(off + 28)? as usize, u16_at(off + 30)? as usize, u16_at(off + 32)? as usize);
+        let local = u32_at(off + 42)? as usize;
+        let name = bytes.get(off + 46..off + 46 + nlen).ok_or_else(|| anyhow!("zip: truncated entry name"))?;
+        let name = String::from_utf8_lossy(name).into_owned();
+        if method != 0 || csize != usize_ {
+            bail!("zip: entry {name} is compressed (method {method}); only stored entries are supported");
+        }
+        if u32_at(local)? != 0x0403_4b50 {
+            bail!("zip: bad local header for {name}");
+        }
+        let start = local + 30 + u16_at(local + 26)? as usize + u16_at(local + 28)? as usize;
+        let data = bytes.get(start..start + csize).ok_or_else(|| anyhow!("zip: entry {name} truncated"))?;
+        out.insert(name, data);
+        off += 46 + nlen + elen + clen;
+    }
+    Ok(out)
+}
+
+#[derive(Clone, Debug)]
+enum Value {
+    None,
+    Bool(#[allow(dead_code)] bool),
+    Int(i64),
+    Float(#[allow(dead_code)] f64),
+    Str(String),
+    Tuple(Vec<Value>),
+    List(Vec<Value>),
+    Dict(Vec<(Value, Value)>),
+    Global(String, String),
+    Mark,
+    Storage { kind: Kind, key: String },
+    Tensor { storage: Box<Value>, offset: i64, size: Vec<i64>, stride: Vec<i64> },
+    Opaque,
+}
+
+fn as_int_vec(v: &Value, what: &str) -> Result<Vec<i64>> {
+    match v {
+        Value::Tuple(xs) | Value::List(xs) => xs
+            .iter()
+            .map(|x| match x {
+                Value::Int(i) => Ok(*i),
+                _ => bail!("pickle: {what} holds a non-integer"),
+            })
+            .collect(),
+        _ => bail!("pickle: {what} is not a tuple"),
+    }
+}
+
+fn storage_kind(name: &str) -> Result<Kind> {
+    Ok(match name {
+        "FloatStorage" => Kind::Float,
+        "DoubleStorage" => Kind::Double,
+        "LongStorage" => Kind::Int64,
+        "IntStorage" => Kind::Int,
+        other => bail!("pickle: unsupported storage type torch.{other}"),
+    })
+}
+
+/// Minimal pickle VM for state_dict pickles.
+fn unpickle(data: &[u8]) -> Result<Value> {
+    let mut stack: Vec<Value> = Vec::new();
+    let mut memo: HashMap<u32, Value> = HashMap::new();
+    let mut pos = 0usize;
+    let take = |pos: &mut usize, n: usize| -> Result<&[u8]> {
+        let s = data.get(*pos..*pos + n).ok_or_else(|| anyhow!("pickle: truncated at byte {}", *pos))?;
+        *pos += n;
+        Ok(s)
+    };
+    let pop = |stack: &mut Vec<Value>| stack.pop().ok_or_else(|| anyhow!("pickle: stack underflow"));
+    let pop_mark = |stack: &mut Vec<Value>| -> Result<Vec<Value>> {
+        let m = stack.iter().rposition(|v| matches!(v, Value::Mark)).ok_or_else(|| anyhow!("pickle: missing MARK"))?;
+        let items = stack.split_off(m + 1);
+        stack.pop();
+        Ok(items)
+    };
+    loop {
+        let op = take(&mut pos, 1)?[0];
+        match op {
+            0x80 => {
+                take(&mut pos, 1)?;
+            }
+            b'.' => return pop(&mut stack),
+            b'c' => {
+                let mut line = || -> Result<String> {
+                    let end = data[pos..].iter().position(|&b| b == b'\n').ok_or_else(|| anyhow!("pickle: bad GLOBAL"))?;
+                    let s = String::from_utf8_lossy(&data[pos..pos + end]).into_owned();
+                    pos += end + 1;
+                    Ok(s)
+                };
+                let module = line()?;
+                let name = line()?;
+                stack.push(Value::Global(module, name));
+            }
+            b'q' => {
+                let k = take(&mut pos, 1)?[0] as u32;
+                memo.insert(k, stack.last().cloned().ok_or_else(|| anyhow!("pickle: BINPUT on empty stack"))?);
+            }
+            b'r' => {
+                let b = take(&mut pos, 4)?;
+                let k = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+                memo.insert(k, stack.last().cloned().ok_or_else(|| anyhow!("pickle: LONG_BINPUT on empty stack"))?);
+            }
+            b'h' | b'j' => {
+                let k = if op == b'h' {
+                    take(&mut pos, 1)?[0] as u32
+                } else {
+                    let b = take(&mut pos, 4)?;
+                    u32::from_le_bytes([b[0], b[1], b[2], b[3]])
+                };
+                stack.push(memo.get(&k).cloned().ok_or_else(|| anyhow!("pickle: memo {k} unset"))?);
+            }
+            b'(' => stack.push(Value::Mark),
+            b')' => stack.push(Value::Tuple(vec![])),
+            b']' => stack.push(Value::List(vec![])),
+            b'}' => stack.push(Value::Dict(vec![])),
+            b'N' => stack.push(Value::None),
+            0x88 => stack.push(Value::Bool(true)),
+            0x89 => stack.push(Value::Bool(false)),
+            b'K' => stack.push(Value::Int(take(&mut pos, 1)?[0] as i64)),
+            b'M' => {
+                let b = take(&mut pos, 2)?;
+                stack.push(Value::Int(u16::from_le_bytes([b[0], b[1]]) as i64));
+            }
+            b'J' => {
+                let b = take(&mut pos, 4)?;
+                stack.push(Value::Int(i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64));
+            }
+            0x8a => {
+                let n = take(&mut pos, 1)?[0] as usize;
+                let b = take(&mut pos, n)?;
+                if n > 8 {
+                    bail!("pickle: LONG1 of {n} bytes unsupported");
+                }
+                let mut v: i64 = 0;
+                for (i, &x) in b.iter().enumerate() {
+                    v |= (x as i64) << (8 * i);
+                }
+                if n > 0 && n < 8 && b[n - 1] & 0x80 != 0 {
+                    v -= 1i64 << (8 * n);
+                }
+                stack.push(Value::Int(v));
+            }
+            b'G' => {
+                let b = take(&mut pos, 8)?;
+                stack.push(Value::Float(f64::from_be_bytes(b.try_into().expect("8 bytes"))));
+            }
+            b'X' => {
+                let b = take(&mut pos, 4)?;
+                let n = u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize;
+                stack.push(Value::Str(String::from_utf8_lossy(take(&mut pos, n)?).into_owned()));
+            }
+            b't' => {
+                let items = pop_mark(&mut stack)?;
+                stack.push(Value::Tuple(items));
+            }
+            0x85..=0x87 => {
+                let n = (op - 0x84) as usize;
+                if stack.len() < n {
+                    bail!("pickle: stack underflow in TUPLE{n}");
+                }
+                let items = stack.split_off(stack.len() - n);
+                stack.push(Value::Tuple(items));
+            }
+            b'a' => {
+                let v = pop(&mut stack)?;
+                match stack.last_mut() {
+                    Some(Value::List(l)) => l.push(v),
+                    _ => bail!("pickle: APPEND to non-list"),
+                }
+            }
+            b'e' => {
+                let items = pop_mark(&mut stack)?;
+                match stack.last_mut() {
+                    Some(Value::List(l)) => l.extend(items),
+                    _ => bail!("pickle: APPENDS to non-list"),
+                }
+            }
+            b's' => {
+                let v = pop(&mut stack)?;
+                let k = pop(&mut stack)?;
+                match stack.last_mut() {
+                    Some(Value::Dict(d)) => d.push((k, v)),
+                    _ => bail!("pickle: SETITEM on non-dict"),
+                }
+            }
+            b'u' => {
+                let items = pop_mark(&mut stack)?;
+                if items.len() % 2 != 0 {
+                    bail!("pickle: SETITEMS with odd item count");
+                }
+                let Some(Value::Dict(d)) = stack.last_mut() else { bail!("pickle: SETITEMS on non-dict") };
+                let mut it = items.into_iter();
+                while let (Some(k), Some(v)) = (it.next(), it.next()) {
+                    d.push((k, v));
+                }
+            }
+            b'b' => {
+                // BUILD sets attributes (OrderedDict `_metadata`); not needed for the weights.
+                pop(&mut stack)?;
+            }
+            b'Q' => {
+                let pid = pop(&mut stack)?;
+                let Value::Tuple(t) = pid else { bail!("pickle: persistent id is not a tuple") };
+                match t.as_slice() {
+                    [Value::Str(tag), Value::Global(_, ty), Value::Str(key), ..] if tag == "storage" => {
+                        stack.push(Value::Storage { kind: storage_kind(ty)?, key: key.clone() });
+                    }
+                    _ => bail!("pickle: unsupported persistent id"),
+                }
+            }
+            b'R' => {
+                let args = pop(&mut stack)?;
+                let f = pop(&mut stack)?;
+                let Value::Tuple(args) = args else { bail!("pickle: REDUCE args are not a tuple") };
+                let v = match &f {
+                    Value::Global(m, n) if m == "collections" && n == "OrderedDict" => Value::Dict(vec![]),
+                    Value::Global(m, n) if m == "torch._utils" && n == "_rebuild_tensor_v2" => {
+                        if args.len() < 4 {
+                            bail!("pickle: _rebuild_tensor_v2 with {} args", args.len());
+                        }
+                        let Value::Int(offset) = args[1] else { bail!("pickle: tensor offset is not an int") };
+                        Value::Tensor {
+                            storage: Box::new(args[0].clone()),
+                            offset,
+                            size: as_int_vec(&args[2], "tensor size")?,
+                            stride: as_int_vec(&args[3], "tensor stride")?,
+                        }
+                    }
+                    _ => Value::Opaque,
+                };
+                stack.push(v);
+            }
+            other => bail!("pickle: unsupported opcode 0x{other:02x} at byte {}", pos - 1),
+        }
+    }
+}
+
+/// Named CPU tensors of a `torch.save`d state_dict, in file order.
+pub fn read_state_dict(path: &Path) -> Result<Vec<(String, Tensor)>> {
+    let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    read_state_dict_bytes(&bytes).with_context(|| format!("parsing PyTorch state_dict {}", path.display()))
+}
+
+pub fn read_state_dict_bytes(bytes: &[u8]) -> Result<Vec<(String, Tensor)>> {
+    let entries = zip_entries(bytes)?;
+    let pkl_name = entries
+        .keys()
+        .find(|k| k.ends_with("/data.pkl") || k.as_str() == "data.pkl")
+        .ok_or_else(|| anyhow!("no data.pkl in archive"))?
+        .clone();
+    let prefix = &pkl_name[..pkl_name.len() - "data.pkl".len()];
+    let Value::Dict(items) = unpickle(entries[&pkl_name])? else { bail!("data.pkl is not a dict (not a state_dict)") };
+    let mut out = Vec::with_capacity(items.len());
+    for (k, v) in items {
+        let Value::Str(name) = k else { bail!("state_dict key is not a string") };
+        let Value::Tensor { storage, offset, size, stride } = v else { bail!("state_dict entry {name} is not a tensor") };
+        let Value::Storage { kind, key } = *storage else { bail!("{name}: tensor without storage") };
+        let raw = entries
+            .get(&format!("{prefix}data/{key}"))
+            .ok_or_else(|| anyhow!("{name}: storage data/{key} missing from archive"))?;
+        let elem = kind.elt_size_in_bytes();
+        if raw.len() % elem != 0 {
+            bail!("{name}: storage size {} is not a multiple of {elem}", raw.len());
+        }
+        let numel = (raw.len() / elem) as i64;
+        if size.len() != stride.len() || size.iter().chain(&stride).any(|&x| x < 0) || offset < 0 {
+            bail!("{name}: invalid size {size:?} / stride {stride:?} / offset {offset}");
+        }
+        let last = offset + size.iter().zip(&stride).map(|(s, st)| (s - 1).max(0) * st).sum::<i64>();
+        if size.iter().all(|&s| s > 0) && last >= numel {
+            bail!("{name}: view {size:?}/{stride:?}+{offset} exceeds storage of {numel} elements");
+        }
+        let flat = Tensor::f_from_data_size(raw, &[numel], kind)?;
+        let t = flat.f_as_strided(&size, &stride, Some(offset))?.contiguous();
+        out.push((name, t));
+    }
+    Ok(out)
+}

@@ -1,0 +1,177 @@
+//! Differentiable forward kinematics in tch, built from a list of revolute joints.
+//!
+//! Orientation is composed as a product of quaternions (joint axis-angle quaternions and the
+//! constant quaternions of each joint origin's rpy), which is smooth everywhere, so the pose
+//! loss can back-propagate through it without the branch switching of a matrix→quaternion
+//! conversion. Positions are accumulated by rotating each constant origin offset by the
+//! quaternion accumulated so far.
+use anyhow::{bail, Result};
+use tch::{Kind, Tensor};
+
+/// One revolute joint as it appears in a URDF: fixed origin (parent→joint frame), unit axis
+/// in the joint frame, and position limits in radians.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct JointSpec {
+    pub origin_xyz: [f64; 3],
+    pub origin_rpy: [f64; 3],
+    pub axis: [f64; 3],
+    pub lower: f64,
+    pub upper: f64,
+}
+
+/// A serial chain of revolute joints followed by a fixed tool transform.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TorchFk {
+    joints: Vec<JointSpec>,
+    tool_xyz: [f64; 3],
+    tool_rpy: [f64; 3],
+}
+
+/// Quaternion (x, y, z, w) of URDF roll-pitch-yaw: R = Rz(yaw)·Ry(pitch)·Rx(roll).
+pub fn rpy_to_quat(rpy: [f64; 3]) -> [f64; 4] {
+    let (sr, cr) = (rpy[0] * 0.5).sin_cos();
+    let (sp, cp) = (rpy[1] * 0.5).sin_cos();
+    let (sy, cy) = (rpy[2] * 0.5).sin_cos();
+    [
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+        cr * cp * cy + sr * sp * sy,
+    ]
+}
+
+/// Hamilton product a ⊗ b of [N,4] (or broadcastable) quaternions stored as (x, y, z, w).
+pub fn quat_mul(a: &Tensor, b: &Tensor) -> Tensor {
+    let (ax, ay, az, aw) = (a.narrow(-1, 0, 1), a.narrow(-1, 1, 1), a.narrow(-1, 2, 1), a.narrow(-1, 3, 1));
+    let (bx, by, bz, bw) = (b.narrow(-1, 0, 1), b.narrow(-1, 1, 1), b.narrow(-1, 2, 1), b.narrow(-1, 3, 1));
+    let x = &aw * &bx + &ax * &bw + &ay * &bz - &az * &by;
+    let y = &aw * &by - &ax * &bz + &ay * &bw + &az * &bx;
+    let z = &aw * &bz + &ax * &by - &ay * &bx + &az * &bw;
+    let w = &aw * &bw - &ax * &bx - &ay * &by - &az * &bz;
+    Tensor::cat(&[x, y, z, w], -1)
+}
+
+/// Rotates vectors v [N,3] (or a broadcastable [1,3]) by unit quaternions q [N,4]:
+/// v' = v + 2w(u×v) + 2u×(u×v), u = (x, y, z).
+pub fn quat_rotate(q: &Tensor, v: &Tensor) -> Tensor {
+    let u = q.narrow(-1, 0, 3);
+    let w = q.narrow(-1, 3, 1);
+    let uv = cross(&u, v);
+    let uuv = cross(&u, &uv);
+    v + (&uv * &w + uuv) * 2.0
+}
+
+fn cross(a: &Tensor, b: &Tensor) -> Tensor {
+    // Written out instead of Tensor::cross so that broadcasting [N,3]×[1,3] works directly.
+    let (a0, a1, a2) = (a.narrow(-1, 0, 1), a.narrow(-1, 1, 1), a.narrow(-1, 2, 1));
+    let (b0, b1, b2) = (b.narrow(-1, 0, 1), b.narrow(-1, 1, 1), b.narrow(-1, 2, 1));
+    Tensor::cat(&[&a1 * &b2 - &a2 * &b1, &a2 * &b0 - &a0 * &b2, &a0 * &b1 - &a1 * &b0], -1)
+}
+
+/// Flips quaternions (x, y, z, w) so that w ≥ 0 (q and −q are the same rotation).
+pub fn canonicalize_quat(q: &Tensor) -> Tensor {
+    let w = q.narrow(-1, 3, 1);
+    let sign = w.ge(0.0).to_kind(q.kind()) * 2.0 - 1.0;
+    q * sign
+}
+
+impl TorchFk {
+    /// Builds the chain; axes are normalised here, and zero axes or inverted limits are errors.
+    pub fn new(joints: Vec<JointSpec>, tool_xyz: [f64; 3], tool_rpy: [f64; 3]) -> Result<Self> {
+        if joints.is_empty() {
+            bail!("TorchFk: joint list is empty");
+        }
+        let mut joints = joints;
+        for (i, j) in joints.iter_mut().enumerate() {
+            let all = j.origin_xyz.iter().chain(&j.origin_rpy).chain(&j.axis).chain([&j.lower, &j.upper]);
+            if all.into_iter().any(|v| !v.is_finite()) {
+                bail!("TorchFk: joint {i} has a non-finite field");
+            }
+            let n = j.axis.iter().map(|a| a * a).sum::<f64>().sqrt();
+            if n < 1e-12 {
+                bail!("TorchFk: joint {i} axis is zero");
+            }
+            j.axis = j.axis.map(|a| a / n);
+            if j.lower > j.upper {
+                bail!("TorchFk: joint {i} lower limit {} > upper limit {}", j.lower, j.upper);
+            }
+        }
+        if tool_xyz.iter().chain(&tool_rpy).any(|v| !v.is_finite()) {
+            bail!("TorchFk: tool transform has a non-finite field");
+        }
+        Ok(Self { joints, tool_xyz, tool_rpy })
+    }
+
+    pub fn joints(&self) -> &[JointSpec] {
+        &self.joints
+    }
+
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Lower and upper limits as [dof] tensors of the given kind.
+    pub fn limits(&self, kind: Kind) -> (Tensor, Tensor) {
+        let lo: Vec<f64> = self.joints.iter().map(|j| j.lower).collect();
+        let hi: Vec<f64> = self.joints.iter().map(|j| j.upper).collect();
+        (Tensor::from_slice(&lo).to_kind(kind), Tensor::from_slice(&hi).to_kind(kind))
+    }
+
+    /// joints [N, dof] (f32 or f64) → (position [N,3], quaternion [N,4] (x,y,z,w), w ≥ 0).
+    /// Computation stays in the input's kind, so f64 inputs give f64 accuracy.
+    pub fn forward(&self, joints: &Tensor) -> Result<(Tensor, Tensor)> {
+        let size = joints.size();
+        if size.len() != 2 || size[1] != self.dof() as i64 {
+            bail!("TorchFk::forward: expected joints of shape [N, {}], got {:?}", self.dof(), size);
+        }
+        let kind = joints.kind();
+        if kind != Kind::Float && kind != Kind::Double {
+            bail!("TorchFk::forward: expected f32 or f64 joints, got {kind:?}");
+        }
+        let n = size[0];
+        let dev = joints.device();
+        let vec3 = |v: [f64; 3]| Tensor::from_slice(&v).to_kind(kind).to_device(dev).view([1, 3]);
+        let quat = |q: [f64; 4]| Tensor::from_slice(&q).to_kind(kind).to_device(dev).view([1, 4]);
+        let mut pos = Tensor::zeros([n, 3], (kind, dev));
+        let mut q = quat([0.0, 0.0, 0.0, 1.0]).expand([n, 4], false);
+        for (i, j) in self.joints.iter().enumerate() {
+            pos += quat_rotate(&q, &vec3(j.origin_xyz));
+            if j.origin_rpy.iter().any(|&a| a != 0.0) {
+                q = quat_mul(&q, &quat(rpy_to_quat(j.origin_rpy)));
+            }
+            let half = joints.narrow(1, i as i64, 1) * 0.5;
+            let (s, c) = (half.sin(), half.cos());
+            let joint_q = Tensor::cat(&[&s * j.axis[0], &s * j.axis[1], &s * j.axis[2], c], 1);
+            q = quat_mul(&q, &joint_q);
+        }
+        pos += quat_rotate(&q, &vec3(self.tool_xyz));
+        if self.tool_rpy.iter().any(|&a| a != 0.0) {
+            q = quat_mul(&q, &quat(rpy_to_quat(self.tool_rpy)));
+        }
+        Ok((pos, canonicalize_quat(&q)))
+    }
+}
+
+/// The OpenManipulator-X chain from its URDF, for tests and examples only; the main crate
+/// builds [`TorchFk`] from its URDF parser.
+#[allow(clippy::approx_constant)] // URDF limit values, copied verbatim (1.5707963268 ≠ exactly π/2).
+pub fn open_manipulator_x() -> TorchFk {
+    let j = |xyz: [f64; 3], axis: [f64; 3], lower: f64, upper: f64| JointSpec {
+        origin_xyz: xyz,
+        origin_rpy: [0.0; 3],
+        axis,
+        lower,
+        upper,
+    };
+    TorchFk::new(
+        vec![
+            j([0.012, 0.0, 0.017], [0.0, 0.0, 1.0], -2.827_433_388_2, 2.827_433_388_2),
+            j([0.0, 0.0, 0.0595], [0.0, 1.0, 0.0], -1.790_707_812_5, 1.570_796_326_8),
+            j([0.024, 0.0, 0.128], [0.0, 1.0, 0.0], -0.942_477_796_1, 1.382_300_767_6),
+            j([0.124, 0.0, 0.0], [0.0, 1.0, 0.0], -1.790_707_812_5, 2.042_035_224_8),
+        ],
+        [0.126, 0.0, 0.0],
+        [0.0; 3],
+    )
+    .expect("static OpenManipulator-X chain is valid")
+}

@@ -1,0 +1,71 @@
+//! Neural solvers (trained IKNets, the upstream IKNet, TorchScript modules) behind `IkSolver`.
+//! Networks output joints only, so every solution's status is `ok`; their accuracy is what the
+//! evaluation and the simulator measure.
+use super::{IkSolution, IkSolver, IkStatus};
+use crate::error::{Error, Result};
+use crate::kinematics::{ArmChain, Pose};
+use crate::nets::{JointSpec, PoseJacobian, TorchFk};
+
+pub struct NeuralSolver<'a> {
+    pub net: Box<dyn PoseJacobian + 'a>,
+    pub label: String,
+}
+
+/// A borrowed network, so a freshly trained net can be evaluated before it is saved.
+pub struct NetRef<'a>(pub &'a crate::nets::IkNet);
+
+impl crate::nets::PoseToJoints for NetRef<'_> {
+    fn predict(&self, poses: &[[f64; 7]]) -> anyhow::Result<Vec<[f64; 4]>> {
+        self.0.predict(poses)
+    }
+    fn name(&self) -> String {
+        crate::nets::PoseToJoints::name(self.0)
+    }
+}
+
+impl PoseJacobian for NetRef<'_> {
+    fn jacobian(&self, poses: &[[f64; 7]]) -> anyhow::Result<Vec<f64>> {
+        self.0.jacobian(poses)
+    }
+}
+
+impl IkSolver for NeuralSolver<'_> {
+    fn name(&self) -> String {
+        self.label.clone()
+    }
+
+    fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+        let raw: Vec<[f64; 7]> = poses.iter().map(|p| p.to_array()).collect();
+        let joints = self.net.predict(&raw).map_err(|e| Error::Invalid(format!("{}: {e:#}", self.label)))?;
+        if joints.len() != poses.len() {
+            return Err(Error::Invalid(format!("{}: {} outputs for {} poses", self.label, joints.len(), poses.len())));
+        }
+        Ok(joints.into_iter().map(|q| IkSolution { joints: q, status: IkStatus::Ok }).collect())
+    }
+
+    fn jacobian(&self, poses: &[[f64; 7]]) -> Option<Result<Vec<f64>>> {
+        Some(self.net.jacobian(poses).map_err(|e| Error::Invalid(format!("{}: {e:#}", self.label))))
+    }
+}
+
+/// The differentiable FK for training, built from the parsed chain (never hard-coded).
+pub fn torch_fk(chain: &ArmChain) -> Result<TorchFk> {
+    let joints = (0..4)
+        .map(|k| {
+            let (o, axis) = chain.joint_origin(k);
+            let (r, p, y) = o.rotation.euler_angles();
+            let t = o.translation.vector;
+            JointSpec {
+                origin_xyz: [t.x, t.y, t.z],
+                origin_rpy: [r, p, y],
+                axis: [axis.x, axis.y, axis.z],
+                lower: chain.lower[k],
+                upper: chain.upper[k],
+            }
+        })
+        .collect();
+    let tool = chain.tool_offset();
+    let (r, p, y) = tool.rotation.euler_angles();
+    let t = tool.translation.vector;
+    TorchFk::new(joints, [t.x, t.y, t.z], [r, p, y]).map_err(|e| Error::Kinematics(format!("{e:#}")))
+}
