@@ -10,6 +10,7 @@ pub mod datasets;
 pub mod error;
 pub mod kinematics;
 pub mod robot;
+pub mod sim;
 pub mod solvers;
 pub mod util;
 

@@ -1,0 +1,141 @@
+//! The arm's collision geometry placed by the kinematic chain, outside the physics engine: used to
+//! check generated start configurations, and to draw and colour links in renders.
+use super::convert::iso_to_rapier;
+use super::scene::ObstacleShape;
+use crate::kinematics::{ArmChain, Joints};
+use crate::robot::{Geometry, RobotModel};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use rapier3d::parry::query;
+use rapier3d::parry::shape::SharedShape;
+
+/// One collision primitive of one chain link.
+#[derive(Clone)]
+pub struct ArmShape {
+    /// Index into `ArmChain::links`.
+    pub chain_link: usize,
+    /// Pose in the link frame.
+    pub local: Isometry3<f64>,
+    pub geometry: Geometry,
+    pub shape: SharedShape,
+}
+
+#[derive(Clone)]
+pub struct ArmGeometry {
+    pub link_names: Vec<String>,
+    pub shapes: Vec<ArmShape>,
+    /// Pairs of chain links joined by a joint (their contacts are not checked, as in the simulator).
+    pub adjacent: Vec<(usize, usize)>,
+}
+
+/// URDF primitive → parry shape. Meshes have no primitive and are left out (the reference STL
+/// description is only simulated, never used for generation checks).
+pub fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
+    Some(match g {
+        Geometry::Box { size } => {
+            (SharedShape::cuboid(size.x as f32 / 2.0, size.y as f32 / 2.0, size.z as f32 / 2.0), Isometry3::identity())
+        }
+        Geometry::Sphere { radius } => (SharedShape::ball(*radius as f32), Isometry3::identity()),
+        Geometry::Capsule { radius, length } => {
+            (SharedShape::capsule_z(*length as f32 / 2.0, *radius as f32), Isometry3::identity())
+        }
+        // parry cylinders run along y, URDF cylinders along z.
+        Geometry::Cylinder { radius, length } => (
+            SharedShape::cylinder(*length as f32 / 2.0, *radius as f32),
+            Isometry3::from_parts(
+                nalgebra::Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+            ),
+        ),
+        Geometry::Mesh { .. } => return None,
+    })
+}
+
+pub fn obstacle_shape(s: &ObstacleShape) -> SharedShape {
+    match *s {
+        ObstacleShape::Sphere { radius } => SharedShape::ball(radius as f32),
+        ObstacleShape::Box { half_extents: h } => SharedShape::cuboid(h[0] as f32, h[1] as f32, h[2] as f32),
+        ObstacleShape::Capsule { half_height, radius } => SharedShape::capsule_z(half_height as f32, radius as f32),
+    }
+}
+
+impl ArmGeometry {
+    pub fn new(model: &RobotModel, chain: &ArmChain) -> Self {
+        let mut shapes = Vec::new();
+        for (ci, cl) in chain.links.iter().enumerate() {
+            for s in &model.links[cl.link].collisions {
+                if let Some((shape, fix)) = parry_shape(&s.geometry) {
+                    shapes.push(ArmShape { chain_link: ci, local: s.origin * fix, geometry: s.geometry.clone(), shape });
+                }
+            }
+        }
+        let chain_index = |link: usize| chain.links.iter().position(|l| l.link == link);
+        let adjacent = model
+            .joints
+            .iter()
+            .filter_map(|j| Some((chain_index(j.parent)?, chain_index(j.child)?)))
+            .collect();
+        ArmGeometry { link_names: chain.links.iter().map(|l| l.name.clone()).collect(), shapes, adjacent }
+    }
+
+    /// World poses of every shape at configuration `q`.
+    pub fn shape_poses(&self, chain: &ArmChain, q: &Joints) -> Vec<Isometry3<f64>> {
+        let frames = chain.link_frames(q);
+        self.shapes.iter().map(|s| frames[s.chain_link] * s.local).collect()
+    }
+
+    fn adjacent(&self, a: usize, b: usize) -> bool {
+        a == b || self.adjacent.iter().any(|&(x, y)| (x == a && y == b) || (x == b && y == a))
+    }
+
+    /// Smallest distance between shapes of non-adjacent links (0 when touching or overlapping).
+    pub fn self_clearance(&self, poses: &[Isometry3<f64>]) -> f64 {
+        let mut best = f64::INFINITY;
+        for i in 0..self.shapes.len() {
+            for j in i + 1..self.shapes.len() {
+                let (a, b) = (&self.shapes[i], &self.shapes[j]);
+                if self.adjacent(a.chain_link, b.chain_link) {
+                    continue;
+                }
+                let d = shape_distance(&poses[i], &a.shape, &poses[j], &b.shape);
+                best = best.min(d);
+            }
+        }
+        best
+    }
+
+    /// Per-chain-link distance to an obstacle (negative when penetrating).
+    pub fn link_clearances(
+        &self,
+        poses: &[Isometry3<f64>],
+        obstacle: &SharedShape,
+        at: &Vector3<f64>,
+    ) -> Vec<f64> {
+        let mut out = vec![f64::INFINITY; self.link_names.len()];
+        let op = Isometry3::translation(at.x, at.y, at.z);
+        for (s, p) in self.shapes.iter().zip(poses) {
+            let d = signed_distance(p, &s.shape, &op, obstacle);
+            out[s.chain_link] = out[s.chain_link].min(d);
+        }
+        out
+    }
+}
+
+/// parry distance (0 when intersecting), in f64.
+pub fn shape_distance(p1: &Isometry3<f64>, s1: &SharedShape, p2: &Isometry3<f64>, s2: &SharedShape) -> f64 {
+    query::distance(&iso_to_rapier(p1), s1.as_ref(), &iso_to_rapier(p2), s2.as_ref())
+        .map(|d| d.distance as f64)
+        .unwrap_or(f64::INFINITY)
+}
+
+/// Distance when apart, minus the penetration depth when overlapping.
+pub fn signed_distance(p1: &Isometry3<f64>, s1: &SharedShape, p2: &Isometry3<f64>, s2: &SharedShape) -> f64 {
+    let (a, b) = (iso_to_rapier(p1), iso_to_rapier(p2));
+    let d = query::distance(&a, s1.as_ref(), &b, s2.as_ref()).map(|d| d.distance as f64).unwrap_or(f64::INFINITY);
+    if d > 0.0 {
+        return d;
+    }
+    match query::contact(&a, s1.as_ref(), &b, s2.as_ref(), 0.0) {
+        Ok(Some(c)) => (c.dist as f64).min(0.0),
+        _ => 0.0,
+    }
+}

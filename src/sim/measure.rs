@@ -1,0 +1,319 @@
+//! Per-scene measurements: contacts (from rapier's events and contact manifolds), clearance (exact
+//! parry distances every step) and task metrics (end-effector error, smoothness, settling).
+use super::arm::{Owner, SimWorld};
+use super::convert::vec_from_rapier;
+use crate::kinematics::{Joints, N_JOINTS};
+use nalgebra::Vector3;
+use rapier3d::parry::query;
+use rapier3d::prelude::*;
+use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Mutex;
+
+/// Collects rapier's events during one step (rapier calls the handler from the stepping thread;
+/// the mutexes are uncontended and only satisfy the handler's `Sync` bound).
+#[derive(Default)]
+pub struct EventCollector {
+    collisions: Mutex<Vec<CollisionEvent>>,
+    forces: Mutex<Vec<(ColliderHandle, ColliderHandle, f32)>>,
+}
+
+impl EventHandler for EventCollector {
+    fn handle_collision_event(&self, _: &RigidBodySet, _: &ColliderSet, event: CollisionEvent, _: Option<&ContactPair>) {
+        if let Ok(mut v) = self.collisions.lock() {
+            v.push(event);
+        }
+    }
+
+    fn handle_contact_force_event(&self, _: Real, _: &RigidBodySet, _: &ColliderSet, pair: &ContactPair, force: Real) {
+        if let Ok(mut v) = self.forces.lock() {
+            v.push((pair.collider1, pair.collider2, force));
+        }
+    }
+
+    fn handle_soft_body_tear_event(&self, _: &SoftBodySet, _: &SoftBodyTearEvent) {}
+}
+
+impl EventCollector {
+    fn drain(&self) -> (Vec<CollisionEvent>, Vec<(ColliderHandle, ColliderHandle, f32)>) {
+        let c = self.collisions.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
+        let f = self.forces.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
+        (c, f)
+    }
+}
+
+fn key(h: ColliderHandle) -> (u32, u32) {
+    h.into_raw_parts()
+}
+
+/// Contact bookkeeping. Link–obstacle contacts count per (link, obstacle) pair; a link has
+/// several colliders, so an onset is the pair going from no touching collider pair to one.
+#[derive(Debug, Default, Clone)]
+pub struct ContactMeter {
+    owner: BTreeMap<(u32, u32), Owner>,
+    /// Touching collider pairs (ordered keys for a deterministic iteration order).
+    active: BTreeSet<((u32, u32), (u32, u32))>,
+    handles: BTreeMap<(u32, u32), ColliderHandle>,
+    per_pair: BTreeMap<(Owner, Owner), usize>,
+    pub onsets: usize,
+    pub distinct_pairs: BTreeSet<(usize, usize)>,
+    pub contact_time: f64,
+    pub max_penetration: f64,
+    pub max_force: f64,
+    pub self_onsets: usize,
+    pub self_contact_time: f64,
+    pub first_contact_time: Option<f64>,
+}
+
+fn classify(a: Owner, b: Owner) -> Option<(Owner, Owner, bool)> {
+    match (a, b) {
+        (Owner::Link(_), Owner::Obstacle(_)) => Some((a, b, false)),
+        (Owner::Obstacle(_), Owner::Link(_)) => Some((b, a, false)),
+        (Owner::Link(x), Owner::Link(y)) => Some((Owner::Link(x.min(y)), Owner::Link(x.max(y)), true)),
+        _ => None,
+    }
+}
+
+impl ContactMeter {
+    pub fn new(world: &SimWorld) -> Self {
+        let mut m = ContactMeter::default();
+        for &(h, o) in &world.owners {
+            m.owner.insert(key(h), o);
+            m.handles.insert(key(h), h);
+        }
+        m
+    }
+
+    /// Processes one step's events; `t` is the time at the end of the step.
+    pub fn after_step(&mut self, world: &SimWorld, events: &EventCollector, t: f64, dt: f64) {
+        let (collisions, forces) = events.drain();
+        for e in collisions {
+            let (h1, h2) = (key(e.collider1()), key(e.collider2()));
+            let (Some(&o1), Some(&o2)) = (self.owner.get(&h1), self.owner.get(&h2)) else { continue };
+            let Some((a, b, is_self)) = classify(o1, o2) else { continue };
+            let pk = (h1.min(h2), h1.max(h2));
+            let n = self.per_pair.entry((a, b)).or_insert(0);
+            if e.started() {
+                if self.active.insert(pk) {
+                    if *n == 0 {
+                        if is_self {
+                            self.self_onsets += 1;
+                        } else {
+                            self.onsets += 1;
+                            self.first_contact_time.get_or_insert(t);
+                            if let (Owner::Link(l), Owner::Obstacle(ob)) = (a, b) {
+                                self.distinct_pairs.insert((l, ob));
+                            }
+                        }
+                    }
+                    *n += 1;
+                }
+            } else if self.active.remove(&pk) {
+                *n = n.saturating_sub(1);
+            }
+        }
+        for (c1, c2, f) in forces {
+            let (Some(&o1), Some(&o2)) = (self.owner.get(&key(c1)), self.owner.get(&key(c2))) else { continue };
+            if let Some((_, _, false)) = classify(o1, o2) {
+                self.max_force = self.max_force.max(f as f64);
+            }
+        }
+        let mut touching = false;
+        let mut self_touching = false;
+        for &(k1, k2) in &self.active {
+            let (Some(&o1), Some(&o2)) = (self.owner.get(&k1), self.owner.get(&k2)) else { continue };
+            let is_self = matches!(classify(o1, o2), Some((_, _, true)));
+            if is_self {
+                self_touching = true;
+                continue;
+            }
+            touching = true;
+            let (Some(&h1), Some(&h2)) = (self.handles.get(&k1), self.handles.get(&k2)) else { continue };
+            if let Some(pair) = world.narrow_phase.contact_pair(h1, h2) {
+                if let Some((_, c)) = pair.find_deepest_contact() {
+                    self.max_penetration = self.max_penetration.max(-(c.dist as f64));
+                }
+            }
+        }
+        if touching {
+            self.contact_time += dt;
+        }
+        if self_touching {
+            self.self_contact_time += dt;
+        }
+    }
+}
+
+/// Minimum distance between arm link colliders and present obstacles.
+#[derive(Debug, Clone)]
+pub struct ClearanceMeter {
+    arm: Vec<(ColliderHandle, usize)>,
+    obstacles: Vec<(ColliderHandle, usize)>,
+    pub min: f64,
+    pub min_time: f64,
+    pub critical_link: Option<usize>,
+    pub critical_obstacle: Option<usize>,
+    /// Scratch list of candidate pairs (lower bound, arm index, obstacle index).
+    candidates: Vec<(f32, usize, usize)>,
+}
+
+/// One step's minimum: distance (m, negative = penetration depth), link, obstacle.
+pub type StepClearance = (f64, usize, usize);
+
+impl ClearanceMeter {
+    pub fn new(world: &SimWorld) -> Self {
+        let mut arm = Vec::new();
+        let mut obstacles = Vec::new();
+        for &(h, o) in &world.owners {
+            match o {
+                Owner::Link(l) => arm.push((h, l)),
+                Owner::Obstacle(i) => obstacles.push((h, i)),
+            }
+        }
+        ClearanceMeter {
+            arm,
+            obstacles,
+            min: f64::INFINITY,
+            min_time: f64::NAN,
+            critical_link: None,
+            critical_obstacle: None,
+            candidates: Vec::new(),
+        }
+    }
+
+    /// Exact minimum over all (link collider, present obstacle) pairs. Bounding spheres give a
+    /// lower bound per pair; pairs are visited in bound order and the scan stops once the bound
+    /// exceeds the best exact distance, so the minimum stays exact while far pairs are skipped.
+    pub fn measure(&mut self, world: &SimWorld) -> Option<StepClearance> {
+        self.candidates.clear();
+        let mut spheres = Vec::with_capacity(self.obstacles.len());
+        for (oi, &(h, _)) in self.obstacles.iter().enumerate() {
+            if !world.obstacles.get(oi).is_some_and(|o| o.present) {
+                continue;
+            }
+            if let Some(c) = world.colliders.get(h) {
+                spheres.push((oi, c.shape().compute_bounding_sphere(c.position())));
+            }
+        }
+        if spheres.is_empty() {
+            return None;
+        }
+        for (ai, &(h, _)) in self.arm.iter().enumerate() {
+            let Some(c) = world.colliders.get(h) else { continue };
+            let s = c.shape().compute_bounding_sphere(c.position());
+            for (oi, os) in &spheres {
+                let lb = (s.center - os.center).length() - s.radius - os.radius;
+                self.candidates.push((lb, ai, *oi));
+            }
+        }
+        self.candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        let mut best: Option<(f64, usize, usize)> = None;
+        for &(lb, ai, oi) in &self.candidates {
+            if best.is_some_and(|b| (lb as f64) > b.0) {
+                break;
+            }
+            let (Some(ca), Some(co)) = (world.colliders.get(self.arm[ai].0), world.colliders.get(self.obstacles[oi].0))
+            else {
+                continue;
+            };
+            let d = match query::distance(ca.position(), ca.shape(), co.position(), co.shape()) {
+                Ok(d) if d.distance > 0.0 => d.distance as f64,
+                // Touching or overlapping: report the penetration depth as a negative clearance.
+                _ => match query::contact(ca.position(), ca.shape(), co.position(), co.shape(), 0.0) {
+                    Ok(Some(c)) => (c.dist as f64).min(0.0),
+                    _ => 0.0,
+                },
+            };
+            if best.is_none_or(|b| d < b.0) {
+                best = Some((d, self.arm[ai].1, self.obstacles[oi].1));
+            }
+        }
+        best
+    }
+
+    pub fn record(&mut self, c: Option<StepClearance>, t: f64) {
+        if let Some((d, l, o)) = c {
+            if d < self.min {
+                self.min = d;
+                self.min_time = t;
+                self.critical_link = Some(l);
+                self.critical_obstacle = Some(o);
+            }
+        }
+    }
+}
+
+/// End-effector and joint-trajectory metrics.
+#[derive(Debug, Clone)]
+pub struct TaskMeter {
+    target: Vector3<f64>,
+    last_ee: Option<Vector3<f64>>,
+    history: Vec<Joints>,
+    jerk_sq: f64,
+    jerk_n: usize,
+    at_limit: [bool; N_JOINTS],
+    pub path_length: f64,
+    pub time_to_5mm: Option<f64>,
+    pub limit_hits: usize,
+}
+
+/// A joint counts as at its limit within this distance (rad).
+const LIMIT_BAND: f64 = 1e-3;
+
+impl TaskMeter {
+    pub fn new(target: Vector3<f64>) -> Self {
+        TaskMeter {
+            target,
+            last_ee: None,
+            history: Vec::with_capacity(4),
+            jerk_sq: 0.0,
+            jerk_n: 0,
+            at_limit: [false; N_JOINTS],
+            path_length: 0.0,
+            time_to_5mm: None,
+            limit_hits: 0,
+        }
+    }
+
+    pub fn record(&mut self, t: f64, dt: f64, q: &Joints, ee: &Vector3<f64>, lower: &Joints, upper: &Joints) {
+        if let Some(p) = self.last_ee {
+            self.path_length += (ee - p).norm();
+        }
+        self.last_ee = Some(*ee);
+        if self.time_to_5mm.is_none() && (ee - self.target).norm() <= 0.005 {
+            self.time_to_5mm = Some(t);
+        }
+        if self.history.len() == 3 {
+            let h = &self.history;
+            for k in 0..N_JOINTS {
+                let j = (q[k] - 3.0 * h[2][k] + 3.0 * h[1][k] - h[0][k]) / (dt * dt * dt);
+                self.jerk_sq += j * j;
+                self.jerk_n += 1;
+            }
+            self.history.remove(0);
+        }
+        self.history.push(*q);
+        for k in 0..N_JOINTS {
+            let at = q[k] <= lower[k] + LIMIT_BAND || q[k] >= upper[k] - LIMIT_BAND;
+            if at && !self.at_limit[k] {
+                self.limit_hits += 1;
+            }
+            self.at_limit[k] = at;
+        }
+    }
+
+    /// RMS joint jerk (rad/s³) from the third finite difference of the joint positions.
+    pub fn jerk_rms(&self) -> f64 {
+        if self.jerk_n == 0 {
+            0.0
+        } else {
+            (self.jerk_sq / self.jerk_n as f64).sqrt()
+        }
+    }
+}
+
+pub fn body_positions_finite(world: &SimWorld) -> bool {
+    world.bodies.iter().all(|(_, b)| {
+        let p = vec_from_rapier(b.translation());
+        p.iter().all(|x| x.is_finite())
+    })
+}

@@ -1,0 +1,22 @@
+//! The physics stage: the arm in rapier, servo emulation, obstacle scenes, episode execution and
+//! measurement (contacts, clearance, task metrics), and SVG renders of episodes.
+pub mod arm;
+pub mod context;
+pub mod convert;
+pub mod generate;
+pub mod geometry;
+pub mod measure;
+pub mod motion;
+pub mod render;
+pub mod report;
+pub mod runner;
+pub mod scene;
+pub mod servo;
+
+pub use arm::{ArmTemplate, SimWorld};
+pub use generate::{GenConfig, SceneGenerator};
+pub use geometry::ArmGeometry;
+pub use runner::{plan_waypoints, run_episode, run_scenes, solve_scenes, SceneResult, SimConfig, Trace};
+pub use scene::{Obstacle, ObstacleShape, Scene, Suite};
+pub use servo::ServoConfig;
+pub use context::SimContext;

@@ -1,0 +1,1 @@
+//! SVG renders of an episode (filled in below).

@@ -1,0 +1,316 @@
+//! Executing a solver on scenes: plan the end effector's straight path, solve every waypoint of
+//! every scene in ONE `solve_batch` call (open loop), then simulate the scenes in parallel, one
+//! rapier pipeline per scene, results in scene order.
+use super::arm::{ArmTemplate, SimWorld};
+use super::measure::{body_positions_finite, ClearanceMeter, ContactMeter, EventCollector, TaskMeter};
+use super::scene::Scene;
+use super::servo::{ServoConfig, WaypointFollower};
+use crate::error::{Error, Result};
+use crate::kinematics::{canonical_quaternion, ArmChain, Joints, Pose, N_JOINTS};
+use crate::solvers::{IkSolution, IkSolver, IkStatus};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+#[derive(Debug, Clone)]
+pub struct SimConfig {
+    pub dt: f64,
+    pub waypoints: usize,
+    pub timeout: f64,
+    pub servo: ServoConfig,
+    /// A joint speed above this (rad/s) means the simulation blew up.
+    pub runaway_velocity: f64,
+}
+
+impl SimConfig {
+    pub fn new(chain: &ArmChain) -> Self {
+        SimConfig { dt: 1.0 / 240.0, waypoints: 20, timeout: 3.0, servo: ServoConfig::for_chain(chain), runaway_velocity: 100.0 }
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        let bad = |m: String| Err(Error::Invalid(m));
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.05) {
+            return bad(format!("--dt must be in (0, 0.05] s, got {}", self.dt));
+        }
+        if self.waypoints == 0 || self.waypoints > 10_000 {
+            return bad(format!("--waypoints must be in 1..=10000, got {}", self.waypoints));
+        }
+        if !(self.timeout.is_finite() && self.timeout > 0.0 && self.timeout <= 600.0) {
+            return bad(format!("--timeout must be in (0, 600] s, got {}", self.timeout));
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EndReason {
+    Settled,
+    Timeout,
+    Diverged,
+}
+
+impl EndReason {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            EndReason::Settled => "settled",
+            EndReason::Timeout => "timeout",
+            EndReason::Diverged => "diverged",
+        }
+    }
+}
+
+/// Every metric of one scene-episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneResult {
+    pub diverged: bool,
+    pub end: EndReason,
+    pub sim_time: f64,
+    pub steps: usize,
+    pub n_obstacles: usize,
+    pub ik_failures: usize,
+    pub final_error_mm: f64,
+    pub final_orientation_error_deg: f64,
+    pub time_to_5mm: Option<f64>,
+    pub settle_time: Option<f64>,
+    pub ee_path_length: f64,
+    pub jerk_rms: f64,
+    pub joint_limit_hits: usize,
+    pub contact_onsets: usize,
+    pub contact_pairs: usize,
+    pub first_contact_time: Option<f64>,
+    pub contact_time: f64,
+    pub max_penetration_mm: f64,
+    pub max_contact_force: f64,
+    pub self_contact_onsets: usize,
+    pub self_contact_time: f64,
+    /// Minimum link–obstacle distance (mm); negative = deepest penetration found by parry; NaN if
+    /// no obstacle was ever present.
+    pub min_clearance_mm: f64,
+    pub min_clearance_time: f64,
+    pub critical_link: String,
+    pub critical_obstacle: Option<usize>,
+}
+
+/// What a render needs from an episode: joints and obstacle positions over time.
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    pub times: Vec<f64>,
+    pub joints: Vec<Joints>,
+}
+
+/// The end effector's straight path from the start pose to the target: K poses (position lerp,
+/// orientation slerp), the last one exactly the target.
+pub fn plan_waypoints(chain: &ArmChain, scene: &Scene, k: usize) -> Vec<Pose> {
+    let from = chain.fk(&scene.start);
+    let to = scene.target;
+    (1..=k)
+        .map(|i| {
+            let u = i as f64 / k as f64;
+            let orientation = from.orientation.try_slerp(&to.orientation, u, 1e-9).unwrap_or(if u < 0.5 {
+                from.orientation
+            } else {
+                to.orientation
+            });
+            Pose { position: from.position.lerp(&to.position, u), orientation: canonical_quaternion(orientation) }
+        })
+        .collect()
+}
+
+/// Solves the waypoints of many scenes with ONE solver call (a neural solver's overhead is per call).
+pub fn solve_scenes(solver: &dyn IkSolver, chain: &ArmChain, scenes: &[Scene], k: usize) -> Result<Vec<Vec<IkSolution>>> {
+    let poses: Vec<Pose> = scenes.iter().flat_map(|s| plan_waypoints(chain, s, k)).collect();
+    let sols = solver.solve_batch(&poses)?;
+    if sols.len() != poses.len() {
+        return Err(Error::Invalid(format!(
+            "solver `{}` returned {} solutions for {} poses",
+            solver.name(),
+            sols.len(),
+            poses.len()
+        )));
+    }
+    Ok(sols.chunks(k).map(|c| c.to_vec()).collect())
+}
+
+/// Runs one episode. Never panics: a panic inside the physics engine is caught and reported as a
+/// diverged scene.
+pub fn run_episode(
+    template: &ArmTemplate,
+    chain: &ArmChain,
+    scene: &Scene,
+    solutions: &[IkSolution],
+    cfg: &SimConfig,
+    trace: Option<&mut Trace>,
+) -> Result<SceneResult> {
+    let mut local = Trace::default();
+    let want_trace = trace.is_some();
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        episode(template, chain, scene, solutions, cfg, want_trace.then_some(&mut local))
+    }));
+    if let Some(t) = trace {
+        *t = local;
+    }
+    match r {
+        Ok(r) => r,
+        Err(_) => Ok(diverged_result(scene, solutions)),
+    }
+}
+
+fn diverged_result(scene: &Scene, solutions: &[IkSolution]) -> SceneResult {
+    SceneResult {
+        diverged: true,
+        end: EndReason::Diverged,
+        sim_time: 0.0,
+        steps: 0,
+        n_obstacles: scene.obstacles.len(),
+        ik_failures: solutions.iter().filter(|s| s.status != IkStatus::Ok).count(),
+        final_error_mm: f64::NAN,
+        final_orientation_error_deg: f64::NAN,
+        time_to_5mm: None,
+        settle_time: None,
+        ee_path_length: f64::NAN,
+        jerk_rms: f64::NAN,
+        joint_limit_hits: 0,
+        contact_onsets: 0,
+        contact_pairs: 0,
+        first_contact_time: None,
+        contact_time: 0.0,
+        max_penetration_mm: 0.0,
+        max_contact_force: 0.0,
+        self_contact_onsets: 0,
+        self_contact_time: 0.0,
+        min_clearance_mm: f64::NAN,
+        min_clearance_time: f64::NAN,
+        critical_link: String::new(),
+        critical_obstacle: None,
+    }
+}
+
+fn episode(
+    template: &ArmTemplate,
+    chain: &ArmChain,
+    scene: &Scene,
+    solutions: &[IkSolution],
+    cfg: &SimConfig,
+    mut trace: Option<&mut Trace>,
+) -> Result<SceneResult> {
+    let mut world = SimWorld::build(template, scene, cfg.dt)?;
+    let events = EventCollector::default();
+    let mut contacts = ContactMeter::new(&world);
+    let mut clearance = ClearanceMeter::new(&world);
+    let mut task = TaskMeter::new(scene.target.position);
+    let clamp = |q: &Joints| -> Joints { [0, 1, 2, 3].map(|k| q[k].clamp(chain.lower[k], chain.upper[k])) };
+    let targets: Vec<Joints> = solutions.iter().map(|s| clamp(&s.joints)).collect();
+    let ik_failures = solutions.iter().filter(|s| s.status != IkStatus::Ok).count();
+    let mut follower = WaypointFollower::new(scene.start, targets);
+    let dt = cfg.dt;
+    let max_steps = (cfg.timeout / dt).ceil() as usize;
+    let hold_steps = (cfg.servo.settle_hold / dt).ceil().max(1.0) as usize;
+    let (mut q, _) = world.joint_state();
+    let mut end = EndReason::Timeout;
+    let mut settled_for = 0usize;
+    let mut settle_time = None;
+    let mut steps = 0;
+    if let Some(t) = trace.as_deref_mut() {
+        t.times.push(0.0);
+        t.joints.push(q);
+    }
+    for step in 1..=max_steps {
+        let t = step as f64 * dt;
+        let (sp, sv) = follower.update(&q, dt, &cfg.servo);
+        world.command(&sp, &sv, &cfg.servo);
+        world.place_obstacles(scene, t);
+        world.step(&events);
+        steps = step;
+        let (qn, v) = world.joint_state();
+        let finite = qn.iter().chain(v.iter()).all(|x| x.is_finite());
+        if !finite || v.iter().any(|x| x.abs() > cfg.runaway_velocity) || !body_positions_finite(&world) {
+            end = EndReason::Diverged;
+            break;
+        }
+        q = qn;
+        contacts.after_step(&world, &events, t, dt);
+        let c = clearance.measure(&world);
+        clearance.record(c, t);
+        let ee = chain.fk(&q).position;
+        task.record(t, dt, &q, &ee, &chain.lower, &chain.upper);
+        if let Some(tr) = trace.as_deref_mut() {
+            tr.times.push(t);
+            tr.joints.push(q);
+        }
+        if follower.on_last() && follower.setpoint_reached() {
+            let last = follower.last().copied().unwrap_or(q);
+            let near = (0..N_JOINTS).all(|k| (q[k] - last[k]).abs() <= cfg.servo.settle_tolerance);
+            let slow = v.iter().all(|x| x.abs() <= cfg.servo.settle_velocity);
+            if near && slow {
+                settled_for += 1;
+                if settled_for == 1 {
+                    settle_time = Some(t);
+                }
+                if settled_for >= hold_steps {
+                    end = EndReason::Settled;
+                    break;
+                }
+            } else {
+                settled_for = 0;
+                settle_time = None;
+            }
+        }
+    }
+    let diverged = end == EndReason::Diverged;
+    let final_pose = chain.fk(&q);
+    let (pe, oe) = final_pose.error_to(&scene.target);
+    let mm = |x: f64| x * 1000.0;
+    Ok(SceneResult {
+        diverged,
+        end,
+        sim_time: steps as f64 * dt,
+        steps,
+        n_obstacles: scene.obstacles.len(),
+        ik_failures,
+        final_error_mm: if diverged { f64::NAN } else { mm(pe) },
+        final_orientation_error_deg: if diverged { f64::NAN } else { oe.to_degrees() },
+        time_to_5mm: task.time_to_5mm,
+        settle_time: if end == EndReason::Settled { settle_time } else { None },
+        ee_path_length: task.path_length,
+        jerk_rms: task.jerk_rms(),
+        joint_limit_hits: task.limit_hits,
+        contact_onsets: contacts.onsets,
+        contact_pairs: contacts.distinct_pairs.len(),
+        first_contact_time: contacts.first_contact_time,
+        contact_time: contacts.contact_time,
+        max_penetration_mm: mm(contacts.max_penetration),
+        max_contact_force: contacts.max_force,
+        self_contact_onsets: contacts.self_onsets,
+        self_contact_time: contacts.self_contact_time,
+        min_clearance_mm: if clearance.min.is_finite() { mm(clearance.min) } else { f64::NAN },
+        min_clearance_time: clearance.min_time,
+        critical_link: clearance.critical_link.map(|l| template.link_names[l].clone()).unwrap_or_default(),
+        critical_obstacle: clearance.critical_obstacle,
+    })
+}
+
+/// Simulates scenes in parallel on `pool`; results in scene order whatever the thread count.
+pub fn run_scenes(
+    template: &ArmTemplate,
+    chain: &ArmChain,
+    scenes: &[Scene],
+    solutions: &[Vec<IkSolution>],
+    cfg: &SimConfig,
+    pool: &rayon::ThreadPool,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<Vec<SceneResult>> {
+    pool.install(|| {
+        scenes
+            .par_iter()
+            .zip(solutions.par_iter())
+            .map(|(s, sol)| {
+                let r = run_episode(template, chain, s, sol, cfg, None);
+                on_done();
+                r
+            })
+            .collect()
+    })
+}
+
+pub fn ee_positions(chain: &ArmChain, trace: &Trace) -> Vec<Vector3<f64>> {
+    trace.joints.iter().map(|q| chain.fk(q).position).collect()
+}

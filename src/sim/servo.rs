@@ -1,0 +1,127 @@
+//! Servo emulation (Dynamixel XM430-W350: ≤ 4.8 rad/s, ≤ 4.1 N·m) and the waypoint follower that
+//! turns an open-loop list of joint targets into rate-limited set-points.
+use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+
+#[derive(Debug, Clone)]
+pub struct ServoConfig {
+    /// PD gains of the force-based motor (N·m/rad, N·m·s/rad).
+    pub stiffness: f64,
+    pub damping: f64,
+    /// Motor torque limit (N·m), from the URDF effort limit.
+    pub max_torque: f64,
+    /// Set-point rate limit (rad/s), from the URDF velocity limit.
+    pub max_velocity: f64,
+    /// Advance to the next waypoint once every joint is this close to the current one (rad)…
+    pub waypoint_tolerance: f64,
+    /// …or after this long on it (s).
+    pub waypoint_budget: f64,
+    /// Settled: every joint within this of the last target (rad)…
+    pub settle_tolerance: f64,
+    /// …moving slower than this (rad/s)…
+    pub settle_velocity: f64,
+    /// …for this long (s).
+    pub settle_hold: f64,
+}
+
+impl ServoConfig {
+    /// Gains tuned so an unobstructed arm holds a target within 1 mrad under gravity
+    /// (see `tests/sim_validation.rs`); limits taken from the chain (URDF).
+    pub fn for_chain(chain: &ArmChain) -> Self {
+        let min = |v: &Joints| v.iter().copied().fold(f64::INFINITY, f64::min);
+        ServoConfig {
+            stiffness: 2000.0,
+            damping: 10.0,
+            max_torque: min(&chain.max_effort),
+            max_velocity: min(&chain.max_velocity),
+            waypoint_tolerance: 0.02,
+            waypoint_budget: 0.25,
+            settle_tolerance: 0.002,
+            settle_velocity: 0.02,
+            settle_hold: 0.05,
+        }
+    }
+}
+
+/// Feeds waypoints to the servos in order, moving the set-point at ≤ `max_velocity`.
+#[derive(Debug, Clone)]
+pub struct WaypointFollower {
+    waypoints: Vec<Joints>,
+    current: usize,
+    setpoint: Joints,
+    time_on_current: f64,
+}
+
+impl WaypointFollower {
+    pub fn new(start: Joints, waypoints: Vec<Joints>) -> Self {
+        WaypointFollower { waypoints, current: 0, setpoint: start, time_on_current: 0.0 }
+    }
+
+    pub fn current(&self) -> usize {
+        self.current
+    }
+
+    pub fn on_last(&self) -> bool {
+        self.current + 1 >= self.waypoints.len()
+    }
+
+    pub fn last(&self) -> Option<&Joints> {
+        self.waypoints.last()
+    }
+
+    pub fn setpoint_reached(&self) -> bool {
+        self.waypoints.get(self.current).is_none_or(|w| *w == self.setpoint)
+    }
+
+    /// Advances by `dt` given the measured joints; returns the set-point and its velocity.
+    pub fn update(&mut self, q: &Joints, dt: f64, cfg: &ServoConfig) -> (Joints, Joints) {
+        let Some(&wp) = self.waypoints.get(self.current) else { return (self.setpoint, [0.0; N_JOINTS]) };
+        self.time_on_current += dt;
+        let close = (0..N_JOINTS).all(|k| (q[k] - wp[k]).abs() <= cfg.waypoint_tolerance);
+        if !self.on_last() && ((self.setpoint_reached() && close) || self.time_on_current >= cfg.waypoint_budget) {
+            self.current += 1;
+            self.time_on_current = 0.0;
+        }
+        let wp = self.waypoints[self.current];
+        let step = cfg.max_velocity * dt;
+        let mut vel = [0.0; N_JOINTS];
+        for k in 0..N_JOINTS {
+            let d = (wp[k] - self.setpoint[k]).clamp(-step, step);
+            // Land exactly on the waypoint so "reached" is an equality, not a tolerance.
+            self.setpoint[k] = if (wp[k] - self.setpoint[k]).abs() <= step { wp[k] } else { self.setpoint[k] + d };
+            vel[k] = d / dt;
+        }
+        (self.setpoint, vel)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn setpoint_rate_is_limited() {
+        let cfg = ServoConfig {
+            stiffness: 1.0,
+            damping: 1.0,
+            max_torque: 1.0,
+            max_velocity: 4.8,
+            waypoint_tolerance: 0.02,
+            waypoint_budget: 0.25,
+            settle_tolerance: 0.002,
+            settle_velocity: 0.02,
+            settle_hold: 0.05,
+        };
+        let dt = 1.0 / 240.0;
+        let mut f = WaypointFollower::new([0.0; 4], vec![[1.0, -1.0, 0.0, 0.5]]);
+        let mut prev = [0.0; 4];
+        for _ in 0..100 {
+            let (sp, v) = f.update(&prev, dt, &cfg);
+            for k in 0..4 {
+                assert!((sp[k] - prev[k]).abs() <= 4.8 * dt + 1e-12);
+                assert!(v[k].abs() <= 4.8 + 1e-9);
+            }
+            prev = sp;
+        }
+        assert_eq!(prev, [1.0, -1.0, 0.0, 0.5]);
+    }
+}
