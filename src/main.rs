@@ -49,6 +49,73 @@ enum Command {
         #[arg(long, default_value_t = 1e-6)]
         tolerance: f64,
     },
+    /// Run a suite of obstacle scenes in the physics simulator; one CSV row per scene.
+    Simulate {
+        #[command(flatten)]
+        flags: SimFlags,
+        /// Number of scenes.
+        #[arg(long, default_value_t = 100)]
+        scenes: u64,
+        #[arg(long)]
+        out: PathBuf,
+        /// Hide the progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Regenerate and run one scene; print its metrics and optionally render it to SVG.
+    Scene {
+        #[command(flatten)]
+        flags: SimFlags,
+        #[arg(long)]
+        index: u64,
+        #[arg(long)]
+        render: Option<PathBuf>,
+    },
+}
+
+fn sim_args(f: SimFlags, scenes: u64, out: PathBuf, progress: bool) -> commands::simulate::SimulateArgs {
+    commands::simulate::SimulateArgs {
+        suite: f.suite,
+        scenes,
+        seed: f.seed,
+        solver: f.solver,
+        threads: f.threads,
+        dt: f.dt,
+        waypoints: f.waypoints,
+        timeout: f.timeout,
+        sim_urdf: f.sim_urdf,
+        out,
+        progress,
+    }
+}
+
+/// Flags shared by `simulate` and `scene`.
+#[derive(clap::Args)]
+struct SimFlags {
+    /// static | dynamic
+    #[arg(long, default_value = "static")]
+    suite: String,
+    /// Master seed: scene i is a pure function of (suite, seed, i).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// analytic | dls
+    #[arg(long, default_value = "analytic")]
+    solver: String,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Physics step (s); default 1/240.
+    #[arg(long)]
+    dt: Option<f64>,
+    /// End-effector path waypoints K; default 20.
+    #[arg(long)]
+    waypoints: Option<usize>,
+    /// Episode timeout (s); default 3.
+    #[arg(long)]
+    timeout: Option<f64>,
+    /// Simulate this description instead (e.g. the reference STL URDF); scenes stay the same.
+    #[arg(long)]
+    sim_urdf: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -105,6 +172,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 other => anyhow::bail!("unknown IK method `{other}` (expected analytic or dls)"),
             };
             commands::fk_ik::ik(solver.as_ref(), &input, &out)?
+        }
+        Command::Simulate { flags, scenes, out, quiet } => {
+            commands::simulate::simulate(&sim_args(flags, scenes, out, !quiet))?
+        }
+        Command::Scene { flags, index, render } => {
+            let threads = flags.threads;
+            let mut a = sim_args(flags, 1, PathBuf::new(), false);
+            a.threads = threads;
+            commands::scene::scene(&a, index, render.as_deref())?
         }
     };
     println!("{msg}");

@@ -1,3 +1,5 @@
 //! What each subcommand does, callable without the CLI (integration tests use both).
 pub mod dataset;
 pub mod fk_ik;
+pub mod scene;
+pub mod simulate;

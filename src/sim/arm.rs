@@ -179,7 +179,10 @@ impl SimWorld {
             obstacles.push(ObstacleBody { body, collider, present });
         }
 
-        let params = IntegrationParameters { dt: dt as f32, ..IntegrationParameters::default() };
+        // Contact recycling would keep manifold distances stale by up to 5 cm while a pair drifts
+        // slowly; the penetration depths reported here must be current, so every pair is updated.
+        let params =
+            IntegrationParameters { dt: dt as f32, contact_recycling: false, ..IntegrationParameters::default() };
         Ok(SimWorld {
             gravity: Vector::new(0.0, 0.0, -9.81),
             params,

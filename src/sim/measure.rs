@@ -84,60 +84,70 @@ impl ContactMeter {
     }
 
     /// Processes one step's events; `t` is the time at the end of the step.
+    ///
+    /// rapier reports a pair as started as soon as it has speculative contacts (within the
+    /// prediction distance, before anything touches). The events say which pairs to inspect;
+    /// a pair counts as touching only while its deepest manifold point has distance ≤ 0.
     pub fn after_step(&mut self, world: &SimWorld, events: &EventCollector, t: f64, dt: f64) {
         let (collisions, forces) = events.drain();
         for e in collisions {
             let (h1, h2) = (key(e.collider1()), key(e.collider2()));
-            let (Some(&o1), Some(&o2)) = (self.owner.get(&h1), self.owner.get(&h2)) else { continue };
-            let Some((a, b, is_self)) = classify(o1, o2) else { continue };
-            let pk = (h1.min(h2), h1.max(h2));
-            let n = self.per_pair.entry((a, b)).or_insert(0);
-            if e.started() {
-                if self.active.insert(pk) {
-                    if *n == 0 {
-                        if is_self {
-                            self.self_onsets += 1;
-                        } else {
-                            self.onsets += 1;
-                            self.first_contact_time.get_or_insert(t);
-                            if let (Owner::Link(l), Owner::Obstacle(ob)) = (a, b) {
-                                self.distinct_pairs.insert((l, ob));
-                            }
-                        }
-                    }
-                    *n += 1;
-                }
-            } else if self.active.remove(&pk) {
-                *n = n.saturating_sub(1);
-            }
-        }
-        for (c1, c2, f) in forces {
-            let (Some(&o1), Some(&o2)) = (self.owner.get(&key(c1)), self.owner.get(&key(c2))) else { continue };
-            if let Some((_, _, false)) = classify(o1, o2) {
-                self.max_force = self.max_force.max(f as f64);
-            }
-        }
-        let mut touching = false;
-        let mut self_touching = false;
-        for &(k1, k2) in &self.active {
-            let (Some(&o1), Some(&o2)) = (self.owner.get(&k1), self.owner.get(&k2)) else { continue };
-            let is_self = matches!(classify(o1, o2), Some((_, _, true)));
-            if is_self {
-                self_touching = true;
+            if !self.owner.contains_key(&h1) || !self.owner.contains_key(&h2) {
                 continue;
             }
-            touching = true;
-            let (Some(&h1), Some(&h2)) = (self.handles.get(&k1), self.handles.get(&k2)) else { continue };
-            if let Some(pair) = world.narrow_phase.contact_pair(h1, h2) {
-                if let Some((_, c)) = pair.find_deepest_contact() {
-                    self.max_penetration = self.max_penetration.max(-(c.dist as f64));
+            let pk = (h1.min(h2), h1.max(h2));
+            if e.started() {
+                self.active.insert(pk);
+            } else {
+                self.active.remove(&pk);
+            }
+        }
+        let mut now: BTreeMap<(Owner, Owner), bool> = BTreeMap::new();
+        // A pair the solver pushed apart this step is touching whatever its manifold distance.
+        for (c1, c2, f) in forces {
+            let (Some(&o1), Some(&o2)) = (self.owner.get(&key(c1)), self.owner.get(&key(c2))) else { continue };
+            if let Some((a, b, is_self)) = classify(o1, o2) {
+                if f > 0.0 {
+                    now.insert((a, b), is_self);
+                }
+                if !is_self {
+                    self.max_force = self.max_force.max(f as f64);
                 }
             }
         }
-        if touching {
+        for &(k1, k2) in &self.active {
+            let (Some(&o1), Some(&o2)) = (self.owner.get(&k1), self.owner.get(&k2)) else { continue };
+            let Some((a, b, is_self)) = classify(o1, o2) else { continue };
+            let (Some(&h1), Some(&h2)) = (self.handles.get(&k1), self.handles.get(&k2)) else { continue };
+            let depth = world
+                .narrow_phase
+                .contact_pair(h1, h2)
+                .and_then(|p| p.find_deepest_contact().map(|(_, c)| -(c.dist as f64)));
+            if let Some(d) = depth.filter(|d| *d >= 0.0) {
+                now.insert((a, b), is_self);
+                if !is_self {
+                    self.max_penetration = self.max_penetration.max(d);
+                }
+            }
+        }
+        for (&(a, b), &is_self) in &now {
+            if self.per_pair.get(&(a, b)).copied().unwrap_or(0) == 0 {
+                if is_self {
+                    self.self_onsets += 1;
+                } else {
+                    self.onsets += 1;
+                    self.first_contact_time.get_or_insert(t);
+                    if let (Owner::Link(l), Owner::Obstacle(ob)) = (a, b) {
+                        self.distinct_pairs.insert((l, ob));
+                    }
+                }
+            }
+        }
+        self.per_pair = now.keys().map(|k| (*k, 1)).collect();
+        if now.values().any(|s| !s) {
             self.contact_time += dt;
         }
-        if self_touching {
+        if now.values().any(|s| *s) {
             self.self_contact_time += dt;
         }
     }
