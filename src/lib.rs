@@ -13,6 +13,7 @@ pub mod kinematics;
 pub mod nets;
 pub mod paper2d;
 pub mod robot;
+pub mod sim;
 pub mod solvers;
 pub mod stats;
 pub mod util;

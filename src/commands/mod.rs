@@ -4,3 +4,5 @@ pub mod eval;
 pub mod explain;
 pub mod train;
 pub mod fk_ik;
+pub mod scene;
+pub mod simulate;
