@@ -3,7 +3,7 @@
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::sim::{report, run_scenes, solve_scenes, SimContext, Suite};
-use crate::solvers::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
+use crate::solvers::IkSolver;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -23,13 +23,9 @@ pub struct SimulateArgs {
     pub progress: bool,
 }
 
-/// The solver registry (neural solvers plug in here through the same trait).
+/// The shared solver registry (classical, trained models, upstream, TorchScript).
 pub fn solver_by_name(name: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
-    match name {
-        "analytic" => Ok(Box::new(AnalyticIk::new(chain.clone())?)),
-        "dls" => Ok(Box::new(DlsIk::new(chain.clone(), DlsConfig::default()))),
-        other => Err(Error::Invalid(format!("unknown solver `{other}` (expected analytic or dls)"))),
-    }
+    crate::solvers::registry::resolve(name, chain)
 }
 
 pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {

@@ -1,0 +1,66 @@
+//! Bench configuration: defaults, overridable by `--config bench.toml` and by flags.
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BenchConfig {
+    pub suites: Vec<String>,
+    pub scenes: u64,
+    pub seed: u64,
+    pub threads: Option<usize>,
+    /// Solver specs; empty = analytic, dls, upstream (when present) and the zoo.
+    pub solvers: Vec<String>,
+    pub out: PathBuf,
+    pub zoo_dir: PathBuf,
+    pub zoo_seeds: Vec<u64>,
+    pub zoo_samples: usize,
+    pub zoo_epochs: usize,
+    /// Background rows for the per-scene (local) exact Shapley values.
+    pub local_background: usize,
+    pub paper2d_scenarios: Vec<usize>,
+    pub upstream: Option<PathBuf>,
+    pub bootstrap_resamples: usize,
+    pub permutations: usize,
+}
+
+impl Default for BenchConfig {
+    fn default() -> Self {
+        BenchConfig {
+            suites: vec!["static".into(), "dynamic".into()],
+            scenes: 1000,
+            seed: 0,
+            threads: None,
+            solvers: vec![],
+            out: PathBuf::from("results"),
+            zoo_dir: PathBuf::from("models/zoo"),
+            zoo_seeds: vec![1, 2, 3],
+            zoo_samples: 20_000,
+            zoo_epochs: 30,
+            local_background: 8,
+            paper2d_scenarios: vec![10, 1000],
+            upstream: None,
+            bootstrap_resamples: 2000,
+            permutations: 999,
+        }
+    }
+}
+
+impl BenchConfig {
+    pub fn quick() -> Self {
+        BenchConfig { scenes: 60, zoo_seeds: vec![1, 2, 3], paper2d_scenarios: vec![10, 100], bootstrap_resamples: 500, permutations: 199, ..Default::default() }
+    }
+
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        toml::from_str(&text).map_err(|e| Error::Invalid(format!("{}: {e}", path.display())))
+    }
+
+    /// A stable hash of the configuration (for summary.json).
+    pub fn hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let text = serde_json::to_string(self).unwrap_or_default();
+        format!("{:x}", Sha256::digest(text.as_bytes()))[..16].to_string()
+    }
+}

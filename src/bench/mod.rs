@@ -1,0 +1,14 @@
+//! `bench`: the product as users meet it. Run (zoo → suites × solvers → `scenes.csv`), then report
+//! from files only (leaderboard, correlations, paper2d table, HTML report), so a report can be
+//! regenerated without re-simulating.
+pub mod config;
+pub mod correlate;
+pub mod leaderboard;
+pub mod local_balance;
+pub mod paper2d_table;
+pub mod report_html;
+pub mod run;
+pub mod scene_table;
+pub mod zoo;
+
+pub use config::BenchConfig;
