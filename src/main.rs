@@ -7,7 +7,11 @@ use iknet_bench::solvers::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "iknet-bench", version, about = "Physics-backed benchmark harness for neural inverse kinematics (OpenManipulator-X)")]
+#[command(
+    name = "iknet-bench",
+    version,
+    about = "Physics-backed benchmark harness for neural inverse kinematics (OpenManipulator-X)"
+)]
 struct Cli {
     /// Robot description (URDF); defaults to the project's OpenManipulator-X.
     #[arg(long, global = true)]
@@ -73,7 +77,12 @@ enum Command {
     },
 }
 
-fn sim_args(f: SimFlags, scenes: u64, out: PathBuf, progress: bool) -> commands::simulate::SimulateArgs {
+fn sim_args(
+    f: SimFlags,
+    scenes: u64,
+    out: PathBuf,
+    progress: bool,
+) -> commands::simulate::SimulateArgs {
     commands::simulate::SimulateArgs {
         suite: f.suite,
         scenes,
@@ -154,29 +163,60 @@ fn main() {
 fn run(cli: Cli) -> anyhow::Result<()> {
     let urdf = cli.urdf.unwrap_or_else(default_urdf_path);
     let msg = match cli.command {
-        Command::Dataset { action: DatasetAction::Generate { samples, seed, out } } => {
-            commands::dataset::generate(&urdf, samples, seed, &out)?
-        }
-        Command::Dataset { action: DatasetAction::ImportRos2 { kinematics_pose, joint_states, tolerance_ms, out } } => {
-            commands::dataset::import_ros2(&urdf, &kinematics_pose, &joint_states, tolerance_ms, &out)?
-        }
+        Command::Dataset {
+            action: DatasetAction::Generate { samples, seed, out },
+        } => commands::dataset::generate(&urdf, samples, seed, &out)?,
+        Command::Dataset {
+            action:
+                DatasetAction::ImportRos2 {
+                    kinematics_pose,
+                    joint_states,
+                    tolerance_ms,
+                    out,
+                },
+        } => commands::dataset::import_ros2(
+            &urdf,
+            &kinematics_pose,
+            &joint_states,
+            tolerance_ms,
+            &out,
+        )?,
         Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out)?,
-        Command::Ik { method, input, out, damping, iterations, tolerance } => {
+        Command::Ik {
+            method,
+            input,
+            out,
+            damping,
+            iterations,
+            tolerance,
+        } => {
             let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
             let solver: Box<dyn IkSolver> = match method.as_str() {
                 "analytic" => Box::new(AnalyticIk::new(chain)?),
                 "dls" => Box::new(DlsIk::new(
                     chain,
-                    DlsConfig { damping, max_iterations: iterations, position_tolerance: tolerance, ..DlsConfig::default() },
+                    DlsConfig {
+                        damping,
+                        max_iterations: iterations,
+                        position_tolerance: tolerance,
+                        ..DlsConfig::default()
+                    },
                 )),
                 other => anyhow::bail!("unknown IK method `{other}` (expected analytic or dls)"),
             };
             commands::fk_ik::ik(solver.as_ref(), &input, &out)?
         }
-        Command::Simulate { flags, scenes, out, quiet } => {
-            commands::simulate::simulate(&sim_args(flags, scenes, out, !quiet))?
-        }
-        Command::Scene { flags, index, render } => {
+        Command::Simulate {
+            flags,
+            scenes,
+            out,
+            quiet,
+        } => commands::simulate::simulate(&sim_args(flags, scenes, out, !quiet))?,
+        Command::Scene {
+            flags,
+            index,
+            render,
+        } => {
             let threads = flags.threads;
             let mut a = sim_args(flags, 1, PathBuf::new(), false);
             a.threads = threads;

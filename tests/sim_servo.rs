@@ -9,13 +9,21 @@ fn servo_holds_targets_under_gravity_within_1_mrad() {
     let ctx = SimContext::load(None).unwrap();
     let dt = ctx.config.dt;
     let mut worst: f64 = 0.0;
-    for q in [[0.0, 1.2, -0.6, -0.4], [0.7, -1.0, 0.3, 1.2], [-1.5, 0.5, 0.5, 0.5], [0.0, 0.0, 0.0, 0.0]] {
+    for q in [
+        [0.0, 1.2, -0.6, -0.4],
+        [0.7, -1.0, 0.3, 1.2],
+        [-1.5, 0.5, 0.5, 0.5],
+        [0.0, 0.0, 0.0, 0.0],
+    ] {
         let scene = Scene {
             suite: Suite::Static,
             seed: 0,
             index: 0,
             start: q,
-            target: Pose { position: Vector3::zeros(), orientation: UnitQuaternion::identity() },
+            target: Pose {
+                position: Vector3::zeros(),
+                orientation: UnitQuaternion::identity(),
+            },
             obstacles: vec![],
         };
         let mut w = SimWorld::build(&ctx.template, &scene, dt).unwrap();
@@ -26,9 +34,18 @@ fn servo_holds_targets_under_gravity_within_1_mrad() {
         }
         let (qs, v) = w.joint_state();
         let err = (0..4).map(|k| (qs[k] - q[k]).abs()).fold(0.0, f64::max);
-        println!("q = {q:?}: steady-state error {:.4} mrad, |v| max {:.2e}", err * 1e3, v.iter().map(|x| x.abs()).fold(0.0, f64::max));
+        println!(
+            "q = {q:?}: steady-state error {:.4} mrad, |v| max {:.2e}",
+            err * 1e3,
+            v.iter().map(|x| x.abs()).fold(0.0, f64::max)
+        );
         worst = worst.max(err);
     }
-    println!("servo gains K = {} N·m/rad, D = {} N·m·s/rad; worst error {:.4} mrad", ctx.config.servo.stiffness, ctx.config.servo.damping, worst * 1e3);
+    println!(
+        "servo gains K = {} N·m/rad, D = {} N·m·s/rad; worst error {:.4} mrad",
+        ctx.config.servo.stiffness,
+        ctx.config.servo.damping,
+        worst * 1e3
+    );
     assert!(worst <= 1e-3, "steady-state error {worst} rad > 1 mrad");
 }

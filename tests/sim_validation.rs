@@ -2,7 +2,10 @@
 use iknet_bench::kinematics::Joints;
 use iknet_bench::sim::geometry::shape_distance;
 use iknet_bench::sim::motion::Motion;
-use iknet_bench::sim::{report, run_episode, run_scenes, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult, SimContext, Suite};
+use iknet_bench::sim::{
+    report, run_episode, run_scenes, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult,
+    SimContext, Suite,
+};
 use iknet_bench::solvers::AnalyticIk;
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::parry::shape::SharedShape;
@@ -14,12 +17,25 @@ fn ctx() -> SimContext {
 }
 
 fn scene_with(ctx: &SimContext, start: Joints, goal: Joints, obstacles: Vec<Obstacle>) -> Scene {
-    Scene { suite: Suite::Static, seed: 0, index: 0, start, target: ctx.chain.fk(&goal), obstacles }
+    Scene {
+        suite: Suite::Static,
+        seed: 0,
+        index: 0,
+        start,
+        target: ctx.chain.fk(&goal),
+        obstacles,
+    }
 }
 
 fn run(ctx: &SimContext, scene: &Scene) -> SceneResult {
     let solver = AnalyticIk::new(ctx.chain.clone()).unwrap();
-    let sol = solve_scenes(&solver, &ctx.chain, std::slice::from_ref(scene), ctx.config.waypoints).unwrap();
+    let sol = solve_scenes(
+        &solver,
+        &ctx.chain,
+        std::slice::from_ref(scene),
+        ctx.config.waypoints,
+    )
+    .unwrap();
     run_episode(&ctx.template, &ctx.chain, scene, &sol[0], &ctx.config, None).unwrap()
 }
 
@@ -36,12 +52,21 @@ fn parry_distances_match_closed_forms() {
     let ball = |r: f64| SharedShape::ball(r as f32);
     let at = |x: f64, y: f64, z: f64| Isometry3::translation(x, y, z);
     // sphere–sphere: |c1 − c2| − r1 − r2
-    let d = shape_distance(&at(0.0, 0.0, 0.0), &ball(0.03), &at(0.1, 0.05, -0.02), &ball(0.02));
+    let d = shape_distance(
+        &at(0.0, 0.0, 0.0),
+        &ball(0.03),
+        &at(0.1, 0.05, -0.02),
+        &ball(0.02),
+    );
     let truth = (0.1f64 * 0.1 + 0.05 * 0.05 + 0.02 * 0.02).sqrt() - 0.05;
     assert!((d - truth).abs() < 1e-6, "{d} vs {truth}");
     // sphere–capsule (capsule along z, half-height h): distance from the centre to the segment − radii
     let cap = SharedShape::capsule_z(0.04, 0.015);
-    for (p, seg_z) in [((0.07, 0.02, 0.01), 0.01), ((0.03, -0.05, 0.09), 0.04), ((-0.06, 0.0, -0.2), -0.04)] {
+    for (p, seg_z) in [
+        ((0.07, 0.02, 0.01), 0.01),
+        ((0.03, -0.05, 0.09), 0.04),
+        ((-0.06, 0.0, -0.2), -0.04),
+    ] {
         let d = shape_distance(&at(p.0, p.1, p.2), &ball(0.02), &at(0.0, 0.0, 0.0), &cap);
         let truth = (p.0 * p.0 + p.1 * p.1 + (p.2 - seg_z) * (p.2 - seg_z)).sqrt() - 0.035;
         assert!((d - truth).abs() < 1e-6, "{p:?}: {d} vs {truth}");
@@ -51,7 +76,11 @@ fn parry_distances_match_closed_forms() {
 #[test]
 fn driving_through_an_obstacle_reports_contact_and_nonpositive_clearance() {
     let ctx = ctx();
-    let o = Obstacle { shape: ObstacleShape::Sphere { radius: 0.025 }, base: path_midpoint(&ctx), motion: Motion::Static };
+    let o = Obstacle {
+        shape: ObstacleShape::Sphere { radius: 0.025 },
+        base: path_midpoint(&ctx),
+        motion: Motion::Static,
+    };
     let r = run(&ctx, &scene_with(&ctx, START, GOAL, vec![o]));
     assert!(!r.diverged);
     assert!(r.contact_onsets >= 1, "{r:?}");
@@ -67,9 +96,16 @@ fn obstacles_out_of_reach_report_no_contact_and_positive_clearance() {
         base: Vector3::new(x, y, 0.15),
         motion: Motion::Static,
     };
-    let r = run(&ctx, &scene_with(&ctx, START, GOAL, vec![far(0.6, 0.0), far(-0.5, 0.4)]));
+    let r = run(
+        &ctx,
+        &scene_with(&ctx, START, GOAL, vec![far(0.6, 0.0), far(-0.5, 0.4)]),
+    );
     assert!(!r.diverged);
-    assert_eq!((r.contact_onsets, r.contact_time, r.max_penetration_mm), (0, 0.0, 0.0), "{r:?}");
+    assert_eq!(
+        (r.contact_onsets, r.contact_time, r.max_penetration_mm),
+        (0, 0.0, 0.0),
+        "{r:?}"
+    );
     assert!(r.min_clearance_mm > 100.0, "{r:?}");
     assert!(r.final_error_mm < 2.0, "{r:?}");
 }
@@ -93,14 +129,19 @@ fn sudden_obstacle_on_the_path_is_hit_by_the_analytic_policy() {
     };
     let r = run(&ctx, &scene_with(&ctx, START, GOAL, vec![late]));
     assert_eq!(r.contact_onsets, 0, "{r:?}");
-    assert!(r.min_clearance_mm.is_nan(), "absent obstacles have no clearance: {r:?}");
+    assert!(
+        r.min_clearance_mm.is_nan(),
+        "absent obstacles have no clearance: {r:?}"
+    );
 }
 
 #[test]
 fn a_scene_regenerated_alone_equals_the_same_scene_in_a_batch() {
     let ctx = ctx();
     for suite in [Suite::Static, Suite::Dynamic] {
-        let batch: Vec<Scene> = (0..6).map(|i| ctx.generator.generate(suite, 42, i).unwrap()).collect();
+        let batch: Vec<Scene> = (0..6)
+            .map(|i| ctx.generator.generate(suite, 42, i).unwrap())
+            .collect();
         let alone = ctx.generator.generate(suite, 42, 4).unwrap();
         assert_eq!(alone, batch[4]);
         assert_ne!(batch[3], batch[4]);
@@ -122,16 +163,38 @@ fn a_scene_regenerated_alone_equals_the_same_scene_in_a_batch() {
 fn output_is_identical_for_any_thread_count() {
     let mut ctx = ctx();
     ctx.config.timeout = 0.6;
-    let scenes: Vec<Scene> = (0..4).map(|i| ctx.generator.generate(Suite::Dynamic, 7, i).unwrap()).collect();
+    let scenes: Vec<Scene> = (0..4)
+        .map(|i| ctx.generator.generate(Suite::Dynamic, 7, i).unwrap())
+        .collect();
     let solver = AnalyticIk::new(ctx.chain.clone()).unwrap();
     let sol = solve_scenes(&solver, &ctx.chain, &scenes, ctx.config.waypoints).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let mut files = Vec::new();
     for threads in [1, 2] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        let res = run_scenes(&ctx.template, &ctx.chain, &scenes, &sol, &ctx.config, &pool, &|| {}).unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let res = run_scenes(
+            &ctx.template,
+            &ctx.chain,
+            &scenes,
+            &sol,
+            &ctx.config,
+            &pool,
+            &|| {},
+        )
+        .unwrap();
         let path = dir.path().join(format!("t{threads}.csv"));
-        report::write_results(&path, "analytic", &scenes, &res, ctx.config.dt, ctx.config.waypoints).unwrap();
+        report::write_results(
+            &path,
+            "analytic",
+            &scenes,
+            &res,
+            ctx.config.dt,
+            ctx.config.waypoints,
+        )
+        .unwrap();
         files.push(std::fs::read(&path).unwrap());
     }
     assert_eq!(files[0], files[1]);

@@ -10,12 +10,33 @@ pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<S
     configure(&mut ctx, a)?;
     let solver = solver_by_name(&a.solver, &ctx.chain)?;
     let scene = ctx.generator.generate(suite, a.seed, index)?;
-    let sol = solve_scenes(solver.as_ref(), &ctx.chain, std::slice::from_ref(&scene), ctx.config.waypoints)?;
+    let sol = solve_scenes(
+        solver.as_ref(),
+        &ctx.chain,
+        std::slice::from_ref(&scene),
+        ctx.config.waypoints,
+    )?;
     let mut trace = Trace::default();
-    let r = run_episode(&ctx.template, &ctx.chain, &scene, &sol[0], &ctx.config, Some(&mut trace))?;
-    let row = report::row(&scene, &solver.name(), &r, ctx.config.dt, ctx.config.waypoints);
-    let mut msg: String =
-        report::COLUMNS.iter().zip(&row).map(|(c, v)| format!("{c:>28}: {v}\n")).collect();
+    let r = run_episode(
+        &ctx.template,
+        &ctx.chain,
+        &scene,
+        &sol[0],
+        &ctx.config,
+        Some(&mut trace),
+    )?;
+    let row = report::row(
+        &scene,
+        &solver.name(),
+        &r,
+        ctx.config.dt,
+        ctx.config.waypoints,
+    );
+    let mut msg: String = report::COLUMNS
+        .iter()
+        .zip(&row)
+        .map(|(c, v)| format!("{c:>28}: {v}\n"))
+        .collect();
     if let Some(out) = render_to {
         render::render_episode(out, &ctx, &scene, &trace, &r)?;
         msg.push_str(&format!("rendered to {}", out.display()));

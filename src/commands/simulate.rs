@@ -28,7 +28,9 @@ pub fn solver_by_name(name: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>>
     match name {
         "analytic" => Ok(Box::new(AnalyticIk::new(chain.clone())?)),
         "dls" => Ok(Box::new(DlsIk::new(chain.clone(), DlsConfig::default()))),
-        other => Err(Error::Invalid(format!("unknown solver `{other}` (expected analytic or dls)"))),
+        other => Err(Error::Invalid(format!(
+            "unknown solver `{other}` (expected analytic or dls)"
+        ))),
     }
 }
 
@@ -40,7 +42,8 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         }
         b = b.num_threads(t);
     }
-    b.build().map_err(|e| Error::Invalid(format!("cannot start the thread pool: {e}")))
+    b.build()
+        .map_err(|e| Error::Invalid(format!("cannot start the thread pool: {e}")))
 }
 
 pub fn configure(ctx: &mut SimContext, a: &SimulateArgs) -> Result<()> {
@@ -67,19 +70,41 @@ pub fn simulate(a: &SimulateArgs) -> Result<String> {
     let pool = pool(a.threads)?;
     let started = std::time::Instant::now();
     let scenes = pool.install(|| {
-        (0..a.scenes).into_par_iter().map(|i| ctx.generator.generate(suite, a.seed, i)).collect::<Result<Vec<_>>>()
+        (0..a.scenes)
+            .into_par_iter()
+            .map(|i| ctx.generator.generate(suite, a.seed, i))
+            .collect::<Result<Vec<_>>>()
     })?;
     let solutions = solve_scenes(solver.as_ref(), &ctx.chain, &scenes, ctx.config.waypoints)?;
-    let bar = if a.progress { ProgressBar::new(a.scenes) } else { ProgressBar::hidden() };
+    let bar = if a.progress {
+        ProgressBar::new(a.scenes)
+    } else {
+        ProgressBar::hidden()
+    };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} scenes {per_sec} eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let sim_started = std::time::Instant::now();
-    let results = run_scenes(&ctx.template, &ctx.chain, &scenes, &solutions, &ctx.config, &pool, &|| bar.inc(1))?;
+    let results = run_scenes(
+        &ctx.template,
+        &ctx.chain,
+        &scenes,
+        &solutions,
+        &ctx.config,
+        &pool,
+        &|| bar.inc(1),
+    )?;
     let sim_secs = sim_started.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    report::write_results(&a.out, &solver.name(), &scenes, &results, ctx.config.dt, ctx.config.waypoints)?;
+    report::write_results(
+        &a.out,
+        &solver.name(),
+        &scenes,
+        &results,
+        ctx.config.dt,
+        ctx.config.waypoints,
+    )?;
     let steps: usize = results.iter().map(|r| r.steps).sum();
     let diverged = results.iter().filter(|r| r.diverged).count();
     Ok(format!(

@@ -27,8 +27,15 @@ pub struct ArmTemplate {
 }
 
 impl ArmTemplate {
-    pub fn load(urdf: &Path, joint_names: &[String; N_JOINTS], servo: &ServoConfig) -> Result<Self> {
-        let err = |m: String| Error::Urdf { path: urdf.to_path_buf(), message: m };
+    pub fn load(
+        urdf: &Path,
+        joint_names: &[String; N_JOINTS],
+        servo: &ServoConfig,
+    ) -> Result<Self> {
+        let err = |m: String| Error::Urdf {
+            path: urdf.to_path_buf(),
+            message: m,
+        };
         let options = UrdfLoaderOptions {
             make_roots_fixed: true,
             // Adjacent links touch at their joints by construction; all other pairs collide.
@@ -39,27 +46,38 @@ impl ArmTemplate {
             rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
             ..UrdfLoaderOptions::default()
         };
-        let (mut robot, urdf_robot) =
-            UrdfRobot::from_file(urdf, options, None).map_err(|e| err(format!("rapier URDF loader: {e:#}")))?;
-        let name_of = |j: &rapier3d_urdf::UrdfJoint| urdf_robot.joints[j.urdf_joint_index].name.clone();
+        let (mut robot, urdf_robot) = UrdfRobot::from_file(urdf, options, None)
+            .map_err(|e| err(format!("rapier URDF loader: {e:#}")))?;
+        let name_of =
+            |j: &rapier3d_urdf::UrdfJoint| urdf_robot.joints[j.urdf_joint_index].name.clone();
         let mut arm_joints = [usize::MAX; N_JOINTS];
         let mut finger_joints = Vec::new();
         for (i, j) in robot.joints.iter().enumerate() {
             let name = name_of(j);
             if let Some(k) = joint_names.iter().position(|n| *n == name) {
                 arm_joints[k] = i;
-            } else if urdf_robot.joints[j.urdf_joint_index].joint_type == rapier3d_urdf::urdf_rs::JointType::Prismatic {
+            } else if urdf_robot.joints[j.urdf_joint_index].joint_type
+                == rapier3d_urdf::urdf_rs::JointType::Prismatic
+            {
                 finger_joints.push(i);
             }
         }
         if let Some(k) = arm_joints.iter().position(|&i| i == usize::MAX) {
-            return Err(err(format!("joint `{}` is missing from the rapier model", joint_names[k])));
+            return Err(err(format!(
+                "joint `{}` is missing from the rapier model",
+                joint_names[k]
+            )));
         }
         for &i in &arm_joints {
             let j = &mut robot.joints[i].joint;
             j.set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
             j.set_motor_max_force(JointAxis::AngX, servo.max_torque as f32);
-            j.set_motor_position(JointAxis::AngX, 0.0, servo.stiffness as f32, servo.damping as f32);
+            j.set_motor_position(
+                JointAxis::AngX,
+                0.0,
+                servo.stiffness as f32,
+                servo.damping as f32,
+            );
         }
         // Fingers have no servo of their own in the benchmark: hold them at the open position.
         for &i in &finger_joints {
@@ -68,8 +86,17 @@ impl ArmTemplate {
             j.set_motor_max_force(JointAxis::LinX, 10.0);
             j.set_motor_position(JointAxis::LinX, GRIPPER_OPEN as f32, 2000.0, 5.0);
         }
-        let link_names = robot.links.iter().map(|l| urdf_robot.links[l.urdf_link_index].name.clone()).collect();
-        Ok(ArmTemplate { robot, arm_joints, finger_joints, link_names })
+        let link_names = robot
+            .links
+            .iter()
+            .map(|l| urdf_robot.links[l.urdf_link_index].name.clone())
+            .collect();
+        Ok(ArmTemplate {
+            robot,
+            arm_joints,
+            finger_joints,
+            link_names,
+        })
     }
 }
 
@@ -135,11 +162,15 @@ impl SimWorld {
         // Start configuration: generalized coordinates are displaced from zero, then the link
         // poses follow by forward kinematics.
         {
-            let (mb, _) = multibody_joints.get_mut(arm_joints[0]).ok_or_else(missing)?;
+            let (mb, _) = multibody_joints
+                .get_mut(arm_joints[0])
+                .ok_or_else(missing)?;
             let mut disp = vec![0.0f32; mb.ndofs()];
             let dof = |mb: &Multibody, link: usize| mb.link(link).map(|l| l.assembly_id());
             for k in 0..N_JOINTS {
-                let h = handles.joints[template.arm_joints[k]].joint.ok_or_else(missing)?;
+                let h = handles.joints[template.arm_joints[k]]
+                    .joint
+                    .ok_or_else(missing)?;
                 let link = multibody_joints.get(h).ok_or_else(missing)?.1;
                 let (mb, _) = multibody_joints.get(arm_joints[0]).ok_or_else(missing)?;
                 let d = dof(mb, link).ok_or_else(missing)?;
@@ -153,7 +184,9 @@ impl SimWorld {
                     disp[d] = GRIPPER_OPEN as f32;
                 }
             }
-            let (mb, _) = multibody_joints.get_mut(arm_joints[0]).ok_or_else(missing)?;
+            let (mb, _) = multibody_joints
+                .get_mut(arm_joints[0])
+                .ok_or_else(missing)?;
             mb.apply_displacements(&disp);
             mb.forward_kinematics(&bodies, false);
             mb.update_rigid_bodies(&mut bodies, false);
@@ -165,24 +198,37 @@ impl SimWorld {
                 Some(p) => (p, true),
                 None => (parking(i), false),
             };
-            let body = bodies.insert(RigidBodyBuilder::kinematic_position_based().translation(vec_to_rapier(&p)));
+            let body = bodies.insert(
+                RigidBodyBuilder::kinematic_position_based().translation(vec_to_rapier(&p)),
+            );
             let collider = colliders.insert_with_parent(
                 ColliderBuilder::new(obstacle_shape(&o.shape))
-                    .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
+                    .active_events(
+                        ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS,
+                    )
                     // Kinematic obstacles must also report touching the fixed base link.
-                    .active_collision_types(ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_FIXED)
+                    .active_collision_types(
+                        ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_FIXED,
+                    )
                     .enabled(present),
                 body,
                 &mut bodies,
             );
             owners.push((collider, Owner::Obstacle(i)));
-            obstacles.push(ObstacleBody { body, collider, present });
+            obstacles.push(ObstacleBody {
+                body,
+                collider,
+                present,
+            });
         }
 
         // Contact recycling would keep manifold distances stale by up to 5 cm while a pair drifts
         // slowly; the penetration depths reported here must be current, so every pair is updated.
-        let params =
-            IntegrationParameters { dt: dt as f32, contact_recycling: false, ..IntegrationParameters::default() };
+        let params = IntegrationParameters {
+            dt: dt as f32,
+            contact_recycling: false,
+            ..IntegrationParameters::default()
+        };
         Ok(SimWorld {
             gravity: Vector::new(0.0, 0.0, -9.81),
             params,
@@ -236,9 +282,16 @@ impl SimWorld {
 
     /// Moves obstacles to where their motion puts them at time `t` (the end of the coming step).
     pub fn place_obstacles(&mut self, scene: &Scene, t: f64) {
-        for (i, (o, ob)) in scene.obstacles.iter().zip(self.obstacles.iter_mut()).enumerate() {
+        for (i, (o, ob)) in scene
+            .obstacles
+            .iter()
+            .zip(self.obstacles.iter_mut())
+            .enumerate()
+        {
             let p = o.position(t);
-            let Some(body) = self.bodies.get_mut(ob.body) else { continue };
+            let Some(body) = self.bodies.get_mut(ob.body) else {
+                continue;
+            };
             match p {
                 Some(p) if ob.present => body.set_next_kinematic_translation(vec_to_rapier(&p)),
                 Some(p) => {

@@ -29,16 +29,28 @@ impl SimContext {
         let generator = SceneGenerator::new(chain.clone(), geometry.clone(), GenConfig::default())?;
         let config = SimConfig::new(&chain);
         let (template_chain, path) = match sim_urdf {
-            Some(p) => (ArmChain::from_model(&load_urdf(p)?, GRIPPER_OPEN)?, p.to_path_buf()),
+            Some(p) => (
+                ArmChain::from_model(&load_urdf(p)?, GRIPPER_OPEN)?,
+                p.to_path_buf(),
+            ),
             None => (chain.clone(), model.source.clone()),
         };
         let template = ArmTemplate::load(&path, &template_chain.joint_names, &config.servo)?;
-        Ok(SimContext { model, chain, geometry, generator, template, config })
+        Ok(SimContext {
+            model,
+            chain,
+            geometry,
+            generator,
+            template,
+            config,
+        })
     }
 
     /// Rebuilds the rapier template after the servo gains changed.
     pub fn reload_template(&mut self, sim_urdf: Option<&Path>) -> Result<()> {
-        let path = sim_urdf.map(Path::to_path_buf).unwrap_or_else(|| self.model.source.clone());
+        let path = sim_urdf
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| self.model.source.clone());
         self.template = ArmTemplate::load(&path, &self.chain.joint_names, &self.config.servo)?;
         Ok(())
     }

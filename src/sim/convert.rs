@@ -18,6 +18,8 @@ pub fn iso_to_rapier(iso: &Isometry3<f64>) -> Pose {
 
 pub fn iso_from_rapier(p: &Pose) -> Isometry3<f64> {
     let r = p.rotation;
-    let q = UnitQuaternion::from_quaternion(Quaternion::new(r.w as f64, r.x as f64, r.y as f64, r.z as f64));
+    let q = UnitQuaternion::from_quaternion(Quaternion::new(
+        r.w as f64, r.x as f64, r.y as f64, r.z as f64,
+    ));
     Isometry3::from_parts(Translation3::from(vec_from_rapier(p.translation)), q)
 }

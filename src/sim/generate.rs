@@ -56,7 +56,12 @@ const MAX_ATTEMPTS: usize = 2000;
 impl SceneGenerator {
     pub fn new(chain: ArmChain, geometry: ArmGeometry, config: GenConfig) -> Result<Self> {
         let ik = AnalyticIk::new(chain.clone())?;
-        Ok(SceneGenerator { chain, geometry, ik, config })
+        Ok(SceneGenerator {
+            chain,
+            geometry,
+            ik,
+            config,
+        })
     }
 
     fn uniform_joints(&self, rng: &mut ChaCha8Rng, shrink: f64) -> Joints {
@@ -102,16 +107,33 @@ impl SceneGenerator {
     fn sample_shape(&self, rng: &mut ChaCha8Rng) -> ObstacleShape {
         let (lo, hi) = self.config.radius;
         match rng.random_range(0..3) {
-            0 => ObstacleShape::Sphere { radius: rng.random_range(lo..=hi) },
-            1 => ObstacleShape::Box { half_extents: [0, 1, 2].map(|_| rng.random_range(lo..=hi)) },
-            _ => ObstacleShape::Capsule { half_height: rng.random_range(lo..=hi), radius: rng.random_range(lo..=hi) },
+            0 => ObstacleShape::Sphere {
+                radius: rng.random_range(lo..=hi),
+            },
+            1 => ObstacleShape::Box {
+                half_extents: [0, 1, 2].map(|_| rng.random_range(lo..=hi)),
+            },
+            _ => ObstacleShape::Capsule {
+                half_height: rng.random_range(lo..=hi),
+                radius: rng.random_range(lo..=hi),
+            },
         }
     }
 
     /// A point near the end effector's straight path (obstacles there are in the solver's way).
-    fn near_path(&self, rng: &mut ChaCha8Rng, a: &Vector3<f64>, b: &Vector3<f64>, spread: f64) -> Vector3<f64> {
+    fn near_path(
+        &self,
+        rng: &mut ChaCha8Rng,
+        a: &Vector3<f64>,
+        b: &Vector3<f64>,
+        spread: f64,
+    ) -> Vector3<f64> {
         let u = rng.random_range(0.25..=0.75);
-        let off = Vector3::new(rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0));
+        let off = Vector3::new(
+            rng.random_range(-1.0..=1.0),
+            rng.random_range(-1.0..=1.0),
+            rng.random_range(-1.0..=1.0),
+        );
         a.lerp(b, u) + off * spread
     }
 
@@ -121,7 +143,12 @@ impl SceneGenerator {
         Vector3::new(r * a.cos(), r * a.sin(), rng.random_range(0.02..=0.32))
     }
 
-    fn motion(&self, rng: &mut ChaCha8Rng, base: &Vector3<f64>, path: (&Vector3<f64>, &Vector3<f64>)) -> Motion {
+    fn motion(
+        &self,
+        rng: &mut ChaCha8Rng,
+        base: &Vector3<f64>,
+        path: (&Vector3<f64>, &Vector3<f64>),
+    ) -> Motion {
         let towards_axis = {
             let h = Vector3::new(base.x, base.y, 0.0);
             let n = h.norm().max(1e-9);
@@ -133,7 +160,9 @@ impl SceneGenerator {
                 start: rng.random_range(0.0..=0.8),
                 duration: rng.random_range(0.5..=1.5),
             },
-            1 => Motion::Appear { at: rng.random_range(0.2..=1.0) },
+            1 => Motion::Appear {
+                at: rng.random_range(0.2..=1.0),
+            },
             2 => Motion::Perturb {
                 amplitude: rng.random_range(0.003..=0.012),
                 frequency: [0, 1, 2].map(|_| rng.random_range(0.3..=1.5)),
@@ -141,7 +170,11 @@ impl SceneGenerator {
             },
             3 => {
                 let d = (path.1 - path.0).normalize() * rng.random_range(0.04..=0.10);
-                Motion::LinearPatrol { to: base + d, period: rng.random_range(1.0..=3.0), phase: rng.random_range(0.0..1.0) }
+                Motion::LinearPatrol {
+                    to: base + d,
+                    period: rng.random_range(1.0..=3.0),
+                    phase: rng.random_range(0.0..1.0),
+                }
             }
             _ => Motion::CircularPatrol {
                 radius: rng.random_range(0.02..=0.05),
@@ -152,9 +185,18 @@ impl SceneGenerator {
     }
 
     /// Checks one obstacle against the placement rules at every sampled time of the horizon.
-    fn admissible(&self, o: &Obstacle, target: &Vector3<f64>, start_poses: &[Isometry3<f64>]) -> bool {
+    fn admissible(
+        &self,
+        o: &Obstacle,
+        target: &Vector3<f64>,
+        start_poses: &[Isometry3<f64>],
+    ) -> bool {
         let c = &self.config;
-        let steps = if o.motion == Motion::Static { 0 } else { (c.horizon / 0.05).ceil() as usize };
+        let steps = if o.motion == Motion::Static {
+            0
+        } else {
+            (c.horizon / 0.05).ceil() as usize
+        };
         let shape = obstacle_shape(&o.shape);
         for i in 0..=steps {
             let t = i as f64 * 0.05;
@@ -186,8 +228,12 @@ impl SceneGenerator {
             ))
         };
         for _ in 0..50 {
-            let target = self.sample_target(&mut rng).ok_or_else(|| fail("sample a reachable target"))?;
-            let (start, start_poses) = self.sample_start(&mut rng).ok_or_else(|| fail("sample a collision-free start"))?;
+            let target = self
+                .sample_target(&mut rng)
+                .ok_or_else(|| fail("sample a reachable target"))?;
+            let (start, start_poses) = self
+                .sample_start(&mut rng)
+                .ok_or_else(|| fail("sample a collision-free start"))?;
             let ee0 = self.chain.fk(&start).position;
             let n = rng.random_range(self.config.obstacles.0..=self.config.obstacles.1);
             let mut obstacles: Vec<Obstacle> = Vec::with_capacity(n);
@@ -207,7 +253,11 @@ impl SceneGenerator {
                     // (b) two obstacles on either side of the path, closing the gap between them.
                     let mid = self.near_path(&mut rng, &ee0, &target.position, 0.0);
                     let dir = (target.position - ee0).cross(&Vector3::z());
-                    let side = if dir.norm() > 1e-9 { dir.normalize() } else { Vector3::x() };
+                    let side = if dir.norm() > 1e-9 {
+                        dir.normalize()
+                    } else {
+                        Vector3::x()
+                    };
                     let gap = rng.random_range(0.08..=0.14);
                     let closed = rng.random_range(0.0..=0.02);
                     let (start_t, dur) = (rng.random_range(0.0..=0.6), rng.random_range(0.6..=1.5));
@@ -220,7 +270,10 @@ impl SceneGenerator {
                             duration: dur,
                         },
                     });
-                    if pair.iter().all(|o| self.admissible(o, &target.position, &start_poses)) {
+                    if pair
+                        .iter()
+                        .all(|o| self.admissible(o, &target.position, &start_poses))
+                    {
                         obstacles.extend(pair);
                     }
                     continue;
@@ -235,13 +288,24 @@ impl SceneGenerator {
                 } else {
                     base
                 };
-                let o = Obstacle { shape, base, motion };
+                let o = Obstacle {
+                    shape,
+                    base,
+                    motion,
+                };
                 if self.admissible(&o, &target.position, &start_poses) {
                     obstacles.push(o);
                 }
             }
             if obstacles.len() == n {
-                return Ok(Scene { suite, seed, index, start, target, obstacles });
+                return Ok(Scene {
+                    suite,
+                    seed,
+                    index,
+                    start,
+                    target,
+                    obstacles,
+                });
             }
         }
         Err(fail("place the obstacles"))

@@ -31,13 +31,19 @@ pub struct ArmGeometry {
 /// description is only simulated, never used for generation checks).
 pub fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
     Some(match g {
-        Geometry::Box { size } => {
-            (SharedShape::cuboid(size.x as f32 / 2.0, size.y as f32 / 2.0, size.z as f32 / 2.0), Isometry3::identity())
-        }
+        Geometry::Box { size } => (
+            SharedShape::cuboid(
+                size.x as f32 / 2.0,
+                size.y as f32 / 2.0,
+                size.z as f32 / 2.0,
+            ),
+            Isometry3::identity(),
+        ),
         Geometry::Sphere { radius } => (SharedShape::ball(*radius as f32), Isometry3::identity()),
-        Geometry::Capsule { radius, length } => {
-            (SharedShape::capsule_z(*length as f32 / 2.0, *radius as f32), Isometry3::identity())
-        }
+        Geometry::Capsule { radius, length } => (
+            SharedShape::capsule_z(*length as f32 / 2.0, *radius as f32),
+            Isometry3::identity(),
+        ),
         // parry cylinders run along y, URDF cylinders along z.
         Geometry::Cylinder { radius, length } => (
             SharedShape::cylinder(*length as f32 / 2.0, *radius as f32),
@@ -53,8 +59,13 @@ pub fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
 pub fn obstacle_shape(s: &ObstacleShape) -> SharedShape {
     match *s {
         ObstacleShape::Sphere { radius } => SharedShape::ball(radius as f32),
-        ObstacleShape::Box { half_extents: h } => SharedShape::cuboid(h[0] as f32, h[1] as f32, h[2] as f32),
-        ObstacleShape::Capsule { half_height, radius } => SharedShape::capsule_z(half_height as f32, radius as f32),
+        ObstacleShape::Box { half_extents: h } => {
+            SharedShape::cuboid(h[0] as f32, h[1] as f32, h[2] as f32)
+        }
+        ObstacleShape::Capsule {
+            half_height,
+            radius,
+        } => SharedShape::capsule_z(half_height as f32, radius as f32),
     }
 }
 
@@ -64,7 +75,12 @@ impl ArmGeometry {
         for (ci, cl) in chain.links.iter().enumerate() {
             for s in &model.links[cl.link].collisions {
                 if let Some((shape, fix)) = parry_shape(&s.geometry) {
-                    shapes.push(ArmShape { chain_link: ci, local: s.origin * fix, geometry: s.geometry.clone(), shape });
+                    shapes.push(ArmShape {
+                        chain_link: ci,
+                        local: s.origin * fix,
+                        geometry: s.geometry.clone(),
+                        shape,
+                    });
                 }
             }
         }
@@ -74,17 +90,28 @@ impl ArmGeometry {
             .iter()
             .filter_map(|j| Some((chain_index(j.parent)?, chain_index(j.child)?)))
             .collect();
-        ArmGeometry { link_names: chain.links.iter().map(|l| l.name.clone()).collect(), shapes, adjacent }
+        ArmGeometry {
+            link_names: chain.links.iter().map(|l| l.name.clone()).collect(),
+            shapes,
+            adjacent,
+        }
     }
 
     /// World poses of every shape at configuration `q`.
     pub fn shape_poses(&self, chain: &ArmChain, q: &Joints) -> Vec<Isometry3<f64>> {
         let frames = chain.link_frames(q);
-        self.shapes.iter().map(|s| frames[s.chain_link] * s.local).collect()
+        self.shapes
+            .iter()
+            .map(|s| frames[s.chain_link] * s.local)
+            .collect()
     }
 
     fn adjacent(&self, a: usize, b: usize) -> bool {
-        a == b || self.adjacent.iter().any(|&(x, y)| (x == a && y == b) || (x == b && y == a))
+        a == b
+            || self
+                .adjacent
+                .iter()
+                .any(|&(x, y)| (x == a && y == b) || (x == b && y == a))
     }
 
     /// Smallest distance between shapes of non-adjacent links (0 when touching or overlapping).
@@ -121,16 +148,33 @@ impl ArmGeometry {
 }
 
 /// parry distance (0 when intersecting), in f64.
-pub fn shape_distance(p1: &Isometry3<f64>, s1: &SharedShape, p2: &Isometry3<f64>, s2: &SharedShape) -> f64 {
-    query::distance(&iso_to_rapier(p1), s1.as_ref(), &iso_to_rapier(p2), s2.as_ref())
-        .map(|d| d.distance as f64)
-        .unwrap_or(f64::INFINITY)
+pub fn shape_distance(
+    p1: &Isometry3<f64>,
+    s1: &SharedShape,
+    p2: &Isometry3<f64>,
+    s2: &SharedShape,
+) -> f64 {
+    query::distance(
+        &iso_to_rapier(p1),
+        s1.as_ref(),
+        &iso_to_rapier(p2),
+        s2.as_ref(),
+    )
+    .map(|d| d.distance as f64)
+    .unwrap_or(f64::INFINITY)
 }
 
 /// Distance when apart, minus the penetration depth when overlapping.
-pub fn signed_distance(p1: &Isometry3<f64>, s1: &SharedShape, p2: &Isometry3<f64>, s2: &SharedShape) -> f64 {
+pub fn signed_distance(
+    p1: &Isometry3<f64>,
+    s1: &SharedShape,
+    p2: &Isometry3<f64>,
+    s2: &SharedShape,
+) -> f64 {
     let (a, b) = (iso_to_rapier(p1), iso_to_rapier(p2));
-    let d = query::distance(&a, s1.as_ref(), &b, s2.as_ref()).map(|d| d.distance as f64).unwrap_or(f64::INFINITY);
+    let d = query::distance(&a, s1.as_ref(), &b, s2.as_ref())
+        .map(|d| d.distance as f64)
+        .unwrap_or(f64::INFINITY);
     if d > 0.0 {
         return d;
     }

@@ -18,13 +18,26 @@ pub struct EventCollector {
 }
 
 impl EventHandler for EventCollector {
-    fn handle_collision_event(&self, _: &RigidBodySet, _: &ColliderSet, event: CollisionEvent, _: Option<&ContactPair>) {
+    fn handle_collision_event(
+        &self,
+        _: &RigidBodySet,
+        _: &ColliderSet,
+        event: CollisionEvent,
+        _: Option<&ContactPair>,
+    ) {
         if let Ok(mut v) = self.collisions.lock() {
             v.push(event);
         }
     }
 
-    fn handle_contact_force_event(&self, _: Real, _: &RigidBodySet, _: &ColliderSet, pair: &ContactPair, force: Real) {
+    fn handle_contact_force_event(
+        &self,
+        _: Real,
+        _: &RigidBodySet,
+        _: &ColliderSet,
+        pair: &ContactPair,
+        force: Real,
+    ) {
         if let Ok(mut v) = self.forces.lock() {
             v.push((pair.collider1, pair.collider2, force));
         }
@@ -34,9 +47,22 @@ impl EventHandler for EventCollector {
 }
 
 impl EventCollector {
-    fn drain(&self) -> (Vec<CollisionEvent>, Vec<(ColliderHandle, ColliderHandle, f32)>) {
-        let c = self.collisions.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
-        let f = self.forces.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
+    fn drain(
+        &self,
+    ) -> (
+        Vec<CollisionEvent>,
+        Vec<(ColliderHandle, ColliderHandle, f32)>,
+    ) {
+        let c = self
+            .collisions
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default();
+        let f = self
+            .forces
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default();
         (c, f)
     }
 }
@@ -68,7 +94,9 @@ fn classify(a: Owner, b: Owner) -> Option<(Owner, Owner, bool)> {
     match (a, b) {
         (Owner::Link(_), Owner::Obstacle(_)) => Some((a, b, false)),
         (Owner::Obstacle(_), Owner::Link(_)) => Some((b, a, false)),
-        (Owner::Link(x), Owner::Link(y)) => Some((Owner::Link(x.min(y)), Owner::Link(x.max(y)), true)),
+        (Owner::Link(x), Owner::Link(y)) => {
+            Some((Owner::Link(x.min(y)), Owner::Link(x.max(y)), true))
+        }
         _ => None,
     }
 }
@@ -105,7 +133,10 @@ impl ContactMeter {
         let mut now: BTreeMap<(Owner, Owner), bool> = BTreeMap::new();
         // A pair the solver pushed apart this step is touching whatever its manifold distance.
         for (c1, c2, f) in forces {
-            let (Some(&o1), Some(&o2)) = (self.owner.get(&key(c1)), self.owner.get(&key(c2))) else { continue };
+            let (Some(&o1), Some(&o2)) = (self.owner.get(&key(c1)), self.owner.get(&key(c2)))
+            else {
+                continue;
+            };
             if let Some((a, b, is_self)) = classify(o1, o2) {
                 if f > 0.0 {
                     now.insert((a, b), is_self);
@@ -116,9 +147,15 @@ impl ContactMeter {
             }
         }
         for &(k1, k2) in &self.active {
-            let (Some(&o1), Some(&o2)) = (self.owner.get(&k1), self.owner.get(&k2)) else { continue };
-            let Some((a, b, is_self)) = classify(o1, o2) else { continue };
-            let (Some(&h1), Some(&h2)) = (self.handles.get(&k1), self.handles.get(&k2)) else { continue };
+            let (Some(&o1), Some(&o2)) = (self.owner.get(&k1), self.owner.get(&k2)) else {
+                continue;
+            };
+            let Some((a, b, is_self)) = classify(o1, o2) else {
+                continue;
+            };
+            let (Some(&h1), Some(&h2)) = (self.handles.get(&k1), self.handles.get(&k2)) else {
+                continue;
+            };
             let depth = world
                 .narrow_phase
                 .contact_pair(h1, h2)
@@ -208,30 +245,38 @@ impl ClearanceMeter {
             return None;
         }
         for (ai, &(h, _)) in self.arm.iter().enumerate() {
-            let Some(c) = world.colliders.get(h) else { continue };
+            let Some(c) = world.colliders.get(h) else {
+                continue;
+            };
             let s = c.shape().compute_bounding_sphere(c.position());
             for (oi, os) in &spheres {
                 let lb = (s.center - os.center).length() - s.radius - os.radius;
                 self.candidates.push((lb, ai, *oi));
             }
         }
-        self.candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        self.candidates
+            .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
         let mut best: Option<(f64, usize, usize)> = None;
         for &(lb, ai, oi) in &self.candidates {
             if best.is_some_and(|b| (lb as f64) > b.0) {
                 break;
             }
-            let (Some(ca), Some(co)) = (world.colliders.get(self.arm[ai].0), world.colliders.get(self.obstacles[oi].0))
-            else {
+            let (Some(ca), Some(co)) = (
+                world.colliders.get(self.arm[ai].0),
+                world.colliders.get(self.obstacles[oi].0),
+            ) else {
                 continue;
             };
             let d = match query::distance(ca.position(), ca.shape(), co.position(), co.shape()) {
                 Ok(d) if d.distance > 0.0 => d.distance as f64,
                 // Touching or overlapping: report the penetration depth as a negative clearance.
-                _ => match query::contact(ca.position(), ca.shape(), co.position(), co.shape(), 0.0) {
-                    Ok(Some(c)) => (c.dist as f64).min(0.0),
-                    _ => 0.0,
-                },
+                _ => {
+                    match query::contact(ca.position(), ca.shape(), co.position(), co.shape(), 0.0)
+                    {
+                        Ok(Some(c)) => (c.dist as f64).min(0.0),
+                        _ => 0.0,
+                    }
+                }
             };
             if best.is_none_or(|b| d < b.0) {
                 best = Some((d, self.arm[ai].1, self.obstacles[oi].1));
@@ -284,7 +329,15 @@ impl TaskMeter {
         }
     }
 
-    pub fn record(&mut self, t: f64, dt: f64, q: &Joints, ee: &Vector3<f64>, lower: &Joints, upper: &Joints) {
+    pub fn record(
+        &mut self,
+        t: f64,
+        dt: f64,
+        q: &Joints,
+        ee: &Vector3<f64>,
+        lower: &Joints,
+        upper: &Joints,
+    ) {
         if let Some(p) = self.last_ee {
             self.path_length += (ee - p).norm();
         }

@@ -14,9 +14,11 @@ pub mod scene;
 pub mod servo;
 
 pub use arm::{ArmTemplate, SimWorld};
+pub use context::SimContext;
 pub use generate::{GenConfig, SceneGenerator};
 pub use geometry::ArmGeometry;
-pub use runner::{plan_waypoints, run_episode, run_scenes, solve_scenes, SceneResult, SimConfig, Trace};
+pub use runner::{
+    plan_waypoints, run_episode, run_scenes, solve_scenes, SceneResult, SimConfig, Trace,
+};
 pub use scene::{Obstacle, ObstacleShape, Scene, Suite};
 pub use servo::ServoConfig;
-pub use context::SimContext;

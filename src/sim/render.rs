@@ -5,6 +5,12 @@ use super::scene::Scene;
 use crate::error::Result;
 use std::path::Path;
 
-pub fn render_episode(_out: &Path, _ctx: &SimContext, _scene: &Scene, _trace: &Trace, _r: &SceneResult) -> Result<()> {
+pub fn render_episode(
+    _out: &Path,
+    _ctx: &SimContext,
+    _scene: &Scene,
+    _trace: &Trace,
+    _r: &SceneResult,
+) -> Result<()> {
     Ok(())
 }

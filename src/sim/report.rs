@@ -84,20 +84,33 @@ pub fn row(scene: &Scene, solver: &str, r: &SceneResult, dt: f64, waypoints: usi
         f(r.min_clearance_mm),
         f(r.min_clearance_time),
         r.critical_link.clone(),
-        r.critical_obstacle.map(|o| o.to_string()).unwrap_or_default(),
+        r.critical_obstacle
+            .map(|o| o.to_string())
+            .unwrap_or_default(),
         f(dt),
         waypoints.to_string(),
         motions.join(";"),
     ]
 }
 
-pub fn write_results(path: &Path, solver: &str, scenes: &[Scene], results: &[SceneResult], dt: f64, waypoints: usize) -> Result<()> {
+pub fn write_results(
+    path: &Path,
+    solver: &str,
+    scenes: &[Scene],
+    results: &[SceneResult],
+    dt: f64,
+    waypoints: usize,
+) -> Result<()> {
     write_atomically(path, |w| {
         let mut csv = csv::Writer::from_writer(w);
-        let err = |e: csv::Error| Error::Csv { path: path.to_path_buf(), message: e.to_string() };
+        let err = |e: csv::Error| Error::Csv {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
         csv.write_record(COLUMNS).map_err(err)?;
         for (s, r) in scenes.iter().zip(results) {
-            csv.write_record(row(s, solver, r, dt, waypoints)).map_err(err)?;
+            csv.write_record(row(s, solver, r, dt, waypoints))
+                .map_err(err)?;
         }
         csv.flush().map_err(|e| Error::io(path, e))?;
         Ok(())

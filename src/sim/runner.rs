@@ -2,7 +2,9 @@
 //! every scene in ONE `solve_batch` call (open loop), then simulate the scenes in parallel, one
 //! rapier pipeline per scene, results in scene order.
 use super::arm::{ArmTemplate, SimWorld};
-use super::measure::{body_positions_finite, ClearanceMeter, ContactMeter, EventCollector, TaskMeter};
+use super::measure::{
+    body_positions_finite, ClearanceMeter, ContactMeter, EventCollector, TaskMeter,
+};
 use super::scene::Scene;
 use super::servo::{ServoConfig, WaypointFollower};
 use crate::error::{Error, Result};
@@ -23,7 +25,13 @@ pub struct SimConfig {
 
 impl SimConfig {
     pub fn new(chain: &ArmChain) -> Self {
-        SimConfig { dt: 1.0 / 240.0, waypoints: 20, timeout: 3.0, servo: ServoConfig::for_chain(chain), runaway_velocity: 100.0 }
+        SimConfig {
+            dt: 1.0 / 240.0,
+            waypoints: 20,
+            timeout: 3.0,
+            servo: ServoConfig::for_chain(chain),
+            runaway_velocity: 100.0,
+        }
     }
 
     pub fn validate(&self) -> Result<()> {
@@ -32,10 +40,16 @@ impl SimConfig {
             return bad(format!("--dt must be in (0, 0.05] s, got {}", self.dt));
         }
         if self.waypoints == 0 || self.waypoints > 10_000 {
-            return bad(format!("--waypoints must be in 1..=10000, got {}", self.waypoints));
+            return bad(format!(
+                "--waypoints must be in 1..=10000, got {}",
+                self.waypoints
+            ));
         }
         if !(self.timeout.is_finite() && self.timeout > 0.0 && self.timeout <= 600.0) {
-            return bad(format!("--timeout must be in (0, 600] s, got {}", self.timeout));
+            return bad(format!(
+                "--timeout must be in (0, 600] s, got {}",
+                self.timeout
+            ));
         }
         Ok(())
     }
@@ -105,19 +119,33 @@ pub fn plan_waypoints(chain: &ArmChain, scene: &Scene, k: usize) -> Vec<Pose> {
     (1..=k)
         .map(|i| {
             let u = i as f64 / k as f64;
-            let orientation = from.orientation.try_slerp(&to.orientation, u, 1e-9).unwrap_or(if u < 0.5 {
-                from.orientation
-            } else {
-                to.orientation
-            });
-            Pose { position: from.position.lerp(&to.position, u), orientation: canonical_quaternion(orientation) }
+            let orientation = from
+                .orientation
+                .try_slerp(&to.orientation, u, 1e-9)
+                .unwrap_or(if u < 0.5 {
+                    from.orientation
+                } else {
+                    to.orientation
+                });
+            Pose {
+                position: from.position.lerp(&to.position, u),
+                orientation: canonical_quaternion(orientation),
+            }
         })
         .collect()
 }
 
 /// Solves the waypoints of many scenes with ONE solver call (a neural solver's overhead is per call).
-pub fn solve_scenes(solver: &dyn IkSolver, chain: &ArmChain, scenes: &[Scene], k: usize) -> Result<Vec<Vec<IkSolution>>> {
-    let poses: Vec<Pose> = scenes.iter().flat_map(|s| plan_waypoints(chain, s, k)).collect();
+pub fn solve_scenes(
+    solver: &dyn IkSolver,
+    chain: &ArmChain,
+    scenes: &[Scene],
+    k: usize,
+) -> Result<Vec<Vec<IkSolution>>> {
+    let poses: Vec<Pose> = scenes
+        .iter()
+        .flat_map(|s| plan_waypoints(chain, s, k))
+        .collect();
     let sols = solver.solve_batch(&poses)?;
     if sols.len() != poses.len() {
         return Err(Error::Invalid(format!(
@@ -143,7 +171,14 @@ pub fn run_episode(
     let mut local = Trace::default();
     let want_trace = trace.is_some();
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        episode(template, chain, scene, solutions, cfg, want_trace.then_some(&mut local))
+        episode(
+            template,
+            chain,
+            scene,
+            solutions,
+            cfg,
+            want_trace.then_some(&mut local),
+        )
     }));
     if let Some(t) = trace {
         *t = local;
@@ -161,7 +196,10 @@ fn diverged_result(scene: &Scene, solutions: &[IkSolution]) -> SceneResult {
         sim_time: 0.0,
         steps: 0,
         n_obstacles: scene.obstacles.len(),
-        ik_failures: solutions.iter().filter(|s| s.status != IkStatus::Ok).count(),
+        ik_failures: solutions
+            .iter()
+            .filter(|s| s.status != IkStatus::Ok)
+            .count(),
         final_error_mm: f64::NAN,
         final_orientation_error_deg: f64::NAN,
         time_to_5mm: None,
@@ -197,9 +235,13 @@ fn episode(
     let mut contacts = ContactMeter::new(&world);
     let mut clearance = ClearanceMeter::new(&world);
     let mut task = TaskMeter::new(scene.target.position);
-    let clamp = |q: &Joints| -> Joints { [0, 1, 2, 3].map(|k| q[k].clamp(chain.lower[k], chain.upper[k])) };
+    let clamp =
+        |q: &Joints| -> Joints { [0, 1, 2, 3].map(|k| q[k].clamp(chain.lower[k], chain.upper[k])) };
     let targets: Vec<Joints> = solutions.iter().map(|s| clamp(&s.joints)).collect();
-    let ik_failures = solutions.iter().filter(|s| s.status != IkStatus::Ok).count();
+    let ik_failures = solutions
+        .iter()
+        .filter(|s| s.status != IkStatus::Ok)
+        .count();
     let mut follower = WaypointFollower::new(scene.start, targets);
     let dt = cfg.dt;
     let max_steps = (cfg.timeout / dt).ceil() as usize;
@@ -222,7 +264,10 @@ fn episode(
         steps = step;
         let (qn, v) = world.joint_state();
         let finite = qn.iter().chain(v.iter()).all(|x| x.is_finite());
-        if !finite || v.iter().any(|x| x.abs() > cfg.runaway_velocity) || !body_positions_finite(&world) {
+        if !finite
+            || v.iter().any(|x| x.abs() > cfg.runaway_velocity)
+            || !body_positions_finite(&world)
+        {
             end = EndReason::Diverged;
             break;
         }
@@ -269,7 +314,11 @@ fn episode(
         final_error_mm: if diverged { f64::NAN } else { mm(pe) },
         final_orientation_error_deg: if diverged { f64::NAN } else { oe.to_degrees() },
         time_to_5mm: task.time_to_5mm,
-        settle_time: if end == EndReason::Settled { settle_time } else { None },
+        settle_time: if end == EndReason::Settled {
+            settle_time
+        } else {
+            None
+        },
         ee_path_length: task.path_length,
         jerk_rms: task.jerk_rms(),
         joint_limit_hits: task.limit_hits,
@@ -281,9 +330,16 @@ fn episode(
         max_contact_force: contacts.max_force,
         self_contact_onsets: contacts.self_onsets,
         self_contact_time: contacts.self_contact_time,
-        min_clearance_mm: if clearance.min.is_finite() { mm(clearance.min) } else { f64::NAN },
+        min_clearance_mm: if clearance.min.is_finite() {
+            mm(clearance.min)
+        } else {
+            f64::NAN
+        },
         min_clearance_time: clearance.min_time,
-        critical_link: clearance.critical_link.map(|l| template.link_names[l].clone()).unwrap_or_default(),
+        critical_link: clearance
+            .critical_link
+            .map(|l| template.link_names[l].clone())
+            .unwrap_or_default(),
         critical_obstacle: clearance.critical_obstacle,
     })
 }

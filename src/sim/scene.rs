@@ -26,7 +26,9 @@ impl Suite {
         match s {
             "static" => Ok(Suite::Static),
             "dynamic" => Ok(Suite::Dynamic),
-            other => Err(Error::Invalid(format!("unknown suite `{other}` (expected static or dynamic)"))),
+            other => Err(Error::Invalid(format!(
+                "unknown suite `{other}` (expected static or dynamic)"
+            ))),
         }
     }
 }
@@ -44,8 +46,13 @@ impl ObstacleShape {
     pub fn bounding_radius(&self) -> f64 {
         match *self {
             ObstacleShape::Sphere { radius } => radius,
-            ObstacleShape::Box { half_extents: h } => (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt(),
-            ObstacleShape::Capsule { half_height, radius } => half_height + radius,
+            ObstacleShape::Box { half_extents: h } => {
+                (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt()
+            }
+            ObstacleShape::Capsule {
+                half_height,
+                radius,
+            } => half_height + radius,
         }
     }
 
@@ -55,7 +62,10 @@ impl ObstacleShape {
         let d = p - centre;
         match *self {
             ObstacleShape::Sphere { radius } => d.norm() - radius,
-            ObstacleShape::Capsule { half_height, radius } => {
+            ObstacleShape::Capsule {
+                half_height,
+                radius,
+            } => {
                 let z = d.z.clamp(-half_height, half_height);
                 (d - Vector3::new(0.0, 0.0, z)).norm() - radius
             }

@@ -53,7 +53,12 @@ pub struct WaypointFollower {
 
 impl WaypointFollower {
     pub fn new(start: Joints, waypoints: Vec<Joints>) -> Self {
-        WaypointFollower { waypoints, current: 0, setpoint: start, time_on_current: 0.0 }
+        WaypointFollower {
+            waypoints,
+            current: 0,
+            setpoint: start,
+            time_on_current: 0.0,
+        }
     }
 
     pub fn current(&self) -> usize {
@@ -69,15 +74,21 @@ impl WaypointFollower {
     }
 
     pub fn setpoint_reached(&self) -> bool {
-        self.waypoints.get(self.current).is_none_or(|w| *w == self.setpoint)
+        self.waypoints
+            .get(self.current)
+            .is_none_or(|w| *w == self.setpoint)
     }
 
     /// Advances by `dt` given the measured joints; returns the set-point and its velocity.
     pub fn update(&mut self, q: &Joints, dt: f64, cfg: &ServoConfig) -> (Joints, Joints) {
-        let Some(&wp) = self.waypoints.get(self.current) else { return (self.setpoint, [0.0; N_JOINTS]) };
+        let Some(&wp) = self.waypoints.get(self.current) else {
+            return (self.setpoint, [0.0; N_JOINTS]);
+        };
         self.time_on_current += dt;
         let close = (0..N_JOINTS).all(|k| (q[k] - wp[k]).abs() <= cfg.waypoint_tolerance);
-        if !self.on_last() && ((self.setpoint_reached() && close) || self.time_on_current >= cfg.waypoint_budget) {
+        if !self.on_last()
+            && ((self.setpoint_reached() && close) || self.time_on_current >= cfg.waypoint_budget)
+        {
             self.current += 1;
             self.time_on_current = 0.0;
         }
@@ -87,7 +98,11 @@ impl WaypointFollower {
         for k in 0..N_JOINTS {
             let d = (wp[k] - self.setpoint[k]).clamp(-step, step);
             // Land exactly on the waypoint so "reached" is an equality, not a tolerance.
-            self.setpoint[k] = if (wp[k] - self.setpoint[k]).abs() <= step { wp[k] } else { self.setpoint[k] + d };
+            self.setpoint[k] = if (wp[k] - self.setpoint[k]).abs() <= step {
+                wp[k]
+            } else {
+                self.setpoint[k] + d
+            };
             vel[k] = d / dt;
         }
         (self.setpoint, vel)
