@@ -9,15 +9,28 @@ pub fn generate(urdf: &Path, samples: usize, seed: u64, out: &Path) -> Result<St
     let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
     let rows = datasets::generate(&chain, samples, seed);
     datasets::write_dataset(out, &rows)?;
-    Ok(format!("wrote {} rows to {} (seed {seed})", rows.len(), out.display()))
+    Ok(format!(
+        "wrote {} rows to {} (seed {seed})",
+        rows.len(),
+        out.display()
+    ))
 }
 
-pub fn import_ros2(urdf: &Path, kinematics_pose: &Path, joint_states: &Path, tolerance_ms: f64, out: &Path) -> Result<String> {
+pub fn import_ros2(
+    urdf: &Path,
+    kinematics_pose: &Path,
+    joint_states: &Path,
+    tolerance_ms: f64,
+    out: &Path,
+) -> Result<String> {
     let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
     let tol = (tolerance_ms * 1e6) as i128;
     let (rows, rep) = ros2::import(kinematics_pose, joint_states, &chain.joint_names, tol)?;
     datasets::write_dataset(out, &rows)?;
-    let inside = rows.iter().filter(|r| chain.within_limits(&r.joints, 0.0)).count();
+    let inside = rows
+        .iter()
+        .filter(|r| chain.within_limits(&r.joints, 0.0))
+        .count();
     let mut msg = format!(
         "{} pose rows, {} joint_states rows → {} rows written to {} ({} within the joint limits)",
         rep.pose_rows,
@@ -27,7 +40,10 @@ pub fn import_ros2(urdf: &Path, kinematics_pose: &Path, joint_states: &Path, tol
         inside
     );
     if rep.renormalised > 0 {
-        msg.push_str(&format!("\nwarning: {} quaternions were not unit length and were normalised", rep.renormalised));
+        msg.push_str(&format!(
+            "\nwarning: {} quaternions were not unit length and were normalised",
+            rep.renormalised
+        ));
     }
     for (reason, n) in &rep.dropped {
         msg.push_str(&format!("\ndropped {n} rows: {reason}"));

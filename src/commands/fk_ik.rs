@@ -10,7 +10,13 @@ use std::path::Path;
 pub fn fk(urdf: &Path, input: &Path, out: &Path) -> Result<String> {
     let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
     let joints = read_joint_rows(input)?;
-    let rows: Vec<DatasetRow> = joints.iter().map(|q| DatasetRow { pose: chain.fk(q).to_array(), joints: *q }).collect();
+    let rows: Vec<DatasetRow> = joints
+        .iter()
+        .map(|q| DatasetRow {
+            pose: chain.fk(q).to_array(),
+            joints: *q,
+        })
+        .collect();
     write_dataset(out, &rows)?;
     Ok(format!("wrote {} poses to {}", rows.len(), out.display()))
 }
@@ -24,7 +30,12 @@ pub fn ik(solver: &dyn IkSolver, input: &Path, out: &Path) -> Result<String> {
         writeln!(w, "x,y,z,qx,qy,qz,qw,joint1,joint2,joint3,joint4,status").map_err(io)?;
         for (p, s) in rows.poses.iter().zip(&sols) {
             counts[s.status as usize] += 1;
-            let v: Vec<String> = p.to_array().iter().chain(s.joints.iter()).map(|x| format!("{x:?}")).collect();
+            let v: Vec<String> = p
+                .to_array()
+                .iter()
+                .chain(s.joints.iter())
+                .map(|x| format!("{x:?}"))
+                .collect();
             writeln!(w, "{},{}", v.join(","), s.status.as_str()).map_err(io)?;
         }
         Ok(())
@@ -39,7 +50,10 @@ pub fn ik(solver: &dyn IkSolver, input: &Path, out: &Path) -> Result<String> {
         out.display()
     );
     if rows.renormalised > 0 {
-        msg.push_str(&format!("\nwarning: {} quaternions were not unit length and were normalised", rows.renormalised));
+        msg.push_str(&format!(
+            "\nwarning: {} quaternions were not unit length and were normalised",
+            rows.renormalised
+        ));
     }
     Ok(msg)
 }

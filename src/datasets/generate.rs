@@ -10,7 +10,10 @@ pub fn generate(chain: &ArmChain, samples: usize, seed: u64) -> Vec<DatasetRow> 
     (0..samples)
         .map(|_| {
             let q = [0, 1, 2, 3].map(|k| rng.random_range(chain.lower[k]..=chain.upper[k]));
-            DatasetRow { pose: chain.fk(&q).to_array(), joints: q }
+            DatasetRow {
+                pose: chain.fk(&q).to_array(),
+                joints: q,
+            }
         })
         .collect()
 }

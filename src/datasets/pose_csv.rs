@@ -6,7 +6,9 @@ use crate::kinematics::{CanonicalPose, Joints, Pose, PoseWarning};
 use crate::util::atomic_file::write_atomically;
 use std::path::Path;
 
-pub const HEADER: [&str; 11] = ["x", "y", "z", "qx", "qy", "qz", "qw", "joint1", "joint2", "joint3", "joint4"];
+pub const HEADER: [&str; 11] = [
+    "x", "y", "z", "qx", "qy", "qz", "qw", "joint1", "joint2", "joint3", "joint4",
+];
 pub const POSE_COLUMNS: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
 pub const JOINT_COLUMNS: [&str; 4] = ["joint1", "joint2", "joint3", "joint4"];
 
@@ -25,40 +27,67 @@ pub struct PoseRows {
 
 fn open(path: &Path) -> Result<csv::Reader<std::fs::File>> {
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    Ok(csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(file))
+    Ok(csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(file))
 }
 
-fn column_indices(path: &Path, rdr: &mut csv::Reader<std::fs::File>, wanted: &[&str]) -> Result<Vec<usize>> {
-    let headers = rdr.headers().map_err(|e| Error::Csv { path: path.into(), message: format!("header: {e}") })?;
+fn column_indices(
+    path: &Path,
+    rdr: &mut csv::Reader<std::fs::File>,
+    wanted: &[&str],
+) -> Result<Vec<usize>> {
+    let headers = rdr.headers().map_err(|e| Error::Csv {
+        path: path.into(),
+        message: format!("header: {e}"),
+    })?;
     wanted
         .iter()
         .map(|w| {
-            headers.iter().position(|h| h == *w).ok_or_else(|| Error::Csv {
-                path: path.into(),
-                message: format!("missing column `{w}` (header is `{}`)", headers.iter().collect::<Vec<_>>().join(",")),
-            })
+            headers
+                .iter()
+                .position(|h| h == *w)
+                .ok_or_else(|| Error::Csv {
+                    path: path.into(),
+                    message: format!(
+                        "missing column `{w}` (header is `{}`)",
+                        headers.iter().collect::<Vec<_>>().join(",")
+                    ),
+                })
         })
         .collect()
 }
 
 /// Reads numeric columns `wanted` from every row; calls `row` with (line number, values).
-fn read_columns<const N: usize>(path: &Path, wanted: &[&str; N], mut row: impl FnMut(u64, [f64; N]) -> Result<()>) -> Result<()> {
+fn read_columns<const N: usize>(
+    path: &Path,
+    wanted: &[&str; N],
+    mut row: impl FnMut(u64, [f64; N]) -> Result<()>,
+) -> Result<()> {
     let mut rdr = open(path)?;
     let idx = column_indices(path, &mut rdr, wanted)?;
     let mut record = csv::StringRecord::new();
     loop {
-        let more = rdr
-            .read_record(&mut record)
-            .map_err(|e| Error::Csv { path: path.into(), message: e.to_string() })?;
+        let more = rdr.read_record(&mut record).map_err(|e| Error::Csv {
+            path: path.into(),
+            message: e.to_string(),
+        })?;
         if !more {
             break;
         }
         let line = record.position().map(|p| p.line()).unwrap_or(0);
         let mut vals = [0.0; N];
         for (k, &c) in idx.iter().enumerate() {
-            let field = |message: String| Error::CsvField { path: path.into(), line, field: wanted[k].into(), message };
+            let field = |message: String| Error::CsvField {
+                path: path.into(),
+                line,
+                field: wanted[k].into(),
+                message,
+            };
             let text = record.get(c).ok_or_else(|| field("missing value".into()))?;
-            let v: f64 = text.parse().map_err(|_| field(format!("`{text}` is not a number")))?;
+            let v: f64 = text
+                .parse()
+                .map_err(|_| field(format!("`{text}` is not a number")))?;
             if !v.is_finite() {
                 return Err(field(format!("`{text}` is not finite")));
             }
@@ -86,7 +115,10 @@ pub fn read_pose_rows(path: &Path) -> Result<PoseRows> {
         poses.push(c.pose);
         Ok(())
     })?;
-    Ok(PoseRows { poses, renormalised })
+    Ok(PoseRows {
+        poses,
+        renormalised,
+    })
 }
 
 /// Reads the joint columns.

@@ -36,10 +36,18 @@ fn header_index(path: &Path, headers: &csv::StringRecord, name: &str) -> Result<
     headers
         .iter()
         .position(|h| h == name)
-        .ok_or_else(|| Error::Csv { path: path.into(), message: format!("missing column `{name}`") })
+        .ok_or_else(|| Error::Csv {
+            path: path.into(),
+            message: format!("missing column `{name}`"),
+        })
 }
 
-fn parse_field<T: std::str::FromStr>(path: &Path, rec: &csv::StringRecord, col: usize, name: &str) -> Result<T> {
+fn parse_field<T: std::str::FromStr>(
+    path: &Path,
+    rec: &csv::StringRecord,
+    col: usize,
+    name: &str,
+) -> Result<T> {
     let line = rec.position().map(|p| p.line()).unwrap_or(0);
     let text = rec.get(col).unwrap_or("");
     text.parse().map_err(|_| Error::CsvField {
@@ -53,7 +61,13 @@ fn parse_field<T: std::str::FromStr>(path: &Path, rec: &csv::StringRecord, col: 
 fn reader(path: &Path) -> Result<(csv::Reader<std::fs::File>, csv::StringRecord)> {
     let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let mut rdr = csv::ReaderBuilder::new().flexible(true).from_reader(f);
-    let headers = rdr.headers().map_err(|e| Error::Csv { path: path.into(), message: e.to_string() })?.clone();
+    let headers = rdr
+        .headers()
+        .map_err(|e| Error::Csv {
+            path: path.into(),
+            message: e.to_string(),
+        })?
+        .clone();
     Ok((rdr, headers))
 }
 
@@ -63,19 +77,40 @@ fn stamp(path: &Path, rec: &csv::StringRecord, sec: usize, nsec: usize) -> Resul
     Ok(s as i128 * 1_000_000_000 + n as i128)
 }
 
-const POSE_FIELDS: [&str; 7] =
-    ["position_x", "position_y", "position_z", "orientation_x", "orientation_y", "orientation_z", "orientation_w"];
+const POSE_FIELDS: [&str; 7] = [
+    "position_x",
+    "position_y",
+    "position_z",
+    "orientation_x",
+    "orientation_y",
+    "orientation_z",
+    "orientation_w",
+];
 
 /// Imports and pairs the two files. `tolerance_ns`: the largest timestamp gap accepted for a pair.
-pub fn import(kinematics_pose: &Path, joint_states: &Path, joint_names: &[String; 4], tolerance_ns: i128) -> Result<(Vec<DatasetRow>, ImportReport)> {
+pub fn import(
+    kinematics_pose: &Path,
+    joint_states: &Path,
+    joint_names: &[String; 4],
+    tolerance_ns: i128,
+) -> Result<(Vec<DatasetRow>, ImportReport)> {
     let mut report = ImportReport::default();
 
     let (mut rdr, h) = reader(kinematics_pose)?;
-    let (sec, nsec) = (header_index(kinematics_pose, &h, "sec")?, header_index(kinematics_pose, &h, "nanosec")?);
-    let pcols: Vec<usize> = POSE_FIELDS.iter().map(|f| header_index(kinematics_pose, &h, f)).collect::<Result<_>>()?;
+    let (sec, nsec) = (
+        header_index(kinematics_pose, &h, "sec")?,
+        header_index(kinematics_pose, &h, "nanosec")?,
+    );
+    let pcols: Vec<usize> = POSE_FIELDS
+        .iter()
+        .map(|f| header_index(kinematics_pose, &h, f))
+        .collect::<Result<_>>()?;
     let mut poses: Vec<Stamped<[f64; 7]>> = Vec::new();
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| Error::Csv { path: kinematics_pose.into(), message: e.to_string() })?;
+        let rec = rec.map_err(|e| Error::Csv {
+            path: kinematics_pose.into(),
+            message: e.to_string(),
+        })?;
         report.pose_rows += 1;
         let t_ns = stamp(kinematics_pose, &rec, sec, nsec)?;
         let mut v = [0.0; 7];
@@ -87,25 +122,42 @@ pub fn import(kinematics_pose: &Path, joint_states: &Path, joint_names: &[String
                 if c.warning == Some(PoseWarning::Renormalised) {
                     report.renormalised += 1;
                 }
-                poses.push(Stamped { t_ns, value: c.pose.to_array() });
+                poses.push(Stamped {
+                    t_ns,
+                    value: c.pose.to_array(),
+                });
             }
             Err(_) => report.drop("pose not finite or zero quaternion"),
         }
     }
 
     let (mut rdr, h) = reader(joint_states)?;
-    let (sec, nsec) = (header_index(joint_states, &h, "sec")?, header_index(joint_states, &h, "nanosec")?);
-    let name_cols: Vec<usize> = h.iter().enumerate().filter(|(_, c)| c.starts_with("name")).map(|(i, _)| i).collect();
+    let (sec, nsec) = (
+        header_index(joint_states, &h, "sec")?,
+        header_index(joint_states, &h, "nanosec")?,
+    );
+    let name_cols: Vec<usize> = h
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.starts_with("name"))
+        .map(|(i, _)| i)
+        .collect();
     let mut joints: Vec<Stamped<[f64; 4]>> = Vec::new();
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| Error::Csv { path: joint_states.into(), message: e.to_string() })?;
+        let rec = rec.map_err(|e| Error::Csv {
+            path: joint_states.into(),
+            message: e.to_string(),
+        })?;
         report.joint_rows += 1;
         let t_ns = stamp(joint_states, &rec, sec, nsec)?;
         let mut q = [f64::NAN; 4];
         let mut ok = true;
         for (k, want) in joint_names.iter().enumerate() {
             // nameI ↔ positionI
-            let Some(slot) = name_cols.iter().find(|&&c| rec.get(c) == Some(want.as_str())) else {
+            let Some(slot) = name_cols
+                .iter()
+                .find(|&&c| rec.get(c) == Some(want.as_str()))
+            else {
                 ok = false;
                 break;
             };
@@ -136,10 +188,17 @@ pub fn import(kinematics_pose: &Path, joint_states: &Path, joint_names: &[String
     let mut rows = Vec::new();
     for (pi, p) in poses.iter().enumerate() {
         match nearest(&jt, p.t_ns) {
-            Some(ji) if (jt[ji] - p.t_ns).abs() <= tolerance_ns && nearest(&pt, jt[ji]) == Some(pi) => {
-                rows.push(DatasetRow { pose: p.value, joints: joints[ji].value });
+            Some(ji)
+                if (jt[ji] - p.t_ns).abs() <= tolerance_ns && nearest(&pt, jt[ji]) == Some(pi) =>
+            {
+                rows.push(DatasetRow {
+                    pose: p.value,
+                    joints: joints[ji].value,
+                });
             }
-            Some(ji) if (jt[ji] - p.t_ns).abs() > tolerance_ns => report.drop("no joint_states row within the time tolerance"),
+            Some(ji) if (jt[ji] - p.t_ns).abs() > tolerance_ns => {
+                report.drop("no joint_states row within the time tolerance")
+            }
             Some(_) => report.drop("joint_states row is nearer to another pose row"),
             None => report.drop("no joint_states rows"),
         }

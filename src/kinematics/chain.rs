@@ -71,11 +71,16 @@ impl ArmChain {
     /// Builds the chain with the gripper fingers held at `gripper_opening` (m, prismatic position).
     pub fn from_model(model: &RobotModel, gripper_opening: f64) -> Result<Self> {
         let err = |m: String| Error::Kinematics(format!("{}: {m}", model.source.display()));
-        let tool = model.link_index(TOOL_LINK).ok_or_else(|| err(format!("no link named `{TOOL_LINK}`")))?;
+        let tool = model
+            .link_index(TOOL_LINK)
+            .ok_or_else(|| err(format!("no link named `{TOOL_LINK}`")))?;
         let path = model.path_to(tool);
         let actuated: Vec<_> = path.iter().filter(|j| j.kind != JointKind::Fixed).collect();
         if actuated.len() != N_JOINTS || actuated.iter().any(|j| j.kind != JointKind::Revolute) {
-            let kinds: Vec<String> = actuated.iter().map(|j| format!("{}:{:?}", j.name, j.kind)).collect();
+            let kinds: Vec<String> = actuated
+                .iter()
+                .map(|j| format!("{}:{:?}", j.name, j.kind))
+                .collect();
             return Err(err(format!(
                 "expected exactly {N_JOINTS} revolute joints between the root and `{TOOL_LINK}`, found {kinds:?}"
             )));
@@ -108,7 +113,9 @@ impl ArmChain {
                 if placement[j.child].is_some() {
                     continue;
                 }
-                let Some((after, parent_off)) = placement[j.parent] else { continue };
+                let Some((after, parent_off)) = placement[j.parent] else {
+                    continue;
+                };
                 let off = match j.kind {
                     JointKind::Fixed => parent_off * j.origin,
                     JointKind::Prismatic => {
@@ -135,14 +142,28 @@ impl ArmChain {
             .enumerate()
             .filter(|(_, l)| !l.collisions.is_empty())
             .filter_map(|(i, l)| {
-                placement[i].map(|(after, offset)| ChainLink { link: i, name: l.name.clone(), attached_after: after, offset })
+                placement[i].map(|(after, offset)| ChainLink {
+                    link: i,
+                    name: l.name.clone(),
+                    attached_after: after,
+                    offset,
+                })
             })
             .collect();
 
         let pick = |f: &dyn Fn(&crate::robot::Joint) -> f64| -> Joints {
-            [f(actuated[0]), f(actuated[1]), f(actuated[2]), f(actuated[3])]
+            [
+                f(actuated[0]),
+                f(actuated[1]),
+                f(actuated[2]),
+                f(actuated[3]),
+            ]
         };
-        let f64c = ChainConstants { origin, axis, tool: tool_tf };
+        let f64c = ChainConstants {
+            origin,
+            axis,
+            tool: tool_tf,
+        };
         let f32c = ChainConstants {
             origin: origin.map(|o| o.cast::<f32>()),
             axis: axis.map(|a| Unit::new_normalize(a.into_inner().cast::<f32>())),
@@ -176,7 +197,10 @@ impl ArmChain {
     /// End-effector pose (tool link) for one configuration.
     pub fn fk(&self, q: &Joints) -> Pose {
         let t = self.f64c.tool_pose(q);
-        Pose { position: t.translation.vector, orientation: canonical_quaternion(t.rotation) }
+        Pose {
+            position: t.translation.vector,
+            orientation: canonical_quaternion(t.rotation),
+        }
     }
 
     /// End-effector poses as 7-vectors for many configurations (f64).
@@ -190,7 +214,11 @@ impl ArmChain {
         out.clear();
         out.extend(qs.iter().map(|q| {
             let t = self.f32c.tool_pose(q);
-            let r = if t.rotation.w < 0.0 { -t.rotation.into_inner() } else { t.rotation.into_inner() };
+            let r = if t.rotation.w < 0.0 {
+                -t.rotation.into_inner()
+            } else {
+                t.rotation.into_inner()
+            };
             let p = t.translation.vector;
             [p.x, p.y, p.z, r.i, r.j, r.k, r.w]
         }));
@@ -206,7 +234,10 @@ impl ArmChain {
     /// World pose of every chain link's own frame (collision shapes are placed relative to these).
     pub fn link_frames(&self, q: &Joints) -> Vec<Isometry3<f64>> {
         let (frames, _) = self.frames(q);
-        self.links.iter().map(|l| frames[l.attached_after] * l.offset).collect()
+        self.links
+            .iter()
+            .map(|l| frames[l.attached_after] * l.offset)
+            .collect()
     }
 
     /// Geometric Jacobian of the tool frame (rows: linear x, y, z, angular x, y, z) in world axes.

@@ -12,7 +12,15 @@ impl Pose {
     pub fn to_array(&self) -> [f64; 7] {
         let q = canonical_quaternion(self.orientation);
         let c = q.coords; // nalgebra stores (i, j, k, w)
-        [self.position.x, self.position.y, self.position.z, c[0], c[1], c[2], c[3]]
+        [
+            self.position.x,
+            self.position.y,
+            self.position.z,
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+        ]
     }
 
     /// Position error (m) and orientation error (rad, the angle of the relative rotation).
@@ -58,9 +66,16 @@ impl CanonicalPose {
         if norm < 1e-9 {
             return Err(format!("quaternion has zero length (norm {norm:e})"));
         }
-        let warning = ((norm - 1.0).abs() > QUAT_NORM_TOLERANCE).then_some(PoseWarning::Renormalised);
+        let warning =
+            ((norm - 1.0).abs() > QUAT_NORM_TOLERANCE).then_some(PoseWarning::Renormalised);
         let orientation = canonical_quaternion(UnitQuaternion::from_quaternion(q));
-        Ok(CanonicalPose { pose: Pose { position: Vector3::new(v[0], v[1], v[2]), orientation }, warning })
+        Ok(CanonicalPose {
+            pose: Pose {
+                position: Vector3::new(v[0], v[1], v[2]),
+                orientation,
+            },
+            warning,
+        })
     }
 }
 
@@ -79,8 +94,18 @@ mod tests {
 
     #[test]
     fn rejects_bad_numbers() {
-        assert!(CanonicalPose::from_array(&[f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]).unwrap_err().contains("x is not"));
-        assert!(CanonicalPose::from_array(&[0.0, 0.0, 0.0, 0.0, 0.0, f64::INFINITY, 1.0]).unwrap_err().contains("qz"));
-        assert!(CanonicalPose::from_array(&[0.0; 7]).unwrap_err().contains("zero length"));
+        assert!(
+            CanonicalPose::from_array(&[f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+                .unwrap_err()
+                .contains("x is not")
+        );
+        assert!(
+            CanonicalPose::from_array(&[0.0, 0.0, 0.0, 0.0, 0.0, f64::INFINITY, 1.0])
+                .unwrap_err()
+                .contains("qz")
+        );
+        assert!(CanonicalPose::from_array(&[0.0; 7])
+            .unwrap_err()
+            .contains("zero length"));
     }
 }

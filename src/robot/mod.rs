@@ -10,7 +10,8 @@ use std::path::PathBuf;
 
 /// The project's OpenManipulator-X description (primitive collision geometry), shipped in `robots/`.
 pub fn default_urdf_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/open_manipulator_x/open_manipulator_x.urdf")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("robots/open_manipulator_x/open_manipulator_x.urdf")
 }
 
 /// Loads the default robot description.

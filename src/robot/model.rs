@@ -5,13 +5,26 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Geometry {
     /// Full edge lengths.
-    Box { size: Vector3<f64> },
+    Box {
+        size: Vector3<f64>,
+    },
     /// Along the local z axis (URDF convention).
-    Cylinder { radius: f64, length: f64 },
-    Sphere { radius: f64 },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
     /// Along the local z axis; `length` is the distance between the two hemisphere centres.
-    Capsule { radius: f64, length: f64 },
-    Mesh { path: PathBuf, scale: Vector3<f64> },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Mesh {
+        path: PathBuf,
+        scale: Vector3<f64>,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]

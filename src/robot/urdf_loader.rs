@@ -13,7 +13,10 @@ pub fn load_urdf(path: &Path) -> Result<RobotModel> {
 
 /// Parses URDF text; `path` is used for messages and to resolve relative mesh file names.
 pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel> {
-    let err = |message: String| Error::Urdf { path: path.to_path_buf(), message };
+    let err = |message: String| Error::Urdf {
+        path: path.to_path_buf(),
+        message,
+    };
     check_joint_types(text).map_err(err)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| err(format!("malformed URDF: {e}")))?;
     let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -42,7 +45,10 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel> {
             .get(&j.child.link)
             .ok_or_else(|| ctx(format!("child link `{}` does not exist", j.child.link)))?;
         if !children.insert(child) {
-            return Err(ctx(format!("link `{}` has two parent joints", j.child.link)));
+            return Err(ctx(format!(
+                "link `{}` has two parent joints",
+                j.child.link
+            )));
         }
         let kind = match j.joint_type {
             urdf_rs::JointType::Fixed => JointKind::Fixed,
@@ -56,16 +62,34 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel> {
         let axis = Unit::try_new(axis_v, 1e-9).ok_or_else(|| ctx("axis has zero length".into()))?;
         let origin = pose(&j.origin).map_err(|m| ctx(format!("origin: {m}")))?;
         let l = &j.limit;
-        finite(&[l.lower, l.upper, l.velocity, l.effort]).map_err(|m| ctx(format!("limit: {m}")))?;
+        finite(&[l.lower, l.upper, l.velocity, l.effort])
+            .map_err(|m| ctx(format!("limit: {m}")))?;
         if matches!(kind, JointKind::Revolute | JointKind::Prismatic) && l.lower > l.upper {
             return Err(ctx(format!("limit lower {} > upper {}", l.lower, l.upper)));
         }
-        let limits = Limits { lower: l.lower, upper: l.upper, velocity: l.velocity, effort: l.effort };
-        let mimic = j
-            .mimic
-            .as_ref()
-            .map(|m| (m.joint.clone(), m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0)));
-        joints.push(Joint { name: j.name.clone(), kind, parent, child, origin, axis, limits, mimic });
+        let limits = Limits {
+            lower: l.lower,
+            upper: l.upper,
+            velocity: l.velocity,
+            effort: l.effort,
+        };
+        let mimic = j.mimic.as_ref().map(|m| {
+            (
+                m.joint.clone(),
+                m.multiplier.unwrap_or(1.0),
+                m.offset.unwrap_or(0.0),
+            )
+        });
+        joints.push(Joint {
+            name: j.name.clone(),
+            kind,
+            parent,
+            child,
+            origin,
+            axis,
+            limits,
+            mimic,
+        });
     }
 
     let roots: Vec<usize> = (0..links.len()).filter(|i| !children.contains(i)).collect();
@@ -74,7 +98,9 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel> {
         [] => return Err(err("no root link: the joints form a cycle".into())),
         many => {
             let names: Vec<&str> = many.iter().map(|&i| links[i].name.as_str()).collect();
-            return Err(err(format!("more than one root link (disconnected tree): {names:?}")));
+            return Err(err(format!(
+                "more than one root link (disconnected tree): {names:?}"
+            )));
         }
     };
     // Every link must be reachable from the root; otherwise part of the graph is a cycle.
@@ -87,15 +113,31 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel> {
         stack.extend(joints.iter().filter(|j| j.parent == l).map(|j| j.child));
     }
     if let Some(i) = reached.iter().position(|r| !r) {
-        return Err(err(format!("link `{}` is part of a joint cycle", links[i].name)));
+        return Err(err(format!(
+            "link `{}` is part of a joint cycle",
+            links[i].name
+        )));
     }
-    Ok(RobotModel { name: robot.name, source: path.to_path_buf(), links, joints, root })
+    Ok(RobotModel {
+        name: robot.name,
+        source: path.to_path_buf(),
+        links,
+        joints,
+        root,
+    })
 }
 
 /// urdf-rs silently maps unknown joint types to an error without naming the joint; we check first
 /// so the message says which joint has which type.
 fn check_joint_types(text: &str) -> std::result::Result<(), String> {
-    const KNOWN: [&str; 6] = ["fixed", "revolute", "continuous", "prismatic", "floating", "planar"];
+    const KNOWN: [&str; 6] = [
+        "fixed",
+        "revolute",
+        "continuous",
+        "prismatic",
+        "floating",
+        "planar",
+    ];
     let mut rest = text;
     while let Some(pos) = rest.find("<joint") {
         rest = &rest[pos + 6..];
@@ -152,7 +194,9 @@ fn geometry(g: &urdf_rs::Geometry, base_dir: &Path) -> std::result::Result<Geome
             for (i, v) in size.0.iter().enumerate() {
                 positive(&format!("box size[{i}]"), *v)?;
             }
-            Geometry::Box { size: Vector3::from(size.0) }
+            Geometry::Box {
+                size: Vector3::from(size.0),
+            }
         }
         urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
             radius: positive("cylinder radius", *radius)?,
@@ -162,12 +206,20 @@ fn geometry(g: &urdf_rs::Geometry, base_dir: &Path) -> std::result::Result<Geome
             radius: positive("capsule radius", *radius)?,
             length: positive("capsule length", *length)?,
         },
-        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: positive("sphere radius", *radius)? },
+        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere {
+            radius: positive("sphere radius", *radius)?,
+        },
         urdf_rs::Geometry::Mesh { filename, scale } => {
-            let scale = scale.map(|s| Vector3::from(s.0)).unwrap_or_else(|| Vector3::repeat(1.0));
+            let scale = scale
+                .map(|s| Vector3::from(s.0))
+                .unwrap_or_else(|| Vector3::repeat(1.0));
             finite(scale.as_slice())?;
             let rel = filename.strip_prefix("file://").unwrap_or(filename);
-            let path = if Path::new(rel).is_absolute() { PathBuf::from(rel) } else { base_dir.join(rel) };
+            let path = if Path::new(rel).is_absolute() {
+                PathBuf::from(rel)
+            } else {
+                base_dir.join(rel)
+            };
             Geometry::Mesh { path, scale }
         }
     })
@@ -175,24 +227,49 @@ fn geometry(g: &urdf_rs::Geometry, base_dir: &Path) -> std::result::Result<Geome
 
 fn convert_link(l: &urdf_rs::Link, base_dir: &Path) -> std::result::Result<Link, String> {
     let i = &l.inertial;
-    let inertia = [i.inertia.ixx, i.inertia.ixy, i.inertia.ixz, i.inertia.iyy, i.inertia.iyz, i.inertia.izz];
+    let inertia = [
+        i.inertia.ixx,
+        i.inertia.ixy,
+        i.inertia.ixz,
+        i.inertia.iyy,
+        i.inertia.iyz,
+        i.inertia.izz,
+    ];
     finite(&inertia).map_err(|m| format!("inertia: {m}"))?;
     if !(i.mass.value.is_finite() && i.mass.value >= 0.0) {
-        return Err(format!("mass must be a non-negative number, got {}", i.mass.value));
+        return Err(format!(
+            "mass must be a non-negative number, got {}",
+            i.mass.value
+        ));
     }
     let inertial = Inertial {
         origin: pose(&i.origin).map_err(|m| format!("inertial origin: {m}"))?,
         mass: i.mass.value,
         inertia,
     };
-    let shape = |origin: &urdf_rs::Pose, g: &urdf_rs::Geometry, what: &str| -> std::result::Result<Shape, String> {
+    let shape = |origin: &urdf_rs::Pose,
+                 g: &urdf_rs::Geometry,
+                 what: &str|
+     -> std::result::Result<Shape, String> {
         Ok(Shape {
             origin: pose(origin).map_err(|m| format!("{what} origin: {m}"))?,
             geometry: geometry(g, base_dir).map_err(|m| format!("{what} geometry: {m}"))?,
         })
     };
-    let collisions =
-        l.collision.iter().map(|c| shape(&c.origin, &c.geometry, "collision")).collect::<std::result::Result<_, _>>()?;
-    let visuals = l.visual.iter().map(|v| shape(&v.origin, &v.geometry, "visual")).collect::<std::result::Result<_, _>>()?;
-    Ok(Link { name: l.name.clone(), inertial, collisions, visuals })
+    let collisions = l
+        .collision
+        .iter()
+        .map(|c| shape(&c.origin, &c.geometry, "collision"))
+        .collect::<std::result::Result<_, _>>()?;
+    let visuals = l
+        .visual
+        .iter()
+        .map(|v| shape(&v.origin, &v.geometry, "visual"))
+        .collect::<std::result::Result<_, _>>()?;
+    Ok(Link {
+        name: l.name.clone(),
+        inertial,
+        collisions,
+        visuals,
+    })
 }

@@ -45,11 +45,14 @@ fn wrap(a: f64) -> f64 {
 
 impl PlanarGeometry {
     pub fn from_chain(chain: &ArmChain) -> Result<Self> {
-        let bad = |m: String| Error::Kinematics(format!("analytic IK does not apply to this chain: {m}"));
+        let bad =
+            |m: String| Error::Kinematics(format!("analytic IK does not apply to this chain: {m}"));
         let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
         let (o1, a1) = chain.joint_origin(0);
         if !(near(a1.z.abs(), 1.0)) || o1.rotation.angle() > 1e-12 {
-            return Err(bad("joint 1 must yaw about the base z axis with an unrotated origin".into()));
+            return Err(bad(
+                "joint 1 must yaw about the base z axis with an unrotated origin".into(),
+            ));
         }
         if a1.z < 0.0 {
             return Err(bad("joint 1 axis must point up (+z)".into()));
@@ -58,7 +61,10 @@ impl PlanarGeometry {
         for k in 1..4 {
             let (o, a) = chain.joint_origin(k);
             if !near(a.y, 1.0) || o.rotation.angle() > 1e-12 || !near(o.translation.y, 0.0) {
-                return Err(bad(format!("joint {} must pitch about +y with an in-plane, unrotated origin", k + 1)));
+                return Err(bad(format!(
+                    "joint {} must pitch about +y with an in-plane, unrotated origin",
+                    k + 1
+                )));
             }
             planar.push(Vector2::new(o.translation.x, o.translation.z));
         }
@@ -111,7 +117,9 @@ impl PlanarGeometry {
                 let a = da - alpha;
                 let b = db - alpha - g;
                 let q = [yaw, wrap(a), wrap(b - a), wrap(c - b)];
-                let inside = (0..4).all(|k| q[k] >= lower[k] - LIMIT_TOLERANCE && q[k] <= upper[k] + LIMIT_TOLERANCE);
+                let inside = (0..4).all(|k| {
+                    q[k] >= lower[k] - LIMIT_TOLERANCE && q[k] <= upper[k] + LIMIT_TOLERANCE
+                });
                 out[yi * 2 + ei] = (q, exact && inside);
             }
         }
@@ -131,7 +139,11 @@ pub struct AnalyticIk {
 impl AnalyticIk {
     pub fn new(chain: ArmChain) -> Result<Self> {
         let geometry = PlanarGeometry::from_chain(&chain)?;
-        Ok(AnalyticIk { chain, geometry, preferred: [0.0; 4] })
+        Ok(AnalyticIk {
+            chain,
+            geometry,
+            preferred: [0.0; 4],
+        })
     }
 
     pub fn chain(&self) -> &ArmChain {
@@ -148,11 +160,24 @@ impl AnalyticIk {
     }
 
     pub fn solve_one(&self, pose: &Pose) -> IkSolution {
-        let cands = self.geometry.candidates(pose, &self.chain.lower, &self.chain.upper);
-        let dist = |q: &Joints| q.iter().zip(&self.preferred).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
-        let best = cands.iter().filter(|(_, ok)| *ok).min_by(|a, b| dist(&a.0).total_cmp(&dist(&b.0)));
+        let cands = self
+            .geometry
+            .candidates(pose, &self.chain.lower, &self.chain.upper);
+        let dist = |q: &Joints| {
+            q.iter()
+                .zip(&self.preferred)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+        };
+        let best = cands
+            .iter()
+            .filter(|(_, ok)| *ok)
+            .min_by(|a, b| dist(&a.0).total_cmp(&dist(&b.0)));
         match best {
-            Some((q, _)) => IkSolution { joints: *q, status: IkStatus::Ok },
+            Some((q, _)) => IkSolution {
+                joints: *q,
+                status: IkStatus::Ok,
+            },
             None => {
                 // Best effort for an unreachable target: clamp every branch into the limits and keep
                 // the one whose end effector lands nearest the target.
@@ -168,7 +193,10 @@ impl AnalyticIk {
                         ea.total_cmp(&eb)
                     })
                     .unwrap_or([0.0; 4]);
-                IkSolution { joints: q, status: IkStatus::Unreachable }
+                IkSolution {
+                    joints: q,
+                    status: IkStatus::Unreachable,
+                }
             }
         }
     }

@@ -73,9 +73,17 @@ impl DlsIk {
             let dp = target.position - current.position;
             let dr = (target.orientation * current.orientation.inverse()).scaled_axis();
             let (pe, oe) = (dp.norm(), dr.norm());
-            if (pe <= c.position_tolerance && oe <= c.orientation_tolerance) || it >= c.max_iterations {
+            if (pe <= c.position_tolerance && oe <= c.orientation_tolerance)
+                || it >= c.max_iterations
+            {
                 let converged = pe <= c.position_tolerance && oe <= c.orientation_tolerance;
-                return DlsRun { joints: q, position_error: pe, orientation_error: oe, iterations: it, converged };
+                return DlsRun {
+                    joints: q,
+                    position_error: pe,
+                    orientation_error: oe,
+                    iterations: it,
+                    converged,
+                };
             }
             let e = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z).component_mul(&weights);
             let mut j = self.chain.jacobian(&q);
@@ -84,7 +92,13 @@ impl DlsIk {
             }
             let jjt = j * j.transpose() + Matrix6::identity() * (c.damping * c.damping);
             let Some(chol) = jjt.cholesky() else {
-                return DlsRun { joints: q, position_error: pe, orientation_error: oe, iterations: it, converged: false };
+                return DlsRun {
+                    joints: q,
+                    position_error: pe,
+                    orientation_error: oe,
+                    iterations: it,
+                    converged: false,
+                };
             };
             let dq = j.transpose() * chol.solve(&e);
             let scale = (c.max_step / dq.amax()).min(1.0);
@@ -130,7 +144,11 @@ impl IkSolver for DlsIk {
                 let r = self.solve_detailed(p);
                 IkSolution {
                     joints: r.joints,
-                    status: if r.converged { IkStatus::Ok } else { IkStatus::NotConverged },
+                    status: if r.converged {
+                        IkStatus::Ok
+                    } else {
+                        IkStatus::NotConverged
+                    },
                 }
             })
             .collect())
