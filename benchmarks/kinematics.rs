@@ -17,11 +17,20 @@ fn kinematics(c: &mut Criterion) {
     let mut g = c.benchmark_group("kinematics");
     g.throughput(Throughput::Elements(qs.len() as u64));
     let mut out = Vec::with_capacity(qs.len());
-    g.bench_function("fk_batch_f64_10k", |b| b.iter(|| chain.fk_batch(black_box(&qs), &mut out)));
+    g.bench_function("fk_batch_f64_10k", |b| {
+        b.iter(|| chain.fk_batch(black_box(&qs), &mut out))
+    });
     let mut out32 = Vec::with_capacity(qs.len());
-    g.bench_function("fk_batch_f32_10k", |b| b.iter(|| chain.fk_batch_f32(black_box(&qs32), &mut out32)));
+    g.bench_function("fk_batch_f32_10k", |b| {
+        b.iter(|| chain.fk_batch_f32(black_box(&qs32), &mut out32))
+    });
     g.bench_function("analytic_ik_10k", |b| {
-        b.iter(|| poses.iter().map(|p| ik.solve_one(black_box(p)).joints[1]).sum::<f64>())
+        b.iter(|| {
+            poses
+                .iter()
+                .map(|p| ik.solve_one(black_box(p)).joints[1])
+                .sum::<f64>()
+        })
     });
     g.finish();
 }

@@ -43,20 +43,33 @@ pub struct EvalReport {
 }
 
 /// Evaluates `solver` on `rows` (poses canonicalised first; a bad pose is an error naming its row).
-pub fn evaluate(solver: &dyn IkSolver, chain: &ArmChain, rows: &[DatasetRow]) -> Result<EvalReport> {
+pub fn evaluate(
+    solver: &dyn IkSolver,
+    chain: &ArmChain,
+    rows: &[DatasetRow],
+) -> Result<EvalReport> {
     if rows.is_empty() {
         return Err(Error::Invalid("evaluation needs at least one row".into()));
     }
     let poses: Vec<Pose> = rows
         .iter()
         .enumerate()
-        .map(|(i, r)| CanonicalPose::from_array(&r.pose).map(|c| c.pose).map_err(|m| Error::Pose(format!("row {i}: {m}"))))
+        .map(|(i, r)| {
+            CanonicalPose::from_array(&r.pose)
+                .map(|c| c.pose)
+                .map_err(|m| Error::Pose(format!("row {i}: {m}")))
+        })
         .collect::<Result<_>>()?;
     let t0 = Instant::now();
     let sols = solver.solve_batch(&poses)?;
     let elapsed = t0.elapsed().as_secs_f64();
     if sols.len() != rows.len() {
-        return Err(Error::Invalid(format!("{} returned {} solutions for {} poses", solver.name(), sols.len(), rows.len())));
+        return Err(Error::Invalid(format!(
+            "{} returned {} solutions for {} poses",
+            solver.name(),
+            sols.len(),
+            rows.len()
+        )));
     }
     let mut mae = [0.0; 4];
     let mut pos = Vec::with_capacity(rows.len());

@@ -7,7 +7,11 @@ use iknet_bench::solvers::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "iknet-bench", version, about = "Physics-backed benchmark harness for neural inverse kinematics (OpenManipulator-X)")]
+#[command(
+    name = "iknet-bench",
+    version,
+    about = "Physics-backed benchmark harness for neural inverse kinematics (OpenManipulator-X)"
+)]
 struct Cli {
     /// Robot description (URDF); defaults to the project's OpenManipulator-X.
     #[arg(long, global = true)]
@@ -117,7 +121,12 @@ enum Command {
     },
 }
 
-fn sim_args(f: SimFlags, scenes: u64, out: PathBuf, progress: bool) -> commands::simulate::SimulateArgs {
+fn sim_args(
+    f: SimFlags,
+    scenes: u64,
+    out: PathBuf,
+    progress: bool,
+) -> commands::simulate::SimulateArgs {
     commands::simulate::SimulateArgs {
         suite: f.suite,
         scenes,
@@ -198,29 +207,79 @@ fn main() {
 fn run(cli: Cli) -> anyhow::Result<()> {
     let urdf = cli.urdf.unwrap_or_else(default_urdf_path);
     let msg = match cli.command {
-        Command::Dataset { action: DatasetAction::Generate { samples, seed, out } } => {
-            commands::dataset::generate(&urdf, samples, seed, &out)?
-        }
-        Command::Dataset { action: DatasetAction::ImportRos2 { kinematics_pose, joint_states, tolerance_ms, out } } => {
-            commands::dataset::import_ros2(&urdf, &kinematics_pose, &joint_states, tolerance_ms, &out)?
-        }
-        Command::Explain { solver, method, background, test, seed, out } => {
+        Command::Dataset {
+            action: DatasetAction::Generate { samples, seed, out },
+        } => commands::dataset::generate(&urdf, samples, seed, &out)?,
+        Command::Dataset {
+            action:
+                DatasetAction::ImportRos2 {
+                    kinematics_pose,
+                    joint_states,
+                    tolerance_ms,
+                    out,
+                },
+        } => commands::dataset::import_ros2(
+            &urdf,
+            &kinematics_pose,
+            &joint_states,
+            tolerance_ms,
+            &out,
+        )?,
+        Command::Explain {
+            solver,
+            method,
+            background,
+            test,
+            seed,
+            out,
+        } => {
             let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
             let solver = iknet_bench::solvers::registry::resolve(&solver, &chain)?;
             let methods = if method == "all" {
-                commands::explain::ALL_METHODS.iter().map(|s| s.to_string()).collect()
+                commands::explain::ALL_METHODS
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect()
             } else {
                 method.split(',').map(|s| s.trim().to_string()).collect()
             };
-            let cfg = commands::explain::ExplainConfig { methods, background, test, seed };
+            let cfg = commands::explain::ExplainConfig {
+                methods,
+                background,
+                test,
+                seed,
+            };
             let s = commands::explain::explain(solver.as_ref(), &chain, &cfg, &out)?;
-            format!("{}: attributions written to {} ({:?})", s.solver, out.display(), s.seconds)
+            format!(
+                "{}: attributions written to {} ({:?})",
+                s.solver,
+                out.display(),
+                s.seconds
+            )
         }
-        Command::Train { arch, seed, samples, epochs, loss, out } => {
+        Command::Train {
+            arch,
+            seed,
+            samples,
+            epochs,
+            loss,
+            out,
+        } => {
             let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
-            let args = commands::train::TrainArgs { arch, seed, samples, epochs, loss, show_progress: true };
+            let args = commands::train::TrainArgs {
+                arch,
+                seed,
+                samples,
+                epochs,
+                loss,
+                show_progress: true,
+            };
             let report = commands::train::train_model(&chain, &args, &out)?;
-            format!("model written to {}\n{}", out.display(), report.to_text("synthetic test split"))
+            format!(
+                "model written to {}\n{}",
+                out.display(),
+                report.to_text("synthetic test split")
+            )
         }
         Command::Eval { model, data, json } => {
             let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
@@ -228,22 +287,41 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             commands::eval::eval(solver.as_ref(), &chain, &data, json.as_deref())?
         }
         Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out)?,
-        Command::Ik { method, input, out, damping, iterations, tolerance } => {
+        Command::Ik {
+            method,
+            input,
+            out,
+            damping,
+            iterations,
+            tolerance,
+        } => {
             let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
             let solver: Box<dyn IkSolver> = match method.as_str() {
                 "analytic" => Box::new(AnalyticIk::new(chain)?),
                 "dls" => Box::new(DlsIk::new(
                     chain,
-                    DlsConfig { damping, max_iterations: iterations, position_tolerance: tolerance, ..DlsConfig::default() },
+                    DlsConfig {
+                        damping,
+                        max_iterations: iterations,
+                        position_tolerance: tolerance,
+                        ..DlsConfig::default()
+                    },
                 )),
                 other => anyhow::bail!("unknown IK method `{other}` (expected analytic or dls)"),
             };
             commands::fk_ik::ik(solver.as_ref(), &input, &out)?
         }
-        Command::Simulate { flags, scenes, out, quiet } => {
-            commands::simulate::simulate(&sim_args(flags, scenes, out, !quiet))?
-        }
-        Command::Scene { flags, index, render } => {
+        Command::Simulate {
+            flags,
+            scenes,
+            out,
+            quiet,
+        } => commands::simulate::simulate(&sim_args(flags, scenes, out, !quiet))?,
+        Command::Scene {
+            flags,
+            index,
+            render,
+        } => {
             let threads = flags.threads;
             let mut a = sim_args(flags, 1, PathBuf::new(), false);
             a.threads = threads;

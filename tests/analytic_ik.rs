@@ -60,7 +60,10 @@ fn both_elbow_branches_solve_fk_and_limits_pick_one() {
         for (q, ok) in &cands {
             if !ok {
                 let (dp, dq) = chain.fk(q).error_to(&target);
-                assert!(dp < 1e-9 && (dq - std::f64::consts::PI).abs() < 1e-6, "reversed yaw: {dp} m, {dq} rad");
+                assert!(
+                    dp < 1e-9 && (dq - std::f64::consts::PI).abs() < 1e-6,
+                    "reversed yaw: {dp} m, {dq} rad"
+                );
             }
         }
         let all = ik.solve_all(&target);
@@ -73,10 +76,16 @@ fn both_elbow_branches_solve_fk_and_limits_pick_one() {
 #[test]
 fn unreachable_targets_are_reported() {
     let ik = AnalyticIk::new(chain()).unwrap();
-    let far = Pose { position: nalgebra::Vector3::new(1.0, 0.0, 0.2), orientation: nalgebra::UnitQuaternion::identity() };
+    let far = Pose {
+        position: nalgebra::Vector3::new(1.0, 0.0, 0.2),
+        orientation: nalgebra::UnitQuaternion::identity(),
+    };
     let s = ik.solve_one(&far);
     assert_eq!(s.status, IkStatus::Unreachable);
-    assert!(ik.chain().within_limits(&s.joints, 0.0), "best effort stays inside the limits");
+    assert!(
+        ik.chain().within_limits(&s.joints, 0.0),
+        "best effort stays inside the limits"
+    );
 }
 
 #[test]

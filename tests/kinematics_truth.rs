@@ -7,11 +7,18 @@ use iknet_bench::robot::default_robot;
 
 #[test]
 fn fk_reproduces_real_recording() {
-    let Some(reference) = common::shared_reference("iknet_upstream/joint_states.csv") else { return };
+    let Some(reference) = common::shared_reference("iknet_upstream/joint_states.csv") else {
+        return;
+    };
     let dir = reference.join("iknet_upstream");
     let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
-    let (rows, report) =
-        ros2::import(&dir.join("kinematics_pose.csv"), &dir.join("joint_states.csv"), &chain.joint_names, 5_000_000).unwrap();
+    let (rows, report) = ros2::import(
+        &dir.join("kinematics_pose.csv"),
+        &dir.join("joint_states.csv"),
+        &chain.joint_names,
+        5_000_000,
+    )
+    .unwrap();
     assert_eq!(rows.len(), 8758, "dropped: {:?}", report.dropped);
     let (mut max_p, mut max_o) = (0.0f64, 0.0f64);
     for r in &rows {
@@ -27,9 +34,15 @@ fn fk_reproduces_real_recording() {
 
 #[test]
 fn reference_stl_urdf_has_the_same_kinematics() {
-    let Some(reference) = common::shared_reference("open_manipulator_x/open_manipulator_x.urdf") else { return };
+    let Some(reference) = common::shared_reference("open_manipulator_x/open_manipulator_x.urdf")
+    else {
+        return;
+    };
     let ours = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
-    let model = iknet_bench::robot::load_urdf(&reference.join("open_manipulator_x/open_manipulator_x.urdf")).unwrap();
+    let model = iknet_bench::robot::load_urdf(
+        &reference.join("open_manipulator_x/open_manipulator_x.urdf"),
+    )
+    .unwrap();
     let theirs = ArmChain::from_model(&model, 0.0).unwrap();
     assert_eq!(ours.lower, theirs.lower);
     assert_eq!(ours.upper, theirs.upper);

@@ -10,33 +10,56 @@ use std::path::Path;
 fn read_binary_stl(path: &Path) -> Vec<[Point3<f64>; 3]> {
     let bytes = std::fs::read(path).unwrap();
     let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
-    assert_eq!(bytes.len(), 84 + 50 * n, "{} is not a binary STL", path.display());
+    assert_eq!(
+        bytes.len(),
+        84 + 50 * n,
+        "{} is not a binary STL",
+        path.display()
+    );
     (0..n)
         .map(|i| {
             let o = 84 + 50 * i + 12;
-            let f = |k: usize| f32::from_le_bytes(bytes[o + 4 * k..o + 4 * k + 4].try_into().unwrap()) as f64;
-            [Point3::new(f(0), f(1), f(2)), Point3::new(f(3), f(4), f(5)), Point3::new(f(6), f(7), f(8))]
+            let f = |k: usize| {
+                f32::from_le_bytes(bytes[o + 4 * k..o + 4 * k + 4].try_into().unwrap()) as f64
+            };
+            [
+                Point3::new(f(0), f(1), f(2)),
+                Point3::new(f(3), f(4), f(5)),
+                Point3::new(f(6), f(7), f(8)),
+            ]
         })
         .collect()
 }
 
 #[test]
 fn boxes_enclose_reference_meshes() {
-    let Some(reference) = common::shared_reference("open_manipulator_x/open_manipulator_x.urdf") else { return };
+    let Some(reference) = common::shared_reference("open_manipulator_x/open_manipulator_x.urdf")
+    else {
+        return;
+    };
     let theirs = load_urdf(&reference.join("open_manipulator_x/open_manipulator_x.urdf")).unwrap();
     let ours = default_robot().unwrap();
     let mut checked = 0;
     for link in &theirs.links {
-        let Some(vis) = link.visuals.first() else { continue };
-        let Geometry::Mesh { path, scale } = &vis.geometry else { continue };
+        let Some(vis) = link.visuals.first() else {
+            continue;
+        };
+        let Geometry::Mesh { path, scale } = &vis.geometry else {
+            continue;
+        };
         let mine = &ours.links[ours.link_index(&link.name).unwrap()];
-        assert!(!mine.collisions.is_empty(), "{} has no collision primitives", link.name);
+        assert!(
+            !mine.collisions.is_empty(),
+            "{} has no collision primitives",
+            link.name
+        );
         let tris = read_binary_stl(path);
         let mut mesh_volume = 0.0;
         let mut outside = 0;
         let mut worst: f64 = 0.0;
         for t in &tris {
-            let p = t.map(|v| vis.origin * Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z));
+            let p =
+                t.map(|v| vis.origin * Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z));
             mesh_volume += p[0].coords.dot(&p[1].coords.cross(&p[2].coords)) / 6.0;
             for v in p {
                 // Distance outside the nearest box (0 when inside one).
@@ -44,9 +67,13 @@ fn boxes_enclose_reference_meshes() {
                     .collisions
                     .iter()
                     .map(|s| {
-                        let Geometry::Box { size } = s.geometry else { panic!("expected boxes") };
+                        let Geometry::Box { size } = s.geometry else {
+                            panic!("expected boxes")
+                        };
                         let local = s.origin.inverse_transform_point(&v);
-                        (0..3).map(|k| local[k].abs() - size[k] / 2.0).fold(f64::NEG_INFINITY, f64::max)
+                        (0..3)
+                            .map(|k| local[k].abs() - size[k] / 2.0)
+                            .fold(f64::NEG_INFINITY, f64::max)
                     })
                     .fold(f64::INFINITY, f64::min);
                 if excess > 1e-9 {
@@ -71,8 +98,16 @@ fn boxes_enclose_reference_meshes() {
             box_volume,
             mesh_volume.abs() / box_volume
         );
-        assert_eq!(outside, 0, "{}: {outside} vertices outside the boxes (worst {worst:.2e} m)", link.name);
-        assert!(mesh_volume.abs() / box_volume > 0.1, "{}: enclosure implausibly loose", link.name);
+        assert_eq!(
+            outside, 0,
+            "{}: {outside} vertices outside the boxes (worst {worst:.2e} m)",
+            link.name
+        );
+        assert!(
+            mesh_volume.abs() / box_volume > 0.1,
+            "{}: enclosure implausibly loose",
+            link.name
+        );
         checked += 1;
     }
     assert_eq!(checked, 7);

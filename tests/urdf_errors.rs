@@ -9,7 +9,9 @@ const GOOD: &str = r#"<robot name="r">
 </robot>"#;
 
 fn err(text: &str) -> String {
-    parse_urdf(text, Path::new("bad.urdf")).unwrap_err().to_string()
+    parse_urdf(text, Path::new("bad.urdf"))
+        .unwrap_err()
+        .to_string()
 }
 
 #[test]
@@ -22,7 +24,10 @@ fn good_file_parses() {
 #[test]
 fn missing_link_is_named() {
     let e = err(&GOOD.replace(r#"<child link="b"/>"#, r#"<child link="nope"/>"#));
-    assert!(e.contains("bad.urdf") && e.contains("joint `j`") && e.contains("`nope` does not exist"), "{e}");
+    assert!(
+        e.contains("bad.urdf") && e.contains("joint `j`") && e.contains("`nope` does not exist"),
+        "{e}"
+    );
 }
 
 #[test]

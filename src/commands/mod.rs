@@ -2,7 +2,7 @@
 pub mod dataset;
 pub mod eval;
 pub mod explain;
-pub mod train;
 pub mod fk_ik;
 pub mod scene;
 pub mod simulate;
+pub mod train;

@@ -28,7 +28,9 @@ pub fn arch_spec(name: &str) -> Result<ArchSpec> {
         "original" => Ok(ArchSpec::original()),
         "improved" => Ok(ArchSpec::improved()),
         "focused" => Ok(ArchSpec::focused()),
-        other => Err(Error::Invalid(format!("unknown architecture `{other}` (expected original, improved or focused)"))),
+        other => Err(Error::Invalid(format!(
+            "unknown architecture `{other}` (expected original, improved or focused)"
+        ))),
     }
 }
 
@@ -39,19 +41,33 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
     let objective = match args.loss.as_str() {
         "fk" => Objective::Pose,
         "joint" => Objective::JointMse,
-        other => return Err(Error::Invalid(format!("unknown loss `{other}` (expected fk or joint)"))),
+        other => {
+            return Err(Error::Invalid(format!(
+                "unknown loss `{other}` (expected fk or joint)"
+            )))
+        }
     };
     if args.samples < 100 {
         return Err(Error::Invalid("--samples must be at least 100".into()));
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let rows = generate(chain, args.samples, derive_seed(args.seed, "train-dataset", 0));
+    let rows = generate(
+        chain,
+        args.samples,
+        derive_seed(args.seed, "train-dataset", 0),
+    );
     let n_train = args.samples * 8 / 10;
     let n_val = args.samples / 10;
     let poses: Vec<[f64; 7]> = rows.iter().map(|r| r.pose).collect();
     let joints: Vec<[f64; 4]> = rows.iter().map(|r| r.joints).collect();
-    let train_set = Dataset { poses: &poses[..n_train], joints: &joints[..n_train] };
-    let val_set = Dataset { poses: &poses[n_train..n_train + n_val], joints: &joints[n_train..n_train + n_val] };
+    let train_set = Dataset {
+        poses: &poses[..n_train],
+        joints: &joints[..n_train],
+    };
+    let val_set = Dataset {
+        poses: &poses[n_train..n_train + n_val],
+        joints: &joints[n_train..n_train + n_val],
+    };
     let cfg = TrainConfig {
         max_epochs: args.epochs,
         seed: args.seed,
@@ -61,18 +77,31 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
         ..TrainConfig::default()
     };
     let fk = torch_fk(chain)?;
-    let outcome = train(&spec, &fk, train_set, val_set, &cfg).map_err(|e| Error::Invalid(format!("training failed: {e:#}")))?;
+    let outcome = train(&spec, &fk, train_set, val_set, &cfg)
+        .map_err(|e| Error::Invalid(format!("training failed: {e:#}")))?;
     let test_rows = &rows[n_train + n_val..];
     let report = {
-        let solver = NeuralSolver { net: Box::new(NetRef(&outcome.net)), label: args.arch.clone() };
+        let solver = NeuralSolver {
+            net: Box::new(NetRef(&outcome.net)),
+            label: args.arch.clone(),
+        };
         evaluate(&solver, chain, test_rows)?
     };
     let mut metrics = std::collections::BTreeMap::new();
     metrics.insert("best_epoch".into(), outcome.best_epoch as f64);
     metrics.insert("best_val_loss".into(), outcome.best_val_loss);
-    metrics.insert("test_position_error_mm_median".into(), report.position_error_mm.median);
-    metrics.insert("test_position_error_mm_mean".into(), report.position_error_mm.mean);
-    metrics.insert("test_orientation_error_deg_median".into(), report.orientation_error_deg.median);
+    metrics.insert(
+        "test_position_error_mm_median".into(),
+        report.position_error_mm.median,
+    );
+    metrics.insert(
+        "test_position_error_mm_mean".into(),
+        report.position_error_mm.mean,
+    );
+    metrics.insert(
+        "test_orientation_error_deg_median".into(),
+        report.orientation_error_deg.median,
+    );
     let prov = Provenance {
         crate_version: env!("CARGO_PKG_VERSION").to_string(),
         seed: Some(args.seed),
@@ -81,6 +110,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
         loss: Some(cfg.loss.clone()),
         metrics,
     };
-    save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE)).map_err(|e| Error::Invalid(e.to_string()))?;
+    save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE))
+        .map_err(|e| Error::Invalid(e.to_string()))?;
     Ok(report)
 }

@@ -30,13 +30,25 @@ pub struct ArchSpec {
 
 impl ArchSpec {
     pub fn original() -> Self {
-        Self { architecture: Architecture::Original, hidden: vec![400, 300, 200, 100, 50], dropout: 0.1 }
+        Self {
+            architecture: Architecture::Original,
+            hidden: vec![400, 300, 200, 100, 50],
+            dropout: 0.1,
+        }
     }
     pub fn improved() -> Self {
-        Self { architecture: Architecture::Improved, hidden: vec![128, 64], dropout: 0.1 }
+        Self {
+            architecture: Architecture::Improved,
+            hidden: vec![128, 64],
+            dropout: 0.1,
+        }
     }
     pub fn focused() -> Self {
-        Self { architecture: Architecture::Focused, hidden: vec![64, 128, 64], dropout: 0.05 }
+        Self {
+            architecture: Architecture::Focused,
+            hidden: vec![64, 128, 64],
+            dropout: 0.05,
+        }
     }
     pub fn of(architecture: Architecture) -> Self {
         match architecture {
@@ -51,14 +63,21 @@ impl ArchSpec {
             bail!("ArchSpec: dropout {} outside [0, 1)", self.dropout);
         }
         if self.hidden.iter().any(|&w| w <= 0 || w > 1 << 16) {
-            bail!("ArchSpec: hidden widths {:?} must be in 1..=65536", self.hidden);
+            bail!(
+                "ArchSpec: hidden widths {:?} must be in 1..=65536",
+                self.hidden
+            );
         }
         let ok = match self.architecture {
             Architecture::Original | Architecture::Improved => !self.hidden.is_empty(),
             Architecture::Focused => self.hidden.len() == 3,
         };
         if !ok {
-            bail!("ArchSpec: {:?} cannot use hidden widths {:?}", self.architecture, self.hidden);
+            bail!(
+                "ArchSpec: {:?} cannot use hidden widths {:?}",
+                self.architecture,
+                self.hidden
+            );
         }
         Ok(())
     }
@@ -67,9 +86,21 @@ impl ArchSpec {
     pub fn build(&self, p: &nn::Path) -> Result<Box<dyn nn::ModuleT>> {
         self.validate()?;
         Ok(match self.architecture {
-            Architecture::Original => Box::new(crate::nets::original::OriginalIkNet::new(p, &self.hidden, self.dropout)),
-            Architecture::Improved => Box::new(crate::nets::improved::ImprovedIkNet::new(p, &self.hidden, self.dropout)),
-            Architecture::Focused => Box::new(crate::nets::focused::FocusedIkNet::new(p, &self.hidden, self.dropout)),
+            Architecture::Original => Box::new(crate::nets::original::OriginalIkNet::new(
+                p,
+                &self.hidden,
+                self.dropout,
+            )),
+            Architecture::Improved => Box::new(crate::nets::improved::ImprovedIkNet::new(
+                p,
+                &self.hidden,
+                self.dropout,
+            )),
+            Architecture::Focused => Box::new(crate::nets::focused::FocusedIkNet::new(
+                p,
+                &self.hidden,
+                self.dropout,
+            )),
         })
     }
 
@@ -81,8 +112,11 @@ impl ArchSpec {
         let _guard = crate::nets::model::torch_rng_lock();
         let vs = nn::VarStore::new(tch::Device::Cpu);
         let _m = self.build(&vs.root())?;
-        let mut v: Vec<(String, Vec<i64>)> =
-            vs.variables().into_iter().map(|(k, t)| (k, t.size())).collect();
+        let mut v: Vec<(String, Vec<i64>)> = vs
+            .variables()
+            .into_iter()
+            .map(|(k, t)| (k, t.size()))
+            .collect();
         v.sort();
         Ok(v)
     }
@@ -113,8 +147,14 @@ pub fn torch_default_linear(p: nn::Path, in_dim: i64, out_dim: i64) -> nn::Linea
         in_dim,
         out_dim,
         nn::LinearConfig {
-            ws_init: nn::Init::Uniform { lo: -bound, up: bound },
-            bs_init: Some(nn::Init::Uniform { lo: -bound, up: bound }),
+            ws_init: nn::Init::Uniform {
+                lo: -bound,
+                up: bound,
+            },
+            bs_init: Some(nn::Init::Uniform {
+                lo: -bound,
+                up: bound,
+            }),
             bias: true,
         },
     )
@@ -122,7 +162,15 @@ pub fn torch_default_linear(p: nn::Path, in_dim: i64, out_dim: i64) -> nn::Linea
 
 /// BatchNorm1d with PyTorch defaults (eps 1e-5, momentum 0.1, γ = 1, β = 0).
 pub fn batch_norm(p: nn::Path, dim: i64) -> nn::BatchNorm {
-    nn::batch_norm1d(p, dim, nn::BatchNormConfig { eps: 1e-5, momentum: 0.1, ..Default::default() })
+    nn::batch_norm1d(
+        p,
+        dim,
+        nn::BatchNormConfig {
+            eps: 1e-5,
+            momentum: 0.1,
+            ..Default::default()
+        },
+    )
 }
 
 impl ArchSpec {

@@ -30,8 +30,16 @@ impl FocusedIkNet {
 
 impl nn::ModuleT for FocusedIkNet {
     fn forward_t(&self, xs: &Tensor, train: bool) -> Tensor {
-        let hp = xs.narrow(1, 0, 3).apply(&self.pos).relu().dropout(self.dropout, train);
-        let ho = xs.narrow(1, 3, 4).apply(&self.orient).relu().dropout(self.dropout, train);
+        let hp = xs
+            .narrow(1, 0, 3)
+            .apply(&self.pos)
+            .relu()
+            .dropout(self.dropout, train);
+        let ho = xs
+            .narrow(1, 3, 4)
+            .apply(&self.orient)
+            .relu()
+            .dropout(self.dropout, train);
         let h = Tensor::cat(&[hp, ho], 1);
         let h1 = h.apply(&self.fc1).relu().dropout(self.dropout, train);
         // eq. 4 has no dropout after the second FC layer.

@@ -42,7 +42,12 @@ impl Affine {
     }
 
     /// Folds a following eval-mode BatchNorm: y = γ (z − μ) / √(σ² + ε) + β.
-    fn then_batch_norm(mut self, vars: &HashMap<String, Tensor>, prefix: &str, eps: f64) -> Result<Self> {
+    fn then_batch_norm(
+        mut self,
+        vars: &HashMap<String, Tensor>,
+        prefix: &str,
+        eps: f64,
+    ) -> Result<Self> {
         let g = to_vec(&get(vars, &format!("{prefix}.weight"))?)?;
         let beta = to_vec(&get(vars, &format!("{prefix}.bias"))?)?;
         let mu = to_vec(&get(vars, &format!("{prefix}.running_mean"))?)?;
@@ -93,16 +98,28 @@ impl Affine {
             let r = (a.n_out + o) * n_in + a.n_in;
             w[r..r + b.n_in].copy_from_slice(&b.w[o * b.n_in..(o + 1) * b.n_in]);
         }
-        Self { n_in, n_out, w, b: [a.b.as_slice(), b.b.as_slice()].concat() }
+        Self {
+            n_in,
+            n_out,
+            w,
+            b: [a.b.as_slice(), b.b.as_slice()].concat(),
+        }
     }
 }
 
 fn get(vars: &HashMap<String, Tensor>, name: &str) -> Result<Tensor> {
-    vars.get(name).map(|t| t.shallow_clone()).ok_or_else(|| anyhow!("missing variable {name}"))
+    vars.get(name)
+        .map(|t| t.shallow_clone())
+        .ok_or_else(|| anyhow!("missing variable {name}"))
 }
 
 fn to_vec(t: &Tensor) -> Result<Vec<f64>> {
-    Ok(Vec::<f64>::try_from(t.detach().to_kind(tch::Kind::Double).contiguous().view([-1]))?)
+    Ok(Vec::<f64>::try_from(
+        t.detach()
+            .to_kind(tch::Kind::Double)
+            .contiguous()
+            .view([-1]),
+    )?)
 }
 
 /// f32 dense layer packed for the kernel: outputs padded to a multiple of 8 and stored in
@@ -139,7 +156,13 @@ impl Dense {
         for (o, b) in a.b.iter().enumerate() {
             bias[o] = *b as f32;
         }
-        Self { n_in: a.n_in, n_out: a.n_out, out_pad, packed, bias }
+        Self {
+            n_in: a.n_in,
+            n_out: a.n_out,
+            out_pad,
+            packed,
+            bias,
+        }
     }
 
     /// y[..out_pad] = W x + b (optionally ReLU); x has n_in values.
@@ -233,7 +256,11 @@ enum Graph {
     /// Dense layers with ReLU between them (Original, Focused).
     Chain(Vec<Dense>),
     /// Improved: ReLU(input), residual blocks, output.
-    Residual { input: Dense, blocks: Vec<Block>, output: Dense },
+    Residual {
+        input: Dense,
+        blocks: Vec<Block>,
+        output: Dense,
+    },
 }
 
 /// Folded eval-mode network; pure Rust, so `Send + Sync`.
@@ -253,7 +280,11 @@ thread_local! {
 const BN_EPS: f64 = 1e-5;
 
 impl FoldedNet {
-    pub fn from_var_store(spec: &ArchSpec, norm: &Normalization, vs: &nn::VarStore) -> Result<Self> {
+    pub fn from_var_store(
+        spec: &ArchSpec,
+        norm: &Normalization,
+        vs: &nn::VarStore,
+    ) -> Result<Self> {
         let vars = vs.variables();
         let (im, is) = (&norm.input_mean[..], &norm.input_std[..]);
         let (om, os) = (&norm.output_mean[..], &norm.output_std[..]);
@@ -289,27 +320,53 @@ impl FoldedNet {
                 let mut blocks = Vec::new();
                 for i in 0..spec.hidden.len() {
                     let p = format!("blocks.{i}");
-                    let fc1 = Affine::from_vars(&vars, &format!("{p}.fc1"))?.then_batch_norm(&vars, &format!("{p}.bn1"), BN_EPS)?;
-                    let fc2 = Affine::from_vars(&vars, &format!("{p}.fc2"))?.then_batch_norm(&vars, &format!("{p}.bn2"), BN_EPS)?;
+                    let fc1 = Affine::from_vars(&vars, &format!("{p}.fc1"))?.then_batch_norm(
+                        &vars,
+                        &format!("{p}.bn1"),
+                        BN_EPS,
+                    )?;
+                    let fc2 = Affine::from_vars(&vars, &format!("{p}.fc2"))?.then_batch_norm(
+                        &vars,
+                        &format!("{p}.bn2"),
+                        BN_EPS,
+                    )?;
                     let skip = if vars.contains_key(&format!("{p}.skip.weight")) {
-                        Some(Dense::pack(&Affine::from_vars(&vars, &format!("{p}.skip"))?))
+                        Some(Dense::pack(&Affine::from_vars(
+                            &vars,
+                            &format!("{p}.skip"),
+                        )?))
                     } else {
                         None
                     };
-                    blocks.push(Block { fc1: Dense::pack(&fc1), fc2: Dense::pack(&fc2), skip });
+                    blocks.push(Block {
+                        fc1: Dense::pack(&fc1),
+                        fc2: Dense::pack(&fc2),
+                        skip,
+                    });
                 }
                 let output = Affine::from_vars(&vars, "output")?.then_destandardise(om, os);
-                Graph::Residual { input: Dense::pack(&input), blocks, output: Dense::pack(&output) }
+                Graph::Residual {
+                    input: Dense::pack(&input),
+                    blocks,
+                    output: Dense::pack(&output),
+                }
             }
         };
         let widths: Vec<usize> = match &graph {
             Graph::Chain(l) => l.iter().map(|d| d.out_pad.max(d.n_in)).collect(),
-            Graph::Residual { input, blocks, output } => std::iter::once(input.out_pad.max(input.n_in))
+            Graph::Residual {
+                input,
+                blocks,
+                output,
+            } => std::iter::once(input.out_pad.max(input.n_in))
                 .chain(blocks.iter().map(|b| b.fc1.out_pad.max(b.fc1.n_in)))
                 .chain(std::iter::once(output.out_pad))
                 .collect(),
         };
-        Ok(Self { graph, max_width: widths.into_iter().max().unwrap_or(8) })
+        Ok(Self {
+            graph,
+            max_width: widths.into_iter().max().unwrap_or(8),
+        })
     }
 
     /// One pose (already checked finite) → joints.
@@ -335,7 +392,11 @@ impl FoldedNet {
                     }
                     x
                 }
-                Graph::Residual { input, blocks, output } => {
+                Graph::Residual {
+                    input,
+                    blocks,
+                    output,
+                } => {
                     input.apply(a, b, true); // h in b
                     for blk in blocks {
                         blk.fc1.apply(b, c, true); // z1 in c

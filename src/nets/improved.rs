@@ -26,7 +26,11 @@ impl ResidualBlock {
     }
 
     fn forward_t(&self, x: &Tensor, train: bool) -> Tensor {
-        let z1 = x.apply(&self.fc1).apply_t(&self.bn1, train).relu().dropout(self.dropout, train);
+        let z1 = x
+            .apply(&self.fc1)
+            .apply_t(&self.bn1, train)
+            .relu()
+            .dropout(self.dropout, train);
         let z2 = z1.apply(&self.fc2).apply_t(&self.bn2, train);
         let skip = match &self.skip {
             Some(s) => x.apply(s),
@@ -56,7 +60,11 @@ impl ImprovedIkNet {
             input: kaiming_linear(p / "input", POSE_DIM, hidden[0]),
             input_bn: batch_norm(p / "input_bn", hidden[0]),
             blocks,
-            output: kaiming_linear(p / "output", *hidden.last().expect("validated non-empty"), JOINT_DIM),
+            output: kaiming_linear(
+                p / "output",
+                *hidden.last().expect("validated non-empty"),
+                JOINT_DIM,
+            ),
         }
     }
 }

@@ -29,7 +29,11 @@ pub struct LossConfig {
 impl Default for LossConfig {
     /// Paper §3.1.4: 1.0 / 0.5 / 0.2.
     fn default() -> Self {
-        Self { w_pos: 1.0, w_orient: 0.5, w_limit: 0.2 }
+        Self {
+            w_pos: 1.0,
+            w_orient: 0.5,
+            w_limit: 0.2,
+        }
     }
 }
 
@@ -42,22 +46,46 @@ pub struct PoseLoss {
 }
 
 /// Eq. 5 for predicted joints [N,4] against target poses [N,7] (x,y,z,qx,qy,qz,qw).
-pub fn pose_loss(fk: &TorchFk, cfg: &LossConfig, pred_joints: &Tensor, target_poses: &Tensor) -> Result<PoseLoss> {
+pub fn pose_loss(
+    fk: &TorchFk,
+    cfg: &LossConfig,
+    pred_joints: &Tensor,
+    target_poses: &Tensor,
+) -> Result<PoseLoss> {
     let n = pred_joints.size()[0];
     if target_poses.size() != [n, 7] {
-        bail!("pose_loss: target poses {:?} do not match predictions {:?}", target_poses.size(), pred_joints.size());
+        bail!(
+            "pose_loss: target poses {:?} do not match predictions {:?}",
+            target_poses.size(),
+            pred_joints.size()
+        );
     }
     let kind = pred_joints.kind();
     let (pos, quat) = fk.forward(pred_joints)?;
     let target_pos = target_poses.narrow(1, 0, 3);
     let target_q = target_poses.narrow(1, 3, 4);
-    let target_q = &target_q / target_q.norm_scalaropt_dim(2.0, [1i64].as_slice(), true).clamp_min(1e-12);
-    let e_pos = (pos - target_pos).square().sum_dim_intlist([1i64].as_slice(), false, kind).sqrt().mean(kind);
-    let dot = (quat * target_q).sum_dim_intlist([1i64].as_slice(), false, kind).abs().clamp(0.0, 1.0 - ORIENT_CLAMP_EPS);
+    let target_q = &target_q
+        / target_q
+            .norm_scalaropt_dim(2.0, [1i64].as_slice(), true)
+            .clamp_min(1e-12);
+    let e_pos = (pos - target_pos)
+        .square()
+        .sum_dim_intlist([1i64].as_slice(), false, kind)
+        .sqrt()
+        .mean(kind);
+    let dot = (quat * target_q)
+        .sum_dim_intlist([1i64].as_slice(), false, kind)
+        .abs()
+        .clamp(0.0, 1.0 - ORIENT_CLAMP_EPS);
     let e_orient = (dot.acos() * 2.0).mean(kind);
     let e_limit = joint_limit_penalty(fk, pred_joints);
     let total = &e_pos * cfg.w_pos + &e_orient * cfg.w_orient + &e_limit * cfg.w_limit;
-    Ok(PoseLoss { total, e_pos, e_orient, e_limit })
+    Ok(PoseLoss {
+        total,
+        e_pos,
+        e_orient,
+        e_limit,
+    })
 }
 
 /// Σ_i max(0, θ_i − upper_i)² + max(0, lower_i − θ_i)², mean over the batch.
@@ -66,7 +94,9 @@ pub fn joint_limit_penalty(fk: &TorchFk, joints: &Tensor) -> Tensor {
     let (lo, hi) = fk.limits(kind);
     let over = (joints - hi.view([1, -1])).relu().square();
     let under = (lo.view([1, -1]) - joints).relu().square();
-    (over + under).sum_dim_intlist([1i64].as_slice(), false, kind).mean(kind)
+    (over + under)
+        .sum_dim_intlist([1i64].as_slice(), false, kind)
+        .mean(kind)
 }
 
 /// Mean squared joint error over batch and joints (rad²).

@@ -50,12 +50,17 @@ unsafe impl Sync for IkNet {}
 
 impl std::fmt::Debug for IkNet {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("IkNet").field("name", &self.name).field("spec", &self.spec).finish()
+        f.debug_struct("IkNet")
+            .field("name", &self.name)
+            .field("spec", &self.spec)
+            .finish()
     }
 }
 
 fn row(v: &[f64]) -> Tensor {
-    Tensor::from_slice(v).to_kind(Kind::Float).view([1, v.len() as i64])
+    Tensor::from_slice(v)
+        .to_kind(Kind::Float)
+        .view([1, v.len() as i64])
 }
 
 /// libtorch's RNG is process-global. Training holds this lock from `manual_seed` to the
@@ -76,7 +81,11 @@ impl IkNet {
     }
 
     /// As `new`, for callers that already hold [`torch_rng_lock`] (and seeded the RNG).
-    pub fn new_rng_locked(spec: &ArchSpec, norm: Normalization, name: impl Into<String>) -> Result<Self> {
+    pub fn new_rng_locked(
+        spec: &ArchSpec,
+        norm: Normalization,
+        name: impl Into<String>,
+    ) -> Result<Self> {
         norm.validate()?;
         let vs = nn::VarStore::new(tch::Device::Cpu);
         let module = spec.build(&vs.root())?;
@@ -149,7 +158,9 @@ impl IkNet {
 
     /// Prediction through the folded f32 path only; error if `finalize` was not called.
     pub fn predict_folded(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
-        let Some(f) = &self.folded else { bail!("{}: predict_folded before finalize()", self.name) };
+        let Some(f) = &self.folded else {
+            bail!("{}: predict_folded before finalize()", self.name)
+        };
         let mut out = Vec::with_capacity(poses.len());
         for (i, p) in poses.iter().enumerate() {
             if let Some(k) = p.iter().position(|v| !v.is_finite()) {
@@ -199,6 +210,9 @@ pub fn jacobian_of(poses: &[[f64; 7]], f: impl Fn(&Tensor) -> Result<Tensor>) ->
         rows.push(g.into_iter().next().expect("one input, one gradient"));
     }
     // [4, N, 7] → [N, 4, 7]
-    let jac = Tensor::stack(&rows, 0).permute([1, 0, 2]).contiguous().to_kind(Kind::Double);
+    let jac = Tensor::stack(&rows, 0)
+        .permute([1, 0, 2])
+        .contiguous()
+        .to_kind(Kind::Double);
     Ok(Vec::<f64>::try_from(jac.view([-1]))?)
 }

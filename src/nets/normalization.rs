@@ -38,17 +38,31 @@ fn mean_std<const D: usize>(rows: &[[f64; D]]) -> ([f64; D], [f64; D]) {
 
 impl Normalization {
     pub fn identity() -> Self {
-        Self { input_mean: [0.0; 7], input_std: [1.0; 7], output_mean: [0.0; 4], output_std: [1.0; 4] }
+        Self {
+            input_mean: [0.0; 7],
+            input_std: [1.0; 7],
+            output_mean: [0.0; 4],
+            output_std: [1.0; 4],
+        }
     }
 
     /// Statistics of the training set (never of validation/test data).
     pub fn from_data(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Result<Self> {
         if poses.is_empty() || poses.len() != joints.len() {
-            bail!("Normalization::from_data: need equally many (>0) poses and joints, got {} and {}", poses.len(), joints.len());
+            bail!(
+                "Normalization::from_data: need equally many (>0) poses and joints, got {} and {}",
+                poses.len(),
+                joints.len()
+            );
         }
         let (input_mean, input_std) = mean_std(poses);
         let (output_mean, output_std) = mean_std(joints);
-        let n = Self { input_mean, input_std, output_mean, output_std };
+        let n = Self {
+            input_mean,
+            input_std,
+            output_mean,
+            output_std,
+        };
         n.validate()?;
         Ok(n)
     }

@@ -12,7 +12,10 @@ use tch::{Kind, Tensor};
 /// Uncompressed zip members by name. PyTorch writes stored (method 0) entries only.
 fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, &[u8]>> {
     let u16_at = |o: usize| -> Result<u16> {
-        bytes.get(o..o + 2).map(|b| u16::from_le_bytes([b[0], b[1]])).ok_or_else(|| anyhow!("zip: truncated at byte {o}"))
+        bytes
+            .get(o..o + 2)
+            .map(|b| u16::from_le_bytes([b[0], b[1]]))
+            .ok_or_else(|| anyhow!("zip: truncated at byte {o}"))
     };
     let u32_at = |o: usize| -> Result<u32> {
         bytes
@@ -25,7 +28,9 @@ fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, &[u8]>> {
     let eocd = (min..bytes.len().saturating_sub(21))
         .rev()
         .find(|&o| bytes[o..o + 4] == [0x50, 0x4b, 0x05, 0x06])
-        .ok_or_else(|| anyhow!("zip: end-of-central-directory record not found (not a zip / truncated)"))?;
+        .ok_or_else(|| {
+            anyhow!("zip: end-of-central-directory record not found (not a zip / truncated)")
+        })?;
     let count = u16_at(eocd + 10)? as usize;
     let mut off = u32_at(eocd + 16)? as usize;
     if count == 0xffff || off == 0xffff_ffff {
@@ -39,9 +44,15 @@ fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, &[u8]>> {
         let method = u16_at(off + 10)?;
         let csize = u32_at(off + 20)? as usize;
         let usize_ = u32_at(off + 24)? as usize;
-        let (nlen, elen, clen) = (u16_at(off + 28)? as usize, u16_at(off + 30)? as usize, u16_at(off + 32)? as usize);
+        let (nlen, elen, clen) = (
+            u16_at(off + 28)? as usize,
+            u16_at(off + 30)? as usize,
+            u16_at(off + 32)? as usize,
+        );
         let local = u32_at(off + 42)? as usize;
-        let name = bytes.get(off + 46..off + 46 + nlen).ok_or_else(|| anyhow!("zip: truncated entry name"))?;
+        let name = bytes
+            .get(off + 46..off + 46 + nlen)
+            .ok_or_else(|| anyhow!("zip: truncated entry name"))?;
         let name = String::from_utf8_lossy(name).into_owned();
         if method != 0 || csize != usize_ {
             bail!("zip: entry {name} is compressed (method {method}); only stored entries are supported");
@@ -50,7 +61,9 @@ fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, &[u8]>> {
             bail!("zip: bad local header for {name}");
         }
         let start = local + 30 + u16_at(local + 26)? as usize + u16_at(local + 28)? as usize;
-        let data = bytes.get(start..start + csize).ok_or_else(|| anyhow!("zip: entry {name} truncated"))?;
+        let data = bytes
+            .get(start..start + csize)
+            .ok_or_else(|| anyhow!("zip: entry {name} truncated"))?;
         out.insert(name, data);
         off += 46 + nlen + elen + clen;
     }
@@ -69,8 +82,16 @@ enum Value {
     Dict(Vec<(Value, Value)>),
     Global(String, String),
     Mark,
-    Storage { kind: Kind, key: String },
-    Tensor { storage: Box<Value>, offset: i64, size: Vec<i64>, stride: Vec<i64> },
+    Storage {
+        kind: Kind,
+        key: String,
+    },
+    Tensor {
+        storage: Box<Value>,
+        offset: i64,
+        size: Vec<i64>,
+        stride: Vec<i64>,
+    },
     Opaque,
 }
 
@@ -103,13 +124,22 @@ fn unpickle(data: &[u8]) -> Result<Value> {
     let mut memo: HashMap<u32, Value> = HashMap::new();
     let mut pos = 0usize;
     let take = |pos: &mut usize, n: usize| -> Result<&[u8]> {
-        let s = data.get(*pos..*pos + n).ok_or_else(|| anyhow!("pickle: truncated at byte {}", *pos))?;
+        let s = data
+            .get(*pos..*pos + n)
+            .ok_or_else(|| anyhow!("pickle: truncated at byte {}", *pos))?;
         *pos += n;
         Ok(s)
     };
-    let pop = |stack: &mut Vec<Value>| stack.pop().ok_or_else(|| anyhow!("pickle: stack underflow"));
+    let pop = |stack: &mut Vec<Value>| {
+        stack
+            .pop()
+            .ok_or_else(|| anyhow!("pickle: stack underflow"))
+    };
     let pop_mark = |stack: &mut Vec<Value>| -> Result<Vec<Value>> {
-        let m = stack.iter().rposition(|v| matches!(v, Value::Mark)).ok_or_else(|| anyhow!("pickle: missing MARK"))?;
+        let m = stack
+            .iter()
+            .rposition(|v| matches!(v, Value::Mark))
+            .ok_or_else(|| anyhow!("pickle: missing MARK"))?;
         let items = stack.split_off(m + 1);
         stack.pop();
         Ok(items)
@@ -123,7 +153,10 @@ fn unpickle(data: &[u8]) -> Result<Value> {
             b'.' => return pop(&mut stack),
             b'c' => {
                 let mut line = || -> Result<String> {
-                    let end = data[pos..].iter().position(|&b| b == b'\n').ok_or_else(|| anyhow!("pickle: bad GLOBAL"))?;
+                    let end = data[pos..]
+                        .iter()
+                        .position(|&b| b == b'\n')
+                        .ok_or_else(|| anyhow!("pickle: bad GLOBAL"))?;
                     let s = String::from_utf8_lossy(&data[pos..pos + end]).into_owned();
                     pos += end + 1;
                     Ok(s)
@@ -134,12 +167,24 @@ fn unpickle(data: &[u8]) -> Result<Value> {
             }
             b'q' => {
                 let k = take(&mut pos, 1)?[0] as u32;
-                memo.insert(k, stack.last().cloned().ok_or_else(|| anyhow!("pickle: BINPUT on empty stack"))?);
+                memo.insert(
+                    k,
+                    stack
+                        .last()
+                        .cloned()
+                        .ok_or_else(|| anyhow!("pickle: BINPUT on empty stack"))?,
+                );
             }
             b'r' => {
                 let b = take(&mut pos, 4)?;
                 let k = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
-                memo.insert(k, stack.last().cloned().ok_or_else(|| anyhow!("pickle: LONG_BINPUT on empty stack"))?);
+                memo.insert(
+                    k,
+                    stack
+                        .last()
+                        .cloned()
+                        .ok_or_else(|| anyhow!("pickle: LONG_BINPUT on empty stack"))?,
+                );
             }
             b'h' | b'j' => {
                 let k = if op == b'h' {
@@ -148,7 +193,11 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                     let b = take(&mut pos, 4)?;
                     u32::from_le_bytes([b[0], b[1], b[2], b[3]])
                 };
-                stack.push(memo.get(&k).cloned().ok_or_else(|| anyhow!("pickle: memo {k} unset"))?);
+                stack.push(
+                    memo.get(&k)
+                        .cloned()
+                        .ok_or_else(|| anyhow!("pickle: memo {k} unset"))?,
+                );
             }
             b'(' => stack.push(Value::Mark),
             b')' => stack.push(Value::Tuple(vec![])),
@@ -164,7 +213,9 @@ fn unpickle(data: &[u8]) -> Result<Value> {
             }
             b'J' => {
                 let b = take(&mut pos, 4)?;
-                stack.push(Value::Int(i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64));
+                stack.push(Value::Int(
+                    i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64
+                ));
             }
             0x8a => {
                 let n = take(&mut pos, 1)?[0] as usize;
@@ -183,12 +234,16 @@ fn unpickle(data: &[u8]) -> Result<Value> {
             }
             b'G' => {
                 let b = take(&mut pos, 8)?;
-                stack.push(Value::Float(f64::from_be_bytes(b.try_into().expect("8 bytes"))));
+                stack.push(Value::Float(f64::from_be_bytes(
+                    b.try_into().expect("8 bytes"),
+                )));
             }
             b'X' => {
                 let b = take(&mut pos, 4)?;
                 let n = u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize;
-                stack.push(Value::Str(String::from_utf8_lossy(take(&mut pos, n)?).into_owned()));
+                stack.push(Value::Str(
+                    String::from_utf8_lossy(take(&mut pos, n)?).into_owned(),
+                ));
             }
             b't' => {
                 let items = pop_mark(&mut stack)?;
@@ -229,7 +284,9 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                 if items.len() % 2 != 0 {
                     bail!("pickle: SETITEMS with odd item count");
                 }
-                let Some(Value::Dict(d)) = stack.last_mut() else { bail!("pickle: SETITEMS on non-dict") };
+                let Some(Value::Dict(d)) = stack.last_mut() else {
+                    bail!("pickle: SETITEMS on non-dict")
+                };
                 let mut it = items.into_iter();
                 while let (Some(k), Some(v)) = (it.next(), it.next()) {
                     d.push((k, v));
@@ -241,10 +298,17 @@ fn unpickle(data: &[u8]) -> Result<Value> {
             }
             b'Q' => {
                 let pid = pop(&mut stack)?;
-                let Value::Tuple(t) = pid else { bail!("pickle: persistent id is not a tuple") };
+                let Value::Tuple(t) = pid else {
+                    bail!("pickle: persistent id is not a tuple")
+                };
                 match t.as_slice() {
-                    [Value::Str(tag), Value::Global(_, ty), Value::Str(key), ..] if tag == "storage" => {
-                        stack.push(Value::Storage { kind: storage_kind(ty)?, key: key.clone() });
+                    [Value::Str(tag), Value::Global(_, ty), Value::Str(key), ..]
+                        if tag == "storage" =>
+                    {
+                        stack.push(Value::Storage {
+                            kind: storage_kind(ty)?,
+                            key: key.clone(),
+                        });
                     }
                     _ => bail!("pickle: unsupported persistent id"),
                 }
@@ -252,14 +316,20 @@ fn unpickle(data: &[u8]) -> Result<Value> {
             b'R' => {
                 let args = pop(&mut stack)?;
                 let f = pop(&mut stack)?;
-                let Value::Tuple(args) = args else { bail!("pickle: REDUCE args are not a tuple") };
+                let Value::Tuple(args) = args else {
+                    bail!("pickle: REDUCE args are not a tuple")
+                };
                 let v = match &f {
-                    Value::Global(m, n) if m == "collections" && n == "OrderedDict" => Value::Dict(vec![]),
+                    Value::Global(m, n) if m == "collections" && n == "OrderedDict" => {
+                        Value::Dict(vec![])
+                    }
                     Value::Global(m, n) if m == "torch._utils" && n == "_rebuild_tensor_v2" => {
                         if args.len() < 4 {
                             bail!("pickle: _rebuild_tensor_v2 with {} args", args.len());
                         }
-                        let Value::Int(offset) = args[1] else { bail!("pickle: tensor offset is not an int") };
+                        let Value::Int(offset) = args[1] else {
+                            bail!("pickle: tensor offset is not an int")
+                        };
                         Value::Tensor {
                             storage: Box::new(args[0].clone()),
                             offset,
@@ -271,7 +341,10 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                 };
                 stack.push(v);
             }
-            other => bail!("pickle: unsupported opcode 0x{other:02x} at byte {}", pos - 1),
+            other => bail!(
+                "pickle: unsupported opcode 0x{other:02x} at byte {}",
+                pos - 1
+            ),
         }
     }
 }
@@ -279,7 +352,8 @@ fn unpickle(data: &[u8]) -> Result<Value> {
 /// Named CPU tensors of a `torch.save`d state_dict, in file order.
 pub fn read_state_dict(path: &Path) -> Result<Vec<(String, Tensor)>> {
     let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-    read_state_dict_bytes(&bytes).with_context(|| format!("parsing PyTorch state_dict {}", path.display()))
+    read_state_dict_bytes(&bytes)
+        .with_context(|| format!("parsing PyTorch state_dict {}", path.display()))
 }
 
 pub fn read_state_dict_bytes(bytes: &[u8]) -> Result<Vec<(String, Tensor)>> {
@@ -290,29 +364,53 @@ pub fn read_state_dict_bytes(bytes: &[u8]) -> Result<Vec<(String, Tensor)>> {
         .ok_or_else(|| anyhow!("no data.pkl in archive"))?
         .clone();
     let prefix = &pkl_name[..pkl_name.len() - "data.pkl".len()];
-    let Value::Dict(items) = unpickle(entries[&pkl_name])? else { bail!("data.pkl is not a dict (not a state_dict)") };
+    let Value::Dict(items) = unpickle(entries[&pkl_name])? else {
+        bail!("data.pkl is not a dict (not a state_dict)")
+    };
     let mut out = Vec::with_capacity(items.len());
     for (k, v) in items {
-        let Value::Str(name) = k else { bail!("state_dict key is not a string") };
-        let Value::Tensor { storage, offset, size, stride } = v else { bail!("state_dict entry {name} is not a tensor") };
-        let Value::Storage { kind, key } = *storage else { bail!("{name}: tensor without storage") };
+        let Value::Str(name) = k else {
+            bail!("state_dict key is not a string")
+        };
+        let Value::Tensor {
+            storage,
+            offset,
+            size,
+            stride,
+        } = v
+        else {
+            bail!("state_dict entry {name} is not a tensor")
+        };
+        let Value::Storage { kind, key } = *storage else {
+            bail!("{name}: tensor without storage")
+        };
         let raw = entries
             .get(&format!("{prefix}data/{key}"))
             .ok_or_else(|| anyhow!("{name}: storage data/{key} missing from archive"))?;
         let elem = kind.elt_size_in_bytes();
         if raw.len() % elem != 0 {
-            bail!("{name}: storage size {} is not a multiple of {elem}", raw.len());
+            bail!(
+                "{name}: storage size {} is not a multiple of {elem}",
+                raw.len()
+            );
         }
         let numel = (raw.len() / elem) as i64;
         if size.len() != stride.len() || size.iter().chain(&stride).any(|&x| x < 0) || offset < 0 {
             bail!("{name}: invalid size {size:?} / stride {stride:?} / offset {offset}");
         }
-        let last = offset + size.iter().zip(&stride).map(|(s, st)| (s - 1).max(0) * st).sum::<i64>();
+        let last = offset
+            + size
+                .iter()
+                .zip(&stride)
+                .map(|(s, st)| (s - 1).max(0) * st)
+                .sum::<i64>();
         if size.iter().all(|&s| s > 0) && last >= numel {
             bail!("{name}: view {size:?}/{stride:?}+{offset} exceeds storage of {numel} elements");
         }
         let flat = Tensor::f_from_data_size(raw, &[numel], kind)?;
-        let t = flat.f_as_strided(&size, &stride, Some(offset))?.contiguous();
+        let t = flat
+            .f_as_strided(&size, &stride, Some(offset))?
+            .contiguous();
         out.push((name, t));
     }
     Ok(out)

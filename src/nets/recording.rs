@@ -14,7 +14,10 @@ fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>> {
         .has_headers(true)
         .from_path(path)
         .with_context(|| format!("opening {}", path.display()))?;
-    let headers = rdr.headers().with_context(|| format!("reading header of {}", path.display()))?.clone();
+    let headers = rdr
+        .headers()
+        .with_context(|| format!("reading header of {}", path.display()))?
+        .clone();
     let idx: Vec<usize> = columns
         .iter()
         .map(|c| {
@@ -32,7 +35,8 @@ fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>> {
             .zip(columns)
             .map(|(&i, c)| {
                 let s = rec.get(i).unwrap_or("");
-                s.parse::<f64>().with_context(|| format!("{}: row {row} column {c}: {s:?}", path.display()))
+                s.parse::<f64>()
+                    .with_context(|| format!("{}: row {row} column {c}: {s:?}", path.display()))
             })
             .collect::<Result<Vec<f64>>>()?;
         out.push(vals);
@@ -43,7 +47,8 @@ fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>> {
 /// Joint positions joint1..joint4 per row of `joint_states.csv`; checks that name0..3 are
 /// joint1..joint4 so that a reordered recording is caught instead of silently mismatched.
 pub fn read_joint_states(path: &Path) -> Result<Vec<[f64; 4]>> {
-    let mut rdr = csv::Reader::from_path(path).with_context(|| format!("opening {}", path.display()))?;
+    let mut rdr =
+        csv::Reader::from_path(path).with_context(|| format!("opening {}", path.display()))?;
     let headers = rdr.headers()?.clone();
     let name_idx: Vec<usize> = (0..4)
         .map(|k| {
@@ -58,7 +63,11 @@ pub fn read_joint_states(path: &Path) -> Result<Vec<[f64; 4]>> {
         for (k, &i) in name_idx.iter().enumerate() {
             let expected = format!("joint{}", k + 1);
             if rec.get(i) != Some(expected.as_str()) {
-                bail!("{}: row {row} name{k} is {:?}, expected {expected}", path.display(), rec.get(i));
+                bail!(
+                    "{}: row {row} name{k} is {:?}, expected {expected}",
+                    path.display(),
+                    rec.get(i)
+                );
             }
         }
     }
@@ -80,7 +89,10 @@ pub fn read_kinematics_pose(path: &Path) -> Result<Vec<[f64; 7]>> {
             "orientation_w",
         ],
     )?;
-    Ok(cols.into_iter().map(|v| [v[0], v[1], v[2], v[3], v[4], v[5], v[6]]).collect())
+    Ok(cols
+        .into_iter()
+        .map(|v| [v[0], v[1], v[2], v[3], v[4], v[5], v[6]])
+        .collect())
 }
 
 /// Both files of the recording, checked to have the same number of rows.
@@ -88,7 +100,12 @@ pub fn read_recording(dir: &Path) -> Result<JointsAndPoses> {
     let joints = read_joint_states(&dir.join("joint_states.csv"))?;
     let poses = read_kinematics_pose(&dir.join("kinematics_pose.csv"))?;
     if joints.len() != poses.len() {
-        bail!("{}: {} joint rows but {} pose rows", dir.display(), joints.len(), poses.len());
+        bail!(
+            "{}: {} joint rows but {} pose rows",
+            dir.display(),
+            joints.len(),
+            poses.len()
+        );
     }
     Ok((joints, poses))
 }

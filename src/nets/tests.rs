@@ -24,7 +24,8 @@ fn random_net(spec: ArchSpec, seed: i64) -> IkNet {
     let (p, j) = synthetic_dataset(&fk, 256, 1).unwrap();
     let _g = crate::nets::model::torch_rng_lock();
     tch::manual_seed(seed);
-    let mut n = IkNet::new_rng_locked(&spec, Normalization::from_data(&p, &j).unwrap(), "t").unwrap();
+    let mut n =
+        IkNet::new_rng_locked(&spec, Normalization::from_data(&p, &j).unwrap(), "t").unwrap();
     // Give BN non-trivial running statistics so folding is actually exercised.
     let x = crate::nets::input::poses_to_tensor(&p).unwrap();
     for _ in 0..3 {
@@ -41,7 +42,9 @@ fn fk_matches_recording() {
     assert_eq!(joints.len(), 8758);
     let fk = open_manipulator_x();
     let flat: Vec<f64> = joints.iter().flatten().copied().collect();
-    let (pos, quat) = fk.forward(&Tensor::from_slice(&flat).view([-1, 4])).unwrap();
+    let (pos, quat) = fk
+        .forward(&Tensor::from_slice(&flat).view([-1, 4]))
+        .unwrap();
     let pos = Vec::<f64>::try_from(pos.contiguous().view([-1])).unwrap();
     let quat = Vec::<f64>::try_from(quat.contiguous().view([-1])).unwrap();
     let (mut max_p, mut max_q) = (0.0f64, 0.0f64);
@@ -56,17 +59,29 @@ fn fk_matches_recording() {
     assert!(max_p <= 1e-6, "max position error {max_p}");
     assert!(max_q <= 1e-9, "orientation mismatch {max_q}");
     // float32 reaches 1e-5 m.
-    let (pos32, _) = fk.forward(&Tensor::from_slice(&flat).view([-1, 4]).to_kind(tch::Kind::Float)).unwrap();
+    let (pos32, _) = fk
+        .forward(
+            &Tensor::from_slice(&flat)
+                .view([-1, 4])
+                .to_kind(tch::Kind::Float),
+        )
+        .unwrap();
     let pos32 = Vec::<f32>::try_from(pos32.contiguous().view([-1])).unwrap();
     let pos32 = &pos32;
-    let max32 = poses.iter().enumerate().flat_map(|(i, p)| (0..3).map(move |k| (pos32[3 * i + k] as f64 - p[k]).abs())).fold(0.0, f64::max);
+    let max32 = poses
+        .iter()
+        .enumerate()
+        .flat_map(|(i, p)| (0..3).map(move |k| (pos32[3 * i + k] as f64 - p[k]).abs()))
+        .fold(0.0, f64::max);
     assert!(max32 <= 1e-5, "f32 max position error {max32}");
 }
 
 #[test]
 fn fk_rejects_bad_shape() {
     let fk = open_manipulator_x();
-    assert!(fk.forward(&Tensor::zeros([3, 5], (tch::Kind::Float, tch::Device::Cpu))).is_err());
+    assert!(fk
+        .forward(&Tensor::zeros([3, 5], (tch::Kind::Float, tch::Device::Cpu)))
+        .is_err());
 }
 
 #[test]
@@ -77,12 +92,16 @@ fn upstream_reproduces_reference_errors() {
     let pred = net.predict(&poses).unwrap();
     let fk = open_manipulator_x();
     let flat: Vec<f64> = pred.iter().flatten().copied().collect();
-    let (pos, _) = fk.forward(&Tensor::from_slice(&flat).view([-1, 4])).unwrap();
+    let (pos, _) = fk
+        .forward(&Tensor::from_slice(&flat).view([-1, 4]))
+        .unwrap();
     let pos = Vec::<f64>::try_from(pos.contiguous().view([-1])).unwrap();
     let mut err: Vec<f64> = poses
         .iter()
         .enumerate()
-        .map(|(i, p)| ((0..3).map(|k| (pos[3 * i + k] - p[k]).powi(2)).sum::<f64>()).sqrt() * 1000.0)
+        .map(|(i, p)| {
+            ((0..3).map(|k| (pos[3 * i + k] - p[k]).powi(2)).sum::<f64>()).sqrt() * 1000.0
+        })
         .collect();
     err.sort_by(f64::total_cmp);
     let mean = err.iter().sum::<f64>() / err.len() as f64;
@@ -117,12 +136,25 @@ fn upstream_missing_file_is_error() {
 fn folded_path_matches_tch_for_all_architectures() {
     let fk = open_manipulator_x();
     let (p, _) = synthetic_dataset(&fk, 40, 7).unwrap();
-    for spec in [ArchSpec::original(), ArchSpec::improved(), ArchSpec::focused()] {
+    for spec in [
+        ArchSpec::original(),
+        ArchSpec::improved(),
+        ArchSpec::focused(),
+    ] {
         let net = random_net(spec.clone(), 3);
         let a = net.predict_folded(&p).unwrap();
         let b = net.predict_tch(&p).unwrap();
-        let md = a.iter().flatten().zip(b.iter().flatten()).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-        assert!(md < 1e-4, "{:?}: folded vs tch max diff {md}", spec.architecture);
+        let md = a
+            .iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            md < 1e-4,
+            "{:?}: folded vs tch max diff {md}",
+            spec.architecture
+        );
     }
 }
 
@@ -165,15 +197,42 @@ fn jacobian_matches_finite_differences() {
         }
     }
     // ReLU kinks inside ±h can break single entries; the bulk must agree.
-    assert!(bad <= 2, "{bad} of 84 Jacobian entries disagree with finite differences");
+    assert!(
+        bad <= 2,
+        "{bad} of 84 Jacobian entries disagree with finite differences"
+    );
 }
 
-fn tiny_train(seed: u64, spec: &ArchSpec, epochs: usize, curve: Option<std::path::PathBuf>) -> crate::nets::train::TrainOutcome {
+fn tiny_train(
+    seed: u64,
+    spec: &ArchSpec,
+    epochs: usize,
+    curve: Option<std::path::PathBuf>,
+) -> crate::nets::train::TrainOutcome {
     let fk = open_manipulator_x();
     let (p, j) = synthetic_dataset(&fk, 384, 42).unwrap();
     let (vp, vj) = synthetic_dataset(&fk, 128, 43).unwrap();
-    let cfg = TrainConfig { max_epochs: epochs, seed, show_progress: false, curve_csv: curve, ..Default::default() };
-    train(spec, &fk, Dataset { poses: &p, joints: &j }, Dataset { poses: &vp, joints: &vj }, &cfg).unwrap()
+    let cfg = TrainConfig {
+        max_epochs: epochs,
+        seed,
+        show_progress: false,
+        curve_csv: curve,
+        ..Default::default()
+    };
+    train(
+        spec,
+        &fk,
+        Dataset {
+            poses: &p,
+            joints: &j,
+        },
+        Dataset {
+            poses: &vp,
+            joints: &vj,
+        },
+        &cfg,
+    )
+    .unwrap()
 }
 
 fn weights(net: &IkNet) -> Vec<(String, Vec<f32>)> {
@@ -195,7 +254,12 @@ fn training_is_deterministic_and_learns() {
     for spec in [ArchSpec::improved(), ArchSpec::focused()] {
         let a = tiny_train(9, &spec, 4, Some(curve.clone()));
         let b = tiny_train(9, &spec, 4, None);
-        assert_eq!(weights(&a.net), weights(&b.net), "{:?} not deterministic", spec.architecture);
+        assert_eq!(
+            weights(&a.net),
+            weights(&b.net),
+            "{:?} not deterministic",
+            spec.architecture
+        );
         assert_eq!(a.history, b.history);
         let c = tiny_train(10, &spec, 4, None);
         assert_ne!(weights(&a.net), weights(&c.net));
@@ -216,12 +280,17 @@ fn checkpoint_roundtrip_and_corruption() {
         crate_version: "nets-test 0.1.0".into(),
         seed: Some(1),
         dataset_sha256: Some(out.dataset_sha256.clone()),
-        metrics: [("best_val_loss".to_string(), out.best_val_loss)].into_iter().collect(),
+        metrics: [("best_val_loss".to_string(), out.best_val_loss)]
+            .into_iter()
+            .collect(),
         ..Default::default()
     };
     save_checkpoint(&out.net, &prov, &w).unwrap();
     let (net, meta) = load_checkpoint(&w).unwrap();
-    assert_eq!(meta.dataset_sha256.as_deref(), Some(out.dataset_sha256.as_str()));
+    assert_eq!(
+        meta.dataset_sha256.as_deref(),
+        Some(out.dataset_sha256.as_str())
+    );
     let fk = open_manipulator_x();
     let (p, _) = synthetic_dataset(&fk, 20, 3).unwrap();
     assert_eq!(net.predict(&p).unwrap(), out.net.predict(&p).unwrap());
@@ -240,7 +309,11 @@ fn checkpoint_roundtrip_and_corruption() {
     let e = err(&w);
     assert!(e.contains("focused.json") && e.contains("JSON"), "{e}");
     // Unknown architecture.
-    std::fs::write(metadata_path(&w), good_m.replace("\"focused\"", "\"fancy\"")).unwrap();
+    std::fs::write(
+        metadata_path(&w),
+        good_m.replace("\"focused\"", "\"fancy\""),
+    )
+    .unwrap();
     let e = err(&w);
     assert!(e.contains("fancy") || e.contains("unknown variant"), "{e}");
     std::fs::write(metadata_path(&w), &good_m).unwrap();
@@ -272,23 +345,44 @@ fn torchscript_trace_matches_native() {
     let dir = tempfile::tempdir().unwrap();
     let fk = open_manipulator_x();
     let (p, _) = synthetic_dataset(&fk, 50, 5).unwrap();
-    for spec in [ArchSpec::original(), ArchSpec::improved(), ArchSpec::focused()] {
+    for spec in [
+        ArchSpec::original(),
+        ArchSpec::improved(),
+        ArchSpec::focused(),
+    ] {
         let net = random_net(spec.clone(), 2);
         let path = dir.path().join(format!("{}.pt", spec.architecture_name()));
         crate::nets::torchscript::export_torchscript(&net, &path).unwrap();
         let ts = crate::nets::torchscript::TorchScriptSolver::load(&path).unwrap();
         let a = ts.predict(&p).unwrap();
         let b = net.predict_tch(&p).unwrap();
-        let md = a.iter().flatten().zip(b.iter().flatten()).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-        assert!(md <= 1e-6, "{:?}: torchscript vs native {md}", spec.architecture);
+        let md = a
+            .iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            md <= 1e-6,
+            "{:?}: torchscript vs native {md}",
+            spec.architecture
+        );
         let ja = ts.jacobian(&p[..2]).unwrap();
         let jb = net.jacobian(&p[..2]).unwrap();
-        let md = ja.iter().zip(&jb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let md = ja
+            .iter()
+            .zip(&jb)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
         assert!(md <= 1e-5, "jacobian diff {md}");
     }
-    assert!(crate::nets::torchscript::TorchScriptSolver::load(&dir.path().join("none.pt")).is_err());
+    assert!(
+        crate::nets::torchscript::TorchScriptSolver::load(&dir.path().join("none.pt")).is_err()
+    );
     std::fs::write(dir.path().join("junk.pt"), b"junk").unwrap();
-    assert!(crate::nets::torchscript::TorchScriptSolver::load(&dir.path().join("junk.pt")).is_err());
+    assert!(
+        crate::nets::torchscript::TorchScriptSolver::load(&dir.path().join("junk.pt")).is_err()
+    );
 }
 
 #[test]
@@ -296,7 +390,10 @@ fn bad_pth_is_error() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("bad.pth");
     std::fs::write(&p, b"PK\x03\x04garbage").unwrap();
-    let e = format!("{:#}", crate::nets::upstream::load_upstream(&p).unwrap_err());
+    let e = format!(
+        "{:#}",
+        crate::nets::upstream::load_upstream(&p).unwrap_err()
+    );
     assert!(e.contains("bad.pth"), "{e}");
     if let Some(d) = shared() {
         let bytes = std::fs::read(d.join("iknet.pth")).unwrap();

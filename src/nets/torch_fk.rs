@@ -42,8 +42,18 @@ pub fn rpy_to_quat(rpy: [f64; 3]) -> [f64; 4] {
 
 /// Hamilton product a ⊗ b of [N,4] (or broadcastable) quaternions stored as (x, y, z, w).
 pub fn quat_mul(a: &Tensor, b: &Tensor) -> Tensor {
-    let (ax, ay, az, aw) = (a.narrow(-1, 0, 1), a.narrow(-1, 1, 1), a.narrow(-1, 2, 1), a.narrow(-1, 3, 1));
-    let (bx, by, bz, bw) = (b.narrow(-1, 0, 1), b.narrow(-1, 1, 1), b.narrow(-1, 2, 1), b.narrow(-1, 3, 1));
+    let (ax, ay, az, aw) = (
+        a.narrow(-1, 0, 1),
+        a.narrow(-1, 1, 1),
+        a.narrow(-1, 2, 1),
+        a.narrow(-1, 3, 1),
+    );
+    let (bx, by, bz, bw) = (
+        b.narrow(-1, 0, 1),
+        b.narrow(-1, 1, 1),
+        b.narrow(-1, 2, 1),
+        b.narrow(-1, 3, 1),
+    );
     let x = &aw * &bx + &ax * &bw + &ay * &bz - &az * &by;
     let y = &aw * &by - &ax * &bz + &ay * &bw + &az * &bx;
     let z = &aw * &bz + &ax * &by - &ay * &bx + &az * &bw;
@@ -65,7 +75,14 @@ fn cross(a: &Tensor, b: &Tensor) -> Tensor {
     // Written out instead of Tensor::cross so that broadcasting [N,3]×[1,3] works directly.
     let (a0, a1, a2) = (a.narrow(-1, 0, 1), a.narrow(-1, 1, 1), a.narrow(-1, 2, 1));
     let (b0, b1, b2) = (b.narrow(-1, 0, 1), b.narrow(-1, 1, 1), b.narrow(-1, 2, 1));
-    Tensor::cat(&[&a1 * &b2 - &a2 * &b1, &a2 * &b0 - &a0 * &b2, &a0 * &b1 - &a1 * &b0], -1)
+    Tensor::cat(
+        &[
+            &a1 * &b2 - &a2 * &b1,
+            &a2 * &b0 - &a0 * &b2,
+            &a0 * &b1 - &a1 * &b0,
+        ],
+        -1,
+    )
 }
 
 /// Flips quaternions (x, y, z, w) so that w ≥ 0 (q and −q are the same rotation).
@@ -83,7 +100,12 @@ impl TorchFk {
         }
         let mut joints = joints;
         for (i, j) in joints.iter_mut().enumerate() {
-            let all = j.origin_xyz.iter().chain(&j.origin_rpy).chain(&j.axis).chain([&j.lower, &j.upper]);
+            let all = j
+                .origin_xyz
+                .iter()
+                .chain(&j.origin_rpy)
+                .chain(&j.axis)
+                .chain([&j.lower, &j.upper]);
             if all.into_iter().any(|v| !v.is_finite()) {
                 bail!("TorchFk: joint {i} has a non-finite field");
             }
@@ -93,13 +115,21 @@ impl TorchFk {
             }
             j.axis = j.axis.map(|a| a / n);
             if j.lower > j.upper {
-                bail!("TorchFk: joint {i} lower limit {} > upper limit {}", j.lower, j.upper);
+                bail!(
+                    "TorchFk: joint {i} lower limit {} > upper limit {}",
+                    j.lower,
+                    j.upper
+                );
             }
         }
         if tool_xyz.iter().chain(&tool_rpy).any(|v| !v.is_finite()) {
             bail!("TorchFk: tool transform has a non-finite field");
         }
-        Ok(Self { joints, tool_xyz, tool_rpy })
+        Ok(Self {
+            joints,
+            tool_xyz,
+            tool_rpy,
+        })
     }
 
     pub fn joints(&self) -> &[JointSpec] {
@@ -114,7 +144,10 @@ impl TorchFk {
     pub fn limits(&self, kind: Kind) -> (Tensor, Tensor) {
         let lo: Vec<f64> = self.joints.iter().map(|j| j.lower).collect();
         let hi: Vec<f64> = self.joints.iter().map(|j| j.upper).collect();
-        (Tensor::from_slice(&lo).to_kind(kind), Tensor::from_slice(&hi).to_kind(kind))
+        (
+            Tensor::from_slice(&lo).to_kind(kind),
+            Tensor::from_slice(&hi).to_kind(kind),
+        )
     }
 
     /// joints [N, dof] (f32 or f64) → (position [N,3], quaternion [N,4] (x,y,z,w), w ≥ 0).
@@ -122,7 +155,11 @@ impl TorchFk {
     pub fn forward(&self, joints: &Tensor) -> Result<(Tensor, Tensor)> {
         let size = joints.size();
         if size.len() != 2 || size[1] != self.dof() as i64 {
-            bail!("TorchFk::forward: expected joints of shape [N, {}], got {:?}", self.dof(), size);
+            bail!(
+                "TorchFk::forward: expected joints of shape [N, {}], got {:?}",
+                self.dof(),
+                size
+            );
         }
         let kind = joints.kind();
         if kind != Kind::Float && kind != Kind::Double {
@@ -130,8 +167,18 @@ impl TorchFk {
         }
         let n = size[0];
         let dev = joints.device();
-        let vec3 = |v: [f64; 3]| Tensor::from_slice(&v).to_kind(kind).to_device(dev).view([1, 3]);
-        let quat = |q: [f64; 4]| Tensor::from_slice(&q).to_kind(kind).to_device(dev).view([1, 4]);
+        let vec3 = |v: [f64; 3]| {
+            Tensor::from_slice(&v)
+                .to_kind(kind)
+                .to_device(dev)
+                .view([1, 3])
+        };
+        let quat = |q: [f64; 4]| {
+            Tensor::from_slice(&q)
+                .to_kind(kind)
+                .to_device(dev)
+                .view([1, 4])
+        };
         let mut pos = Tensor::zeros([n, 3], (kind, dev));
         let mut q = quat([0.0, 0.0, 0.0, 1.0]).expand([n, 4], false);
         for (i, j) in self.joints.iter().enumerate() {
@@ -165,10 +212,30 @@ pub fn open_manipulator_x() -> TorchFk {
     };
     TorchFk::new(
         vec![
-            j([0.012, 0.0, 0.017], [0.0, 0.0, 1.0], -2.827_433_388_2, 2.827_433_388_2),
-            j([0.0, 0.0, 0.0595], [0.0, 1.0, 0.0], -1.790_707_812_5, 1.570_796_326_8),
-            j([0.024, 0.0, 0.128], [0.0, 1.0, 0.0], -0.942_477_796_1, 1.382_300_767_6),
-            j([0.124, 0.0, 0.0], [0.0, 1.0, 0.0], -1.790_707_812_5, 2.042_035_224_8),
+            j(
+                [0.012, 0.0, 0.017],
+                [0.0, 0.0, 1.0],
+                -2.827_433_388_2,
+                2.827_433_388_2,
+            ),
+            j(
+                [0.0, 0.0, 0.0595],
+                [0.0, 1.0, 0.0],
+                -1.790_707_812_5,
+                1.570_796_326_8,
+            ),
+            j(
+                [0.024, 0.0, 0.128],
+                [0.0, 1.0, 0.0],
+                -0.942_477_796_1,
+                1.382_300_767_6,
+            ),
+            j(
+                [0.124, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                -1.790_707_812_5,
+                2.042_035_224_8,
+            ),
         ],
         [0.126, 0.0, 0.0],
         [0.0; 3],

@@ -18,14 +18,30 @@ impl TorchScriptSolver {
         if !path.is_file() {
             bail!("TorchScript file {} does not exist", path.display());
         }
-        let mut module = CModule::load(path).with_context(|| format!("loading TorchScript {}", path.display()))?;
+        let mut module = CModule::load(path)
+            .with_context(|| format!("loading TorchScript {}", path.display()))?;
         module.set_eval();
-        let name = format!("torchscript:{}", path.file_stem().map(|s| s.to_string_lossy()).unwrap_or_default());
-        let solver = Self { module, name, path: path.to_path_buf() };
+        let name = format!(
+            "torchscript:{}",
+            path.file_stem()
+                .map(|s| s.to_string_lossy())
+                .unwrap_or_default()
+        );
+        let solver = Self {
+            module,
+            name,
+            path: path.to_path_buf(),
+        };
         let probe = Tensor::zeros([1, 7], (tch::Kind::Float, tch::Device::Cpu));
-        let out = solver.forward(&probe).with_context(|| format!("probing {}", path.display()))?;
+        let out = solver
+            .forward(&probe)
+            .with_context(|| format!("probing {}", path.display()))?;
         if out.size() != [1, 4] {
-            bail!("{}: maps [1,7] to {:?}, expected [1,4]", path.display(), out.size());
+            bail!(
+                "{}: maps [1,7] to {:?}, expected [1,4]",
+                path.display(),
+                out.size()
+            );
         }
         Ok(solver)
     }
@@ -35,7 +51,10 @@ impl TorchScriptSolver {
     }
 
     fn forward(&self, x: &Tensor) -> Result<Tensor> {
-        let y = self.module.forward_ts(&[x]).with_context(|| format!("running {}", self.path.display()))?;
+        let y = self
+            .module
+            .forward_ts(&[x])
+            .with_context(|| format!("running {}", self.path.display()))?;
         Ok(y.to_kind(tch::Kind::Float))
     }
 }
@@ -45,7 +64,12 @@ impl PoseToJoints for TorchScriptSolver {
         let x = poses_to_tensor(poses)?;
         let y = tch::no_grad(|| self.forward(&x))?;
         if y.size() != [poses.len() as i64, 4] {
-            bail!("{}: output shape {:?} for {} poses", self.path.display(), y.size(), poses.len());
+            bail!(
+                "{}: output shape {:?} for {} poses",
+                self.path.display(),
+                y.size(),
+                poses.len()
+            );
         }
         tensor_to_joints(&y)
     }
@@ -65,12 +89,23 @@ impl PoseJacobian for TorchScriptSolver {
 pub fn export_torchscript(net: &IkNet, path: &Path) -> Result<()> {
     let example = Tensor::zeros([1, 7], (tch::Kind::Float, tch::Device::Cpu));
     let module = tch::no_grad(|| {
-        CModule::create_by_tracing("IkNet", "forward", &[example], &mut |inputs| vec![net.forward_eval(&inputs[0])])
+        CModule::create_by_tracing("IkNet", "forward", &[example], &mut |inputs| {
+            vec![net.forward_eval(&inputs[0])]
+        })
     })
     .context("tracing network")?;
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let tmp = tempfile::Builder::new().suffix(".pt").tempfile_in(dir).with_context(|| format!("temp file in {}", dir.display()))?;
-    module.save(tmp.path()).with_context(|| format!("saving TorchScript {}", path.display()))?;
-    tmp.persist(path).with_context(|| format!("renaming into {}", path.display()))?;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = tempfile::Builder::new()
+        .suffix(".pt")
+        .tempfile_in(dir)
+        .with_context(|| format!("temp file in {}", dir.display()))?;
+    module
+        .save(tmp.path())
+        .with_context(|| format!("saving TorchScript {}", path.display()))?;
+    tmp.persist(path)
+        .with_context(|| format!("renaming into {}", path.display()))?;
     Ok(())
 }

@@ -80,7 +80,11 @@ pub struct Dataset<'a> {
 impl Dataset<'_> {
     fn check(&self, what: &str) -> Result<()> {
         if self.poses.is_empty() || self.poses.len() != self.joints.len() {
-            bail!("{what} set: need equally many (>0) poses and joints, got {} and {}", self.poses.len(), self.joints.len());
+            bail!(
+                "{what} set: need equally many (>0) poses and joints, got {} and {}",
+                self.poses.len(),
+                self.joints.len()
+            );
         }
         Ok(())
     }
@@ -140,7 +144,14 @@ impl Plateau {
     }
 }
 
-fn objective_loss(net: &IkNet, pred: &Tensor, poses: &Tensor, joints: &Tensor, fk: &TorchFk, cfg: &TrainConfig) -> Result<Tensor> {
+fn objective_loss(
+    net: &IkNet,
+    pred: &Tensor,
+    poses: &Tensor,
+    joints: &Tensor,
+    fk: &TorchFk,
+    cfg: &TrainConfig,
+) -> Result<Tensor> {
     let _ = net;
     Ok(match cfg.objective {
         Objective::Pose => pose_loss(fk, &cfg.loss, pred, poses)?.total,
@@ -149,7 +160,13 @@ fn objective_loss(net: &IkNet, pred: &Tensor, poses: &Tensor, joints: &Tensor, f
 }
 
 /// (objective loss, joint MSE) over a whole split in eval mode, batched.
-fn evaluate(net: &IkNet, poses: &Tensor, joints: &Tensor, fk: &TorchFk, cfg: &TrainConfig) -> Result<(f64, f64)> {
+fn evaluate(
+    net: &IkNet,
+    poses: &Tensor,
+    joints: &Tensor,
+    fk: &TorchFk,
+    cfg: &TrainConfig,
+) -> Result<(f64, f64)> {
     tch::no_grad(|| {
         let n = poses.size()[0];
         let (mut loss, mut mse) = (0.0, 0.0);
@@ -169,7 +186,11 @@ fn evaluate(net: &IkNet, poses: &Tensor, joints: &Tensor, fk: &TorchFk, cfg: &Tr
 }
 
 fn snapshot(vs: &nn::VarStore) -> Vec<(String, Tensor)> {
-    let mut v: Vec<(String, Tensor)> = vs.variables().into_iter().map(|(k, t)| (k, t.detach().copy())).collect();
+    let mut v: Vec<(String, Tensor)> = vs
+        .variables()
+        .into_iter()
+        .map(|(k, t)| (k, t.detach().copy()))
+        .collect();
     v.sort_by(|a, b| a.0.cmp(&b.0));
     v
 }
@@ -178,14 +199,23 @@ fn restore(vs: &nn::VarStore, snap: &[(String, Tensor)]) -> Result<()> {
     let vars = vs.variables();
     tch::no_grad(|| -> Result<()> {
         for (k, t) in snap {
-            let mut v = vars.get(k).with_context(|| format!("restore: variable {k} vanished"))?.shallow_clone();
+            let mut v = vars
+                .get(k)
+                .with_context(|| format!("restore: variable {k} vanished"))?
+                .shallow_clone();
             v.f_copy_(t)?;
         }
         Ok(())
     })
 }
 
-pub fn train(spec: &ArchSpec, fk: &TorchFk, train_set: Dataset, val_set: Dataset, cfg: &TrainConfig) -> Result<TrainOutcome> {
+pub fn train(
+    spec: &ArchSpec,
+    fk: &TorchFk,
+    train_set: Dataset,
+    val_set: Dataset,
+    cfg: &TrainConfig,
+) -> Result<TrainOutcome> {
     train_set.check("training")?;
     val_set.check("validation")?;
     if cfg.batch_size == 0 || cfg.max_epochs == 0 {
@@ -199,17 +229,32 @@ pub fn train(spec: &ArchSpec, fk: &TorchFk, train_set: Dataset, val_set: Dataset
     } else {
         Normalization::identity()
     };
-    let (tp, tj) = (poses_to_tensor(train_set.poses)?, joints_to_tensor(train_set.joints)?);
-    let (vp, vj) = (poses_to_tensor(val_set.poses)?, joints_to_tensor(val_set.joints)?);
+    let (tp, tj) = (
+        poses_to_tensor(train_set.poses)?,
+        joints_to_tensor(train_set.joints)?,
+    );
+    let (vp, vj) = (
+        poses_to_tensor(val_set.poses)?,
+        joints_to_tensor(val_set.joints)?,
+    );
 
     let _rng_guard = crate::nets::model::torch_rng_lock();
     tch::manual_seed(cfg.seed as i64);
     let name = format!("{:?}", spec.architecture).to_lowercase();
     let mut net = IkNet::new_rng_locked(spec, norm, name)?;
     let mut lr = cfg.lr;
-    let mut opt = nn::Adam { wd: cfg.weight_decay, ..Default::default() }.build(net.var_store(), lr)?;
+    let mut opt = nn::Adam {
+        wd: cfg.weight_decay,
+        ..Default::default()
+    }
+    .build(net.var_store(), lr)?;
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut plateau = Plateau { best: f64::INFINITY, bad: 0, patience: cfg.plateau_patience, factor: cfg.plateau_factor };
+    let mut plateau = Plateau {
+        best: f64::INFINITY,
+        bad: 0,
+        patience: cfg.plateau_patience,
+        factor: cfg.plateau_factor,
+    };
 
     let bar = ProgressBar::new(cfg.max_epochs as u64);
     if !cfg.show_progress {
@@ -224,7 +269,8 @@ pub fn train(spec: &ArchSpec, fk: &TorchFk, train_set: Dataset, val_set: Dataset
 
     let mut curve = match &cfg.curve_csv {
         Some(p) => {
-            let mut w = csv::Writer::from_path(p).with_context(|| format!("creating training curve {}", p.display()))?;
+            let mut w = csv::Writer::from_path(p)
+                .with_context(|| format!("creating training curve {}", p.display()))?;
             w.write_record(["epoch", "train_loss", "val_loss", "val_joint_mse", "lr"])?;
             Some((w, p.clone()))
         }
@@ -261,14 +307,28 @@ pub fn train(spec: &ArchSpec, fk: &TorchFk, train_set: Dataset, val_set: Dataset
         }
         let train_loss = sum / count.max(1) as f64;
         let (val_loss, val_mse) = evaluate(&net, &vp, &vj, fk, cfg)?;
-        let rec = EpochRecord { epoch, train_loss, val_loss, val_joint_mse: val_mse, lr };
+        let rec = EpochRecord {
+            epoch,
+            train_loss,
+            val_loss,
+            val_joint_mse: val_mse,
+            lr,
+        };
         if let Some((w, p)) = &mut curve {
-            w.write_record([epoch.to_string(), train_loss.to_string(), val_loss.to_string(), val_mse.to_string(), lr.to_string()])
-                .with_context(|| format!("writing {}", p.display()))?;
+            w.write_record([
+                epoch.to_string(),
+                train_loss.to_string(),
+                val_loss.to_string(),
+                val_mse.to_string(),
+                lr.to_string(),
+            ])
+            .with_context(|| format!("writing {}", p.display()))?;
             w.flush()?;
         }
         history.push(rec);
-        bar.set_message(format!("loss {train_loss:.5} val {val_loss:.5} val_mse {val_mse:.5} lr {lr:.1e}"));
+        bar.set_message(format!(
+            "loss {train_loss:.5} val {val_loss:.5} val_mse {val_mse:.5} lr {lr:.1e}"
+        ));
         bar.inc(1);
 
         if val_loss < best_val {
@@ -291,7 +351,13 @@ pub fn train(spec: &ArchSpec, fk: &TorchFk, train_set: Dataset, val_set: Dataset
     bar.finish_and_clear();
     restore(net.var_store(), &best)?;
     net.finalize()?;
-    Ok(TrainOutcome { net, history, best_epoch, best_val_loss: best_val, dataset_sha256: train_set.sha256() })
+    Ok(TrainOutcome {
+        net,
+        history,
+        best_epoch,
+        best_val_loss: best_val,
+        dataset_sha256: train_set.sha256(),
+    })
 }
 
 /// Poses and the joints that produce them.
@@ -301,7 +367,10 @@ pub type PosesAndJoints = (Vec<[f64; 7]>, Vec<[f64; 4]>);
 pub fn synthetic_dataset(fk: &TorchFk, n: usize, seed: u64) -> Result<PosesAndJoints> {
     use rand::Rng;
     if fk.dof() != 4 {
-        bail!("synthetic_dataset: expected a 4-joint chain, got {}", fk.dof());
+        bail!(
+            "synthetic_dataset: expected a 4-joint chain, got {}",
+            fk.dof()
+        );
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let joints: Vec<[f64; 4]> = (0..n)
@@ -316,8 +385,14 @@ pub fn synthetic_dataset(fk: &TorchFk, n: usize, seed: u64) -> Result<PosesAndJo
     let flat: Vec<f64> = joints.iter().flatten().copied().collect();
     let t = Tensor::from_slice(&flat).view([n as i64, 4]);
     let (pos, quat) = fk.forward(&t)?;
-    let pose = Tensor::cat(&[pos, quat], 1).to_kind(Kind::Double).contiguous().view([-1]);
+    let pose = Tensor::cat(&[pos, quat], 1)
+        .to_kind(Kind::Double)
+        .contiguous()
+        .view([-1]);
     let pv = Vec::<f64>::try_from(pose)?;
-    let poses = pv.chunks_exact(7).map(|c| [c[0], c[1], c[2], c[3], c[4], c[5], c[6]]).collect();
+    let poses = pv
+        .chunks_exact(7)
+        .map(|c| [c[0], c[1], c[2], c[3], c[4], c[5], c[6]])
+        .collect();
     Ok((poses, joints))
 }

@@ -13,18 +13,32 @@ pub const UPSTREAM_NAME: &str = "iknet-upstream";
 /// Loads `iknet.pth` into an Original IKNet (keys `layers.{0,3,…,15}.{weight,bias}`).
 /// Every expected tensor must be present with the expected shape, and no extra tensors.
 pub fn load_upstream(path: &Path) -> Result<IkNet> {
-    let tensors: HashMap<String, tch::Tensor> = crate::nets::pth::read_state_dict(path)?.into_iter().collect();
+    let tensors: HashMap<String, tch::Tensor> = crate::nets::pth::read_state_dict(path)?
+        .into_iter()
+        .collect();
     let spec = ArchSpec::original();
     let mut net = IkNet::new(&spec, Normalization::identity(), UPSTREAM_NAME)?;
     let expected = spec.expected_shapes()?;
     for (name, shape) in &expected {
-        let t = tensors.get(name).with_context(|| format!("{}: missing tensor {name}", path.display()))?;
+        let t = tensors
+            .get(name)
+            .with_context(|| format!("{}: missing tensor {name}", path.display()))?;
         if &t.size() != shape {
-            bail!("{}: tensor {name} has shape {:?}, expected {shape:?}", path.display(), t.size());
+            bail!(
+                "{}: tensor {name} has shape {:?}, expected {shape:?}",
+                path.display(),
+                t.size()
+            );
         }
     }
-    if let Some(extra) = tensors.keys().find(|k| !expected.iter().any(|(n, _)| n == *k)) {
-        bail!("{}: unexpected tensor {extra} (not an Original IKNet state_dict?)", path.display());
+    if let Some(extra) = tensors
+        .keys()
+        .find(|k| !expected.iter().any(|(n, _)| n == *k))
+    {
+        bail!(
+            "{}: unexpected tensor {extra} (not an Original IKNet state_dict?)",
+            path.display()
+        );
     }
     {
         let vars = net.var_store_mut().variables();

@@ -55,11 +55,14 @@ fn wrap(mut a: f64) -> f64 {
 
 impl PlanarGeometry {
     pub fn from_chain(chain: &ArmChain) -> Result<Self> {
-        let bad = |m: String| Error::Kinematics(format!("analytic IK does not apply to this chain: {m}"));
+        let bad =
+            |m: String| Error::Kinematics(format!("analytic IK does not apply to this chain: {m}"));
         let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
         let (o1, a1) = chain.joint_origin(0);
         if !(near(a1.z.abs(), 1.0)) || o1.rotation.angle() > 1e-12 {
-            return Err(bad("joint 1 must yaw about the base z axis with an unrotated origin".into()));
+            return Err(bad(
+                "joint 1 must yaw about the base z axis with an unrotated origin".into(),
+            ));
         }
         if a1.z < 0.0 {
             return Err(bad("joint 1 axis must point up (+z)".into()));
@@ -68,7 +71,10 @@ impl PlanarGeometry {
         for k in 1..4 {
             let (o, a) = chain.joint_origin(k);
             if !near(a.y, 1.0) || o.rotation.angle() > 1e-12 || !near(o.translation.y, 0.0) {
-                return Err(bad(format!("joint {} must pitch about +y with an in-plane, unrotated origin", k + 1)));
+                return Err(bad(format!(
+                    "joint {} must pitch about +y with an in-plane, unrotated origin",
+                    k + 1
+                )));
             }
             planar.push(Vector2::new(o.translation.x, o.translation.z));
         }
@@ -102,7 +108,12 @@ impl PlanarGeometry {
     }
 
     /// The two elbow branches of the orientation-consistent yaw (the only ones that can be valid).
-    pub fn consistent_candidates(&self, pose: &Pose, lower: &Joints, upper: &Joints) -> [(Joints, bool); 2] {
+    pub fn consistent_candidates(
+        &self,
+        pose: &Pose,
+        lower: &Joints,
+        upper: &Joints,
+    ) -> [(Joints, bool); 2] {
         let (yaw0, facing_ok) = self.yaws(pose);
         let yaw = if facing_ok { yaw0 } else { wrap(yaw0 + PI) };
         self.branch(pose, yaw, true, lower, upper)
@@ -117,7 +128,11 @@ impl PlanarGeometry {
         let rel = Vector2::new(p.x - self.axis_xy.x, p.y - self.axis_xy.y);
         let y_axis = pose.orientation * Vector3::y();
         // On the yaw axis the position says nothing about yaw: take it from the orientation.
-        let yaw0 = if rel.norm_squared() > 1e-24 { rel.y.atan2(rel.x) } else { (-y_axis.x).atan2(y_axis.y) };
+        let yaw0 = if rel.norm_squared() > 1e-24 {
+            rel.y.atan2(rel.x)
+        } else {
+            (-y_axis.x).atan2(y_axis.y)
+        };
         let (s, c) = yaw0.sin_cos();
         // Agreement of joint 1's y axis (−sin, cos, 0) with the target's; the reversed yaw has the
         // opposite sign.
@@ -125,7 +140,14 @@ impl PlanarGeometry {
     }
 
     #[inline]
-    fn branch(&self, pose: &Pose, yaw: f64, yaw_ok: bool, lower: &Joints, upper: &Joints) -> [(Joints, bool); 2] {
+    fn branch(
+        &self,
+        pose: &Pose,
+        yaw: f64,
+        yaw_ok: bool,
+        lower: &Joints,
+        upper: &Joints,
+    ) -> [(Joints, bool); 2] {
         let p = pose.position;
         let x_axis = pose.orientation * Vector3::x();
         let (sy, cy) = yaw.sin_cos();
@@ -148,7 +170,8 @@ impl PlanarGeometry {
             let a = self.upper_arm_angle - alpha;
             let b = self.forearm_angle - alpha - g;
             let q = [yaw, wrap(a), wrap(b - a), wrap(c - b)];
-            let inside = (0..4).all(|k| q[k] >= lower[k] - LIMIT_TOLERANCE && q[k] <= upper[k] + LIMIT_TOLERANCE);
+            let inside = (0..4)
+                .all(|k| q[k] >= lower[k] - LIMIT_TOLERANCE && q[k] <= upper[k] + LIMIT_TOLERANCE);
             out[ei] = (q, yaw_ok && exact && inside);
         }
         out
@@ -167,7 +190,11 @@ pub struct AnalyticIk {
 impl AnalyticIk {
     pub fn new(chain: ArmChain) -> Result<Self> {
         let geometry = PlanarGeometry::from_chain(&chain)?;
-        Ok(AnalyticIk { chain, geometry, preferred: [0.0; 4] })
+        Ok(AnalyticIk {
+            chain,
+            geometry,
+            preferred: [0.0; 4],
+        })
     }
 
     pub fn chain(&self) -> &ArmChain {
@@ -184,19 +211,42 @@ impl AnalyticIk {
     }
 
     pub fn solve_one(&self, pose: &Pose) -> IkSolution {
-        let fast = self.geometry.consistent_candidates(pose, &self.chain.lower, &self.chain.upper);
-        let dist = |q: &Joints| q.iter().zip(&self.preferred).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+        let fast = self
+            .geometry
+            .consistent_candidates(pose, &self.chain.lower, &self.chain.upper);
+        let dist = |q: &Joints| {
+            q.iter()
+                .zip(&self.preferred)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+        };
         match fast {
             [(q, true), (r, true)] => {
-                return IkSolution { joints: if dist(&r) < dist(&q) { r } else { q }, status: IkStatus::Ok }
+                return IkSolution {
+                    joints: if dist(&r) < dist(&q) { r } else { q },
+                    status: IkStatus::Ok,
+                }
             }
-            [(q, true), _] | [_, (q, true)] => return IkSolution { joints: q, status: IkStatus::Ok },
+            [(q, true), _] | [_, (q, true)] => {
+                return IkSolution {
+                    joints: q,
+                    status: IkStatus::Ok,
+                }
+            }
             _ => {}
         }
-        let cands = self.geometry.candidates(pose, &self.chain.lower, &self.chain.upper);
-        let best = cands.iter().filter(|(_, ok)| *ok).min_by(|a, b| dist(&a.0).total_cmp(&dist(&b.0)));
+        let cands = self
+            .geometry
+            .candidates(pose, &self.chain.lower, &self.chain.upper);
+        let best = cands
+            .iter()
+            .filter(|(_, ok)| *ok)
+            .min_by(|a, b| dist(&a.0).total_cmp(&dist(&b.0)));
         match best {
-            Some((q, _)) => IkSolution { joints: *q, status: IkStatus::Ok },
+            Some((q, _)) => IkSolution {
+                joints: *q,
+                status: IkStatus::Ok,
+            },
             None => {
                 // Best effort for an unreachable target: clamp every branch into the limits and keep
                 // the one whose end effector lands nearest the target.
@@ -212,7 +262,10 @@ impl AnalyticIk {
                         ea.total_cmp(&eb)
                     })
                     .unwrap_or([0.0; 4]);
-                IkSolution { joints: q, status: IkStatus::Unreachable }
+                IkSolution {
+                    joints: q,
+                    status: IkStatus::Unreachable,
+                }
             }
         }
     }

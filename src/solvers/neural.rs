@@ -36,15 +36,33 @@ impl IkSolver for NeuralSolver<'_> {
 
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
         let raw: Vec<[f64; 7]> = poses.iter().map(|p| p.to_array()).collect();
-        let joints = self.net.predict(&raw).map_err(|e| Error::Invalid(format!("{}: {e:#}", self.label)))?;
+        let joints = self
+            .net
+            .predict(&raw)
+            .map_err(|e| Error::Invalid(format!("{}: {e:#}", self.label)))?;
         if joints.len() != poses.len() {
-            return Err(Error::Invalid(format!("{}: {} outputs for {} poses", self.label, joints.len(), poses.len())));
+            return Err(Error::Invalid(format!(
+                "{}: {} outputs for {} poses",
+                self.label,
+                joints.len(),
+                poses.len()
+            )));
         }
-        Ok(joints.into_iter().map(|q| IkSolution { joints: q, status: IkStatus::Ok }).collect())
+        Ok(joints
+            .into_iter()
+            .map(|q| IkSolution {
+                joints: q,
+                status: IkStatus::Ok,
+            })
+            .collect())
     }
 
     fn jacobian(&self, poses: &[[f64; 7]]) -> Option<Result<Vec<f64>>> {
-        Some(self.net.jacobian(poses).map_err(|e| Error::Invalid(format!("{}: {e:#}", self.label))))
+        Some(
+            self.net
+                .jacobian(poses)
+                .map_err(|e| Error::Invalid(format!("{}: {e:#}", self.label))),
+        )
     }
 }
 
@@ -67,5 +85,6 @@ pub fn torch_fk(chain: &ArmChain) -> Result<TorchFk> {
     let tool = chain.tool_offset();
     let (r, p, y) = tool.rotation.euler_angles();
     let t = tool.translation.vector;
-    TorchFk::new(joints, [t.x, t.y, t.z], [r, p, y]).map_err(|e| Error::Kinematics(format!("{e:#}")))
+    TorchFk::new(joints, [t.x, t.y, t.z], [r, p, y])
+        .map_err(|e| Error::Kinematics(format!("{e:#}")))
 }

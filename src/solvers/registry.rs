@@ -33,22 +33,44 @@ fn neural_err(path: &Path, e: impl std::fmt::Display) -> Error {
 
 fn load_pth(path: &Path, label: &str) -> Result<Box<dyn IkSolver>> {
     if !path.exists() {
-        return Err(Error::Invalid(format!("{}: upstream IKNet weights not found", path.display())));
+        return Err(Error::Invalid(format!(
+            "{}: upstream IKNet weights not found",
+            path.display()
+        )));
     }
-    let net = crate::nets::upstream::load_upstream(path).map_err(|e| neural_err(path, format!("{e:#}")))?;
-    Ok(Box::new(NeuralSolver { net: Box::new(net), label: label.to_string() }))
+    let net = crate::nets::upstream::load_upstream(path)
+        .map_err(|e| neural_err(path, format!("{e:#}")))?;
+    Ok(Box::new(NeuralSolver {
+        net: Box::new(net),
+        label: label.to_string(),
+    }))
 }
 
 fn resolve_path(path: &Path) -> Result<Box<dyn IkSolver>> {
-    let label = path.file_stem().and_then(|s| s.to_str()).unwrap_or("model").to_string();
+    let label = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("model")
+        .to_string();
     if path.is_dir() {
         let weights = path.join(MODEL_FILE);
         if !weights.exists() {
-            return Err(Error::Invalid(format!("{}: not a model folder (no {MODEL_FILE})", path.display())));
+            return Err(Error::Invalid(format!(
+                "{}: not a model folder (no {MODEL_FILE})",
+                path.display()
+            )));
         }
-        let (net, _) = crate::nets::checkpoint::load_checkpoint(&weights).map_err(|e| neural_err(&weights, e))?;
-        let label = path.file_name().and_then(|s| s.to_str()).unwrap_or("model").to_string();
-        return Ok(Box::new(NeuralSolver { net: Box::new(net), label }));
+        let (net, _) = crate::nets::checkpoint::load_checkpoint(&weights)
+            .map_err(|e| neural_err(&weights, e))?;
+        let label = path
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("model")
+            .to_string();
+        return Ok(Box::new(NeuralSolver {
+            net: Box::new(net),
+            label,
+        }));
     }
     match path.extension().and_then(|e| e.to_str()) {
         _ if !path.exists() => Err(Error::Invalid(format!(

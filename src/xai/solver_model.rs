@@ -16,7 +16,10 @@ impl BatchModel for SolverModel<'_> {
         4
     }
     fn predict(&self, rows: &[f64]) -> anyhow::Result<Vec<f64>> {
-        let raw: Vec<[f64; 7]> = rows.chunks_exact(7).map(|c| c.try_into().unwrap()).collect();
+        let raw: Vec<[f64; 7]> = rows
+            .chunks_exact(7)
+            .map(|c| c.try_into().unwrap())
+            .collect();
         let sols = self.solver.solve_raw(&raw)?;
         Ok(sols.iter().flat_map(|s| s.joints).collect())
     }

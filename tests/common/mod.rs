@@ -8,7 +8,10 @@ pub fn shared_reference(what: &str) -> Option<PathBuf> {
     if p.join(what).exists() {
         Some(p)
     } else {
-        eprintln!("NOTICE: skipping: {} not found (the shared reference data is absent)", p.join(what).display());
+        eprintln!(
+            "NOTICE: skipping: {} not found (the shared reference data is absent)",
+            p.join(what).display()
+        );
         None
     }
 }
