@@ -5,6 +5,7 @@
 //! `robot` (URDF → model) → `kinematics` (chain, FK, Jacobian) → `datasets` → `solvers` (one
 //! `IkSolver` trait: analytic, DLS, IKNets, TorchScript, upstream) → `sim` → `xai` → `stats` →
 //! `bench`/`report`. `commands` holds what each CLI subcommand does; `main.rs` only parses flags.
+pub mod bench;
 pub mod commands;
 pub mod datasets;
 pub mod error;

@@ -78,6 +78,32 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// The benchmark: zoo, static + dynamic suites for every solver, leaderboard, correlations, attributions, paper2d table, results/.
+    Bench {
+        /// Small sizes that finish in about a minute.
+        #[arg(long)]
+        quick: bool,
+        /// TOML file with any BenchConfig fields (flags override it).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Comma-separated suites (static, dynamic).
+        #[arg(long)]
+        suite: Option<String>,
+        #[arg(long)]
+        scenes: Option<u64>,
+        #[arg(long)]
+        seed: Option<u64>,
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
+        #[arg(long)]
+        solvers: Option<String>,
+        /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.
+        #[arg(long)]
+        upstream: Option<PathBuf>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Inverse kinematics: reads the pose columns of a CSV, writes joints and a status column.
     Ik {
         /// analytic | dls
@@ -285,6 +311,36 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
             let solver = iknet_bench::solvers::registry::resolve(&model, &chain)?;
             commands::eval::eval(solver.as_ref(), &chain, &data, json.as_deref())?
+        }
+        Command::Bench {
+            quick,
+            config,
+            suite,
+            scenes,
+            seed,
+            threads,
+            solvers,
+            upstream,
+            out,
+        } => {
+            use iknet_bench::bench::BenchConfig;
+            let mut cfg = match (&config, quick) {
+                (Some(path), _) => BenchConfig::from_file(path)?,
+                (None, true) => BenchConfig::quick(),
+                (None, false) => BenchConfig::default(),
+            };
+            if let Some(s) = suite {
+                cfg.suites = s.split(',').map(|x| x.trim().to_string()).collect();
+            }
+            if let Some(s) = solvers {
+                cfg.solvers = s.split(',').map(|x| x.trim().to_string()).collect();
+            }
+            cfg.scenes = scenes.unwrap_or(cfg.scenes);
+            cfg.seed = seed.unwrap_or(cfg.seed);
+            cfg.threads = threads.or(cfg.threads);
+            cfg.upstream = upstream.or(cfg.upstream);
+            cfg.out = out.unwrap_or(cfg.out);
+            commands::bench::bench(&cfg, true)?
         }
         Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out)?,
         Command::Ik {

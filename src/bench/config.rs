@@ -49,7 +49,14 @@ impl Default for BenchConfig {
 
 impl BenchConfig {
     pub fn quick() -> Self {
-        BenchConfig { scenes: 60, zoo_seeds: vec![1, 2, 3], paper2d_scenarios: vec![10, 100], bootstrap_resamples: 500, permutations: 199, ..Default::default() }
+        BenchConfig {
+            scenes: 60,
+            zoo_seeds: vec![1, 2, 3],
+            paper2d_scenarios: vec![10, 100],
+            bootstrap_resamples: 500,
+            permutations: 199,
+            ..Default::default()
+        }
     }
 
     pub fn from_file(path: &Path) -> Result<Self> {

@@ -11,7 +11,12 @@ use crate::xai::figures::{scatter_fit_svg, Band, ScatterFit};
 use std::fmt::Write as _;
 use std::path::Path;
 
-pub const OUTCOMES: [&str; 4] = ["min_clearance_mm", "collided", "contact_time_s", "final_error_mm"];
+pub const OUTCOMES: [&str; 4] = [
+    "min_clearance_mm",
+    "collided",
+    "contact_time_s",
+    "final_error_mm",
+];
 
 fn outcome(table: &SceneTable, row: &[String], name: &str) -> f64 {
     if name == "collided" {
@@ -22,16 +27,36 @@ fn outcome(table: &SceneTable, row: &[String], name: &str) -> f64 {
 }
 
 fn opt(x: Option<f64>) -> String {
-    x.filter(|v| v.is_finite()).map(|v| format!("{v:.5}")).unwrap_or_default()
+    x.filter(|v| v.is_finite())
+        .map(|v| format!("{v:.5}"))
+        .unwrap_or_default()
 }
 
 /// Writes `correlation.csv`, `correlation_models.csv` and `balance_vs_clearance.svg` into `out`;
 /// returns a short text summary of the across-model test.
-pub fn correlate(table: &SceneTable, n_boot: usize, n_perm: usize, seed: u64, out: &Path) -> Result<String> {
+pub fn correlate(
+    table: &SceneTable,
+    n_boot: usize,
+    n_perm: usize,
+    seed: u64,
+    out: &Path,
+) -> Result<String> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let mut csv = String::from("scope,outcome,n,spearman_rho,spearman_ci_lo,spearman_ci_hi,p_perm_spearman,pearson_r,pearson_ci_lo,pearson_ci_hi,p_perm_pearson,point_biserial,logit_slope,logit_ci_lo,logit_ci_hi,note\n");
-    let mut scopes: Vec<(String, Vec<&Vec<String>>)> =
-        table.solvers().into_iter().map(|s| (s.clone(), table.rows.iter().filter(|r| table.text(r, "solver") == s).collect())).collect();
+    let mut scopes: Vec<(String, Vec<&Vec<String>>)> = table
+        .solvers()
+        .into_iter()
+        .map(|s| {
+            (
+                s.clone(),
+                table
+                    .rows
+                    .iter()
+                    .filter(|r| table.text(r, "solver") == s)
+                    .collect(),
+            )
+        })
+        .collect();
     scopes.push(("pooled".into(), table.rows.iter().collect()));
     for (scope, rows) in &scopes {
         for name in OUTCOMES {
@@ -46,14 +71,20 @@ pub fn correlate(table: &SceneTable, n_boot: usize, n_perm: usize, seed: u64, ou
                 let yb: Vec<bool> = y.iter().map(|v| *v > 0.5).collect();
                 let pb = stats::point_biserial(&yb, &x).ok();
                 match stats::logistic_regression(&[&x], &yb, &stats::LogisticConfig::default()) {
-                    Ok(f) => (pb, Some((f.coefficients[1], f.ci_lower[1], f.ci_upper[1])), String::new()),
+                    Ok(f) => (
+                        pb,
+                        Some((f.coefficients[1], f.ci_lower[1], f.ci_upper[1])),
+                        String::new(),
+                    ),
                     Err(e) => (pb, None, format!("logistic: {e}")),
                 }
             } else {
                 (None, None, String::new())
             };
             let note = match &summary {
-                Err(e) => format!("{note} correlation undefined: {e}").trim().to_string(),
+                Err(e) => format!("{note} correlation undefined: {e}")
+                    .trim()
+                    .to_string(),
                 Ok(_) => note,
             };
             let s = summary.as_ref().ok();
@@ -83,9 +114,21 @@ pub fn correlate(table: &SceneTable, n_boot: usize, n_perm: usize, seed: u64, ou
     let mut points = Vec::new();
     let mut mcsv = String::from("solver,mean_local_entropy,mean_min_clearance_mm,collision_rate\n");
     for (scope, rows) in scopes.iter().filter(|(s, _)| s != "pooled") {
-        let e: Vec<f64> = rows.iter().map(|r| table.num(r, "local_entropy")).filter(|v| v.is_finite()).collect();
-        let c: Vec<f64> = rows.iter().map(|r| table.num(r, "min_clearance_mm")).filter(|v| v.is_finite()).collect();
-        let col = rows.iter().filter(|r| table.num(r, "contact_onsets") > 0.0).count() as f64 / rows.len().max(1) as f64;
+        let e: Vec<f64> = rows
+            .iter()
+            .map(|r| table.num(r, "local_entropy"))
+            .filter(|v| v.is_finite())
+            .collect();
+        let c: Vec<f64> = rows
+            .iter()
+            .map(|r| table.num(r, "min_clearance_mm"))
+            .filter(|v| v.is_finite())
+            .collect();
+        let col = rows
+            .iter()
+            .filter(|r| table.num(r, "contact_onsets") > 0.0)
+            .count() as f64
+            / rows.len().max(1) as f64;
         if let (Ok(me), Ok(mc)) = (stats::mean(&e), stats::mean(&c)) {
             points.push((me, mc));
             let _ = writeln!(mcsv, "{scope},{me:.6},{mc:.4},{col:.5}");

@@ -56,22 +56,40 @@ fn mean(v: &[f64]) -> f64 {
 pub fn compute(table: &SceneTable, seed: u64, resamples: usize) -> Result<Vec<Entry>> {
     let mut entries = Vec::new();
     for solver in table.solvers() {
-        let rows: Vec<&Vec<String>> = table.rows.iter().filter(|r| table.text(r, "solver") == solver).collect();
+        let rows: Vec<&Vec<String>> = table
+            .rows
+            .iter()
+            .filter(|r| table.text(r, "solver") == solver)
+            .collect();
         let n = rows.len();
         let col = |name: &str| finite(rows.iter().map(|r| table.num(r, name)));
-        let collided = rows.iter().filter(|r| table.num(r, "contact_onsets") > 0.0).count();
-        let w = stats::wilson_ci(collided as u64, n as u64).map_err(|e| Error::Invalid(e.to_string()))?;
+        let collided = rows
+            .iter()
+            .filter(|r| table.num(r, "contact_onsets") > 0.0)
+            .count();
+        let w = stats::wilson_ci(collided as u64, n as u64)
+            .map_err(|e| Error::Invalid(e.to_string()))?;
         let clearance = col("min_clearance_mm");
-        let ci = stats::bootstrap_ci_mean(&clearance, &BootstrapConfig { n_resamples: resamples, level: 0.95, seed })
-            .map(|c| [c.lower, c.upper])
-            .unwrap_or([f64::NAN; 2]);
+        let ci = stats::bootstrap_ci_mean(
+            &clearance,
+            &BootstrapConfig {
+                n_resamples: resamples,
+                level: 0.95,
+                seed,
+            },
+        )
+        .map(|c| [c.lower, c.upper])
+        .unwrap_or([f64::NAN; 2]);
         let err = col("final_error_mm");
         let t5 = col("time_to_5mm_s");
         entries.push(Entry {
             rank: 0,
             solver: solver.clone(),
             scenes: n,
-            diverged: rows.iter().filter(|r| table.text(r, "status") == "diverged").count(),
+            diverged: rows
+                .iter()
+                .filter(|r| table.text(r, "status") == "diverged")
+                .count(),
             collision_rate_pct: 100.0 * w.proportion,
             collision_ci_pct: [100.0 * w.lower, 100.0 * w.upper],
             contact_onsets_mean: mean(&col("contact_onsets")),
@@ -93,7 +111,10 @@ pub fn compute(table: &SceneTable, seed: u64, resamples: usize) -> Result<Vec<En
         a.collision_rate_pct
             .total_cmp(&b.collision_rate_pct)
             .then(b.clearance_mm_p5.total_cmp(&a.clearance_mm_p5))
-            .then(a.target_error_mm_median.total_cmp(&b.target_error_mm_median))
+            .then(
+                a.target_error_mm_median
+                    .total_cmp(&b.target_error_mm_median),
+            )
             .then(a.solver.cmp(&b.solver))
     });
     for (i, e) in entries.iter_mut().enumerate() {
@@ -106,7 +127,10 @@ pub fn compute(table: &SceneTable, seed: u64, resamples: usize) -> Result<Vec<En
 pub fn per_architecture(entries: &[Entry]) -> Vec<ArchitectureSummary> {
     let mut out = Vec::new();
     for arch in super::zoo::ARCHITECTURES {
-        let members: Vec<&Entry> = entries.iter().filter(|e| parse_member(&e.solver).is_some_and(|(a, _)| a == arch)).collect();
+        let members: Vec<&Entry> = entries
+            .iter()
+            .filter(|e| parse_member(&e.solver).is_some_and(|(a, _)| a == arch))
+            .collect();
         if members.is_empty() {
             continue;
         }
@@ -132,7 +156,10 @@ pub fn per_architecture(entries: &[Entry]) -> Vec<ArchitectureSummary> {
 pub fn to_markdown(entries: &[Entry], archs: &[ArchitectureSummary]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "| rank | solver | scenes | collision % [95% CI] | contacts | contact time s | clearance mm mean [CI] | clearance p5 mm | target err mm median / p95 | reached 5 mm % | time to 5 mm s | jerk rms | limit hits | local entropy |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for e in entries {
         let _ = writeln!(
             s,
@@ -144,15 +171,26 @@ pub fn to_markdown(entries: &[Entry], archs: &[ArchitectureSummary]) -> String {
         );
     }
     if !archs.is_empty() {
-        let _ = writeln!(s, "\nPer architecture (mean ± 95% t half-width across seeds):\n");
+        let _ = writeln!(
+            s,
+            "\nPer architecture (mean ± 95% t half-width across seeds):\n"
+        );
         let _ = writeln!(s, "| architecture | models | collision % | clearance mm | target err mm (median) | local entropy |");
         let _ = writeln!(s, "|---|---|---|---|---|---|");
         for a in archs {
             let _ = writeln!(
                 s,
                 "| {} | {} | {:.1} ± {:.1} | {:.1} ± {:.1} | {:.2} ± {:.2} | {:.3} ± {:.3} |",
-                a.architecture, a.models, a.collision_rate_pct.0, a.collision_rate_pct.1, a.clearance_mm_mean.0, a.clearance_mm_mean.1,
-                a.target_error_mm_median.0, a.target_error_mm_median.1, a.local_entropy_mean.0, a.local_entropy_mean.1
+                a.architecture,
+                a.models,
+                a.collision_rate_pct.0,
+                a.collision_rate_pct.1,
+                a.clearance_mm_mean.0,
+                a.clearance_mm_mean.1,
+                a.target_error_mm_median.0,
+                a.target_error_mm_median.1,
+                a.local_entropy_mean.0,
+                a.local_entropy_mean.1
             );
         }
     }

@@ -18,18 +18,37 @@ pub struct LocalBalance {
 }
 
 impl LocalBalance {
-    pub const NAN: LocalBalance = LocalBalance { entropy: f64::NAN, gini: f64::NAN, max_share: f64::NAN, position_share: f64::NAN };
+    pub const NAN: LocalBalance = LocalBalance {
+        entropy: f64::NAN,
+        gini: f64::NAN,
+        max_share: f64::NAN,
+        position_share: f64::NAN,
+    };
 }
 
-pub fn local_balances(solver: &dyn IkSolver, chain: &ArmChain, scenes: &[Scene], background: usize, seed: u64) -> Result<Vec<LocalBalance>> {
+pub fn local_balances(
+    solver: &dyn IkSolver,
+    chain: &ArmChain,
+    scenes: &[Scene],
+    background: usize,
+    seed: u64,
+) -> Result<Vec<LocalBalance>> {
     let (bg, _) = explain_points(chain, background, 1, seed ^ 0x10ca1);
     let model = SolverModel { solver };
     let xs: Vec<f64> = scenes.iter().flat_map(|s| s.target.to_array()).collect();
-    let ex = xai::exact_shapley_many(&model, &xs, &bg).map_err(|e| Error::Invalid(format!("local attribution: {e:#}")))?;
+    let ex = xai::exact_shapley_many(&model, &xs, &bg)
+        .map_err(|e| Error::Invalid(format!("local attribution: {e:#}")))?;
     Ok(ex
         .iter()
         .map(|e| {
-            let m = ImportanceMatrix::new(4, 7, (0..4).flat_map(|j| (0..7).map(move |i| (i, j))).map(|(i, j)| e.phi(i, j).abs()).collect());
+            let m = ImportanceMatrix::new(
+                4,
+                7,
+                (0..4)
+                    .flat_map(|j| (0..7).map(move |i| (i, j)))
+                    .map(|(i, j)| e.phi(i, j).abs())
+                    .collect(),
+            );
             match m.and_then(|m| xai::balance_matrix(&m)) {
                 Ok(b) => LocalBalance {
                     entropy: b.overall.entropy,

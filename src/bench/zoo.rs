@@ -13,14 +13,30 @@ pub fn member_name(arch: &str, seed: u64) -> String {
 }
 
 /// Returns the zoo's model folders, training the missing ones.
-pub fn ensure_zoo(chain: &ArmChain, dir: &Path, seeds: &[u64], samples: usize, epochs: usize) -> Result<Vec<PathBuf>> {
+pub fn ensure_zoo(
+    chain: &ArmChain,
+    dir: &Path,
+    seeds: &[u64],
+    samples: usize,
+    epochs: usize,
+) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for arch in ARCHITECTURES {
         for &seed in seeds {
             let folder = dir.join(member_name(arch, seed));
             if !folder.join(MODEL_FILE).exists() {
-                eprintln!("training zoo member {} ({samples} samples, ≤ {epochs} epochs)", member_name(arch, seed));
-                let args = TrainArgs { arch: arch.into(), seed, samples, epochs, loss: "fk".into(), show_progress: true };
+                eprintln!(
+                    "training zoo member {} ({samples} samples, ≤ {epochs} epochs)",
+                    member_name(arch, seed)
+                );
+                let args = TrainArgs {
+                    arch: arch.into(),
+                    seed,
+                    samples,
+                    epochs,
+                    loss: "fk".into(),
+                    show_progress: true,
+                };
                 train_model(chain, &args, &folder)?;
             }
             out.push(folder);

@@ -1,4 +1,5 @@
 //! What each subcommand does, callable without the CLI (integration tests use both).
+pub mod bench;
 pub mod dataset;
 pub mod eval;
 pub mod explain;
