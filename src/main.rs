@@ -104,6 +104,19 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Balance versus safety from a bench `scenes.csv` alone: correlation tables with bootstrap CIs.
+    Correlate {
+        #[arg(long)]
+        scenes: PathBuf,
+        #[arg(long, default_value_t = 2000)]
+        bootstrap: usize,
+        #[arg(long, default_value_t = 999)]
+        permutations: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Inverse kinematics: reads the pose columns of a CSV, writes joints and a status column.
     Ik {
         /// analytic | dls
@@ -341,6 +354,23 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             cfg.upstream = upstream.or(cfg.upstream);
             cfg.out = out.unwrap_or(cfg.out);
             commands::bench::bench(&cfg, true)?
+        }
+        Command::Correlate {
+            scenes,
+            bootstrap,
+            permutations,
+            seed,
+            out,
+        } => {
+            let table = iknet_bench::bench::scene_table::SceneTable::read(&scenes)?;
+            let claim = iknet_bench::bench::correlate::correlate(
+                &table,
+                bootstrap,
+                permutations,
+                seed,
+                &out,
+            )?;
+            format!("{claim}\ncorrelation tables written to {}", out.display())
         }
         Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out)?,
         Command::Ik {

@@ -127,3 +127,36 @@ proptest! {
         prop_assert!(dp <= 1e-9 && dq <= 1e-9, "dp {} dq {}", dp, dq);
     }
 }
+
+#[test]
+fn jacobian_matches_finite_differences() {
+    // Independent truth: central differences of FK position and of the orientation (as the
+    // rotation vector of R(q + h e_k) R(q − h e_k)ᵀ / 2h).
+    let chain = chain();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let h = 1e-6;
+    for _ in 0..200 {
+        let q = random_q(&chain, &mut rng);
+        let j = chain.jacobian(&q);
+        for k in 0..4 {
+            let (mut qp, mut qm) = (q, q);
+            qp[k] += h;
+            qm[k] -= h;
+            let (pp, pm) = (chain.fk(&qp), chain.fk(&qm));
+            let dv = (pp.position - pm.position) / (2.0 * h);
+            let dw = (pp.orientation * pm.orientation.inverse()).scaled_axis() / (2.0 * h);
+            for r in 0..3 {
+                assert!(
+                    (j[(r, k)] - dv[r]).abs() < 1e-7,
+                    "linear row {r} col {k}: {} vs {}",
+                    j[(r, k)],
+                    dv[r]
+                );
+                assert!(
+                    (j[(r + 3, k)] - dw[r]).abs() < 1e-7,
+                    "angular row {r} col {k}"
+                );
+            }
+        }
+    }
+}

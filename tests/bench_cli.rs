@@ -105,3 +105,29 @@ fn bad_bench_input_fails_cleanly() {
         assert!(!dir.path().join("o1/scenes.csv").exists());
     }
 }
+
+#[test]
+fn correlate_reads_only_the_scenes_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = bench(dir.path(), "2");
+    let out = dir.path().join("corr");
+    let o = bin()
+        .args([
+            "correlate",
+            "--scenes",
+            a.join("scenes.csv").to_str().unwrap(),
+            "--bootstrap",
+            "200",
+            "--permutations",
+            "99",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read(out.join("correlation.csv")).unwrap(),
+        std::fs::read(a.join("correlation.csv")).unwrap()
+    );
+}
