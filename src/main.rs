@@ -103,6 +103,27 @@ enum Command {
         upstream: Option<PathBuf>,
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Run a deterministic slice of the scenes: i/N keeps scene indices ≡ i (mod N).
+        #[arg(long)]
+        shard: Option<String>,
+        /// Continue an interrupted run in the same --out folder from its last finished (suite, solver) unit.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Combine shard folders (from `bench --shard i/N`) into exactly what one run produces.
+    Merge {
+        /// Shard result folders.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// TOML file with the bench configuration (for the report's bootstrap settings and seed).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long)]
+        quick: bool,
+        #[arg(long)]
+        seed: Option<u64>,
     },
     /// Balance versus safety from a bench `scenes.csv` alone: correlation tables with bootstrap CIs.
     Correlate {
@@ -325,6 +346,23 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let solver = iknet_bench::solvers::registry::resolve(&model, &chain)?;
             commands::eval::eval(solver.as_ref(), &chain, &data, json.as_deref())?
         }
+        Command::Merge {
+            shards,
+            out,
+            config,
+            quick,
+            seed,
+        } => {
+            use iknet_bench::bench::BenchConfig;
+            let mut cfg = match (&config, quick) {
+                (Some(path), _) => BenchConfig::from_file(path)?,
+                (None, true) => BenchConfig::quick(),
+                (None, false) => BenchConfig::default(),
+            };
+            cfg.seed = seed.unwrap_or(cfg.seed);
+            cfg.out = out;
+            commands::bench::merge(&cfg, &shards)?
+        }
         Command::Bench {
             quick,
             config,
@@ -335,6 +373,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             solvers,
             upstream,
             out,
+            shard,
+            resume,
         } => {
             use iknet_bench::bench::BenchConfig;
             let mut cfg = match (&config, quick) {
@@ -353,7 +393,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             cfg.threads = threads.or(cfg.threads);
             cfg.upstream = upstream.or(cfg.upstream);
             cfg.out = out.unwrap_or(cfg.out);
-            commands::bench::bench(&cfg, true)?
+            let shard = match shard {
+                Some(s) => iknet_bench::bench::run::Shard::parse(&s)?,
+                None => iknet_bench::bench::run::Shard::ALL,
+            };
+            commands::bench::bench(&cfg, shard, resume, true)?
         }
         Command::Correlate {
             scenes,

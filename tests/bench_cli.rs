@@ -3,28 +3,174 @@
 mod common;
 use common::bin;
 
+const TINY: &str = "suites = [\"static\", \"dynamic\"]\nscenes = 6\nsolvers = [\"analytic\"]\npaper2d_scenarios = [10]\nbootstrap_resamples = 200\npermutations = 99\nzoo_seeds = []\n";
+
+fn bench_with(
+    dir: &std::path::Path,
+    config: &str,
+    name: &str,
+    extra: &[&str],
+) -> std::path::PathBuf {
+    let cfg = dir.join(format!("{name}.toml"));
+    std::fs::write(&cfg, config).unwrap();
+    let out = dir.join(name);
+    let mut args = vec![
+        "bench",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = bin().args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out
+}
+
 fn bench(dir: &std::path::Path, threads: &str) -> std::path::PathBuf {
-    let cfg = dir.join("bench.toml");
-    std::fs::write(
-        &cfg,
-        "suites = [\"static\", \"dynamic\"]\nscenes = 6\nsolvers = [\"analytic\"]\npaper2d_scenarios = [10]\nbootstrap_resamples = 200\npermutations = 99\nzoo_seeds = []\n",
+    bench_with(
+        dir,
+        TINY,
+        &format!("out-{threads}"),
+        &["--threads", threads],
     )
-    .unwrap();
-    let out = dir.join(format!("out-{threads}"));
+}
+
+const REPORT_FILES: [&str; 6] = [
+    "scenes.csv",
+    "leaderboard.csv",
+    "leaderboard.md",
+    "correlation.csv",
+    "correlation_models.csv",
+    "paper2d.md",
+];
+
+#[test]
+fn merged_shards_equal_one_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = bench_with(dir.path(), TINY, "whole", &[]);
+    let s0 = bench_with(dir.path(), TINY, "s0", &["--shard", "0/2"]);
+    let s1 = bench_with(dir.path(), TINY, "s1", &["--shard", "1/2"]);
+    let merged = dir.path().join("merged");
+    let cfg = dir.path().join("whole.toml");
+    let o = bin()
+        .args([
+            "merge",
+            s1.to_str().unwrap(),
+            s0.to_str().unwrap(),
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let shard_rows = std::fs::read_to_string(s0.join("scenes.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(shard_rows, 1 + 6, "shard 0/2 holds half of the 12 rows");
+    for f in REPORT_FILES {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(merged.join(f)).unwrap(),
+            "{f}: merge differs from one run"
+        );
+    }
+    // The same shard twice is refused.
+    let o = bin()
+        .args([
+            "merge",
+            s0.to_str().unwrap(),
+            s0.to_str().unwrap(),
+            "--out",
+            dir.path().join("bad").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("more than one shard")
+    );
+}
+
+#[test]
+fn resume_after_kill_gives_identical_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = "suites = [\"static\", \"dynamic\"]\nscenes = 40\nsolvers = [\"analytic\"]\npaper2d_scenarios = [10]\nbootstrap_resamples = 200\npermutations = 99\nzoo_seeds = []\n";
+    let whole = bench_with(dir.path(), config, "whole", &[]);
+    let cfg = dir.path().join("whole.toml");
+    let out = dir.path().join("killed");
+    let mut child = bin()
+        .args([
+            "bench",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill (SIGKILL) as soon as the first (suite, solver) unit is on disk.
+    let partial = out.join("partial");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    loop {
+        let units = std::fs::read_dir(&partial)
+            .map(|d| {
+                d.filter_map(|e| e.ok())
+                    .filter(|e| e.file_name().to_string_lossy().ends_with(".csv"))
+                    .count()
+            })
+            .unwrap_or(0);
+        if units >= 1 || std::time::Instant::now() > deadline {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !out.join("scenes.csv").exists(),
+        "killed too late to test resuming"
+    );
     let o = bin()
         .args([
             "bench",
             "--config",
             cfg.to_str().unwrap(),
-            "--threads",
-            threads,
             "--out",
             out.to_str().unwrap(),
+            "--resume",
         ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    out
+    for f in REPORT_FILES {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(out.join(f)).unwrap(),
+            "{f}: resumed run differs"
+        );
+    }
+    // Resuming with another configuration is refused.
+    let other = dir.path().join("other.toml");
+    std::fs::write(&other, config.replace("scenes = 40", "scenes = 41")).unwrap();
+    let o = bin()
+        .args([
+            "bench",
+            "--config",
+            other.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--resume",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        !o.status.success()
+            && String::from_utf8_lossy(&o.stderr).contains("different configuration")
+    );
 }
 
 #[test]

@@ -1,8 +1,9 @@
 //! `bench`: zoo → static and dynamic suites for every solver → scenes.csv → leaderboard,
 //! correlations, attributions, the paper2d table, summary.json and report.html in one folder.
+//! The report stage reads only files, so `merge` of shard folders reports exactly like one run.
+use crate::bench::run::{self, Shard};
 use crate::bench::{
-    correlate, leaderboard, paper2d_table, report_html, run, scene_table::SceneTable, zoo,
-    BenchConfig,
+    correlate, leaderboard, paper2d_table, report_html, scene_table::SceneTable, zoo, BenchConfig,
 };
 use crate::commands::explain::{explain, ExplainConfig};
 use crate::error::{Error, Result};
@@ -55,12 +56,16 @@ pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> 
     Ok(specs)
 }
 
-pub fn bench(cfg: &BenchConfig, progress: bool) -> Result<String> {
-    let started = Instant::now();
-    let out: &Path = &cfg.out;
+fn check_writable(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     write_bytes_atomically(&out.join(".write-test"), b"")?;
-    let _ = std::fs::remove_file(out.join(".write-test"));
+    std::fs::remove_file(out.join(".write-test")).map_err(|e| Error::io(out, e))
+}
+
+pub fn bench(cfg: &BenchConfig, shard: Shard, resume: bool, progress: bool) -> Result<String> {
+    let started = Instant::now();
+    let out: &Path = &cfg.out;
+    check_writable(out)?;
     // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
     crate::nets::configure_for_rayon_workers()
         .map_err(|e| Error::Invalid(format!("libtorch threads: {e:#}")))?;
@@ -73,10 +78,51 @@ pub fn bench(cfg: &BenchConfig, progress: bool) -> Result<String> {
     let t_setup = started.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let timings = run::run(cfg, &solvers, out, progress)?;
+    run::run(cfg, &solvers, out, shard, resume, progress)?;
     let t_run = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
+    let mut explains = Vec::new();
+    for s in &solvers {
+        let dir = out.join("xai").join(s.name());
+        let ecfg = ExplainConfig {
+            methods: vec!["exact".into(), "permutation".into(), "pdp".into()],
+            background: 50,
+            test: 20,
+            seed: cfg.seed,
+        };
+        explains.push((s.name(), explain(s.as_ref(), &chain, &ecfg, &dir)?));
+    }
+    let t_xai = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let mut p2 = Vec::new();
+    for &n in &cfg.paper2d_scenarios {
+        for s in &solvers {
+            p2.push(paper2d_table::evaluate(s.as_ref(), cfg.seed, n)?);
+        }
+    }
+    write_bytes_atomically(
+        &out.join("paper2d.md"),
+        paper2d_table::to_markdown(&p2, &explains).as_bytes(),
+    )?;
+    let t_p2 = t.elapsed().as_secs_f64();
+
+    let stages = serde_json::json!({
+        "setup_and_zoo": t_setup, "simulation_and_local_attribution": t_run, "global_attribution": t_xai, "paper2d": t_p2,
+    });
+    report(cfg, out, &specs, shard, stages, started)
+}
+
+/// The report stage, from the files in `out` alone.
+pub fn report(
+    cfg: &BenchConfig,
+    out: &Path,
+    specs: &[String],
+    shard: Shard,
+    stages: serde_json::Value,
+    started: Instant,
+) -> Result<String> {
     let table = SceneTable::read(&out.join("scenes.csv"))?;
     let entries = leaderboard::compute(&table, cfg.seed, cfg.bootstrap_resamples)?;
     let archs = leaderboard::per_architecture(&entries);
@@ -93,48 +139,18 @@ pub fn bench(cfg: &BenchConfig, progress: bool) -> Result<String> {
         cfg.seed,
         out,
     )?;
-    let t_report = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let xai_dir = out.join("xai");
-    let mut explains = Vec::new();
+    let p2_md = std::fs::read_to_string(out.join("paper2d.md")).unwrap_or_default();
+    let latency = latency_table(&out.join("timings.csv"));
     let mut figures: Vec<(String, PathBuf)> = vec![(
-        "Balance vs clearance".into(),
+        "Balance vs clearance (one point per solver)".into(),
         out.join("balance_vs_clearance.svg"),
     )];
-    for s in &solvers {
-        let dir = xai_dir.join(s.name());
-        let ecfg = ExplainConfig {
-            methods: vec!["exact".into(), "permutation".into(), "pdp".into()],
-            background: 50,
-            test: 20,
-            seed: cfg.seed,
-        };
-        let summary = explain(s.as_ref(), &chain, &ecfg, &dir)?;
+    for e in &entries {
         figures.push((
-            format!("{}: SHAP importance heatmap", s.name()),
-            dir.join("importance_heatmap.svg"),
-        ));
-        explains.push((s.name(), summary));
-    }
-    let t_xai = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let mut p2 = Vec::new();
-    for &n in &cfg.paper2d_scenarios {
-        for s in &solvers {
-            p2.push(paper2d_table::evaluate(s.as_ref(), cfg.seed, n)?);
-        }
-    }
-    let p2_md = paper2d_table::to_markdown(&p2, &explains);
-    write_bytes_atomically(&out.join("paper2d.md"), p2_md.as_bytes())?;
-    let t_p2 = t.elapsed().as_secs_f64();
-
-    let mut latency = String::from("| solver | suite | IK µs/pose (batched) | simulation s | local attribution s |\n|---|---|---|---|---|\n");
-    for t in &timings {
-        latency.push_str(&format!(
-            "| {} | {} | {:.3} | {:.2} | {:.2} |\n",
-            t.solver, t.suite, t.ik_us_per_pose, t.sim_seconds, t.attribution_seconds
+            format!("{}: normalised SHAP importance", e.solver),
+            out.join("xai")
+                .join(&e.solver)
+                .join("importance_heatmap.svg"),
         ));
     }
     report_html::write_report(
@@ -142,7 +158,7 @@ pub fn bench(cfg: &BenchConfig, progress: bool) -> Result<String> {
         &[
             ("Leaderboard".into(), board_md.clone()),
             ("Balance versus safety".into(), claim.clone()),
-            ("Paper protocol (paper2d)".into(), p2_md.clone()),
+            ("Paper protocol (paper2d)".into(), p2_md),
             (
                 "Latency and timings (wall clock, machine dependent)".into(),
                 latency.clone(),
@@ -155,8 +171,10 @@ pub fn bench(cfg: &BenchConfig, progress: bool) -> Result<String> {
         "git_commit": git_commit(),
         "config": cfg,
         "config_hash": cfg.hash(),
+        "shard": shard,
         "solvers": specs,
-        "timings_s": { "setup_and_zoo": t_setup, "simulation_and_local_attribution": t_run, "leaderboard_and_correlation": t_report, "global_attribution": t_xai, "paper2d": t_p2, "total": started.elapsed().as_secs_f64() },
+        "timings_s": stages,
+        "total_s": started.elapsed().as_secs_f64(),
         "balance_vs_clearance": claim,
     });
     write_bytes_atomically(
@@ -171,4 +189,83 @@ pub fn bench(cfg: &BenchConfig, progress: bool) -> Result<String> {
         out.display(),
         started.elapsed().as_secs_f64()
     ))
+}
+
+fn latency_table(timings: &Path) -> String {
+    let mut s = String::from("| solver | suite | scenes | IK µs/pose (batched) | simulation s | local attribution s |\n|---|---|---|---|---|---|\n");
+    if let Ok(text) = std::fs::read_to_string(timings) {
+        for line in text.lines().skip(1) {
+            s.push_str(&format!("| {} |\n", line.replace(',', " | ")));
+        }
+    }
+    s
+}
+
+/// `merge`: combines shard folders into what one unsharded run writes.
+pub fn merge(cfg: &BenchConfig, shard_dirs: &[PathBuf]) -> Result<String> {
+    let started = Instant::now();
+    if shard_dirs.is_empty() {
+        return Err(Error::Invalid(
+            "merge needs at least one shard folder".into(),
+        ));
+    }
+    let out: &Path = &cfg.out;
+    check_writable(out)?;
+    let rows = run::merge_scene_rows(shard_dirs)?;
+    run::write_scene_rows(&out.join("scenes.csv"), &rows)?;
+    let mut timings = String::new();
+    for (k, d) in shard_dirs.iter().enumerate() {
+        let t = std::fs::read_to_string(d.join("timings.csv"))
+            .map_err(|e| Error::io(d.join("timings.csv"), e))?;
+        timings.extend(
+            t.lines()
+                .skip(if k == 0 { 0 } else { 1 })
+                .map(|l| format!("{l}\n")),
+        );
+    }
+    write_bytes_atomically(&out.join("timings.csv"), timings.as_bytes())?;
+    // Attributions and the paper2d table do not depend on the shard: take the first shard's.
+    let first = &shard_dirs[0];
+    let p2 = std::fs::read(first.join("paper2d.md"))
+        .map_err(|e| Error::io(first.join("paper2d.md"), e))?;
+    write_bytes_atomically(&out.join("paper2d.md"), &p2)?;
+    copy_tree(&first.join("xai"), &out.join("xai"))?;
+    let summary: serde_json::Value = std::fs::read_to_string(first.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or_default();
+    let specs: Vec<String> = summary["solvers"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    report(
+        cfg,
+        out,
+        &specs,
+        Shard::ALL,
+        serde_json::json!({ "merged_from": shard_dirs }),
+        started,
+    )
+}
+
+fn copy_tree(from: &Path, to: &Path) -> Result<()> {
+    if !from.exists() {
+        return Ok(());
+    }
+    std::fs::create_dir_all(to).map_err(|e| Error::io(to, e))?;
+    for entry in std::fs::read_dir(from).map_err(|e| Error::io(from, e))? {
+        let entry = entry.map_err(|e| Error::io(from, e))?;
+        let (src, dst) = (entry.path(), to.join(entry.file_name()));
+        if src.is_dir() {
+            copy_tree(&src, &dst)?;
+        } else {
+            let bytes = std::fs::read(&src).map_err(|e| Error::io(&src, e))?;
+            write_bytes_atomically(&dst, &bytes)?;
+        }
+    }
+    Ok(())
 }
