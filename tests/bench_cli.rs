@@ -277,3 +277,45 @@ fn correlate_reads_only_the_scenes_file() {
         std::fs::read(a.join("correlation.csv")).unwrap()
     );
 }
+
+#[test]
+fn local_balance_background_error_is_small() {
+    // The bench's per-scene balance uses 8 background rows (cost); compare it with 50 rows on a
+    // sample of poses for the analytic solver and report the error (entropy is in [0, 1]).
+    use iknet_bench::commands::explain::explain_points;
+    use iknet_bench::kinematics::ArmChain;
+    use iknet_bench::robot::default_robot;
+    use iknet_bench::solvers::AnalyticIk;
+    use iknet_bench::xai::{self, solver_model::SolverModel, ImportanceMatrix};
+    let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
+    let solver = AnalyticIk::new(chain.clone()).unwrap();
+    let model = SolverModel { solver: &solver };
+    let (_, xs) = explain_points(&chain, 1, 100, 99);
+    let entropy = |bg: &[f64]| -> Vec<f64> {
+        xai::exact_shapley_many(&model, &xs, bg)
+            .unwrap()
+            .iter()
+            .map(|e| {
+                let m = ImportanceMatrix::new(
+                    4,
+                    7,
+                    (0..4)
+                        .flat_map(|j| (0..7).map(move |i| (i, j)))
+                        .map(|(i, j)| e.phi(i, j).abs())
+                        .collect(),
+                )
+                .unwrap();
+                xai::balance_matrix(&m).unwrap().overall.entropy
+            })
+            .collect()
+    };
+    let (bg8, _) = explain_points(&chain, 8, 1, 0x10ca1);
+    let (bg50, _) = explain_points(&chain, 50, 1, 0x10ca1);
+    let (a, b) = (entropy(&bg8), entropy(&bg50));
+    let errs: Vec<f64> = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).collect();
+    let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+    let max = errs.iter().cloned().fold(0.0, f64::max);
+    let rho = iknet_bench::stats::spearman(&a, &b).unwrap();
+    eprintln!("local entropy, 8 vs 50 background rows over 100 poses: mean |Δ| {mean:.4}, max |Δ| {max:.4}, Spearman {rho:.3}");
+    assert!(mean < 0.1, "mean error {mean}");
+}

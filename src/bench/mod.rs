@@ -3,6 +3,7 @@
 //! regenerated without re-simulating.
 pub mod config;
 pub mod correlate;
+pub mod figures;
 pub mod leaderboard;
 pub mod local_balance;
 pub mod paper2d_table;

@@ -141,10 +141,43 @@ pub fn report(
     )?;
     let p2_md = std::fs::read_to_string(out.join("paper2d.md")).unwrap_or_default();
     let latency = latency_table(&out.join("timings.csv"));
-    let mut figures: Vec<(String, PathBuf)> = vec![(
-        "Balance vs clearance (one point per solver)".into(),
-        out.join("balance_vs_clearance.svg"),
-    )];
+    write_bytes_atomically(
+        &out.join("collision_rate.svg"),
+        crate::bench::figures::collision_bars_svg(&entries)?.as_bytes(),
+    )?;
+    write_bytes_atomically(
+        &out.join("clearance_distribution.svg"),
+        crate::bench::figures::clearance_distribution_svg(&table, &entries)?.as_bytes(),
+    )?;
+    let mut figures: Vec<(String, PathBuf)> = vec![
+        ("Collision rate".into(), out.join("collision_rate.svg")),
+        (
+            "Clearance distributions".into(),
+            out.join("clearance_distribution.svg"),
+        ),
+        (
+            "Balance vs clearance (one point per solver)".into(),
+            out.join("balance_vs_clearance.svg"),
+        ),
+    ];
+    // Step-by-step renders of a few scenes (paper Figs. 10–15), when `bench` produced them.
+    if let Ok(dir) = std::fs::read_dir(out.join("renders")) {
+        let mut renders: Vec<PathBuf> = dir
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+            .collect();
+        renders.sort();
+        for r in renders {
+            figures.push((
+                format!(
+                    "Scene render: {}",
+                    r.file_stem().and_then(|s| s.to_str()).unwrap_or("")
+                ),
+                r,
+            ));
+        }
+    }
     for e in &entries {
         figures.push((
             format!("{}: normalised SHAP importance", e.solver),
