@@ -1,0 +1,58 @@
+//! IK inference per solver through the harness's `IkSolver` trait, at batch 1 and batch 1,024
+//! (issue 3 targets: batch-1 ≤ 8.4 µs per architecture; batch-1024 ≥ 1 M poses/s for Improved and
+//! Focused). Networks are seeded random initialisations (cost does not depend on the weights);
+//! the upstream IKNet is included when `../shared/reference/iknet_upstream/iknet.pth` exists.
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use iknet_bench::datasets::generate;
+use iknet_bench::kinematics::{ArmChain, Pose};
+use iknet_bench::nets::{ArchSpec, IkNet, Normalization};
+use iknet_bench::robot::default_robot;
+use iknet_bench::solvers::neural::NeuralSolver;
+use iknet_bench::solvers::registry::{default_upstream_path, resolve};
+use iknet_bench::solvers::IkSolver;
+
+fn net(spec: ArchSpec, name: &str) -> Box<dyn IkSolver> {
+    tch::manual_seed(1);
+    let mut n = IkNet::new(&spec, Normalization::identity(), name).unwrap();
+    n.finalize().unwrap();
+    Box::new(NeuralSolver {
+        net: Box::new(n),
+        label: name.into(),
+    })
+}
+
+fn solvers(c: &mut Criterion) {
+    iknet_bench::nets::configure_for_rayon_workers().unwrap();
+    let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
+    let poses: Vec<Pose> = generate(&chain, 1024, 3)
+        .iter()
+        .map(|r| chain.fk(&r.joints))
+        .collect();
+    let mut all: Vec<Box<dyn IkSolver>> = vec![
+        resolve("analytic", &chain).unwrap(),
+        resolve("dls", &chain).unwrap(),
+        net(ArchSpec::original(), "original"),
+        net(ArchSpec::improved(), "improved"),
+        net(ArchSpec::focused(), "focused"),
+    ];
+    if default_upstream_path().exists() {
+        all.push(resolve("upstream", &chain).unwrap());
+    }
+    let mut g = c.benchmark_group("ik_inference");
+    for s in &all {
+        g.throughput(Throughput::Elements(1));
+        g.bench_function(format!("batch1/{}", s.name()), |b| {
+            b.iter(|| s.solve_batch(black_box(&poses[..1])).unwrap())
+        });
+        g.throughput(Throughput::Elements(1024));
+        g.sample_size(if s.name() == "dls" { 10 } else { 30 });
+        g.bench_function(format!("batch1024/{}", s.name()), |b| {
+            b.iter(|| s.solve_batch(black_box(&poses)).unwrap())
+        });
+        g.sample_size(100);
+    }
+    g.finish();
+}
+
+criterion_group!(benches, solvers);
+criterion_main!(benches);
