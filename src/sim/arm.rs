@@ -22,8 +22,149 @@ pub struct ArmTemplate {
     /// Index into `robot.joints` of joint1..4.
     arm_joints: [usize; N_JOINTS],
     finger_joints: Vec<usize>,
-    /// Per `robot.links`: the URDF link name.
+    /// URDF link names of the model as loaded (before merging); `Owner::Link` indexes this.
     pub link_names: Vec<String>,
+    /// Per `robot.links` (after merging), per collider: its index into `link_names`.
+    collider_links: Vec<Vec<usize>>,
+    pub solver: SolverConfig,
+}
+
+/// How the gripper fingers are modelled. Neither has a servo of its own in the benchmark.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FingerModel {
+    /// Welded to link5 at the open position (colliders, mass and inertia merged): 4 DOFs.
+    Rigid,
+    /// Prismatic DOFs held open by a stiff, force-limited (10 N) motor: 6 DOFs. The 1 g fingers
+    /// lose against kinematic obstacles (the solver lets them sink up to ~30 mm into a finger
+    /// instead of stopping the arm), so obstacles effectively pass through the gripper.
+    Sprung,
+}
+
+/// Engine settings of the arm's world.
+#[derive(Debug, Clone)]
+pub struct SolverConfig {
+    /// rapier substeps per step (`num_solver_iterations`); each recomputes the multibody mass
+    /// matrix, the dominant cost.
+    pub substeps: usize,
+    /// PGS sweeps per substep (`num_internal_pgs_iterations`): cheap, and what makes the servo
+    /// motors converge (see `tests/sim_servo.rs`).
+    pub pgs_iterations: usize,
+    pub fingers: FingerModel,
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        SolverConfig {
+            substeps: 2,
+            pgs_iterations: 2,
+            fingers: FingerModel::Rigid,
+        }
+    }
+}
+
+/// Mass properties of a URDF inertial in its link frame (as the rapier URDF loader builds them).
+fn urdf_mass_properties(i: &rapier3d_urdf::urdf_rs::Inertial) -> MassProperties {
+    let o = &i.origin.xyz;
+    let t = &i.inertia;
+    let m = |v: f64| v as f32;
+    MassProperties::with_inertia_matrix(
+        Vector::new(m(o[0]), m(o[1]), m(o[2])),
+        m(i.mass.value),
+        rapier3d::math::Matrix::from_cols(
+            Vector::new(m(t.ixx), m(t.ixy), m(t.ixz)),
+            Vector::new(m(t.ixy), m(t.iyy), m(t.iyz)),
+            Vector::new(m(t.ixz), m(t.iyz), m(t.izz)),
+        ),
+    )
+}
+
+/// Welds every leaf link hanging from a fixed joint, and every prismatic finger (at the open
+/// position `GRIPPER_OPEN`), onto its parent: the colliders move to the parent body at the pose
+/// they have there, the masses and inertias are summed (parallel-axis) into the parent's, and the
+/// link and its joint leave the multibody. The fingers carry no servo in the benchmark, so this
+/// only removes degrees of freedom that each cost a row and column of the multibody mass matrix.
+///
+/// Returns, per remaining link and per collider, the index of the URDF link it came from.
+fn weld_leaves(robot: &mut UrdfRobot, urdf: &rapier3d_urdf::urdf_rs::Robot) -> Vec<Vec<usize>> {
+    use rapier3d_urdf::urdf_rs::JointType;
+    let n = robot.links.len();
+    let mut origin: Vec<Vec<usize>> = (0..n)
+        .map(|i| vec![i; robot.links[i].colliders.len()])
+        .collect();
+    let mut mprops: Vec<MassProperties> = robot
+        .links
+        .iter()
+        .map(|l| urdf_mass_properties(&urdf.links[l.urdf_link_index].inertial))
+        .collect();
+    let mut welded = vec![false; n];
+    let mut changed = vec![false; n];
+    loop {
+        let is_leaf =
+            |l: usize, joints: &[rapier3d_urdf::UrdfJoint]| !joints.iter().any(|j| j.link1 == l);
+        let Some(ji) = robot.joints.iter().position(|j| {
+            let kind = urdf.joints[j.source_urdf_joint_index()].joint_type.clone();
+            let parent_dynamic = robot.links[j.link1].body.is_dynamic();
+            parent_dynamic
+                && matches!(kind, JointType::Fixed | JointType::Prismatic)
+                && is_leaf(j.link2, &robot.joints)
+        }) else {
+            break;
+        };
+        let j = robot.joints.remove(ji);
+        let kind = urdf.joints[j.source_urdf_joint_index()].joint_type.clone();
+        let (p, c) = (j.link1, j.link2);
+        let slide = if kind == JointType::Prismatic {
+            GRIPPER_OPEN as f32
+        } else {
+            0.0
+        };
+        // Child pose in the parent frame: frame1 · slide along the joint's x · frame2⁻¹.
+        let rel = j.joint.local_frame1
+            * Pose::from_translation(Vector::new(slide, 0.0, 0.0))
+            * j.joint.local_frame2.inverse();
+        let moved: Vec<_> = std::mem::take(&mut robot.links[c].colliders);
+        for mut co in moved {
+            // Not yet attached: the collider's pose is its pose in the link frame.
+            let local = *co.collider.position();
+            co.collider.set_position(rel * local);
+            robot.links[p].colliders.push(co);
+        }
+        let from = std::mem::take(&mut origin[c]);
+        origin[p].extend(from);
+        let m = mprops[c].transform_by(&rel);
+        mprops[p] += m;
+        welded[c] = true;
+        changed[p] = true;
+    }
+    for (i, l) in robot.links.iter_mut().enumerate() {
+        if changed[i] {
+            l.body.set_additional_mass_properties(mprops[i], false);
+        }
+    }
+    // Drop the welded links and renumber the joints' endpoints.
+    let mut new_index = vec![usize::MAX; n];
+    let mut k = 0;
+    for i in 0..n {
+        if !welded[i] {
+            new_index[i] = k;
+            k += 1;
+        }
+    }
+    let mut i = 0;
+    robot.links.retain(|_| {
+        i += 1;
+        !welded[i - 1]
+    });
+    for j in &mut robot.joints {
+        j.link1 = new_index[j.link1];
+        j.link2 = new_index[j.link2];
+    }
+    origin
+        .into_iter()
+        .zip(welded)
+        .filter(|(_, w)| !w)
+        .map(|(o, _)| o)
+        .collect()
 }
 
 impl ArmTemplate {
@@ -31,6 +172,7 @@ impl ArmTemplate {
         urdf: &Path,
         joint_names: &[String; N_JOINTS],
         servo: &ServoConfig,
+        solver: &SolverConfig,
     ) -> Result<Self> {
         let err = |m: String| Error::Urdf {
             path: urdf.to_path_buf(),
@@ -48,6 +190,17 @@ impl ArmTemplate {
         };
         let (mut robot, urdf_robot) = UrdfRobot::from_file(urdf, options, None)
             .map_err(|e| err(format!("rapier URDF loader: {e:#}")))?;
+        let link_names: Vec<String> = robot
+            .links
+            .iter()
+            .map(|l| urdf_robot.links[l.urdf_link_index].name.clone())
+            .collect();
+        let collider_links = match solver.fingers {
+            FingerModel::Rigid => weld_leaves(&mut robot, &urdf_robot),
+            FingerModel::Sprung => (0..robot.links.len())
+                .map(|i| vec![i; robot.links[i].colliders.len()])
+                .collect(),
+        };
         let name_of =
             |j: &rapier3d_urdf::UrdfJoint| urdf_robot.joints[j.urdf_joint_index].name.clone();
         let mut arm_joints = [usize::MAX; N_JOINTS];
@@ -86,16 +239,13 @@ impl ArmTemplate {
             j.set_motor_max_force(JointAxis::LinX, 10.0);
             j.set_motor_position(JointAxis::LinX, GRIPPER_OPEN as f32, 2000.0, 5.0);
         }
-        let link_names = robot
-            .links
-            .iter()
-            .map(|l| urdf_robot.links[l.urdf_link_index].name.clone())
-            .collect();
         Ok(ArmTemplate {
             robot,
             arm_joints,
             finger_joints,
             link_names,
+            collider_links,
+            solver: solver.clone(),
         })
     }
 }
@@ -154,8 +304,9 @@ impl SimWorld {
         let arm_joints = arm_joints.map(|h| h.unwrap_or_else(|| unreachable!()));
         let mut owners = Vec::new();
         for (li, l) in handles.links.iter().enumerate() {
-            for c in &l.colliders {
-                owners.push((c.handle, Owner::Link(li)));
+            for (ci, c) in l.colliders.iter().enumerate() {
+                let owner = template.collider_links[li].get(ci).copied().unwrap_or(li);
+                owners.push((c.handle, Owner::Link(owner)));
             }
         }
 
@@ -227,8 +378,11 @@ impl SimWorld {
         let params = IntegrationParameters {
             dt: dt as f32,
             contact_recycling: false,
+            num_solver_iterations: template.solver.substeps,
+            num_internal_pgs_iterations: template.solver.pgs_iterations,
             ..IntegrationParameters::default()
         };
+
         Ok(SimWorld {
             gravity: Vector::new(0.0, 0.0, -9.81),
             params,

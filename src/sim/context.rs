@@ -35,7 +35,12 @@ impl SimContext {
             ),
             None => (chain.clone(), model.source.clone()),
         };
-        let template = ArmTemplate::load(&path, &template_chain.joint_names, &config.servo)?;
+        let template = ArmTemplate::load(
+            &path,
+            &template_chain.joint_names,
+            &config.servo,
+            &config.solver,
+        )?;
         Ok(SimContext {
             model,
             chain,
@@ -46,12 +51,17 @@ impl SimContext {
         })
     }
 
-    /// Rebuilds the rapier template after the servo gains changed.
+    /// Rebuilds the rapier template after the servo gains or solver settings changed.
     pub fn reload_template(&mut self, sim_urdf: Option<&Path>) -> Result<()> {
         let path = sim_urdf
             .map(Path::to_path_buf)
             .unwrap_or_else(|| self.model.source.clone());
-        self.template = ArmTemplate::load(&path, &self.chain.joint_names, &self.config.servo)?;
+        self.template = ArmTemplate::load(
+            &path,
+            &self.chain.joint_names,
+            &self.config.servo,
+            &self.config.solver,
+        )?;
         Ok(())
     }
 }

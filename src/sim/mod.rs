@@ -13,7 +13,7 @@ pub mod runner;
 pub mod scene;
 pub mod servo;
 
-pub use arm::{ArmTemplate, SimWorld};
+pub use arm::{ArmTemplate, FingerModel, SimWorld, SolverConfig};
 pub use context::SimContext;
 pub use generate::{GenConfig, SceneGenerator};
 pub use geometry::ArmGeometry;

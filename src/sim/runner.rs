@@ -1,7 +1,7 @@
 //! Executing a solver on scenes: plan the end effector's straight path, solve every waypoint of
 //! every scene in ONE `solve_batch` call (open loop), then simulate the scenes in parallel, one
 //! rapier pipeline per scene, results in scene order.
-use super::arm::{ArmTemplate, SimWorld};
+use super::arm::{ArmTemplate, SimWorld, SolverConfig};
 use super::measure::{
     body_positions_finite, ClearanceMeter, ContactMeter, EventCollector, TaskMeter,
 };
@@ -19,6 +19,8 @@ pub struct SimConfig {
     pub waypoints: usize,
     pub timeout: f64,
     pub servo: ServoConfig,
+    /// Engine settings (baked into the template: call `SimContext::reload_template` after a change).
+    pub solver: SolverConfig,
     /// A joint speed above this (rad/s) means the simulation blew up.
     pub runaway_velocity: f64,
 }
@@ -30,6 +32,7 @@ impl SimConfig {
             waypoints: 20,
             timeout: 3.0,
             servo: ServoConfig::for_chain(chain),
+            solver: SolverConfig::default(),
             runaway_velocity: 100.0,
         }
     }
