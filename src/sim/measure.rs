@@ -4,6 +4,7 @@ use super::arm::{Owner, SimWorld};
 use super::convert::vec_from_rapier;
 use crate::kinematics::{Joints, N_JOINTS};
 use nalgebra::Vector3;
+use rapier3d::parry::bounding_volume::BoundingSphere;
 use rapier3d::parry::query;
 use rapier3d::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -201,6 +202,8 @@ pub struct ClearanceMeter {
     pub critical_obstacle: Option<usize>,
     /// Scratch list of candidate pairs (lower bound, arm index, obstacle index).
     candidates: Vec<(f32, usize, usize)>,
+    /// Scratch list of present obstacles' bounding spheres.
+    spheres: Vec<(usize, BoundingSphere)>,
 }
 
 /// One step's minimum: distance (m, negative = penetration depth), link, obstacle.
@@ -224,6 +227,7 @@ impl ClearanceMeter {
             critical_link: None,
             critical_obstacle: None,
             candidates: Vec::new(),
+            spheres: Vec::new(),
         }
     }
 
@@ -232,16 +236,17 @@ impl ClearanceMeter {
     /// exceeds the best exact distance, so the minimum stays exact while far pairs are skipped.
     pub fn measure(&mut self, world: &SimWorld) -> Option<StepClearance> {
         self.candidates.clear();
-        let mut spheres = Vec::with_capacity(self.obstacles.len());
+        self.spheres.clear();
         for (oi, &(h, _)) in self.obstacles.iter().enumerate() {
             if !world.obstacles.get(oi).is_some_and(|o| o.present) {
                 continue;
             }
             if let Some(c) = world.colliders.get(h) {
-                spheres.push((oi, c.shape().compute_bounding_sphere(c.position())));
+                self.spheres
+                    .push((oi, c.shape().compute_bounding_sphere(c.position())));
             }
         }
-        if spheres.is_empty() {
+        if self.spheres.is_empty() {
             return None;
         }
         for (ai, &(h, _)) in self.arm.iter().enumerate() {
@@ -249,25 +254,41 @@ impl ClearanceMeter {
                 continue;
             };
             let s = c.shape().compute_bounding_sphere(c.position());
-            for (oi, os) in &spheres {
+            for (oi, os) in &self.spheres {
                 let lb = (s.center - os.center).length() - s.radius - os.radius;
                 self.candidates.push((lb, ai, *oi));
             }
         }
-        self.candidates
-            .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-        let mut best: Option<(f64, usize, usize)> = None;
-        for &(lb, ai, oi) in &self.candidates {
-            if best.is_some_and(|b| (lb as f64) > b.0) {
-                break;
+        // Same result as scanning the pairs in (bound, arm, obstacle) order and stopping once the
+        // bound exceeds the best distance, without sorting: a pair is evaluated only if its bound
+        // is below the best distance so far, starting from the pair with the smallest bound; ties
+        // in distance go to the pair first in that order.
+        let order = |a: &(f32, usize, usize), b: &(f32, usize, usize)| {
+            a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2))
+        };
+        let first = *self.candidates.iter().min_by(|a, b| order(a, b))?;
+        let mut best = (self.exact(world, first.1, first.2)?, first);
+        for &c in &self.candidates {
+            if c == first || (c.0 as f64) > best.0 {
+                continue;
             }
-            let (Some(ca), Some(co)) = (
-                world.colliders.get(self.arm[ai].0),
-                world.colliders.get(self.obstacles[oi].0),
-            ) else {
+            let Some(d) = self.exact(world, c.1, c.2) else {
                 continue;
             };
-            let d = match query::distance(ca.position(), ca.shape(), co.position(), co.shape()) {
+            if d < best.0 || (d == best.0 && order(&c, &best.1).is_lt()) {
+                best = (d, c);
+            }
+        }
+        let (d, (_, ai, oi)) = best;
+        Some((d, self.arm[ai].1, self.obstacles[oi].1))
+    }
+
+    /// Distance between arm collider `ai` and obstacle `oi` (negative = penetration depth).
+    fn exact(&self, world: &SimWorld, ai: usize, oi: usize) -> Option<f64> {
+        let ca = world.colliders.get(self.arm[ai].0)?;
+        let co = world.colliders.get(self.obstacles[oi].0)?;
+        Some(
+            match query::distance(ca.position(), ca.shape(), co.position(), co.shape()) {
                 Ok(d) if d.distance > 0.0 => d.distance as f64,
                 // Touching or overlapping: report the penetration depth as a negative clearance.
                 _ => {
@@ -277,12 +298,8 @@ impl ClearanceMeter {
                         _ => 0.0,
                     }
                 }
-            };
-            if best.is_none_or(|b| d < b.0) {
-                best = Some((d, self.arm[ai].1, self.obstacles[oi].1));
-            }
-        }
-        best
+            },
+        )
     }
 
     pub fn record(&mut self, c: Option<StepClearance>, t: f64) {
