@@ -108,8 +108,12 @@ pub fn bench(cfg: &BenchConfig, shard: Shard, resume: bool, progress: bool) -> R
     )?;
     let t_p2 = t.elapsed().as_secs_f64();
 
+    let t = Instant::now();
+    render_scenes(cfg, &solvers, out)?;
+    let t_render = t.elapsed().as_secs_f64();
+
     let stages = serde_json::json!({
-        "setup_and_zoo": t_setup, "simulation_and_local_attribution": t_run, "global_attribution": t_xai, "paper2d": t_p2,
+        "setup_and_zoo": t_setup, "simulation_and_local_attribution": t_run, "global_attribution": t_xai, "paper2d": t_p2, "renders": t_render,
     });
     report(cfg, out, &specs, shard, stages, started)
 }
@@ -222,6 +226,45 @@ pub fn report(
         out.display(),
         started.elapsed().as_secs_f64()
     ))
+}
+
+/// Step-by-step renders (paper Figs. 10–15, in 3-D truth): the first scene of each suite for the
+/// analytic solver, the upstream IKNet and the first seed of each architecture.
+fn render_scenes(cfg: &BenchConfig, solvers: &[Box<dyn IkSolver>], out: &Path) -> Result<()> {
+    use crate::sim::{render, run_episode, solve_scenes, SimContext, Suite, Trace};
+    let ctx = SimContext::load(None)?;
+    let dir = out.join("renders");
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let wanted = |name: &str| name == "analytic" || name == "upstream" || name.ends_with("-s1");
+    for suite_name in &cfg.suites {
+        let suite = Suite::parse(suite_name)?;
+        let scene = ctx.generator.generate(suite, cfg.seed, 0)?;
+        for s in solvers.iter().filter(|s| wanted(&s.name())) {
+            let sol = solve_scenes(
+                s.as_ref(),
+                &ctx.chain,
+                std::slice::from_ref(&scene),
+                ctx.config.waypoints,
+            )?;
+            let mut trace = Trace::default();
+            let r = run_episode(
+                &ctx.template,
+                &ctx.chain,
+                &scene,
+                &sol[0],
+                &ctx.config,
+                Some(&mut trace),
+            )?;
+            render::render_episode(
+                &dir.join(format!("{suite_name}-0-{}.svg", s.name())),
+                &ctx,
+                &scene,
+                &trace,
+                &r,
+            )?;
+        }
+    }
+    Ok(())
 }
 
 fn latency_table(timings: &Path) -> String {
