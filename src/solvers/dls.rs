@@ -68,22 +68,25 @@ impl DlsIk {
         let w = c.orientation_weight;
         let weights = Vector6::new(1.0, 1.0, 1.0, w, w, w);
         let mut it = 0;
+        // Stagnation: an unreachable target (or a local minimum against the limits) stops improving;
+        // give up on this start after `STALL` iterations without a 0.1% gain in weighted error.
+        const STALL: usize = 20;
+        let (mut best, mut since_best) = (f64::INFINITY, 0);
         loop {
             let current = self.chain.fk(&q);
             let dp = target.position - current.position;
             let dr = (target.orientation * current.orientation.inverse()).scaled_axis();
             let (pe, oe) = (dp.norm(), dr.norm());
-            if (pe <= c.position_tolerance && oe <= c.orientation_tolerance)
-                || it >= c.max_iterations
-            {
-                let converged = pe <= c.position_tolerance && oe <= c.orientation_tolerance;
-                return DlsRun {
-                    joints: q,
-                    position_error: pe,
-                    orientation_error: oe,
-                    iterations: it,
-                    converged,
-                };
+            let converged = pe <= c.position_tolerance && oe <= c.orientation_tolerance;
+            let err = pe + w * oe;
+            if err < best * 0.999 {
+                best = err;
+                since_best = 0;
+            } else {
+                since_best += 1;
+            }
+            if converged || it >= c.max_iterations || since_best >= STALL {
+                return DlsRun { joints: q, position_error: pe, orientation_error: oe, iterations: it, converged };
             }
             let e = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z).component_mul(&weights);
             let mut j = self.chain.jacobian(&q);
@@ -92,13 +95,7 @@ impl DlsIk {
             }
             let jjt = j * j.transpose() + Matrix6::identity() * (c.damping * c.damping);
             let Some(chol) = jjt.cholesky() else {
-                return DlsRun {
-                    joints: q,
-                    position_error: pe,
-                    orientation_error: oe,
-                    iterations: it,
-                    converged: false,
-                };
+                return DlsRun { joints: q, position_error: pe, orientation_error: oe, iterations: it, converged: false };
             };
             let dq = j.transpose() * chol.solve(&e);
             let scale = (c.max_step / dq.amax()).min(1.0);
