@@ -3,17 +3,16 @@
 //! the output de-standardisation are folded into the neighbouring linear layers (in f64,
 //! then rounded to f32), and the two Focused branches become one block-diagonal 7→2·branch
 //! layer. The result runs without libtorch dispatch or allocation, which dominates the cost
-//! of a batch-1 call through tch (~1 µs per op).
+//! of a batch-1 call through tch (~1 µs per op), and, with the register-tiled kernels of
+//! `gemm`, also beats libtorch's per-op GEMMs on large batches (no per-op tensor creation,
+//! bias/residual/ReLU fused into each layer's store, activations kept in L2 by chunking).
 use crate::nets::arch::{ArchSpec, Architecture};
+use crate::nets::gemm::{Packed, Residual};
 use crate::nets::normalization::Normalization;
 use anyhow::{anyhow, bail, Result};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use tch::{nn, Tensor};
-
-/// Output tile width of the kernel (8 AVX vectors of 8 lanes).
-const TILE: usize = 64;
-const LANES: usize = 8;
 
 /// y = W x + b in f64, W row-major [out][in]; the form in which folding is done.
 #[derive(Clone, Debug)]
@@ -122,126 +121,11 @@ fn to_vec(t: &Tensor) -> Result<Vec<f64>> {
     )?)
 }
 
-/// f32 dense layer packed for the kernel: outputs padded to a multiple of 8 and stored in
-/// tiles of 64 outputs, each tile [n_in][tile width] contiguous, so one tile's weights stream
-/// linearly while its accumulators stay in registers.
-#[derive(Clone, Debug)]
-struct Dense {
-    n_in: usize,
-    n_out: usize,
-    out_pad: usize,
-    packed: Vec<f32>,
-    bias: Vec<f32>,
-}
+/// The kernels' packed layer; built from an `Affine` (rounded to f32).
+type Dense = Packed;
 
-impl Dense {
-    fn pack(a: &Affine) -> Self {
-        let out_pad = a.n_out.div_ceil(LANES) * LANES;
-        let mut packed = vec![0f32; a.n_in * out_pad];
-        let mut o0 = 0;
-        while o0 < out_pad {
-            let tw = TILE.min(out_pad - o0);
-            let base = o0 * a.n_in;
-            for i in 0..a.n_in {
-                for k in 0..tw {
-                    let o = o0 + k;
-                    if o < a.n_out {
-                        packed[base + i * tw + k] = a.w[o * a.n_in + i] as f32;
-                    }
-                }
-            }
-            o0 += tw;
-        }
-        let mut bias = vec![0f32; out_pad];
-        for (o, b) in a.b.iter().enumerate() {
-            bias[o] = *b as f32;
-        }
-        Self {
-            n_in: a.n_in,
-            n_out: a.n_out,
-            out_pad,
-            packed,
-            bias,
-        }
-    }
-
-    /// y[..out_pad] = W x + b (optionally ReLU); x has n_in values.
-    fn apply(&self, x: &[f32], y: &mut [f32], relu: bool) {
-        debug_assert!(x.len() >= self.n_in && y.len() >= self.out_pad);
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-                // SAFETY: features checked above; slice lengths checked by the debug_assert
-                // invariant that holds by construction (buffers sized to the widest layer).
-                unsafe { self.apply_avx2(&x[..self.n_in], &mut y[..self.out_pad], relu) };
-                return;
-            }
-        }
-        self.apply_scalar(&x[..self.n_in], &mut y[..self.out_pad], relu);
-    }
-
-    fn apply_scalar(&self, x: &[f32], y: &mut [f32], relu: bool) {
-        let mut o0 = 0;
-        while o0 < self.out_pad {
-            let tw = TILE.min(self.out_pad - o0);
-            let tile = &self.packed[o0 * self.n_in..(o0 + tw) * self.n_in];
-            let acc = &mut y[o0..o0 + tw];
-            acc.copy_from_slice(&self.bias[o0..o0 + tw]);
-            for (i, &xi) in x.iter().enumerate() {
-                for (a, w) in acc.iter_mut().zip(&tile[i * tw..(i + 1) * tw]) {
-                    *a += w * xi;
-                }
-            }
-            if relu {
-                acc.iter_mut().for_each(|a| *a = a.max(0.0));
-            }
-            o0 += tw;
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn apply_avx2(&self, x: &[f32], y: &mut [f32], relu: bool) {
-        use std::arch::x86_64::*;
-        let n_in = x.len();
-        let zero = _mm256_setzero_ps();
-        let mut o0 = 0;
-        while o0 < self.out_pad {
-            let tw = TILE.min(self.out_pad - o0);
-            let tile = self.packed.as_ptr().add(o0 * n_in);
-            let bias = self.bias.as_ptr().add(o0);
-            let out = y.as_mut_ptr().add(o0);
-            if tw == TILE {
-                let mut acc = [zero; TILE / LANES];
-                for (k, a) in acc.iter_mut().enumerate() {
-                    *a = _mm256_loadu_ps(bias.add(k * LANES));
-                }
-                for (i, &xi) in x.iter().enumerate() {
-                    let xb = _mm256_set1_ps(xi);
-                    let row = tile.add(i * TILE);
-                    for (k, a) in acc.iter_mut().enumerate() {
-                        *a = _mm256_fmadd_ps(_mm256_loadu_ps(row.add(k * LANES)), xb, *a);
-                    }
-                }
-                for (k, a) in acc.iter().enumerate() {
-                    let v = if relu { _mm256_max_ps(*a, zero) } else { *a };
-                    _mm256_storeu_ps(out.add(k * LANES), v);
-                }
-            } else {
-                // Remainder tile (< 64 outputs): one vector of 8 outputs at a time.
-                for k in 0..tw / LANES {
-                    let mut a = _mm256_loadu_ps(bias.add(k * LANES));
-                    for (i, &xi) in x.iter().enumerate() {
-                        let w = _mm256_loadu_ps(tile.add(i * tw + k * LANES));
-                        a = _mm256_fmadd_ps(w, _mm256_set1_ps(xi), a);
-                    }
-                    let v = if relu { _mm256_max_ps(a, zero) } else { a };
-                    _mm256_storeu_ps(out.add(k * LANES), v);
-                }
-            }
-            o0 += tw;
-        }
-    }
+fn pack(a: &Affine) -> Dense {
+    Packed::new(a.n_in, a.n_out, &a.w, &a.b)
 }
 
 #[derive(Clone, Debug)]
@@ -267,12 +151,18 @@ enum Graph {
 #[derive(Clone, Debug)]
 pub struct FoldedNet {
     graph: Graph,
-    max_width: usize,
+    /// Row stride of the activation buffers (widest layer, rounded up to 16).
+    ld: usize,
 }
 
+/// Poses per pass through the whole network: a multiple of the GEMM's 12-pose tile, and
+/// small enough that three activation buffers (96 × 400 × 4 B ≈ 150 KB each for the widest
+/// net) stay in L2 next to the weights.
+const CHUNK: usize = 96;
+
 thread_local! {
-    /// Per-thread scratch (three activation buffers), so predict_one never allocates after
-    /// the first call on a thread.
+    /// Per-thread scratch (three activation buffers of CHUNK rows), so prediction never
+    /// allocates after the first call on a thread.
     static SCRATCH: RefCell<[Vec<f32>; 3]> = const { RefCell::new([Vec::new(), Vec::new(), Vec::new()]) };
 }
 
@@ -300,7 +190,7 @@ impl FoldedNet {
                     if i == n - 1 {
                         a = a.then_destandardise(om, os);
                     }
-                    layers.push(Dense::pack(&a));
+                    layers.push(pack(&a));
                 }
                 Graph::Chain(layers)
             }
@@ -311,7 +201,7 @@ impl FoldedNet {
                 let fc1 = Affine::from_vars(&vars, "fc1")?;
                 let fc2 = Affine::from_vars(&vars, "fc2")?;
                 let out = Affine::from_vars(&vars, "output")?.then_destandardise(om, os);
-                Graph::Chain([first, fc1, fc2, out].iter().map(Dense::pack).collect())
+                Graph::Chain([first, fc1, fc2, out].iter().map(pack).collect())
             }
             Architecture::Improved => {
                 let input = Affine::from_vars(&vars, "input")?
@@ -331,24 +221,21 @@ impl FoldedNet {
                         BN_EPS,
                     )?;
                     let skip = if vars.contains_key(&format!("{p}.skip.weight")) {
-                        Some(Dense::pack(&Affine::from_vars(
-                            &vars,
-                            &format!("{p}.skip"),
-                        )?))
+                        Some(pack(&Affine::from_vars(&vars, &format!("{p}.skip"))?))
                     } else {
                         None
                     };
                     blocks.push(Block {
-                        fc1: Dense::pack(&fc1),
-                        fc2: Dense::pack(&fc2),
+                        fc1: pack(&fc1),
+                        fc2: pack(&fc2),
                         skip,
                     });
                 }
                 let output = Affine::from_vars(&vars, "output")?.then_destandardise(om, os);
                 Graph::Residual {
-                    input: Dense::pack(&input),
+                    input: pack(&input),
                     blocks,
-                    output: Dense::pack(&output),
+                    output: pack(&output),
                 }
             }
         };
@@ -363,65 +250,107 @@ impl FoldedNet {
                 .chain(std::iter::once(output.out_pad))
                 .collect(),
         };
-        Ok(Self {
-            graph,
-            max_width: widths.into_iter().max().unwrap_or(8),
-        })
+        // One row stride for every buffer; a multiple of 16 keeps rows 64-byte aligned
+        // relative to each other.
+        let ld = widths.into_iter().max().unwrap_or(16).div_ceil(16) * 16;
+        Ok(Self { graph, ld })
     }
 
     /// One pose (already checked finite) → joints.
     pub fn predict_one(&self, pose: &[f64; 7]) -> [f64; 4] {
+        let mut out = Vec::with_capacity(1);
+        self.predict_into(std::slice::from_ref(pose), &mut out);
+        out[0]
+    }
+
+    /// Poses (already checked finite) → joints, appended to `out`, CHUNK poses at a time.
+    pub fn predict_into(&self, poses: &[[f64; 7]], out: &mut Vec<[f64; 4]>) {
+        let ld = self.ld;
         SCRATCH.with(|s| {
             let mut s = s.borrow_mut();
             for b in s.iter_mut() {
-                if b.len() < self.max_width {
-                    b.resize(self.max_width, 0.0);
+                if b.len() < CHUNK * ld {
+                    b.resize(CHUNK * ld, 0.0);
                 }
             }
-            let [a, b, c] = &mut *s;
-            for (k, v) in pose.iter().enumerate() {
-                a[k] = *v as f32;
-            }
-            let out: &[f32] = match &self.graph {
-                Graph::Chain(layers) => {
-                    let last = layers.len() - 1;
-                    let (mut x, mut y) = (a, b);
-                    for (i, l) in layers.iter().enumerate() {
-                        l.apply(x, y, i < last);
-                        std::mem::swap(&mut x, &mut y);
+            for chunk in poses.chunks(CHUNK) {
+                let n = chunk.len();
+                for (p, pose) in chunk.iter().enumerate() {
+                    for (k, v) in pose.iter().enumerate() {
+                        s[0][p * ld + k] = *v as f32;
                     }
-                    x
                 }
-                Graph::Residual {
-                    input,
-                    blocks,
-                    output,
-                } => {
-                    input.apply(a, b, true); // h in b
-                    for blk in blocks {
-                        blk.fc1.apply(b, c, true); // z1 in c
-                        blk.fc2.apply(c, a, false); // z2 in a
-                        let n = blk.fc2.out_pad;
-                        match &blk.skip {
-                            Some(sk) => {
-                                sk.apply(b, c, false); // projected skip in c
-                                for k in 0..n {
-                                    b[k] = (a[k] + c[k]).max(0.0);
-                                }
-                            }
-                            None => {
-                                for k in 0..n {
-                                    b[k] = (a[k] + b[k]).max(0.0);
-                                }
-                            }
-                        }
+                let res = self.run(&mut s, n);
+                let y = &s[res];
+                out.extend((0..n).map(|p| {
+                    let r = &y[p * ld..p * ld + 4];
+                    [r[0] as f64, r[1] as f64, r[2] as f64, r[3] as f64]
+                }));
+            }
+        })
+    }
+
+    /// Runs n ≤ CHUNK poses whose inputs are in buffer 0; returns the output buffer's index.
+    fn run(&self, bufs: &mut [Vec<f32>; 3], n: usize) -> usize {
+        let ld = self.ld;
+        // y = layer(x [+ r]) between distinct buffers (indices known distinct by construction).
+        let step =
+            |bufs: &mut [Vec<f32>; 3], l: &Dense, x: usize, y: usize, r: Option<usize>, relu| {
+                match r {
+                    Some(r) if r == y => {
+                        let [xb, yb] = bufs.get_disjoint_mut([x, y]).expect("distinct buffers");
+                        l.apply(xb, ld, n, yb, ld, Residual::InPlace, relu);
                     }
-                    output.apply(b, a, false);
-                    a
+                    Some(r) => {
+                        let [xb, rb, yb] =
+                            bufs.get_disjoint_mut([x, r, y]).expect("distinct buffers");
+                        l.apply(xb, ld, n, yb, ld, Residual::Other(rb, ld), relu);
+                    }
+                    None => {
+                        let [xb, yb] = bufs.get_disjoint_mut([x, y]).expect("distinct buffers");
+                        l.apply(xb, ld, n, yb, ld, Residual::None, relu);
+                    }
                 }
             };
-            [out[0] as f64, out[1] as f64, out[2] as f64, out[3] as f64]
-        })
+        match &self.graph {
+            Graph::Chain(layers) => {
+                let last = layers.len() - 1;
+                let (mut x, mut y) = (0, 1);
+                for (i, l) in layers.iter().enumerate() {
+                    step(bufs, l, x, y, None, i < last);
+                    std::mem::swap(&mut x, &mut y);
+                }
+                x
+            }
+            Graph::Residual {
+                input,
+                blocks,
+                output,
+            } => {
+                step(bufs, input, 0, 1, None, true);
+                let mut h = 1;
+                for blk in blocks {
+                    let (t1, t2) = ((h + 1) % 3, (h + 2) % 3);
+                    match &blk.skip {
+                        Some(sk) => {
+                            // Projected skip first, then the block adds into it in place.
+                            step(bufs, sk, h, t2, None, false);
+                            step(bufs, &blk.fc1, h, t1, None, true);
+                            step(bufs, &blk.fc2, t1, t2, Some(t2), true);
+                            h = t2;
+                        }
+                        None => {
+                            step(bufs, &blk.fc1, h, t1, None, true);
+                            step(bufs, &blk.fc2, t1, t2, Some(h), true);
+                            h = t2;
+                        }
+                    }
+                }
+                let y = (h + 1) % 3;
+                step(bufs, output, h, y, None, false);
+                y
+            }
+        }
     }
 
     /// Output count sanity (the last layer must produce 4 joints).

@@ -5,6 +5,7 @@ pub mod arch;
 pub mod checkpoint;
 pub mod focused;
 pub mod fold;
+pub mod gemm;
 pub mod improved;
 pub mod input;
 pub mod loss;

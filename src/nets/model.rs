@@ -22,9 +22,11 @@ pub trait PoseJacobian: PoseToJoints {
     fn jacobian(&self, poses: &[[f64; 7]]) -> Result<Vec<f64>>;
 }
 
-/// Batches up to this size use the hand-written folded f32 path; larger batches use
-/// libtorch's GEMMs, which win once there are enough rows to amortise per-op dispatch.
-pub const FAST_PATH_MAX_BATCH: usize = 16;
+/// Largest batch that `predict` sends through the folded f32 path: all of them. The
+/// register-tiled kernels beat libtorch's GEMMs at every batch size measured (1..1024 poses,
+/// one intra-op thread), so a finalized net always uses them; libtorch remains the path
+/// for non-finalized nets. Kept as a constant for callers that consulted it.
+pub const FAST_PATH_MAX_BATCH: usize = usize::MAX;
 
 pub struct IkNet {
     spec: ArchSpec,
@@ -161,20 +163,20 @@ impl IkNet {
         let Some(f) = &self.folded else {
             bail!("{}: predict_folded before finalize()", self.name)
         };
-        let mut out = Vec::with_capacity(poses.len());
         for (i, p) in poses.iter().enumerate() {
             if let Some(k) = p.iter().position(|v| !v.is_finite()) {
                 bail!("pose {i} field {k} is not finite ({})", p[k]);
             }
-            out.push(f.predict_one(p));
         }
+        let mut out = Vec::with_capacity(poses.len());
+        f.predict_into(poses, &mut out);
         Ok(out)
     }
 }
 
 impl PoseToJoints for IkNet {
     fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
-        if self.folded.is_some() && poses.len() <= FAST_PATH_MAX_BATCH {
+        if self.folded.is_some() {
             self.predict_folded(poses)
         } else {
             self.predict_tch(poses)

@@ -158,6 +158,112 @@ fn folded_path_matches_tch_for_all_architectures() {
     }
 }
 
+/// Batch-1 (GEMV), register-tile remainders (12/8/4/2/1 poses) and chunk boundaries (96
+/// poses) all agree with libtorch and with each other.
+#[test]
+fn folded_batches_match_tch_at_every_size() {
+    let fk = open_manipulator_x();
+    let (p, _) = synthetic_dataset(&fk, 250, 8).unwrap();
+    for spec in [
+        ArchSpec::original(),
+        ArchSpec::improved(),
+        ArchSpec::focused(),
+    ] {
+        let net = random_net(spec.clone(), 4);
+        let all = net.predict(&p).unwrap();
+        let tch = net.predict_tch(&p).unwrap();
+        let md = |a: &[[f64; 4]], b: &[[f64; 4]]| {
+            a.iter()
+                .flatten()
+                .zip(b.iter().flatten())
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            md(&all, &tch) < 1e-4,
+            "{:?}: batch vs tch",
+            spec.architecture
+        );
+        for n in [1, 2, 5, 13, 97] {
+            let part = net.predict(&p[..n]).unwrap();
+            assert!(
+                md(&part, &all[..n]) < 1e-5,
+                "{:?}: batch {n} vs batch 250",
+                spec.architecture
+            );
+        }
+        for (i, pose) in p.iter().enumerate().step_by(17) {
+            let one = net.predict(std::slice::from_ref(pose)).unwrap();
+            assert!(
+                md(&one, &all[i..i + 1]) < 1e-5,
+                "{:?}: pose {i}",
+                spec.architecture
+            );
+        }
+    }
+}
+
+/// The SIMD kernels (whichever this CPU runs) match the portable kernel for every residual
+/// mode, odd widths (16-wide tail panels) and batch sizes.
+#[test]
+fn gemm_kernels_match_portable_reference() {
+    use crate::nets::gemm::{Packed, Residual};
+    let mut seed = 12345u64;
+    let mut rnd = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((seed >> 33) as f64 / (1u64 << 31) as f64) - 0.5
+    };
+    for (ni, no) in [
+        (7, 400),
+        (400, 300),
+        (128, 64),
+        (50, 4),
+        (100, 50),
+        (64, 128),
+    ] {
+        let w: Vec<f64> = (0..ni * no).map(|_| rnd()).collect();
+        let b: Vec<f64> = (0..no).map(|_| rnd()).collect();
+        let l = Packed::new(ni, no, &w, &b);
+        let ld = 416;
+        for n in [1, 2, 3, 12, 25] {
+            let x: Vec<f32> = (0..n * ld).map(|_| rnd() as f32).collect();
+            let r: Vec<f32> = (0..n * ld).map(|_| rnd() as f32).collect();
+            for mode in 0..3 {
+                let relu = mode != 1;
+                let res = (mode > 0).then_some((r.as_slice(), ld));
+                let mut want = r.clone();
+                l.apply_forced(false, &x, ld, n, &mut want, ld, res, relu);
+                let mut avx2 = r.clone();
+                l.apply_forced(true, &x, ld, n, &mut avx2, ld, res, relu);
+                let mut got = r.clone();
+                let mode_res = match mode {
+                    0 => Residual::None,
+                    1 => Residual::Other(&r, ld),
+                    _ => Residual::InPlace,
+                };
+                l.apply(&x, ld, n, &mut got, ld, mode_res, relu);
+                for p in 0..n {
+                    for o in 0..l.out_pad {
+                        let a = want[p * ld + o];
+                        for (what, b) in [("dispatch", got[p * ld + o]), ("avx2", avx2[p * ld + o])]
+                        {
+                            assert!(
+                                (a - b).abs() <= 1e-4 * (1.0 + a.abs()),
+                                "{what} {ni}x{no} n={n} mode={mode} pose {p} out {o}: {a} vs {b}"
+                            );
+                        }
+                        if o >= no && mode == 0 {
+                            assert_eq!(got[p * ld + o], 0.0, "padded output must be 0");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn predict_rejects_nan_and_handles_empty() {
     let net = random_net(ArchSpec::focused(), 1);

@@ -86,7 +86,13 @@ impl DlsIk {
                 since_best += 1;
             }
             if converged || it >= c.max_iterations || since_best >= STALL {
-                return DlsRun { joints: q, position_error: pe, orientation_error: oe, iterations: it, converged };
+                return DlsRun {
+                    joints: q,
+                    position_error: pe,
+                    orientation_error: oe,
+                    iterations: it,
+                    converged,
+                };
             }
             let e = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z).component_mul(&weights);
             let mut j = self.chain.jacobian(&q);
@@ -95,7 +101,13 @@ impl DlsIk {
             }
             let jjt = j * j.transpose() + Matrix6::identity() * (c.damping * c.damping);
             let Some(chol) = jjt.cholesky() else {
-                return DlsRun { joints: q, position_error: pe, orientation_error: oe, iterations: it, converged: false };
+                return DlsRun {
+                    joints: q,
+                    position_error: pe,
+                    orientation_error: oe,
+                    iterations: it,
+                    converged: false,
+                };
             };
             let dq = j.transpose() * chol.solve(&e);
             let scale = (c.max_step / dq.amax()).min(1.0);

@@ -1,0 +1,65 @@
+//! Inference latency (batch 1) and throughput (batch 1024) of `predict()` for the three IKNet
+//! architectures (seeded random weights: the kernels' cost does not depend on the values)
+//! and, when present, the upstream IKNet. One intra-op libtorch thread, as in the harness.
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use iknet_bench::nets::arch::ArchSpec;
+use iknet_bench::nets::model::{IkNet, PoseToJoints};
+use iknet_bench::nets::normalization::Normalization;
+use iknet_bench::nets::recording::UPSTREAM_DIR;
+use iknet_bench::nets::torch_fk::open_manipulator_x;
+use iknet_bench::nets::train::synthetic_dataset;
+use std::path::Path;
+
+fn nets_under_test(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Vec<(String, IkNet)> {
+    let mut out = Vec::new();
+    for (seed, spec) in [
+        ArchSpec::original(),
+        ArchSpec::improved(),
+        ArchSpec::focused(),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let name = spec.architecture_name();
+        let norm = Normalization::from_data(poses, joints).expect("normalisation");
+        let _guard = iknet_bench::nets::model::torch_rng_lock();
+        tch::manual_seed(seed as i64);
+        let mut net = IkNet::new_rng_locked(&spec, norm, name.clone()).expect("net");
+        drop(_guard);
+        net.finalize().expect("finalize");
+        out.push((name, net));
+    }
+    let pth = Path::new(UPSTREAM_DIR).join("iknet.pth");
+    if pth.is_file() {
+        match iknet_bench::nets::upstream::load_upstream(&pth) {
+            Ok(net) => out.push(("upstream".to_string(), net)),
+            Err(e) => eprintln!("skipping upstream net: {e:#}"),
+        }
+    } else {
+        eprintln!(
+            "NOTICE: {} absent; upstream net not benchmarked",
+            pth.display()
+        );
+    }
+    out
+}
+
+fn inference(c: &mut Criterion) {
+    iknet_bench::nets::configure_for_rayon_workers().expect("thread setup");
+    let fk = open_manipulator_x();
+    let (poses, joints) = synthetic_dataset(&fk, 1024, 11).expect("dataset");
+    let nets = nets_under_test(&poses, &joints);
+    for batch in [1usize, 1024] {
+        let mut g = c.benchmark_group(format!("nets_predict_batch{batch}"));
+        g.throughput(Throughput::Elements(batch as u64));
+        for (name, net) in &nets {
+            g.bench_with_input(BenchmarkId::from_parameter(name), &batch, |b, &n| {
+                b.iter(|| black_box(net.predict(black_box(&poses[..n])).expect("predict")))
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, inference);
+criterion_main!(benches);

@@ -1,0 +1,463 @@
+//! f32 dense-layer kernels of the folded inference path: y = act(W x + b [+ r]) for one pose
+//! (GEMV) or a block of poses (GEMM), with AVX-512, AVX2+FMA and portable variants chosen at
+//! run time.
+//!
+//! Layout: outputs are padded to a multiple of 16 and split into panels of 32 outputs (the
+//! last one may be 16 wide); each panel is stored [n_in][width] contiguously. A panel's
+//! weights therefore stream linearly, one 64-byte cache line per AVX-512 vector, and one
+//! broadcast input value feeds every vector of the panel.
+//!
+//! - GEMV (batch 1) is bound by streaming the weights from L2 (the Original net has ~830 KB
+//!   of f32 weights; the 2 MB L2 of this machine holds them): it walks four panels at once
+//!   and keeps two accumulator sets (even/odd inputs) so that 16 independent FMA chains hide
+//!   the 4-cycle FMA latency, and the 4 streams keep the L2 prefetcher busy.
+//! - GEMM (batch ≥ 2) is compute bound: a 12-pose × 32-output register tile (24 zmm
+//!   accumulators) loads each weight vector once per 12 poses, so the FMA units, not the
+//!   loads, limit it. A panel (n_in × 32 × 4 B ≤ 16 KB for the Improved/Focused widths)
+//!   stays in L1 while all pose blocks of a chunk pass over it.
+//!
+//! Accumulation order differs from libtorch's, so results agree with it to f32 rounding
+//! (tests compare within 1e-4 rad), not bit for bit.
+
+/// Outputs per full panel (two AVX-512 vectors, four AVX2 vectors).
+pub const PANEL: usize = 32;
+/// Output padding granularity (one AVX-512 vector).
+pub const PAD: usize = 16;
+/// Panels walked together by the batch-1 kernel (measured: 1 → 48 B/ns from L2, 2 → 55,
+/// 3–4 → 92; more streams and FMA chains keep more L2 requests in flight).
+const GEMV_GROUP: usize = 4;
+/// Poses per GEMM register tile.
+const TILE_POSES: usize = 12;
+
+/// What is added to W x + b before the activation.
+#[derive(Clone, Copy)]
+pub enum Residual<'a> {
+    None,
+    /// Another buffer with the output's layout (rows of `ld` values).
+    Other(&'a [f32], usize),
+    /// The output buffer's own previous contents (an in-place residual add).
+    InPlace,
+}
+
+/// One f32 dense layer packed into panels.
+#[derive(Clone, Debug)]
+pub struct Packed {
+    pub n_in: usize,
+    pub n_out: usize,
+    /// n_out rounded up to PAD; the padded outputs compute to exactly 0 (zero weights and
+    /// bias), so they can safely feed the next layer.
+    pub out_pad: usize,
+    w: Vec<f32>,
+    bias: Vec<f32>,
+}
+
+impl Packed {
+    /// From row-major f64 weights w[o * n_in + i] and bias b[o] (rounded to f32 here).
+    pub fn new(n_in: usize, n_out: usize, w: &[f64], b: &[f64]) -> Self {
+        assert_eq!(w.len(), n_in * n_out);
+        assert_eq!(b.len(), n_out);
+        let out_pad = n_out.div_ceil(PAD) * PAD;
+        let mut packed = vec![0f32; n_in * out_pad];
+        for (o0, pw) in panels(out_pad) {
+            let base = o0 * n_in;
+            for i in 0..n_in {
+                for k in 0..pw {
+                    let o = o0 + k;
+                    if o < n_out {
+                        packed[base + i * pw + k] = w[o * n_in + i] as f32;
+                    }
+                }
+            }
+        }
+        let mut bias = vec![0f32; out_pad];
+        for (d, s) in bias.iter_mut().zip(b) {
+            *d = *s as f32;
+        }
+        Self {
+            n_in,
+            n_out,
+            out_pad,
+            w: packed,
+            bias,
+        }
+    }
+
+    /// y[p] = act(W x[p] + b + r[p]) for n poses; row p of x starts at p·ldx, of y at p·ldy.
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply(
+        &self,
+        x: &[f32],
+        ldx: usize,
+        n: usize,
+        y: &mut [f32],
+        ldy: usize,
+        res: Residual,
+        relu: bool,
+    ) {
+        if n == 0 {
+            return;
+        }
+        // The kernels index through raw pointers; these checks make every access in bounds.
+        assert!(ldx >= self.n_in && x.len() >= (n - 1) * ldx + self.n_in);
+        assert!(ldy >= self.out_pad && y.len() >= (n - 1) * ldy + self.out_pad);
+        let (rp, ldr): (*const f32, usize) = match res {
+            Residual::None => (std::ptr::null(), 0),
+            Residual::Other(r, ld) => {
+                assert!(ld >= self.out_pad && r.len() >= (n - 1) * ld + self.out_pad);
+                (r.as_ptr(), ld)
+            }
+            Residual::InPlace => (y.as_ptr(), ldy),
+        };
+        let args = Args {
+            x: x.as_ptr(),
+            ldx,
+            n,
+            y: y.as_mut_ptr(),
+            ldy,
+            r: rp,
+            ldr,
+            relu,
+        };
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f") {
+                // SAFETY: feature checked; bounds asserted above.
+                unsafe {
+                    if n == 1 {
+                        self.gemv512(&args)
+                    } else {
+                        self.gemm512(&args)
+                    }
+                };
+                return;
+            }
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: features checked; bounds asserted above.
+                unsafe { self.gemv_avx2(&args) };
+                return;
+            }
+        }
+        // SAFETY: bounds asserted above.
+        unsafe { self.apply_scalar(&args) };
+    }
+
+    /// `apply` through the portable kernel (`avx2` false) or the AVX2 kernel (`avx2` true, if
+    /// this CPU has it), so tests on an AVX-512 machine also check the kernels it skips.
+    #[cfg(test)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn apply_forced(
+        &self,
+        avx2: bool,
+        x: &[f32],
+        ldx: usize,
+        n: usize,
+        y: &mut [f32],
+        ldy: usize,
+        r: Option<(&[f32], usize)>,
+        relu: bool,
+    ) {
+        assert!(ldx >= self.n_in && x.len() >= (n - 1) * ldx + self.n_in);
+        assert!(ldy >= self.out_pad && y.len() >= (n - 1) * ldy + self.out_pad);
+        let (rp, ldr) = r.map_or((std::ptr::null(), 0), |(r, ld)| {
+            assert!(ld >= self.out_pad && r.len() >= (n - 1) * ld + self.out_pad);
+            (r.as_ptr(), ld)
+        });
+        let a = Args {
+            x: x.as_ptr(),
+            ldx,
+            n,
+            y: y.as_mut_ptr(),
+            ldy,
+            r: rp,
+            ldr,
+            relu,
+        };
+        #[cfg(target_arch = "x86_64")]
+        {
+            if avx2 && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+            {
+                // SAFETY: features checked; bounds asserted above.
+                unsafe { self.gemv_avx2(&a) };
+                return;
+            }
+        }
+        let _ = avx2;
+        // SAFETY: bounds asserted above.
+        unsafe { self.apply_scalar(&a) }
+    }
+
+    /// Portable reference implementation.
+    unsafe fn apply_scalar(&self, a: &Args) {
+        let mut acc = [0f32; PANEL];
+        for p in 0..a.n {
+            let x = std::slice::from_raw_parts(a.x.add(p * a.ldx), self.n_in);
+            for (o0, pw) in panels(self.out_pad) {
+                let tile = &self.w[o0 * self.n_in..(o0 + pw) * self.n_in];
+                let acc = &mut acc[..pw];
+                acc.copy_from_slice(&self.bias[o0..o0 + pw]);
+                for (i, &xi) in x.iter().enumerate() {
+                    for (s, w) in acc.iter_mut().zip(&tile[i * pw..(i + 1) * pw]) {
+                        *s += w * xi;
+                    }
+                }
+                for (k, s) in acc.iter().enumerate() {
+                    let mut v = *s;
+                    if !a.r.is_null() {
+                        v += *a.r.add(p * a.ldr + o0 + k);
+                    }
+                    if a.relu {
+                        v = v.max(0.0);
+                    }
+                    *a.y.add(p * a.ldy + o0 + k) = v;
+                }
+            }
+        }
+    }
+}
+
+/// Raw kernel arguments (validated by `Packed::apply`).
+struct Args {
+    x: *const f32,
+    ldx: usize,
+    n: usize,
+    y: *mut f32,
+    ldy: usize,
+    r: *const f32,
+    ldr: usize,
+    relu: bool,
+}
+
+/// (first output, width) of each panel of a layer with `out_pad` outputs.
+fn panels(out_pad: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..out_pad)
+        .step_by(PANEL)
+        .map(move |o0| (o0, PANEL.min(out_pad - o0)))
+}
+
+#[cfg(target_arch = "x86_64")]
+// Index loops over the const-sized accumulator arrays mirror the register tile and unroll
+// fully; iterator chains over two arrays at once would obscure that.
+#[allow(clippy::needless_range_loop)]
+mod x86 {
+    use super::*;
+    use std::arch::x86_64::*;
+
+    impl Packed {
+        /// Batch 1: groups of up to four full panels, then the 16-wide tail panel if any.
+        #[target_feature(enable = "avx512f")]
+        pub(super) unsafe fn gemv512(&self, a: &Args) {
+            let full = self.out_pad / PANEL;
+            let mut p = 0;
+            while p < full {
+                let g = (full - p).min(GEMV_GROUP);
+                let o0 = p * PANEL;
+                match g {
+                    6 => self.gemv512_group::<6>(a, o0),
+                    5 => self.gemv512_group::<5>(a, o0),
+                    4 => self.gemv512_group::<4>(a, o0),
+                    3 => self.gemv512_group::<3>(a, o0),
+                    2 => self.gemv512_group::<2>(a, o0),
+                    _ => self.gemv512_group::<1>(a, o0),
+                }
+                p += g;
+            }
+            if !self.out_pad.is_multiple_of(PANEL) {
+                self.gemv512_tail(a, full * PANEL);
+            }
+        }
+
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn gemv512_group<const G: usize>(&self, a: &Args, o0: usize) {
+            let k = self.n_in;
+            let x = a.x;
+            let w = self.w.as_ptr().add(o0 * k);
+            let zero = _mm512_setzero_ps();
+            // Two accumulator sets (even / odd input index): 4·G independent FMA chains.
+            let mut e = [[zero; 2]; G];
+            let mut o = [[zero; 2]; G];
+            let mut i = 0;
+            while i + 1 < k {
+                let x0 = _mm512_set1_ps(*x.add(i));
+                let x1 = _mm512_set1_ps(*x.add(i + 1));
+                for g in 0..G {
+                    let r0 = w.add(g * PANEL * k + i * PANEL);
+                    let r1 = r0.add(PANEL);
+                    for v in 0..2 {
+                        e[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r0.add(16 * v)), x0, e[g][v]);
+                        o[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r1.add(16 * v)), x1, o[g][v]);
+                    }
+                }
+                i += 2;
+            }
+            if i < k {
+                let x0 = _mm512_set1_ps(*x.add(i));
+                for g in 0..G {
+                    let r0 = w.add(g * PANEL * k + i * PANEL);
+                    for v in 0..2 {
+                        e[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r0.add(16 * v)), x0, e[g][v]);
+                    }
+                }
+            }
+            for g in 0..G {
+                for v in 0..2 {
+                    let off = o0 + g * PANEL + 16 * v;
+                    let s = _mm512_add_ps(e[g][v], o[g][v]);
+                    self.finish512(a, 0, off, s);
+                }
+            }
+        }
+
+        /// The 16-wide last panel at batch 1: four chains over input index mod 4.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn gemv512_tail(&self, a: &Args, o0: usize) {
+            let k = self.n_in;
+            let w = self.w.as_ptr().add(o0 * k);
+            let zero = _mm512_setzero_ps();
+            let mut acc = [zero; 4];
+            let mut i = 0;
+            while i + 3 < k {
+                for (j, s) in acc.iter_mut().enumerate() {
+                    let xv = _mm512_set1_ps(*a.x.add(i + j));
+                    *s = _mm512_fmadd_ps(_mm512_loadu_ps(w.add((i + j) * PAD)), xv, *s);
+                }
+                i += 4;
+            }
+            while i < k {
+                let xv = _mm512_set1_ps(*a.x.add(i));
+                acc[0] = _mm512_fmadd_ps(_mm512_loadu_ps(w.add(i * PAD)), xv, acc[0]);
+                i += 1;
+            }
+            let s = _mm512_add_ps(_mm512_add_ps(acc[0], acc[1]), _mm512_add_ps(acc[2], acc[3]));
+            self.finish512(a, 0, o0, s);
+        }
+
+        /// Adds bias and residual, applies ReLU and stores 16 outputs of pose p.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn finish512(&self, a: &Args, p: usize, off: usize, s: __m512) {
+            let mut s = _mm512_add_ps(s, _mm512_loadu_ps(self.bias.as_ptr().add(off)));
+            if !a.r.is_null() {
+                s = _mm512_add_ps(s, _mm512_loadu_ps(a.r.add(p * a.ldr + off)));
+            }
+            if a.relu {
+                s = _mm512_max_ps(s, _mm512_setzero_ps());
+            }
+            _mm512_storeu_ps(a.y.add(p * a.ldy + off), s);
+        }
+
+        /// Batch ≥ 2: for each panel, register tiles of 12 (then 8, 4, 2, 1) poses.
+        #[target_feature(enable = "avx512f")]
+        pub(super) unsafe fn gemm512(&self, a: &Args) {
+            for (o0, pw) in panels(self.out_pad) {
+                let mut p = 0;
+                while p < a.n {
+                    let rem = a.n - p;
+                    let np = match rem {
+                        r if r >= TILE_POSES => TILE_POSES,
+                        r if r >= 8 => 8,
+                        r if r >= 4 => 4,
+                        r if r >= 2 => 2,
+                        _ => 1,
+                    };
+                    match (np, pw == PANEL) {
+                        (12, true) => self.tile512::<12, 2>(a, p, o0),
+                        (8, true) => self.tile512::<8, 2>(a, p, o0),
+                        (4, true) => self.tile512::<4, 2>(a, p, o0),
+                        (2, true) => self.tile512::<2, 2>(a, p, o0),
+                        (_, true) => self.tile512::<1, 2>(a, p, o0),
+                        (12, false) => self.tile512::<12, 1>(a, p, o0),
+                        (8, false) => self.tile512::<8, 1>(a, p, o0),
+                        (4, false) => self.tile512::<4, 1>(a, p, o0),
+                        (2, false) => self.tile512::<2, 1>(a, p, o0),
+                        (_, false) => self.tile512::<1, 1>(a, p, o0),
+                    }
+                    p += np;
+                }
+            }
+        }
+
+        /// NP poses × 16·V outputs; the panel at o0 is 16·V wide.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn tile512<const NP: usize, const V: usize>(&self, a: &Args, p0: usize, o0: usize) {
+            let k = self.n_in;
+            let w = self.w.as_ptr().add(o0 * k);
+            let zero = _mm512_setzero_ps();
+            let mut acc = [[zero; V]; NP];
+            let mut xr = [std::ptr::null::<f32>(); NP];
+            for (p, r) in xr.iter_mut().enumerate() {
+                *r = a.x.add((p0 + p) * a.ldx);
+            }
+            for i in 0..k {
+                let row = w.add(i * 16 * V);
+                let mut wv = [zero; V];
+                for (v, wr) in wv.iter_mut().enumerate() {
+                    *wr = _mm512_loadu_ps(row.add(16 * v));
+                }
+                for p in 0..NP {
+                    let xb = _mm512_set1_ps(*xr[p].add(i));
+                    for v in 0..V {
+                        acc[p][v] = _mm512_fmadd_ps(wv[v], xb, acc[p][v]);
+                    }
+                }
+            }
+            for (p, row) in acc.iter().enumerate() {
+                for (v, s) in row.iter().enumerate() {
+                    self.finish512(a, p0 + p, o0 + 16 * v, *s);
+                }
+            }
+        }
+
+        /// AVX2 path (no AVX-512): per pose, two panels (8 ymm accumulators) at a time.
+        #[target_feature(enable = "avx2,fma")]
+        pub(super) unsafe fn gemv_avx2(&self, a: &Args) {
+            let k = self.n_in;
+            let zero = _mm256_setzero_ps();
+            for p in 0..a.n {
+                let x = a.x.add(p * a.ldx);
+                let mut o = 0;
+                while o < self.out_pad {
+                    // The next one or two panels (no allocation on this per-pose path).
+                    let first = (o, PANEL.min(self.out_pad - o));
+                    let second = (o + PANEL, PANEL.min(self.out_pad.saturating_sub(o + PANEL)));
+                    let pair: &[(usize, usize)] = if second.1 > 0 {
+                        &[first, second]
+                    } else {
+                        &[first]
+                    };
+                    o += 2 * PANEL;
+                    // Up to 2 panels × 4 vectors; a 16-wide panel uses 2 of its 4.
+                    let mut acc = [[zero; 4]; 2];
+                    for i in 0..k {
+                        let xb = _mm256_set1_ps(*x.add(i));
+                        for (g, &(o0, pw)) in pair.iter().enumerate() {
+                            let row = self.w.as_ptr().add(o0 * k + i * pw);
+                            for v in 0..pw / 8 {
+                                acc[g][v] =
+                                    _mm256_fmadd_ps(_mm256_loadu_ps(row.add(8 * v)), xb, acc[g][v]);
+                            }
+                        }
+                    }
+                    for (g, &(o0, pw)) in pair.iter().enumerate() {
+                        for v in 0..pw / 8 {
+                            let off = o0 + 8 * v;
+                            let mut s = _mm256_add_ps(
+                                acc[g][v],
+                                _mm256_loadu_ps(self.bias.as_ptr().add(off)),
+                            );
+                            if !a.r.is_null() {
+                                s = _mm256_add_ps(s, _mm256_loadu_ps(a.r.add(p * a.ldr + off)));
+                            }
+                            if a.relu {
+                                s = _mm256_max_ps(s, zero);
+                            }
+                            _mm256_storeu_ps(a.y.add(p * a.ldy + off), s);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
