@@ -354,11 +354,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             seed,
         } => {
             use iknet_bench::bench::BenchConfig;
-            let mut cfg = match (&config, quick) {
-                (Some(path), _) => BenchConfig::from_file(path)?,
-                (None, true) => BenchConfig::quick(),
-                (None, false) => BenchConfig::default(),
-            };
+            let mut cfg = BenchConfig::load(config.as_deref(), quick)?;
             cfg.seed = seed.unwrap_or(cfg.seed);
             cfg.out = out;
             commands::bench::merge(&cfg, &shards)?
@@ -377,11 +373,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             resume,
         } => {
             use iknet_bench::bench::BenchConfig;
-            let mut cfg = match (&config, quick) {
-                (Some(path), _) => BenchConfig::from_file(path)?,
-                (None, true) => BenchConfig::quick(),
-                (None, false) => BenchConfig::default(),
-            };
+            let mut cfg = BenchConfig::load(config.as_deref(), quick)?;
             if let Some(s) = suite {
                 cfg.suites = s.split(',').map(|x| x.trim().to_string()).collect();
             }

@@ -286,7 +286,7 @@ fn local_balance_background_error_is_small() {
     use iknet_bench::kinematics::ArmChain;
     use iknet_bench::robot::default_robot;
     use iknet_bench::solvers::AnalyticIk;
-    use iknet_bench::xai::{self, solver_model::SolverModel, ImportanceMatrix};
+    use iknet_bench::xai::{self, solver_model::SolverModel};
     let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
     let solver = AnalyticIk::new(chain.clone()).unwrap();
     let model = SolverModel { solver: &solver };
@@ -296,15 +296,7 @@ fn local_balance_background_error_is_small() {
             .unwrap()
             .iter()
             .map(|e| {
-                let m = ImportanceMatrix::new(
-                    4,
-                    7,
-                    (0..4)
-                        .flat_map(|j| (0..7).map(move |i| (i, j)))
-                        .map(|(i, j)| e.phi(i, j).abs())
-                        .collect(),
-                )
-                .unwrap();
+                let m = xai::importance::abs_phi_matrix(e).unwrap();
                 xai::balance_matrix(&m).unwrap().overall.entropy
             })
             .collect()

@@ -59,6 +59,15 @@ impl BenchConfig {
         }
     }
 
+    /// The configuration a command starts from: `--config FILE`, else `--quick`, else the defaults.
+    pub fn load(file: Option<&Path>, quick: bool) -> Result<Self> {
+        match (file, quick) {
+            (Some(path), _) => Self::from_file(path),
+            (None, true) => Ok(Self::quick()),
+            (None, false) => Ok(Self::default()),
+        }
+    }
+
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         toml::from_str(&text).map_err(|e| Error::Invalid(format!("{}: {e}", path.display())))

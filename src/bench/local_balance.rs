@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::sim::Scene;
 use crate::solvers::IkSolver;
-use crate::xai::{self, solver_model::SolverModel, ImportanceMatrix};
+use crate::xai::{self, solver_model::SolverModel};
 
 #[derive(Debug, Clone, Copy)]
 pub struct LocalBalance {
@@ -41,15 +41,7 @@ pub fn local_balances(
     Ok(ex
         .iter()
         .map(|e| {
-            let m = ImportanceMatrix::new(
-                4,
-                7,
-                (0..4)
-                    .flat_map(|j| (0..7).map(move |i| (i, j)))
-                    .map(|(i, j)| e.phi(i, j).abs())
-                    .collect(),
-            );
-            match m.and_then(|m| xai::balance_matrix(&m)) {
+            match xai::importance::abs_phi_matrix(e).and_then(|m| xai::balance_matrix(&m)) {
                 Ok(b) => LocalBalance {
                     entropy: b.overall.entropy,
                     gini: b.overall.gini,

@@ -169,3 +169,16 @@ mod tests {
         assert!(ImportanceMatrix::new(2, 2, vec![1.0; 3]).is_err());
     }
 }
+
+/// The joints × features matrix of |φ| of one explanation (a local importance matrix).
+pub fn abs_phi_matrix(e: &crate::xai::ShapleyExplanation) -> Result<ImportanceMatrix> {
+    let (d, m) = (e.n_inputs, e.n_outputs);
+    ImportanceMatrix::new(
+        m,
+        d,
+        (0..m)
+            .flat_map(|j| (0..d).map(move |i| (i, j)))
+            .map(|(i, j)| e.phi(i, j).abs())
+            .collect(),
+    )
+}
