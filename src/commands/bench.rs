@@ -231,7 +231,7 @@ pub fn report(
 /// Step-by-step renders (paper Figs. 10–15, in 3-D truth): the first scene of each suite for the
 /// analytic solver, the upstream IKNet and the first seed of each architecture.
 fn render_scenes(cfg: &BenchConfig, solvers: &[Box<dyn IkSolver>], out: &Path) -> Result<()> {
-    use crate::sim::{render, run_episode, solve_scenes, SimContext, Suite, Trace};
+    use crate::sim::{render, SimContext, Suite};
     let ctx = SimContext::load(None)?;
     let dir = out.join("renders");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
@@ -240,21 +240,7 @@ fn render_scenes(cfg: &BenchConfig, solvers: &[Box<dyn IkSolver>], out: &Path) -
         let suite = Suite::parse(suite_name)?;
         let scene = ctx.generator.generate(suite, cfg.seed, 0)?;
         for s in solvers.iter().filter(|s| wanted(&s.name())) {
-            let sol = solve_scenes(
-                s.as_ref(),
-                &ctx.chain,
-                std::slice::from_ref(&scene),
-                ctx.config.waypoints,
-            )?;
-            let mut trace = Trace::default();
-            let r = run_episode(
-                &ctx.template,
-                &ctx.chain,
-                &scene,
-                &sol[0],
-                &ctx.config,
-                Some(&mut trace),
-            )?;
+            let (r, trace) = ctx.run_traced(s.as_ref(), &scene)?;
             render::render_episode(
                 &dir.join(format!("{suite_name}-0-{}.svg", s.name())),
                 &ctx,

@@ -1,7 +1,7 @@
 //! `scene`: regenerate one scene alone, run it, print its metrics and optionally render it.
 use super::simulate::{configure, solver_by_name, SimulateArgs};
 use crate::error::Result;
-use crate::sim::{render, report, run_episode, solve_scenes, SimContext, Suite, Trace};
+use crate::sim::{render, report, SimContext, Suite};
 use std::path::{Path, PathBuf};
 
 pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<String> {
@@ -10,21 +10,7 @@ pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<S
     configure(&mut ctx, a)?;
     let solver = solver_by_name(&a.solver, &ctx.chain)?;
     let scene = ctx.generator.generate(suite, a.seed, index)?;
-    let sol = solve_scenes(
-        solver.as_ref(),
-        &ctx.chain,
-        std::slice::from_ref(&scene),
-        ctx.config.waypoints,
-    )?;
-    let mut trace = Trace::default();
-    let r = run_episode(
-        &ctx.template,
-        &ctx.chain,
-        &scene,
-        &sol[0],
-        &ctx.config,
-        Some(&mut trace),
-    )?;
+    let (r, trace) = ctx.run_traced(solver.as_ref(), &scene)?;
     let row = report::row(
         &scene,
         &solver.name(),

@@ -19,6 +19,30 @@ pub struct SimContext {
 }
 
 impl SimContext {
+    /// One scene, solved and simulated alone with its trace recorded (for `scene` and renders).
+    pub fn run_traced(
+        &self,
+        solver: &dyn crate::solvers::IkSolver,
+        scene: &crate::sim::Scene,
+    ) -> Result<(crate::sim::SceneResult, crate::sim::Trace)> {
+        let sol = crate::sim::solve_scenes(
+            solver,
+            &self.chain,
+            std::slice::from_ref(scene),
+            self.config.waypoints,
+        )?;
+        let mut trace = crate::sim::Trace::default();
+        let r = crate::sim::run_episode(
+            &self.template,
+            &self.chain,
+            scene,
+            &sol[0],
+            &self.config,
+            Some(&mut trace),
+        )?;
+        Ok((r, trace))
+    }
+
     /// `sim_urdf`: the description simulated (the project's primitive URDF by default, or the
     /// reference STL URDF). Scenes are always generated with the project's primitive model, so a
     /// scene is the same whichever description is simulated.
