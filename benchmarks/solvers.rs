@@ -5,20 +5,14 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use iknet_bench::datasets::generate;
 use iknet_bench::kinematics::{ArmChain, Pose};
-use iknet_bench::nets::{ArchSpec, IkNet, Normalization};
+use iknet_bench::nets::ArchSpec;
 use iknet_bench::robot::default_robot;
-use iknet_bench::solvers::neural::NeuralSolver;
+use iknet_bench::solvers::neural::seeded_untrained;
 use iknet_bench::solvers::registry::{default_upstream_path, resolve};
 use iknet_bench::solvers::IkSolver;
 
 fn net(spec: ArchSpec, name: &str) -> Box<dyn IkSolver> {
-    tch::manual_seed(1);
-    let mut n = IkNet::new(&spec, Normalization::identity(), name).unwrap();
-    n.finalize().unwrap();
-    Box::new(NeuralSolver {
-        net: Box::new(n),
-        label: name.into(),
-    })
+    seeded_untrained(&spec, name, 1).unwrap()
 }
 
 fn solvers(c: &mut Criterion) {

@@ -5,20 +5,14 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use iknet_bench::commands::explain::explain_points;
 use iknet_bench::kinematics::ArmChain;
-use iknet_bench::nets::{ArchSpec, IkNet, Normalization};
+use iknet_bench::nets::ArchSpec;
 use iknet_bench::robot::default_robot;
-use iknet_bench::solvers::neural::NeuralSolver;
+use iknet_bench::solvers::neural::seeded_untrained;
 use iknet_bench::solvers::{AnalyticIk, IkSolver};
 use iknet_bench::xai::{self, solver_model::SolverModel};
 
 fn net(spec: ArchSpec, name: &str) -> Box<dyn IkSolver> {
-    tch::manual_seed(1);
-    let mut n = IkNet::new(&spec, Normalization::identity(), name).unwrap();
-    n.finalize().unwrap();
-    Box::new(NeuralSolver {
-        net: Box::new(n),
-        label: name.into(),
-    })
+    seeded_untrained(&spec, name, 1).unwrap()
 }
 
 fn attribution(c: &mut Criterion) {

@@ -88,3 +88,21 @@ pub fn torch_fk(chain: &ArmChain) -> Result<TorchFk> {
     TorchFk::new(joints, [t.x, t.y, t.z], [r, p, y])
         .map_err(|e| Error::Kinematics(format!("{e:#}")))
 }
+
+/// A seeded random initialisation of an architecture as a solver: for benchmarks, whose cost
+/// depends on the architecture and not on trained weights.
+pub fn seeded_untrained(
+    spec: &crate::nets::ArchSpec,
+    name: &str,
+    seed: i64,
+) -> Result<Box<dyn IkSolver>> {
+    tch::manual_seed(seed);
+    let mut n = crate::nets::IkNet::new(spec, crate::nets::Normalization::identity(), name)
+        .map_err(|e| Error::Invalid(format!("{name}: {e:#}")))?;
+    n.finalize()
+        .map_err(|e| Error::Invalid(format!("{name}: {e:#}")))?;
+    Ok(Box::new(NeuralSolver {
+        net: Box::new(n),
+        label: name.into(),
+    }))
+}
