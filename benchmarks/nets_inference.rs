@@ -1,6 +1,9 @@
 //! Inference latency (batch 1) and throughput (batch 1024) of `predict()` for the three IKNet
-//! architectures (seeded random weights: the kernels' cost does not depend on the values)
-//! and, when present, the upstream IKNet. One intra-op libtorch thread, as in the harness.
+//! architectures with seeded random weights and, when present, the upstream IKNet (trained).
+//! Batch 1 cycles through 1,024 different poses: the batch-1 kernel skips the weight rows of
+//! zero ReLU activations, so its cost depends on the input (and on how sparse the trained
+//! net's activations are; `benchmarks/solvers.rs` measures the trained zoo). One intra-op
+//! libtorch thread, as in the harness.
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use iknet_bench::nets::arch::ArchSpec;
 use iknet_bench::nets::model::{IkNet, PoseToJoints};
@@ -54,7 +57,12 @@ fn inference(c: &mut Criterion) {
         g.throughput(Throughput::Elements(batch as u64));
         for (name, net) in &nets {
             g.bench_with_input(BenchmarkId::from_parameter(name), &batch, |b, &n| {
-                b.iter(|| black_box(net.predict(black_box(&poses[..n])).expect("predict")))
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + n) % poses.len();
+                    let batch = &poses[i.min(poses.len() - n)..][..n];
+                    black_box(net.predict(black_box(batch)).expect("predict"))
+                })
             });
         }
         g.finish();

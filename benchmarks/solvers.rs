@@ -1,7 +1,10 @@
 //! IK inference per solver through the harness's `IkSolver` trait, at batch 1 and batch 1,024
 //! (issue 3 targets: batch-1 ≤ 8.4 µs per architecture; batch-1024 ≥ 1 M poses/s for Improved and
-//! Focused). Networks are seeded random initialisations (cost does not depend on the weights);
-//! the upstream IKNet is included when `../shared/reference/iknet_upstream/iknet.pth` exists.
+//! Focused). Batch 1 cycles through 1,024 different poses, because the batch-1 kernel skips the
+//! weight rows of zero ReLU activations and its cost therefore depends on the input. The nets
+//! are the trained zoo members `models/zoo/<arch>-s1` when present (run `bench` once to train
+//! them), else seeded random initialisations (with a notice); the upstream IKNet is included
+//! when `../shared/reference/iknet_upstream/iknet.pth` exists.
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use iknet_bench::datasets::generate;
 use iknet_bench::kinematics::{ArmChain, Pose};
@@ -11,7 +14,15 @@ use iknet_bench::solvers::neural::seeded_untrained;
 use iknet_bench::solvers::registry::{default_upstream_path, resolve};
 use iknet_bench::solvers::IkSolver;
 
-fn net(spec: ArchSpec, name: &str) -> Box<dyn IkSolver> {
+fn net(spec: ArchSpec, name: &str, chain: &ArmChain) -> Box<dyn IkSolver> {
+    let zoo = std::path::Path::new("models/zoo").join(format!("{name}-s1"));
+    if zoo.is_dir() {
+        return resolve(zoo.to_str().unwrap(), chain).unwrap();
+    }
+    eprintln!(
+        "NOTICE: {} absent; benchmarking a seeded untrained {name}",
+        zoo.display()
+    );
     seeded_untrained(&spec, name, 1).unwrap()
 }
 
@@ -25,9 +36,9 @@ fn solvers(c: &mut Criterion) {
     let mut all: Vec<Box<dyn IkSolver>> = vec![
         resolve("analytic", &chain).unwrap(),
         resolve("dls", &chain).unwrap(),
-        net(ArchSpec::original(), "original"),
-        net(ArchSpec::improved(), "improved"),
-        net(ArchSpec::focused(), "focused"),
+        net(ArchSpec::original(), "original", &chain),
+        net(ArchSpec::improved(), "improved", &chain),
+        net(ArchSpec::focused(), "focused", &chain),
     ];
     if default_upstream_path().exists() {
         all.push(resolve("upstream", &chain).unwrap());
@@ -36,7 +47,11 @@ fn solvers(c: &mut Criterion) {
     for s in &all {
         g.throughput(Throughput::Elements(1));
         g.bench_function(format!("batch1/{}", s.name()), |b| {
-            b.iter(|| s.solve_batch(black_box(&poses[..1])).unwrap())
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % poses.len();
+                s.solve_batch(black_box(&poses[i..i + 1])).unwrap()
+            })
         });
         g.throughput(Throughput::Elements(1024));
         g.sample_size(if s.name() == "dls" { 10 } else { 30 });

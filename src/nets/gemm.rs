@@ -10,7 +10,11 @@
 //! - GEMV (batch 1) is bound by streaming the weights from L2 (the Original net has ~830 KB
 //!   of f32 weights; the 2 MB L2 of this machine holds them): it walks four panels at once
 //!   and keeps two accumulator sets (even/odd inputs) so that 16 independent FMA chains hide
-//!   the 4-cycle FMA latency, and the 4 streams keep the L2 prefetcher busy.
+//!   the 4-cycle FMA latency, and the 4 streams keep the L2 prefetcher busy. Inputs that are
+//!   exactly zero (ReLU outputs; 45–65% of them in the trained Original nets) need no weights:
+//!   when at most 3/4 of the inputs are nonzero, the kernel streams only the rows of the
+//!   nonzero ones (AVX-512 compare + compress builds the index list). This cut the trained
+//!   Original's batch-1 latency from ~9.4 µs to ~7.9 µs; the cost now depends on the input.
 //! - GEMM (batch ≥ 2) is compute bound: a 12-pose × 32-output register tile (24 zmm
 //!   accumulators) loads each weight vector once per 12 poses, so the FMA units, not the
 //!   loads, limit it. A panel (n_in × 32 × 4 B ≤ 16 KB for the Improved/Focused widths)
@@ -28,6 +32,14 @@ pub const PAD: usize = 16;
 const GEMV_GROUP: usize = 4;
 /// Poses per GEMM register tile.
 const TILE_POSES: usize = 12;
+/// Widest layer input for which batch 1 looks for zero inputs (the index list lives on the
+/// stack).
+const SPARSE_MAX_INPUTS: usize = 1024;
+/// Batch 1 skips zero inputs when at most NUM/DEN of them are nonzero. Skipping a zero input
+/// x_i drops the exact term 0·w_i (only used when every weight is finite, so nothing else
+/// changes but the rounding order); below this density the saved weight traffic outweighs the indexing.
+const SPARSE_DENSITY_NUM: usize = 3;
+const SPARSE_DENSITY_DEN: usize = 4;
 
 /// What is added to W x + b before the activation.
 #[derive(Clone, Copy)]
@@ -49,6 +61,8 @@ pub struct Packed {
     pub out_pad: usize,
     w: Vec<f32>,
     bias: Vec<f32>,
+    /// Every weight is finite, so a zero input contributes exactly 0 and may be skipped.
+    finite: bool,
 }
 
 impl Packed {
@@ -73,12 +87,14 @@ impl Packed {
         for (d, s) in bias.iter_mut().zip(b) {
             *d = *s as f32;
         }
+        let finite = packed.iter().all(|v| v.is_finite());
         Self {
             n_in,
             n_out,
             out_pad,
             w: packed,
             bias,
+            finite,
         }
     }
 
@@ -242,10 +258,53 @@ mod x86 {
     use super::*;
     use std::arch::x86_64::*;
 
+    /// Writes the indices i < n with x[i] != 0 to idx (in increasing order) and returns
+    /// their count; 16 inputs per step with a compare mask and a compress store.
+    #[target_feature(enable = "avx512f")]
+    unsafe fn nonzero_indices512(
+        x: *const f32,
+        n: usize,
+        idx: &mut [u32; SPARSE_MAX_INPUTS],
+    ) -> usize {
+        debug_assert!(n <= SPARSE_MAX_INPUTS);
+        let zero = _mm512_setzero_ps();
+        let step = _mm512_set1_epi32(16);
+        let mut lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        let mut count = 0usize;
+        let mut i = 0;
+        while i < n {
+            let live: __mmask16 = if n - i >= 16 {
+                0xffff
+            } else {
+                (1u16 << (n - i)) - 1
+            };
+            let v = _mm512_maskz_loadu_ps(live, x.add(i));
+            // NaN compares unordered-not-equal, so it counts as nonzero and propagates.
+            let nz = _mm512_mask_cmp_ps_mask::<_CMP_NEQ_UQ>(live, v, zero);
+            _mm512_mask_compressstoreu_epi32(idx.as_mut_ptr().add(count).cast(), nz, lane);
+            count += nz.count_ones() as usize;
+            lane = _mm512_add_epi32(lane, step);
+            i += 16;
+        }
+        count
+    }
+
     impl Packed {
         /// Batch 1: groups of up to four full panels, then the 16-wide tail panel if any.
+        /// When enough inputs are exactly zero (ReLU outputs of the previous layer), only
+        /// the weight rows of the nonzero inputs are streamed (`gemv512_sparse_group`).
         #[target_feature(enable = "avx512f")]
         pub(super) unsafe fn gemv512(&self, a: &Args) {
+            let mut idx = [0u32; SPARSE_MAX_INPUTS];
+            let nnz = if self.finite && self.n_in <= SPARSE_MAX_INPUTS {
+                nonzero_indices512(a.x, self.n_in, &mut idx)
+            } else {
+                self.n_in
+            };
+            if nnz * SPARSE_DENSITY_DEN <= self.n_in * SPARSE_DENSITY_NUM {
+                self.gemv512_sparse(a, &idx[..nnz]);
+                return;
+            }
             let full = self.out_pad / PANEL;
             let mut p = 0;
             while p < full {
@@ -263,6 +322,79 @@ mod x86 {
             }
             if !self.out_pad.is_multiple_of(PANEL) {
                 self.gemv512_tail(a, full * PANEL);
+            }
+        }
+
+        /// Batch 1 over the nonzero inputs `idx` only: the same panel groups and two
+        /// accumulator sets as the dense kernel, but rows are addressed through `idx`.
+        #[target_feature(enable = "avx512f")]
+        unsafe fn gemv512_sparse(&self, a: &Args, idx: &[u32]) {
+            let full = self.out_pad / PANEL;
+            let mut p = 0;
+            while p < full {
+                let g = (full - p).min(GEMV_GROUP);
+                let o0 = p * PANEL;
+                match g {
+                    4 => self.gemv512_sparse_group::<4>(a, o0, idx),
+                    3 => self.gemv512_sparse_group::<3>(a, o0, idx),
+                    2 => self.gemv512_sparse_group::<2>(a, o0, idx),
+                    _ => self.gemv512_sparse_group::<1>(a, o0, idx),
+                }
+                p += g;
+            }
+            if !self.out_pad.is_multiple_of(PANEL) {
+                let o0 = full * PANEL;
+                let w = self.w.as_ptr().add(o0 * self.n_in);
+                let zero = _mm512_setzero_ps();
+                let mut acc = [zero; 2];
+                for (j, &i) in idx.iter().enumerate() {
+                    let i = i as usize;
+                    let xv = _mm512_set1_ps(*a.x.add(i));
+                    acc[j & 1] = _mm512_fmadd_ps(_mm512_loadu_ps(w.add(i * PAD)), xv, acc[j & 1]);
+                }
+                self.finish512(a, 0, o0, _mm512_add_ps(acc[0], acc[1]));
+            }
+        }
+
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn gemv512_sparse_group<const G: usize>(&self, a: &Args, o0: usize, idx: &[u32]) {
+            let k = self.n_in;
+            let x = a.x;
+            let w = self.w.as_ptr().add(o0 * k);
+            let zero = _mm512_setzero_ps();
+            let mut e = [[zero; 2]; G];
+            let mut o = [[zero; 2]; G];
+            let pairs = idx.chunks_exact(2);
+            let rest = pairs.remainder();
+            for pair in pairs {
+                let (i0, i1) = (pair[0] as usize, pair[1] as usize);
+                let x0 = _mm512_set1_ps(*x.add(i0));
+                let x1 = _mm512_set1_ps(*x.add(i1));
+                for g in 0..G {
+                    let r0 = w.add(g * PANEL * k + i0 * PANEL);
+                    let r1 = w.add(g * PANEL * k + i1 * PANEL);
+                    for v in 0..2 {
+                        e[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r0.add(16 * v)), x0, e[g][v]);
+                        o[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r1.add(16 * v)), x1, o[g][v]);
+                    }
+                }
+            }
+            if let [i0] = *rest {
+                let i0 = i0 as usize;
+                let x0 = _mm512_set1_ps(*x.add(i0));
+                for g in 0..G {
+                    let r0 = w.add(g * PANEL * k + i0 * PANEL);
+                    for v in 0..2 {
+                        e[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r0.add(16 * v)), x0, e[g][v]);
+                    }
+                }
+            }
+            for g in 0..G {
+                for v in 0..2 {
+                    let off = o0 + g * PANEL + 16 * v;
+                    self.finish512(a, 0, off, _mm512_add_ps(e[g][v], o[g][v]));
+                }
             }
         }
 

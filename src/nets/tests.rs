@@ -227,8 +227,22 @@ fn gemm_kernels_match_portable_reference() {
         let b: Vec<f64> = (0..no).map(|_| rnd()).collect();
         let l = Packed::new(ni, no, &w, &b);
         let ld = 416;
-        for n in [1, 2, 3, 12, 25] {
-            let x: Vec<f32> = (0..n * ld).map(|_| rnd() as f32).collect();
+        // Densities below 3/4 send batch 1 through the zero-skipping kernel; 0.0 leaves no
+        // nonzero input at all.
+        for (n, density) in [1, 2, 3, 12, 25]
+            .into_iter()
+            .flat_map(|n| [(n, 1.0), (n, 0.5), (n, 0.1), (n, 0.0)])
+        {
+            let x: Vec<f32> = (0..n * ld)
+                .map(|_| {
+                    let v = rnd() as f32;
+                    if rnd() + 0.5 < density {
+                        v
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
             let r: Vec<f32> = (0..n * ld).map(|_| rnd() as f32).collect();
             for mode in 0..3 {
                 let relu = mode != 1;
@@ -251,7 +265,7 @@ fn gemm_kernels_match_portable_reference() {
                         {
                             assert!(
                                 (a - b).abs() <= 1e-4 * (1.0 + a.abs()),
-                                "{what} {ni}x{no} n={n} mode={mode} pose {p} out {o}: {a} vs {b}"
+                                "{what} {ni}x{no} n={n} density={density} mode={mode} pose {p} out {o}: {a} vs {b}"
                             );
                         }
                         if o >= no && mode == 0 {
