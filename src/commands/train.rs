@@ -4,7 +4,7 @@ use crate::datasets::generate;
 use crate::error::{Error, Result};
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
-use crate::nets::checkpoint::{save_checkpoint, Provenance};
+use crate::nets::checkpoint::{save_checkpoint, Provenance, TrainingRecipe};
 use crate::nets::train::{train, Dataset, Objective, TrainConfig};
 use crate::nets::ArchSpec;
 use crate::solvers::neural::{torch_fk, NetRef, NeuralSolver};
@@ -22,6 +22,8 @@ pub struct TrainArgs {
     pub loss: String,
     pub show_progress: bool,
 }
+
+const TRAIN_INTRA_OP_THREADS: usize = 1;
 
 pub fn arch_spec(name: &str) -> Result<ArchSpec> {
     match name {
@@ -50,6 +52,11 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
     if args.samples < 100 {
         return Err(Error::Invalid("--samples must be at least 100".into()));
     }
+    // One intra-op thread: libtorch's reductions then run in one fixed order, so a seed gives
+    // the same weights on any core count (with 2 threads they differ in the last bits, and
+    // training amplifies that). It also keeps the zoo trainer from oversubscribing the cores.
+    crate::nets::set_intra_op_threads(TRAIN_INTRA_OP_THREADS)
+        .map_err(|e| Error::Invalid(format!("libtorch threads: {e:#}")))?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let rows = generate(
         chain,
@@ -109,6 +116,17 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
         objective: Some(objective),
         loss: Some(cfg.loss.clone()),
         metrics,
+        recipe: Some(TrainingRecipe {
+            samples: args.samples,
+            max_epochs: cfg.max_epochs,
+            batch_size: cfg.batch_size,
+            lr: cfg.lr,
+            weight_decay: cfg.weight_decay,
+            early_stop_patience: cfg.early_stop_patience,
+            plateau_patience: cfg.plateau_patience,
+            plateau_factor: cfg.plateau_factor,
+            intra_op_threads: TRAIN_INTRA_OP_THREADS,
+        }),
     };
     save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE))
         .map_err(|e| Error::Invalid(e.to_string()))?;

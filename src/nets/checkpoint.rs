@@ -78,9 +78,29 @@ pub struct CheckpointMeta {
     pub objective: Option<Objective>,
     pub loss: Option<LossConfig>,
     pub metrics: BTreeMap<String, f64>,
+    /// How the weights were trained (absent in imports and in checkpoints older than it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recipe: Option<TrainingRecipe>,
     /// sha256 of the .safetensors file; filled in by `save_checkpoint`.
     #[serde(default)]
     pub weights_sha256: String,
+}
+
+/// The `train` settings that, with the seed, determine a checkpoint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrainingRecipe {
+    /// Generated samples (train + validation + test).
+    pub samples: usize,
+    pub max_epochs: usize,
+    pub batch_size: usize,
+    pub lr: f64,
+    pub weight_decay: f64,
+    pub early_stop_patience: usize,
+    pub plateau_patience: usize,
+    pub plateau_factor: f64,
+    /// libtorch intra-op threads during training (1: the accumulation order, hence the
+    /// weights, does not depend on the machine's core count).
+    pub intra_op_threads: usize,
 }
 
 /// Training provenance the caller supplies when saving.
@@ -92,6 +112,7 @@ pub struct Provenance {
     pub objective: Option<Objective>,
     pub loss: Option<LossConfig>,
     pub metrics: BTreeMap<String, f64>,
+    pub recipe: Option<TrainingRecipe>,
 }
 
 /// The metadata path belonging to a weights path (`x.safetensors` → `x.json`).
@@ -147,6 +168,7 @@ pub fn save_checkpoint(
         objective: prov.objective,
         loss: prov.loss.clone(),
         metrics: prov.metrics.clone(),
+        recipe: prov.recipe.clone(),
         weights_sha256: sha256_file(tmp_w.path())?,
     };
     let meta_path = metadata_path(weights);
