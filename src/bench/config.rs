@@ -23,6 +23,11 @@ pub struct BenchConfig {
     pub upstream: Option<PathBuf>,
     pub bootstrap_resamples: usize,
     pub permutations: usize,
+    /// Rows of the seeded synthetic test set of the accuracy stage.
+    pub accuracy_test_rows: usize,
+    /// Folder holding the real-robot recording (`kinematics_pose.csv`, `joint_states.csv`);
+    /// None = the upstream reference folder beside the checkout.
+    pub recording_dir: Option<PathBuf>,
 }
 
 impl Default for BenchConfig {
@@ -43,6 +48,8 @@ impl Default for BenchConfig {
             upstream: None,
             bootstrap_resamples: 2000,
             permutations: 999,
+            accuracy_test_rows: 5000,
+            recording_dir: None,
         }
     }
 }
@@ -55,6 +62,7 @@ impl BenchConfig {
             paper2d_scenarios: vec![10, 100],
             bootstrap_resamples: 500,
             permutations: 199,
+            accuracy_test_rows: 1000,
             ..Default::default()
         }
     }

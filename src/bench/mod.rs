@@ -1,6 +1,7 @@
 //! `bench`: the product as users meet it. Run (zoo → suites × solvers → `scenes.csv`), then report
 //! from files only (leaderboard, correlations, paper2d table, HTML report), so a report can be
 //! regenerated without re-simulating.
+pub mod accuracy;
 pub mod config;
 pub mod correlate;
 pub mod figures;

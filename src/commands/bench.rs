@@ -3,7 +3,8 @@
 //! The report stage reads only files, so `merge` of shard folders reports exactly like one run.
 use crate::bench::run::{self, Shard};
 use crate::bench::{
-    correlate, leaderboard, paper2d_table, report_html, scene_table::SceneTable, zoo, BenchConfig,
+    accuracy, correlate, leaderboard, paper2d_table, report_html, scene_table::SceneTable, zoo,
+    BenchConfig,
 };
 use crate::commands::explain::{explain, ExplainConfig};
 use crate::error::{Error, Result};
@@ -109,11 +110,27 @@ pub fn bench(cfg: &BenchConfig, shard: Shard, resume: bool, progress: bool) -> R
     let t_p2 = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
+    let recording_dir = cfg.recording_dir.clone().unwrap_or_else(|| {
+        default_upstream_path()
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
+    });
+    let sets = accuracy::eval_sets(&chain, cfg.seed, cfg.accuracy_test_rows, &recording_dir)?;
+    let acc = accuracy::evaluate_all(&solvers, &chain, &sets)?;
+    write_bytes_atomically(&out.join("accuracy.csv"), accuracy::to_csv(&acc).as_bytes())?;
+    write_bytes_atomically(
+        &out.join("accuracy.md"),
+        accuracy::to_markdown(&acc).as_bytes(),
+    )?;
+    let t_acc = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
     render_scenes(cfg, &solvers, out)?;
     let t_render = t.elapsed().as_secs_f64();
 
     let stages = serde_json::json!({
-        "setup_and_zoo": t_setup, "simulation_and_local_attribution": t_run, "global_attribution": t_xai, "paper2d": t_p2, "renders": t_render,
+        "setup_and_zoo": t_setup, "simulation_and_local_attribution": t_run, "global_attribution": t_xai, "paper2d": t_p2, "accuracy": t_acc, "renders": t_render,
     });
     report(cfg, out, &specs, shard, stages, started)
 }
@@ -144,6 +161,7 @@ pub fn report(
         out,
     )?;
     let p2_md = std::fs::read_to_string(out.join("paper2d.md")).unwrap_or_default();
+    let accuracy_md = std::fs::read_to_string(out.join("accuracy.md")).unwrap_or_default();
     let latency = latency_table(&out.join("timings.csv"));
     write_bytes_atomically(
         &out.join("collision_rate.svg"),
@@ -195,6 +213,7 @@ pub fn report(
         &[
             ("Leaderboard".into(), board_md.clone()),
             ("Balance versus safety".into(), claim.clone()),
+            ("IK accuracy".into(), accuracy_md.clone()),
             ("Paper protocol (paper2d)".into(), p2_md),
             (
                 "Latency and timings (wall clock, machine dependent)".into(),
@@ -222,7 +241,7 @@ pub fn report(
     )?;
     write_bytes_atomically(&out.join("README.md"), RESULTS_README.as_bytes())?;
     Ok(format!(
-        "{board_md}\n{claim}\n\n{latency}\nresults written to {} in {:.1} s",
+        "{board_md}\n{accuracy_md}\n{claim}\n\n{latency}\nresults written to {} in {:.1} s",
         out.display(),
         started.elapsed().as_secs_f64()
     ))
@@ -291,6 +310,11 @@ pub fn merge(cfg: &BenchConfig, shard_dirs: &[PathBuf]) -> Result<String> {
     let p2 = std::fs::read(first.join("paper2d.md"))
         .map_err(|e| Error::io(first.join("paper2d.md"), e))?;
     write_bytes_atomically(&out.join("paper2d.md"), &p2)?;
+    for f in ["accuracy.csv", "accuracy.md"] {
+        if let Ok(bytes) = std::fs::read(first.join(f)) {
+            write_bytes_atomically(&out.join(f), &bytes)?;
+        }
+    }
     copy_tree(&first.join("xai"), &out.join("xai"))?;
     let summary: serde_json::Value = std::fs::read_to_string(first.join("summary.json"))
         .ok()

@@ -1,0 +1,227 @@
+//! Accuracy stage of `bench`: every solver on a seeded synthetic test set and on the real
+//! recording (rows within the joint limits and all rows), with the gap to the analytic solver.
+//! Evaluation data only: nothing here is ever trained on. Wall-clock latency is left out so the
+//! files are byte-identical for any thread count (latency lives in `timings.csv`).
+use crate::datasets::{generate, ros2, DatasetRow};
+use crate::error::Result;
+use crate::evaluation::{evaluate, EvalReport};
+use crate::kinematics::ArmChain;
+use crate::solvers::IkSolver;
+use crate::util::seed::derive_seed;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One evaluation set: a name, and the rows.
+pub struct EvalSet {
+    pub name: String,
+    pub rows: Vec<DatasetRow>,
+}
+
+/// Largest timestamp gap when pairing the recording's two files (the `import-ros2` default).
+const RECORDING_PAIR_TOLERANCE_NS: i128 = 5_000_000;
+
+/// The synthetic test set (seeded, drawn from a stream no training set uses) and, when its two
+/// files are in `recording_dir`, the recording split into rows within the limits and all rows.
+pub fn eval_sets(
+    chain: &ArmChain,
+    seed: u64,
+    synthetic_rows: usize,
+    recording_dir: &Path,
+) -> Result<Vec<EvalSet>> {
+    let mut sets = vec![EvalSet {
+        name: "synthetic test".into(),
+        rows: generate(chain, synthetic_rows, derive_seed(seed, "accuracy-test", 0)),
+    }];
+    let (kp, js) = (
+        recording_dir.join("kinematics_pose.csv"),
+        recording_dir.join("joint_states.csv"),
+    );
+    if kp.is_file() && js.is_file() {
+        let (rows, _) = ros2::import(&kp, &js, &chain.joint_names, RECORDING_PAIR_TOLERANCE_NS)?;
+        let inside: Vec<DatasetRow> = rows
+            .iter()
+            .copied()
+            .filter(|r| chain.within_limits(&r.joints, 0.0))
+            .collect();
+        sets.push(EvalSet {
+            name: "recording, within limits".into(),
+            rows: inside,
+        });
+        sets.push(EvalSet {
+            name: "recording, all rows".into(),
+            rows,
+        });
+    } else {
+        eprintln!(
+            "NOTICE: real-robot recording not found in {}; accuracy is reported on the synthetic test set only",
+            recording_dir.display()
+        );
+    }
+    Ok(sets)
+}
+
+/// (set name, per-solver reports in solver order).
+pub type AccuracyTable = Vec<(String, Vec<EvalReport>)>;
+
+pub fn evaluate_all(
+    solvers: &[Box<dyn IkSolver>],
+    chain: &ArmChain,
+    sets: &[EvalSet],
+) -> Result<AccuracyTable> {
+    let mut out = Vec::new();
+    for set in sets.iter().filter(|s| !s.rows.is_empty()) {
+        let reports = solvers
+            .iter()
+            .map(|s| evaluate(s.as_ref(), chain, &set.rows))
+            .collect::<Result<Vec<_>>>()?;
+        out.push((set.name.clone(), reports));
+    }
+    Ok(out)
+}
+
+/// Median position error of the analytic solver in this set, if it was evaluated.
+fn analytic_median(reports: &[EvalReport]) -> Option<f64> {
+    reports
+        .iter()
+        .find(|r| r.solver == "analytic")
+        .map(|r| r.position_error_mm.median)
+}
+
+pub fn to_csv(table: &AccuracyTable) -> String {
+    let mut s = String::from(
+        "set,solver,rows,joint_mae_rad_1,joint_mae_rad_2,joint_mae_rad_3,joint_mae_rad_4,\
+position_error_mm_mean,position_error_mm_median,position_error_mm_p95,position_error_mm_max,\
+orientation_error_deg_mean,orientation_error_deg_median,orientation_error_deg_p95,orientation_error_deg_max,\
+limit_violation_pct,failures,median_gap_to_analytic_mm\n",
+    );
+    for (set, reports) in table {
+        let base = analytic_median(reports);
+        for r in reports {
+            let gap = base.map_or(String::new(), |b| {
+                (r.position_error_mm.median - b).to_string()
+            });
+            let (p, o, m) = (
+                &r.position_error_mm,
+                &r.orientation_error_deg,
+                &r.joint_mae_rad,
+            );
+            let _ = writeln!(
+                s,
+                "{set},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{gap}",
+                r.solver,
+                r.rows,
+                m[0],
+                m[1],
+                m[2],
+                m[3],
+                p.mean,
+                p.median,
+                p.p95,
+                p.max,
+                o.mean,
+                o.median,
+                o.p95,
+                o.max,
+                r.limit_violation_pct,
+                r.failures
+            );
+        }
+    }
+    s
+}
+
+pub fn to_markdown(table: &AccuracyTable) -> String {
+    let mut s = String::from(
+        "# IK accuracy\n\nEnd-effector error through FK of each solver's joints. The recording is the \
+real-robot evaluation data (never trained on); \"within limits\" keeps the rows whose recorded \
+joints are inside the URDF limits. Gap = median position error minus the analytic solver's.\n",
+    );
+    for (set, reports) in table {
+        let base = analytic_median(reports);
+        let rows = reports.first().map_or(0, |r| r.rows);
+        let _ = write!(
+            s,
+            "\n## {set} ({rows} rows)\n\n| solver | pos. median (mm) | mean | p95 | max | orient. median (deg) | limit viol. (%) | failures | gap to analytic (mm) |\n|---|---|---|---|---|---|---|---|---|\n"
+        );
+        for r in reports {
+            let p = &r.position_error_mm;
+            let gap = base.map_or("–".to_string(), |b| format!("{:.2}", p.median - b));
+            let _ = writeln!(
+                s,
+                "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {gap} |",
+                r.solver,
+                p.median,
+                p.mean,
+                p.p95,
+                p.max,
+                r.orientation_error_deg.median,
+                r.limit_violation_pct,
+                r.failures
+            );
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::default_robot;
+    use crate::solvers::registry::{default_upstream_path, resolve};
+
+    fn chain() -> ArmChain {
+        ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap()
+    }
+
+    #[test]
+    fn analytic_is_exact_and_its_gap_is_zero_on_the_synthetic_set() {
+        let chain = chain();
+        let missing = tempfile::tempdir().unwrap();
+        let sets = eval_sets(&chain, 7, 300, missing.path()).unwrap();
+        assert_eq!(sets.len(), 1, "no recording in an empty folder");
+        let solvers = vec![
+            resolve("analytic", &chain).unwrap(),
+            resolve("dls", &chain).unwrap(),
+        ];
+        let table = evaluate_all(&solvers, &chain, &sets).unwrap();
+        let reports = &table[0].1;
+        assert_eq!(reports[0].rows, 300);
+        assert!(reports[0].position_error_mm.max < 1e-6, "{:?}", reports[0]);
+        let csv = to_csv(&table);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 3, "{csv}");
+        assert!(lines[1].starts_with("synthetic test,analytic,300,"));
+        let gap: f64 = lines[1].rsplit(',').next().unwrap().parse().unwrap();
+        assert_eq!(gap, 0.0);
+        let dls_gap: f64 = lines[2].rsplit(',').next().unwrap().parse().unwrap();
+        assert!(dls_gap >= 0.0 && dls_gap.is_finite());
+        // Same seed, same rows; another seed, other rows.
+        let again = eval_sets(&chain, 7, 300, missing.path()).unwrap();
+        assert_eq!(again[0].rows[5].joints, sets[0].rows[5].joints);
+        let other = eval_sets(&chain, 8, 300, missing.path()).unwrap();
+        assert_ne!(other[0].rows[5].joints, sets[0].rows[5].joints);
+        assert!(to_markdown(&table).contains("## synthetic test (300 rows)"));
+    }
+
+    #[test]
+    fn recording_sets_split_rows_by_the_limits() {
+        let dir = default_upstream_path().parent().unwrap().to_path_buf();
+        if !dir.join("kinematics_pose.csv").is_file() {
+            eprintln!(
+                "NOTICE: {} absent; recording accuracy test skipped",
+                dir.display()
+            );
+            return;
+        }
+        let chain = chain();
+        let sets = eval_sets(&chain, 0, 10, &dir).unwrap();
+        assert_eq!(sets.len(), 3);
+        let (within, all) = (&sets[1].rows, &sets[2].rows);
+        // 8,758 recorded rows, 7,843 of them inside the URDF limits (issue 3's split).
+        assert_eq!((within.len(), all.len()), (7843, 8758));
+        let solvers = vec![resolve("analytic", &chain).unwrap()];
+        let table = evaluate_all(&solvers, &chain, &sets[1..2]).unwrap();
+        // The recorded joints reproduce the recorded poses through FK, so exact IK is exact here.
+        assert!(table[0].1[0].position_error_mm.median < 1e-6);
+    }
+}
