@@ -67,6 +67,9 @@ enum Command {
         loss: String,
         #[arg(long)]
         out: PathBuf,
+        /// Hide the per-epoch progress bar (the training curve CSV is written either way)
+        #[arg(long)]
+        no_progress: bool,
     },
     /// Accuracy and latency of any solver on a dataset CSV (all rows and rows within the limits).
     Eval {
@@ -324,6 +327,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             epochs,
             loss,
             out,
+            no_progress,
         } => {
             let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
             let args = commands::train::TrainArgs {
@@ -332,7 +336,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 samples,
                 epochs,
                 loss,
-                show_progress: true,
+                show_progress: !no_progress,
             };
             let report = commands::train::train_model(&chain, &args, &out)?;
             format!(

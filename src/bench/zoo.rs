@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::nets::checkpoint::load_metadata;
 use crate::solvers::registry::MODEL_FILE;
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
 pub const ARCHITECTURES: [&str; 3] = ["original", "improved", "focused"];
@@ -13,39 +14,164 @@ pub fn member_name(arch: &str, seed: u64) -> String {
     format!("{arch}-s{seed}")
 }
 
-/// Returns the zoo's model folders, training the missing ones.
+/// Returns the zoo's model folders, training the missing ones with up to `jobs` at a time.
+///
+/// Members are trained by child `iknet-bench train` processes when this runs inside the
+/// `iknet-bench` binary (libtorch's RNG is process-global, so two trainings in one process
+/// would interleave their dropout draws); elsewhere (library users, unit tests) one after
+/// another in this process. Both give the same weights: `train` uses one intra-op thread.
+/// Child processes use the default URDF, which is the arm `bench` simulates.
 pub fn ensure_zoo(
     chain: &ArmChain,
     dir: &Path,
     seeds: &[u64],
     samples: usize,
     epochs: usize,
+    jobs: usize,
 ) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
+    let mut missing = Vec::new();
     for arch in ARCHITECTURES {
         for &seed in seeds {
             let folder = dir.join(member_name(arch, seed));
             if folder.join(MODEL_FILE).exists() {
                 check_recipe(&folder, samples, epochs)?;
             } else {
-                eprintln!(
-                    "training zoo member {} ({samples} samples, ≤ {epochs} epochs)",
-                    member_name(arch, seed)
-                );
-                let args = TrainArgs {
-                    arch: arch.into(),
+                missing.push(Member {
+                    arch,
                     seed,
+                    folder: folder.clone(),
+                });
+            }
+            out.push(folder);
+        }
+    }
+    if missing.is_empty() {
+        return Ok(out);
+    }
+    eprintln!(
+        "training {} zoo member(s) in {} ({samples} samples, ≤ {epochs} epochs each)",
+        missing.len(),
+        dir.display()
+    );
+    match trainer_executable() {
+        Some(exe) if jobs > 1 && missing.len() > 1 => {
+            train_in_subprocesses(&exe, &missing, samples, epochs, jobs)?
+        }
+        _ => {
+            for m in &missing {
+                eprintln!("training zoo member {}", member_name(m.arch, m.seed));
+                let args = TrainArgs {
+                    arch: m.arch.into(),
+                    seed: m.seed,
                     samples,
                     epochs,
                     loss: "fk".into(),
                     show_progress: true,
                 };
-                train_model(chain, &args, &folder)?;
+                train_model(chain, &args, &m.folder)?;
             }
-            out.push(folder);
         }
     }
     Ok(out)
+}
+
+struct Member {
+    arch: &'static str,
+    seed: u64,
+    folder: PathBuf,
+}
+
+/// The running binary, if it is `iknet-bench` (and so has the `train` subcommand).
+fn trainer_executable() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    (exe.file_stem()? == "iknet-bench").then_some(exe)
+}
+
+/// Runs `train` for each member in child processes, `jobs` at a time; each child's output
+/// goes to `<member>/train.log`. The first failure stops the others and names its log.
+fn train_in_subprocesses(
+    exe: &Path,
+    members: &[Member],
+    samples: usize,
+    epochs: usize,
+    jobs: usize,
+) -> Result<()> {
+    use std::process::{Child, Command, Stdio};
+    let bar = ProgressBar::new(members.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("zoo [{bar:30}] {pos}/{len} trained {msg} ({elapsed})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    let spawn = |m: &Member| -> Result<(Child, PathBuf)> {
+        std::fs::create_dir_all(&m.folder).map_err(|e| Error::io(&m.folder, e))?;
+        let log_path = m.folder.join("train.log");
+        let log = std::fs::File::create(&log_path).map_err(|e| Error::io(&log_path, e))?;
+        let log2 = log.try_clone().map_err(|e| Error::io(&log_path, e))?;
+        let child = Command::new(exe)
+            .arg("train")
+            .args(["--arch", m.arch])
+            .args(["--seed", &m.seed.to_string()])
+            .args(["--samples", &samples.to_string()])
+            .args(["--epochs", &epochs.to_string()])
+            .args(["--loss", "fk", "--no-progress"])
+            .arg("--out")
+            .arg(&m.folder)
+            .stdin(Stdio::null())
+            .stdout(log)
+            .stderr(log2)
+            .spawn()
+            .map_err(|e| Error::io(exe, e))?;
+        Ok((child, log_path))
+    };
+    let mut queue = members.iter();
+    let mut running: Vec<(Child, PathBuf, String)> = Vec::new();
+    loop {
+        while running.len() < jobs {
+            let Some(m) = queue.next() else { break };
+            let (child, log) = spawn(m)?;
+            running.push((child, log, member_name(m.arch, m.seed)));
+        }
+        if running.is_empty() {
+            break;
+        }
+        bar.set_message(
+            running
+                .iter()
+                .map(|r| r.2.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+        let mut i = 0;
+        while i < running.len() {
+            match running[i].0.try_wait() {
+                Ok(None) => i += 1,
+                Ok(Some(status)) => {
+                    let (_, log, name) = running.swap_remove(i);
+                    if !status.success() {
+                        for r in &mut running {
+                            let _ = r.0.kill();
+                            let _ = r.0.wait();
+                        }
+                        let text = std::fs::read_to_string(&log).unwrap_or_default();
+                        let tail: Vec<&str> = text.lines().rev().take(5).collect();
+                        let tail: Vec<&str> = tail.into_iter().rev().collect();
+                        return Err(Error::Invalid(format!(
+                            "training zoo member {name} failed ({status}); see {}:\n{}",
+                            log.display(),
+                            tail.join("\n")
+                        )));
+                    }
+                    bar.inc(1);
+                }
+                Err(e) => return Err(Error::io(&running[i].1, e)),
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    }
+    bar.finish_and_clear();
+    Ok(())
 }
 
 /// A zoo member trained with another recipe would silently stand in for the configured one:
@@ -89,14 +215,14 @@ mod tests {
     fn a_member_trained_with_another_recipe_is_refused() {
         let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
         let dir = tempfile::tempdir().unwrap();
-        let first = ensure_zoo(&chain, dir.path(), &[1], 200, 1).unwrap();
+        let first = ensure_zoo(&chain, dir.path(), &[1], 200, 1, 2).unwrap();
         assert_eq!(first.len(), 3);
         // Same recipe: reused as is.
         let stamp = |p: &Path| std::fs::read(p.join(MODEL_FILE)).unwrap();
         let before = stamp(&first[1]);
-        ensure_zoo(&chain, dir.path(), &[1], 200, 1).unwrap();
+        ensure_zoo(&chain, dir.path(), &[1], 200, 1, 2).unwrap();
         assert_eq!(stamp(&first[1]), before);
-        let e = ensure_zoo(&chain, dir.path(), &[1], 300, 1)
+        let e = ensure_zoo(&chain, dir.path(), &[1], 300, 1, 2)
             .unwrap_err()
             .to_string();
         assert!(

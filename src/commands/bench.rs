@@ -51,6 +51,8 @@ pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> 
         &cfg.zoo_seeds,
         cfg.zoo_samples,
         cfg.zoo_epochs,
+        cfg.threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
     )? {
         specs.push(folder.display().to_string());
     }
