@@ -1,4 +1,5 @@
 //! Bench configuration: defaults, overridable by `--config bench.toml` and by flags.
+use crate::bench::zoo::ARCHITECTURES;
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -14,6 +15,8 @@ pub struct BenchConfig {
     pub solvers: Vec<String>,
     pub out: PathBuf,
     pub zoo_dir: PathBuf,
+    /// Architectures of the zoo (each × every seed); default all three.
+    pub zoo_architectures: Vec<String>,
     pub zoo_seeds: Vec<u64>,
     pub zoo_samples: usize,
     pub zoo_epochs: usize,
@@ -40,6 +43,7 @@ impl Default for BenchConfig {
             solvers: vec![],
             out: PathBuf::from("results"),
             zoo_dir: PathBuf::from("models/zoo"),
+            zoo_architectures: ARCHITECTURES.iter().map(|a| a.to_string()).collect(),
             zoo_seeds: vec![1, 2, 3],
             zoo_samples: 20_000,
             zoo_epochs: 30,

@@ -24,6 +24,7 @@ pub fn member_name(arch: &str, seed: u64) -> String {
 pub fn ensure_zoo(
     chain: &ArmChain,
     dir: &Path,
+    architectures: &[String],
     seeds: &[u64],
     samples: usize,
     epochs: usize,
@@ -31,7 +32,16 @@ pub fn ensure_zoo(
 ) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     let mut missing = Vec::new();
-    for arch in ARCHITECTURES {
+    for name in architectures {
+        let arch = ARCHITECTURES
+            .iter()
+            .copied()
+            .find(|a| a == name)
+            .ok_or_else(|| {
+                Error::Invalid(format!(
+                    "zoo_architectures: unknown architecture `{name}` (expected original, improved or focused)"
+                ))
+            })?;
         for &seed in seeds {
             let folder = dir.join(member_name(arch, seed));
             if folder.join(MODEL_FILE).exists() {
@@ -215,19 +225,24 @@ mod tests {
     fn a_member_trained_with_another_recipe_is_refused() {
         let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
         let dir = tempfile::tempdir().unwrap();
-        let first = ensure_zoo(&chain, dir.path(), &[1], 200, 1, 2).unwrap();
+        let all: Vec<String> = ARCHITECTURES.iter().map(|a| a.to_string()).collect();
+        let first = ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2).unwrap();
         assert_eq!(first.len(), 3);
         // Same recipe: reused as is.
         let stamp = |p: &Path| std::fs::read(p.join(MODEL_FILE)).unwrap();
         let before = stamp(&first[1]);
-        ensure_zoo(&chain, dir.path(), &[1], 200, 1, 2).unwrap();
+        ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2).unwrap();
         assert_eq!(stamp(&first[1]), before);
-        let e = ensure_zoo(&chain, dir.path(), &[1], 300, 1, 2)
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], 300, 1, 2)
             .unwrap_err()
             .to_string();
         assert!(
             e.contains("trained with 200 samples") && e.contains("asks for 300"),
             "{e}"
         );
+        let e = ensure_zoo(&chain, dir.path(), &["resnet".into()], &[1], 200, 1, 2)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown architecture `resnet`"), "{e}");
     }
 }

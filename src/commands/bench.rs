@@ -48,6 +48,7 @@ pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> 
     for folder in zoo::ensure_zoo(
         chain,
         &cfg.zoo_dir,
+        &cfg.zoo_architectures,
         &cfg.zoo_seeds,
         cfg.zoo_samples,
         cfg.zoo_epochs,
