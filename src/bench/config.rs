@@ -92,3 +92,27 @@ impl BenchConfig {
         format!("{:x}", Sha256::digest(text.as_bytes()))[..16].to_string()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shipped accuracy-benchmark configuration stays loadable as the config evolves.
+    #[test]
+    fn accuracy_benchmark_config_parses() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/accuracy.toml");
+        let cfg = BenchConfig::from_file(&path).unwrap();
+        assert_eq!(cfg.zoo_architectures, ["improved"]);
+        assert_eq!((cfg.zoo_samples, cfg.zoo_epochs), (250_000, 200));
+        assert_eq!(cfg.zoo_seeds, [1, 2, 3]);
+    }
+
+    #[test]
+    fn unknown_fields_are_rejected_with_the_file_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bad.toml");
+        std::fs::write(&path, "scenes = 3\nzoo_sample = 10\n").unwrap();
+        let e = BenchConfig::from_file(&path).unwrap_err().to_string();
+        assert!(e.contains("bad.toml") && e.contains("zoo_sample"), "{e}");
+    }
+}
