@@ -22,11 +22,14 @@ const RECORDING_PAIR_TOLERANCE_NS: i128 = 5_000_000;
 
 /// The synthetic test set (seeded, drawn from a stream no training set uses) and, when its two
 /// files are in `recording_dir`, the recording split into rows within the limits and all rows.
+/// `recording_required`: the folder was configured explicitly, so its absence is an error
+/// rather than a notice.
 pub fn eval_sets(
     chain: &ArmChain,
     seed: u64,
     synthetic_rows: usize,
     recording_dir: &Path,
+    recording_required: bool,
 ) -> Result<Vec<EvalSet>> {
     let mut sets = vec![EvalSet {
         name: "synthetic test".into(),
@@ -51,6 +54,11 @@ pub fn eval_sets(
             name: "recording, all rows".into(),
             rows,
         });
+    } else if recording_required {
+        return Err(crate::error::Error::Invalid(format!(
+            "recording_dir {}: kinematics_pose.csv and joint_states.csv not found",
+            recording_dir.display()
+        )));
     } else {
         eprintln!(
             "NOTICE: real-robot recording not found in {}; accuracy is reported on the synthetic test set only",
@@ -87,13 +95,31 @@ fn analytic_median(reports: &[EvalReport]) -> Option<f64> {
         .map(|r| r.position_error_mm.median)
 }
 
-pub fn to_csv(table: &AccuracyTable) -> String {
-    let mut s = String::from(
-        "set,solver,rows,joint_mae_rad_1,joint_mae_rad_2,joint_mae_rad_3,joint_mae_rad_4,\
-position_error_mm_mean,position_error_mm_median,position_error_mm_p95,position_error_mm_max,\
-orientation_error_deg_mean,orientation_error_deg_median,orientation_error_deg_p95,orientation_error_deg_max,\
-limit_violation_pct,failures,median_gap_to_analytic_mm\n",
-    );
+/// CSV through the csv crate, so set names with commas are quoted.
+pub fn to_csv(table: &AccuracyTable) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let csv_err = |e: csv::Error| crate::error::Error::Invalid(format!("accuracy.csv: {e}"));
+    w.write_record([
+        "set",
+        "solver",
+        "rows",
+        "joint_mae_rad_1",
+        "joint_mae_rad_2",
+        "joint_mae_rad_3",
+        "joint_mae_rad_4",
+        "position_error_mm_mean",
+        "position_error_mm_median",
+        "position_error_mm_p95",
+        "position_error_mm_max",
+        "orientation_error_deg_mean",
+        "orientation_error_deg_median",
+        "orientation_error_deg_p95",
+        "orientation_error_deg_max",
+        "limit_violation_pct",
+        "failures",
+        "median_gap_to_analytic_mm",
+    ])
+    .map_err(csv_err)?;
     for (set, reports) in table {
         let base = analytic_median(reports);
         for r in reports {
@@ -105,29 +131,22 @@ limit_violation_pct,failures,median_gap_to_analytic_mm\n",
                 &r.orientation_error_deg,
                 &r.joint_mae_rad,
             );
-            let _ = writeln!(
-                s,
-                "{set},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{gap}",
-                r.solver,
-                r.rows,
-                m[0],
-                m[1],
-                m[2],
-                m[3],
-                p.mean,
-                p.median,
-                p.p95,
-                p.max,
-                o.mean,
-                o.median,
-                o.p95,
-                o.max,
-                r.limit_violation_pct,
-                r.failures
-            );
+            let mut rec = vec![set.clone(), r.solver.clone(), r.rows.to_string()];
+            rec.extend(m.iter().map(f64::to_string));
+            rec.extend([p.mean, p.median, p.p95, p.max].map(|v| v.to_string()));
+            rec.extend([o.mean, o.median, o.p95, o.max].map(|v| v.to_string()));
+            rec.extend([
+                r.limit_violation_pct.to_string(),
+                r.failures.to_string(),
+                gap,
+            ]);
+            w.write_record(&rec).map_err(csv_err)?;
         }
     }
-    s
+    let bytes = w
+        .into_inner()
+        .map_err(|e| crate::error::Error::Invalid(format!("accuracy.csv: {e}")))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
 pub fn to_markdown(table: &AccuracyTable) -> String {
@@ -177,7 +196,7 @@ mod tests {
     fn analytic_is_exact_and_its_gap_is_zero_on_the_synthetic_set() {
         let chain = chain();
         let missing = tempfile::tempdir().unwrap();
-        let sets = eval_sets(&chain, 7, 300, missing.path()).unwrap();
+        let sets = eval_sets(&chain, 7, 300, missing.path(), false).unwrap();
         assert_eq!(sets.len(), 1, "no recording in an empty folder");
         let solvers = vec![
             resolve("analytic", &chain).unwrap(),
@@ -187,7 +206,7 @@ mod tests {
         let reports = &table[0].1;
         assert_eq!(reports[0].rows, 300);
         assert!(reports[0].position_error_mm.max < 1e-6, "{:?}", reports[0]);
-        let csv = to_csv(&table);
+        let csv = to_csv(&table).unwrap();
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines.len(), 3, "{csv}");
         assert!(lines[1].starts_with("synthetic test,analytic,300,"));
@@ -196,11 +215,16 @@ mod tests {
         let dls_gap: f64 = lines[2].rsplit(',').next().unwrap().parse().unwrap();
         assert!(dls_gap >= 0.0 && dls_gap.is_finite());
         // Same seed, same rows; another seed, other rows.
-        let again = eval_sets(&chain, 7, 300, missing.path()).unwrap();
+        let again = eval_sets(&chain, 7, 300, missing.path(), false).unwrap();
         assert_eq!(again[0].rows[5].joints, sets[0].rows[5].joints);
-        let other = eval_sets(&chain, 8, 300, missing.path()).unwrap();
+        let other = eval_sets(&chain, 8, 300, missing.path(), false).unwrap();
         assert_ne!(other[0].rows[5].joints, sets[0].rows[5].joints);
         assert!(to_markdown(&table).contains("## synthetic test (300 rows)"));
+        let e = eval_sets(&chain, 7, 10, missing.path(), true)
+            .err()
+            .expect("an explicit recording_dir must exist")
+            .to_string();
+        assert!(e.contains("recording_dir"), "{e}");
     }
 
     #[test]
@@ -214,14 +238,22 @@ mod tests {
             return;
         }
         let chain = chain();
-        let sets = eval_sets(&chain, 0, 10, &dir).unwrap();
+        let sets = eval_sets(&chain, 0, 10, &dir, true).unwrap();
         assert_eq!(sets.len(), 3);
         let (within, all) = (&sets[1].rows, &sets[2].rows);
         // 8,758 recorded rows, 7,843 of them inside the URDF limits (issue 3's split).
         assert_eq!((within.len(), all.len()), (7843, 8758));
         let solvers = vec![resolve("analytic", &chain).unwrap()];
-        let table = evaluate_all(&solvers, &chain, &sets[1..2]).unwrap();
+        let table = evaluate_all(&solvers, &chain, &sets[1..]).unwrap();
         // The recorded joints reproduce the recorded poses through FK, so exact IK is exact here.
         assert!(table[0].1[0].position_error_mm.median < 1e-6);
+        // Set names contain commas: every CSV row must still have the header's field count.
+        let csv = to_csv(&table).unwrap();
+        let mut rdr = csv::Reader::from_reader(csv.as_bytes());
+        let width = rdr.headers().unwrap().len();
+        let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
+        assert_eq!(rows.len(), 2);
+        assert!(rows.iter().all(|r| r.len() == width));
+        assert_eq!(&rows[0][0], "recording, within limits");
     }
 }

@@ -1,9 +1,10 @@
 //! The default model zoo: every architecture × seed, trained on demand with the project's own
 //! `train` procedure when a member is missing.
-use crate::commands::train::{train_model, TrainArgs};
+use crate::commands::train::{expected_recipe, train_model, TrainArgs};
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::nets::checkpoint::load_metadata;
+use crate::nets::train::Objective;
 use crate::solvers::registry::MODEL_FILE;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -44,9 +45,9 @@ pub fn ensure_zoo(
             })?;
         for &seed in seeds {
             let folder = dir.join(member_name(arch, seed));
-            if folder.join(MODEL_FILE).exists() {
-                check_recipe(&folder, samples, epochs)?;
-            } else {
+            let complete = folder.join(MODEL_FILE).exists()
+                && check_member(&folder, arch, seed, samples, epochs)?;
+            if !complete {
                 missing.push(Member {
                     arch,
                     seed,
@@ -71,6 +72,7 @@ pub fn ensure_zoo(
         _ => {
             for m in &missing {
                 eprintln!("training zoo member {}", member_name(m.arch, m.seed));
+                remove_stale_temporaries(&m.folder);
                 let args = TrainArgs {
                     arch: m.arch.into(),
                     seed: m.seed,
@@ -116,6 +118,7 @@ fn train_in_subprocesses(
     );
     let spawn = |m: &Member| -> Result<(Child, PathBuf)> {
         std::fs::create_dir_all(&m.folder).map_err(|e| Error::io(&m.folder, e))?;
+        remove_stale_temporaries(&m.folder);
         let log_path = m.folder.join("train.log");
         let log = std::fs::File::create(&log_path).map_err(|e| Error::io(&log_path, e))?;
         let log2 = log.try_clone().map_err(|e| Error::io(&log_path, e))?;
@@ -136,34 +139,27 @@ fn train_in_subprocesses(
         Ok((child, log_path))
     };
     let mut queue = members.iter();
-    let mut running: Vec<(Child, PathBuf, String)> = Vec::new();
+    // Every way out of this function (error, panic) kills and reaps the children still running,
+    // so none keeps writing into the zoo after bench has given up.
+    let mut running = Running(Vec::new(), bar);
     loop {
-        while running.len() < jobs {
+        while running.0.len() < jobs {
             let Some(m) = queue.next() else { break };
             let (child, log) = spawn(m)?;
-            running.push((child, log, member_name(m.arch, m.seed)));
+            running.0.push((child, log, member_name(m.arch, m.seed)));
         }
-        if running.is_empty() {
+        if running.0.is_empty() {
             break;
         }
-        bar.set_message(
-            running
-                .iter()
-                .map(|r| r.2.as_str())
-                .collect::<Vec<_>>()
-                .join(", "),
-        );
+        let names: Vec<&str> = running.0.iter().map(|r| r.2.as_str()).collect();
+        running.1.set_message(names.join(", "));
         let mut i = 0;
-        while i < running.len() {
-            match running[i].0.try_wait() {
+        while i < running.0.len() {
+            match running.0[i].0.try_wait() {
                 Ok(None) => i += 1,
                 Ok(Some(status)) => {
-                    let (_, log, name) = running.swap_remove(i);
+                    let (_, log, name) = running.0.swap_remove(i);
                     if !status.success() {
-                        for r in &mut running {
-                            let _ = r.0.kill();
-                            let _ = r.0.wait();
-                        }
                         let text = std::fs::read_to_string(&log).unwrap_or_default();
                         let tail: Vec<&str> = text.lines().rev().take(5).collect();
                         let tail: Vec<&str> = tail.into_iter().rev().collect();
@@ -173,39 +169,103 @@ fn train_in_subprocesses(
                             tail.join("\n")
                         )));
                     }
-                    bar.inc(1);
+                    running.1.inc(1);
                 }
-                Err(e) => return Err(Error::io(&running[i].1, e)),
+                Err(e) => {
+                    return Err(Error::Invalid(format!(
+                        "waiting for the training of zoo member {}: {e}",
+                        running.0[i].2
+                    )))
+                }
             }
         }
         std::thread::sleep(std::time::Duration::from_millis(200));
     }
-    bar.finish_and_clear();
     Ok(())
 }
 
-/// A zoo member trained with another recipe would silently stand in for the configured one:
-/// refuse it, naming both recipes. Checkpoints written before recipes were recorded pass
-/// with a notice.
-fn check_recipe(folder: &Path, samples: usize, epochs: usize) -> Result<()> {
+/// Running training children (child, log path, member name) and the progress bar.
+struct Running(Vec<(std::process::Child, PathBuf, String)>, ProgressBar);
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        for (child, _, _) in &mut self.0 {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+        self.1.finish_and_clear();
+    }
+}
+
+/// Temporary files a killed save left behind (`tempfile` names start with `.tmp`).
+fn remove_stale_temporaries(folder: &Path) {
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return;
+    };
+    for e in entries.flatten() {
+        if e.file_name().to_string_lossy().starts_with(".tmp") {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// Whether an existing member folder is a complete checkpoint of the configured recipe.
+/// Ok(false): weights without readable metadata (an interrupted save), so retrain it. Err: a
+/// complete checkpoint of another architecture, seed, objective or recipe, which would
+/// otherwise silently stand in for the configured one. Checkpoints written before recipes
+/// were recorded pass with a notice.
+fn check_member(
+    folder: &Path,
+    arch: &str,
+    seed: u64,
+    samples: usize,
+    epochs: usize,
+) -> Result<bool> {
     let weights = folder.join(MODEL_FILE);
-    let meta = load_metadata(&weights).map_err(|e| Error::Invalid(e.to_string()))?;
+    let Ok(meta) = load_metadata(&weights) else {
+        eprintln!(
+            "note: {} has weights but no readable metadata (interrupted save?); retraining it",
+            folder.display()
+        );
+        return Ok(false);
+    };
+    let trained_arch = format!("{:?}", meta.arch.architecture).to_lowercase();
+    let mismatch = |what: String| {
+        Err(Error::Invalid(format!(
+            "{}: {what}; point zoo_dir elsewhere or delete the folder to retrain",
+            folder.display()
+        )))
+    };
+    if trained_arch != arch || meta.seed != Some(seed) {
+        return mismatch(format!(
+            "holds {trained_arch} seed {:?}, not {arch} seed {seed}",
+            meta.seed
+        ));
+    }
+    if meta.objective != Some(Objective::Pose) {
+        return mismatch(format!(
+            "trained with objective {:?}, the zoo uses the pose loss (eq. 5)",
+            meta.objective
+        ));
+    }
+    let expected = expected_recipe(samples, epochs);
     match meta.recipe {
         None => {
             eprintln!(
                 "note: {} records no training recipe; using it as the configured zoo member",
                 folder.display()
             );
-            Ok(())
+            Ok(true)
         }
-        Some(r) if r.samples == samples && r.max_epochs == epochs => Ok(()),
-        Some(r) => Err(Error::Invalid(format!(
-            "{}: trained with {} samples and ≤ {} epochs, but the configuration asks for {samples} \
-             samples and ≤ {epochs} epochs; point zoo_dir elsewhere or delete the folder to retrain",
-            folder.display(),
-            r.samples,
-            r.max_epochs
-        ))),
+        Some(r) if r == expected => Ok(true),
+        Some(r) if r.samples != samples || r.max_epochs != epochs => mismatch(format!(
+            "trained with {} samples and ≤ {} epochs, but the configuration asks for {samples} \
+             samples and ≤ {epochs} epochs",
+            r.samples, r.max_epochs
+        )),
+        Some(r) => mismatch(format!(
+            "trained with recipe {r:?}, but this build trains with {expected:?}"
+        )),
     }
 }
 
@@ -240,6 +300,20 @@ mod tests {
             e.contains("trained with 200 samples") && e.contains("asks for 300"),
             "{e}"
         );
+        // Weights without metadata (a save killed between its renames): retrained, not refused.
+        std::fs::remove_file(first[0].join("model.json")).unwrap();
+        ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2).unwrap();
+        assert!(first[0].join("model.json").is_file());
+        // A folder holding another seed's checkpoint is refused.
+        let s2 = dir.path().join("focused-s2");
+        std::fs::create_dir_all(&s2).unwrap();
+        for f in ["model.json", "model.safetensors"] {
+            std::fs::copy(first[2].join(f), s2.join(f)).unwrap();
+        }
+        let e = ensure_zoo(&chain, dir.path(), &["focused".into()], &[2], 200, 1, 2)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not focused seed 2"), "{e}");
         let e = ensure_zoo(&chain, dir.path(), &["resnet".into()], &[1], 200, 1, 2)
             .unwrap_err()
             .to_string();

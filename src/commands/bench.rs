@@ -81,6 +81,32 @@ pub fn bench(cfg: &BenchConfig, shard: Shard, resume: bool, progress: bool) -> R
         .collect::<Result<_>>()?;
     let t_setup = started.elapsed().as_secs_f64();
 
+    // Accuracy first: it takes seconds, and a bad recording path fails before the simulation.
+    let t = Instant::now();
+    let recording_dir = cfg.recording_dir.clone().unwrap_or_else(|| {
+        default_upstream_path()
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
+    });
+    let sets = accuracy::eval_sets(
+        &chain,
+        cfg.seed,
+        cfg.accuracy_test_rows,
+        &recording_dir,
+        cfg.recording_dir.is_some(),
+    )?;
+    let acc = accuracy::evaluate_all(&solvers, &chain, &sets)?;
+    write_bytes_atomically(
+        &out.join("accuracy.csv"),
+        accuracy::to_csv(&acc)?.as_bytes(),
+    )?;
+    write_bytes_atomically(
+        &out.join("accuracy.md"),
+        accuracy::to_markdown(&acc).as_bytes(),
+    )?;
+    let t_acc = t.elapsed().as_secs_f64();
+
     let t = Instant::now();
     run::run(cfg, &solvers, out, shard, resume, progress)?;
     let t_run = t.elapsed().as_secs_f64();
@@ -111,22 +137,6 @@ pub fn bench(cfg: &BenchConfig, shard: Shard, resume: bool, progress: bool) -> R
         paper2d_table::to_markdown(&p2, &explains).as_bytes(),
     )?;
     let t_p2 = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let recording_dir = cfg.recording_dir.clone().unwrap_or_else(|| {
-        default_upstream_path()
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_default()
-    });
-    let sets = accuracy::eval_sets(&chain, cfg.seed, cfg.accuracy_test_rows, &recording_dir)?;
-    let acc = accuracy::evaluate_all(&solvers, &chain, &sets)?;
-    write_bytes_atomically(&out.join("accuracy.csv"), accuracy::to_csv(&acc).as_bytes())?;
-    write_bytes_atomically(
-        &out.join("accuracy.md"),
-        accuracy::to_markdown(&acc).as_bytes(),
-    )?;
-    let t_acc = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
     render_scenes(cfg, &solvers, out)?;
@@ -313,9 +323,14 @@ pub fn merge(cfg: &BenchConfig, shard_dirs: &[PathBuf]) -> Result<String> {
     let p2 = std::fs::read(first.join("paper2d.md"))
         .map_err(|e| Error::io(first.join("paper2d.md"), e))?;
     write_bytes_atomically(&out.join("paper2d.md"), &p2)?;
+    // Accuracy does not depend on the shard either. A first shard without it (written before
+    // the accuracy stage existed) must not leave an older run's files in `out` to be reported.
     for f in ["accuracy.csv", "accuracy.md"] {
-        if let Ok(bytes) = std::fs::read(first.join(f)) {
-            write_bytes_atomically(&out.join(f), &bytes)?;
+        match std::fs::read(first.join(f)) {
+            Ok(bytes) => write_bytes_atomically(&out.join(f), &bytes)?,
+            Err(_) => {
+                let _ = std::fs::remove_file(out.join(f));
+            }
         }
     }
     copy_tree(&first.join("xai"), &out.join("xai"))?;

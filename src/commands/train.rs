@@ -25,6 +25,41 @@ pub struct TrainArgs {
 
 const TRAIN_INTRA_OP_THREADS: usize = 1;
 
+fn recipe(samples: usize, cfg: &TrainConfig) -> TrainingRecipe {
+    TrainingRecipe {
+        samples,
+        max_epochs: cfg.max_epochs,
+        batch_size: cfg.batch_size,
+        lr: cfg.lr,
+        weight_decay: cfg.weight_decay,
+        early_stop_patience: cfg.early_stop_patience,
+        plateau_patience: cfg.plateau_patience,
+        plateau_factor: cfg.plateau_factor,
+        intra_op_threads: TRAIN_INTRA_OP_THREADS,
+    }
+}
+
+/// The recipe `train_model` records for `samples` and `epochs` (for checking existing models).
+pub fn expected_recipe(samples: usize, epochs: usize) -> TrainingRecipe {
+    recipe(
+        samples,
+        &TrainConfig {
+            max_epochs: epochs,
+            ..TrainConfig::default()
+        },
+    )
+}
+
+/// Restores libtorch's intra-op thread count when training ends (also on error), so library
+/// callers that train in-process keep their own setting.
+struct IntraOpThreadsGuard(i32);
+
+impl Drop for IntraOpThreadsGuard {
+    fn drop(&mut self) {
+        let _ = crate::nets::set_intra_op_threads(self.0.max(1) as usize);
+    }
+}
+
 pub fn arch_spec(name: &str) -> Result<ArchSpec> {
     match name {
         "original" => Ok(ArchSpec::original()),
@@ -55,6 +90,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
     // One intra-op thread: libtorch's reductions then run in one fixed order, so a seed gives
     // the same weights on any core count (with 2 threads they differ in the last bits, and
     // training amplifies that). It also keeps the zoo trainer from oversubscribing the cores.
+    let _restore = IntraOpThreadsGuard(tch::get_num_threads());
     crate::nets::set_intra_op_threads(TRAIN_INTRA_OP_THREADS)
         .map_err(|e| Error::Invalid(format!("libtorch threads: {e:#}")))?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
@@ -116,17 +152,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
         objective: Some(objective),
         loss: Some(cfg.loss.clone()),
         metrics,
-        recipe: Some(TrainingRecipe {
-            samples: args.samples,
-            max_epochs: cfg.max_epochs,
-            batch_size: cfg.batch_size,
-            lr: cfg.lr,
-            weight_decay: cfg.weight_decay,
-            early_stop_patience: cfg.early_stop_patience,
-            plateau_patience: cfg.plateau_patience,
-            plateau_factor: cfg.plateau_factor,
-            intra_op_threads: TRAIN_INTRA_OP_THREADS,
-        }),
+        recipe: Some(recipe(args.samples, &cfg)),
     };
     save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE))
         .map_err(|e| Error::Invalid(e.to_string()))?;

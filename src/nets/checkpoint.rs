@@ -182,12 +182,14 @@ pub fn save_checkpoint(
     })?;
     tmp_m.write_all(&json).map_err(io(&meta_path))?;
     tmp_m.as_file().sync_all().map_err(io(&meta_path))?;
-    tmp_w.persist(weights).map_err(|e| CheckpointError::Io {
-        path: weights.into(),
-        source: e.error,
-    })?;
+    // Metadata first, weights last: the weights file appearing marks a complete checkpoint, so
+    // a process killed between the two renames leaves no weights that lack their metadata.
     tmp_m.persist(&meta_path).map_err(|e| CheckpointError::Io {
         path: meta_path.clone(),
+        source: e.error,
+    })?;
+    tmp_w.persist(weights).map_err(|e| CheckpointError::Io {
+        path: weights.into(),
         source: e.error,
     })?;
     Ok(meta)

@@ -258,14 +258,12 @@ mod x86 {
     use super::*;
     use std::arch::x86_64::*;
 
-    /// Writes the indices i < n with x[i] != 0 to idx (in increasing order) and returns
-    /// their count; 16 inputs per step with a compare mask and a compress store.
+    /// Writes the indices i < n with x[i] != 0 to the front of idx (in increasing order) and
+    /// returns their count; 16 inputs per step with a compare mask and an in-register
+    /// compress followed by a full 16-lane store (a compress straight to memory is microcoded
+    /// and slow on some CPUs). Lanes past the count are scratch, hence the 16 spare entries.
     #[target_feature(enable = "avx512f")]
-    unsafe fn nonzero_indices512(
-        x: *const f32,
-        n: usize,
-        idx: &mut [u32; SPARSE_MAX_INPUTS],
-    ) -> usize {
+    unsafe fn nonzero_indices512(x: *const f32, n: usize, idx: *mut u32) -> usize {
         debug_assert!(n <= SPARSE_MAX_INPUTS);
         let zero = _mm512_setzero_ps();
         let step = _mm512_set1_epi32(16);
@@ -281,7 +279,8 @@ mod x86 {
             let v = _mm512_maskz_loadu_ps(live, x.add(i));
             // NaN compares unordered-not-equal, so it counts as nonzero and propagates.
             let nz = _mm512_mask_cmp_ps_mask::<_CMP_NEQ_UQ>(live, v, zero);
-            _mm512_mask_compressstoreu_epi32(idx.as_mut_ptr().add(count).cast(), nz, lane);
+            let packed = _mm512_maskz_compress_epi32(nz, lane);
+            _mm512_storeu_si512(idx.add(count).cast(), packed);
             count += nz.count_ones() as usize;
             lane = _mm512_add_epi32(lane, step);
             i += 16;
@@ -295,15 +294,16 @@ mod x86 {
         /// the weight rows of the nonzero inputs are streamed (`gemv512_sparse_group`).
         #[target_feature(enable = "avx512f")]
         pub(super) unsafe fn gemv512(&self, a: &Args) {
-            let mut idx = [0u32; SPARSE_MAX_INPUTS];
-            let nnz = if self.finite && self.n_in <= SPARSE_MAX_INPUTS {
-                nonzero_indices512(a.x, self.n_in, &mut idx)
-            } else {
-                self.n_in
-            };
-            if nnz * SPARSE_DENSITY_DEN <= self.n_in * SPARSE_DENSITY_NUM {
-                self.gemv512_sparse(a, &idx[..nnz]);
-                return;
+            if self.finite && self.n_in <= SPARSE_MAX_INPUTS {
+                // Uninitialised on purpose: zeroing 4 KB per layer call would cost more than
+                // the scan; only the first `nnz` entries, all written, are read.
+                let mut idx = std::mem::MaybeUninit::<[u32; SPARSE_MAX_INPUTS + 16]>::uninit();
+                let base = idx.as_mut_ptr().cast::<u32>();
+                let nnz = nonzero_indices512(a.x, self.n_in, base);
+                if nnz * SPARSE_DENSITY_DEN <= self.n_in * SPARSE_DENSITY_NUM {
+                    self.gemv512_sparse(a, std::slice::from_raw_parts(base, nnz));
+                    return;
+                }
             }
             let full = self.out_pad / PANEL;
             let mut p = 0;

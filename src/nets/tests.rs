@@ -278,6 +278,64 @@ fn gemm_kernels_match_portable_reference() {
     }
 }
 
+/// Batch 1 with mostly zero inputs (the zero-skipping path) keeps the dense semantics for NaN
+/// inputs and non-finite weights (0·inf = NaN), and wide layers (> 1024 inputs) stay dense.
+#[test]
+fn batch1_zero_skipping_keeps_dense_semantics_at_the_edges() {
+    use crate::nets::gemm::{Packed, Residual};
+    let same =
+        |a: f32, b: f32| (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-4 * (1.0 + a.abs());
+    let run = |l: &Packed, x: &[f32]| {
+        let ld = x.len().max(l.out_pad);
+        let mut x = x.to_vec();
+        x.resize(ld, 0.0);
+        let (mut want, mut got) = (vec![0f32; ld], vec![0f32; ld]);
+        // No ReLU here: max(NaN, 0) is 0 in both kernels, which would hide a dropped NaN.
+        l.apply_forced(false, &x, ld, 1, &mut want, ld, None, false);
+        l.apply(&x, ld, 1, &mut got, ld, Residual::None, false);
+        (want, got)
+    };
+    let (ni, no) = (40, 40);
+    let w: Vec<f64> = (0..ni * no)
+        .map(|k| ((k * 37 % 101) as f64 - 50.0) / 50.0)
+        .collect();
+    let b = vec![0.1; no];
+    let mut x = vec![0f32; ni];
+    x[3] = 0.5;
+    x[17] = f32::NAN;
+    let l = Packed::new(ni, no, &w, &b);
+    let (want, got) = run(&l, &x);
+    assert!(
+        want[..no].iter().all(|v| v.is_nan()),
+        "NaN input reaches every output"
+    );
+    assert!(want.iter().zip(&got).all(|(a, b)| same(*a, *b)));
+    // An infinite weight on a zero input: the dense math gives NaN for its output.
+    let mut w_inf = w.clone();
+    w_inf[5 * ni + 9] = f64::INFINITY;
+    x[17] = 0.0;
+    let l = Packed::new(ni, no, &w_inf, &b);
+    let (want, got) = run(&l, &x);
+    assert!(want[5].is_nan());
+    assert!(
+        want.iter().zip(&got).all(|(a, b)| same(*a, *b)),
+        "{:?} vs {:?}",
+        &want[..8],
+        &got[..8]
+    );
+    // Wider than the index buffer: dense path, same numbers.
+    let (ni, no) = (1100, 16);
+    let w: Vec<f64> = (0..ni * no)
+        .map(|k| ((k * 13 % 97) as f64 - 48.0) / 480.0)
+        .collect();
+    let l = Packed::new(ni, no, &w, &vec![0.0; no]);
+    let x: Vec<f32> = (0..ni)
+        .map(|i| if i % 3 == 0 { (i as f32).sin() } else { 0.0 })
+        .collect();
+    let (want, got) = run(&l, &x);
+    assert!(want.iter().zip(&got).all(|(a, b)| same(*a, *b)));
+}
+
 #[test]
 fn predict_rejects_nan_and_handles_empty() {
     let net = random_net(ArchSpec::focused(), 1);
