@@ -41,6 +41,20 @@ const SPARSE_MAX_INPUTS: usize = 1024;
 const SPARSE_DENSITY_NUM: usize = 3;
 const SPARSE_DENSITY_DEN: usize = 4;
 
+/// Subnormal f32 values (|v| < 1.2e-38) become 0. Weight decay leaves some weights of trained
+/// nets there (487 of 209,054 in one Original zoo member), and every FMA that meets one takes a
+/// microcode assist on Intel cores: that member ran at half the batch-1024 throughput of the
+/// upstream net with the same shapes. The change to any output is below 1e-35 in absolute
+/// terms, far under f32 rounding of the sums.
+#[inline]
+fn flush_subnormal(v: f32) -> f32 {
+    if v.is_subnormal() {
+        0.0
+    } else {
+        v
+    }
+}
+
 /// What is added to W x + b before the activation.
 #[derive(Clone, Copy)]
 pub enum Residual<'a> {
@@ -78,14 +92,14 @@ impl Packed {
                 for k in 0..pw {
                     let o = o0 + k;
                     if o < n_out {
-                        packed[base + i * pw + k] = w[o * n_in + i] as f32;
+                        packed[base + i * pw + k] = flush_subnormal(w[o * n_in + i] as f32);
                     }
                 }
             }
         }
         let mut bias = vec![0f32; out_pad];
         for (d, s) in bias.iter_mut().zip(b) {
-            *d = *s as f32;
+            *d = flush_subnormal(*s as f32);
         }
         let finite = packed.iter().all(|v| v.is_finite());
         Self {

@@ -323,6 +323,16 @@ fn batch1_zero_skipping_keeps_dense_semantics_at_the_edges() {
         &want[..8],
         &got[..8]
     );
+    // Subnormal weights are flushed to zero at packing (they cost a microcode assist per
+    // FMA): the result equals that of exact zeros, bit for bit.
+    // All weights subnormal and no bias: unflushed, the sums would be subnormal but nonzero.
+    let w_sub = vec![1e-40; ni * no];
+    let w_zero = vec![0.0; ni * no];
+    let x: Vec<f32> = (0..ni).map(|i| 1.0 + (i as f32 * 0.37).cos()).collect();
+    let zero_bias = vec![0.0; no];
+    let (_, got_sub) = run(&Packed::new(ni, no, &w_sub, &zero_bias), &x);
+    let (_, got_zero) = run(&Packed::new(ni, no, &w_zero, &zero_bias), &x);
+    assert_eq!(got_sub, got_zero);
     // Wider than the index buffer: dense path, same numbers.
     let (ni, no) = (1100, 16);
     let w: Vec<f64> = (0..ni * no)
