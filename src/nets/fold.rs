@@ -160,6 +160,10 @@ pub struct FoldedNet {
 /// net) stay in L2 next to the weights.
 const CHUNK: usize = 96;
 
+/// Batches from this size on are split over rayon's threads (4 chunks: below that the
+/// hand-off costs about as much as it saves).
+const PARALLEL_MIN_POSES: usize = 4 * CHUNK;
+
 thread_local! {
     /// Per-thread scratch (three activation buffers of CHUNK rows), so prediction never
     /// allocates after the first call on a thread.
@@ -264,7 +268,26 @@ impl FoldedNet {
     }
 
     /// Poses (already checked finite) → joints, appended to `out`, CHUNK poses at a time.
+    /// Large batches spread their chunks over rayon's pool; the chunk boundaries, hence every
+    /// result bit, are the same as in the serial loop, whatever the thread count.
     pub fn predict_into(&self, poses: &[[f64; 7]], out: &mut Vec<[f64; 4]>) {
+        use rayon::prelude::*;
+        if poses.len() >= PARALLEL_MIN_POSES && rayon::current_num_threads() > 1 {
+            let parts: Vec<Vec<[f64; 4]>> = poses
+                .par_chunks(CHUNK)
+                .map(|chunk| {
+                    let mut part = Vec::with_capacity(chunk.len());
+                    self.predict_serial(chunk, &mut part);
+                    part
+                })
+                .collect();
+            out.extend(parts.into_iter().flatten());
+        } else {
+            self.predict_serial(poses, out);
+        }
+    }
+
+    fn predict_serial(&self, poses: &[[f64; 7]], out: &mut Vec<[f64; 4]>) {
         let ld = self.ld;
         SCRATCH.with(|s| {
             let mut s = s.borrow_mut();

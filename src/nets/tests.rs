@@ -589,3 +589,26 @@ fn bad_pth_is_error() {
         assert!(crate::nets::upstream::load_upstream(&p).is_err());
     }
 }
+
+/// Large batches run their chunks on rayon's pool: the joints are bit-identical for 1 and 2
+/// threads and equal to predicting the chunks one call at a time.
+#[test]
+fn parallel_batches_are_bit_identical_to_serial() {
+    let net = random_net(ArchSpec::improved(), 5);
+    let fk = open_manipulator_x();
+    let (poses, _) = synthetic_dataset(&fk, 1000, 77).unwrap();
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| net.predict(&poses).unwrap())
+    };
+    let (one, two) = (on(1), on(2));
+    assert_eq!(one, two);
+    let chunked: Vec<[f64; 4]> = poses
+        .chunks(96)
+        .flat_map(|c| net.predict(c).unwrap())
+        .collect();
+    assert_eq!(two, chunked);
+}
