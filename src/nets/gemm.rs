@@ -302,10 +302,47 @@ mod x86 {
         count
     }
 
+    /// The input rows a batch-1 kernel visits, in order; each is < n_in.
+    trait InputRows {
+        fn count(&self) -> usize;
+        /// # Safety
+        /// `j < self.count()`.
+        unsafe fn row(&self, j: usize) -> usize;
+    }
+
+    /// Every input row 0..n (the dense kernel).
+    struct AllRows(usize);
+
+    impl InputRows for AllRows {
+        #[inline(always)]
+        fn count(&self) -> usize {
+            self.0
+        }
+        #[inline(always)]
+        unsafe fn row(&self, j: usize) -> usize {
+            j
+        }
+    }
+
+    /// The rows of the nonzero inputs (from `nonzero_indices512`).
+    struct ListedRows<'a>(&'a [u32]);
+
+    impl InputRows for ListedRows<'_> {
+        #[inline(always)]
+        fn count(&self) -> usize {
+            self.0.len()
+        }
+        #[inline(always)]
+        unsafe fn row(&self, j: usize) -> usize {
+            *self.0.get_unchecked(j) as usize
+        }
+    }
+
     impl Packed {
         /// Batch 1: groups of up to four full panels, then the 16-wide tail panel if any.
         /// When enough inputs are exactly zero (ReLU outputs of the previous layer), only
-        /// the weight rows of the nonzero inputs are streamed (`gemv512_sparse_group`).
+        /// the weight rows of the nonzero inputs are streamed (`ListedRows`); otherwise all
+        /// of them (`AllRows`). One kernel serves both.
         #[target_feature(enable = "avx512f")]
         pub(super) unsafe fn gemv512(&self, a: &Args) {
             if self.finite && self.n_in <= SPARSE_MAX_INPUTS {
@@ -315,74 +352,55 @@ mod x86 {
                 let base = idx.as_mut_ptr().cast::<u32>();
                 let nnz = nonzero_indices512(a.x, self.n_in, base);
                 if nnz * SPARSE_DENSITY_DEN <= self.n_in * SPARSE_DENSITY_NUM {
-                    self.gemv512_sparse(a, std::slice::from_raw_parts(base, nnz));
+                    let rows = ListedRows(std::slice::from_raw_parts(base, nnz));
+                    self.gemv512_rows(a, &rows);
                     return;
                 }
             }
-            let full = self.out_pad / PANEL;
-            let mut p = 0;
-            while p < full {
-                let g = (full - p).min(GEMV_GROUP);
-                let o0 = p * PANEL;
-                match g {
-                    6 => self.gemv512_group::<6>(a, o0),
-                    5 => self.gemv512_group::<5>(a, o0),
-                    4 => self.gemv512_group::<4>(a, o0),
-                    3 => self.gemv512_group::<3>(a, o0),
-                    2 => self.gemv512_group::<2>(a, o0),
-                    _ => self.gemv512_group::<1>(a, o0),
-                }
-                p += g;
-            }
-            if !self.out_pad.is_multiple_of(PANEL) {
-                self.gemv512_tail(a, full * PANEL);
-            }
-        }
-
-        /// Batch 1 over the nonzero inputs `idx` only: the same panel groups and two
-        /// accumulator sets as the dense kernel, but rows are addressed through `idx`.
-        #[target_feature(enable = "avx512f")]
-        unsafe fn gemv512_sparse(&self, a: &Args, idx: &[u32]) {
-            let full = self.out_pad / PANEL;
-            let mut p = 0;
-            while p < full {
-                let g = (full - p).min(GEMV_GROUP);
-                let o0 = p * PANEL;
-                match g {
-                    4 => self.gemv512_sparse_group::<4>(a, o0, idx),
-                    3 => self.gemv512_sparse_group::<3>(a, o0, idx),
-                    2 => self.gemv512_sparse_group::<2>(a, o0, idx),
-                    _ => self.gemv512_sparse_group::<1>(a, o0, idx),
-                }
-                p += g;
-            }
-            if !self.out_pad.is_multiple_of(PANEL) {
-                let o0 = full * PANEL;
-                let w = self.w.as_ptr().add(o0 * self.n_in);
-                let zero = _mm512_setzero_ps();
-                let mut acc = [zero; 2];
-                for (j, &i) in idx.iter().enumerate() {
-                    let i = i as usize;
-                    let xv = _mm512_set1_ps(*a.x.add(i));
-                    acc[j & 1] = _mm512_fmadd_ps(_mm512_loadu_ps(w.add(i * PAD)), xv, acc[j & 1]);
-                }
-                self.finish512(a, 0, o0, _mm512_add_ps(acc[0], acc[1]));
-            }
+            self.gemv512_rows(a, &AllRows(self.n_in));
         }
 
         #[inline]
         #[target_feature(enable = "avx512f")]
-        unsafe fn gemv512_sparse_group<const G: usize>(&self, a: &Args, o0: usize, idx: &[u32]) {
+        unsafe fn gemv512_rows<R: InputRows>(&self, a: &Args, rows: &R) {
+            let full = self.out_pad / PANEL;
+            let mut p = 0;
+            while p < full {
+                let g = (full - p).min(GEMV_GROUP);
+                let o0 = p * PANEL;
+                match g {
+                    4 => self.gemv512_group::<4, R>(a, o0, rows),
+                    3 => self.gemv512_group::<3, R>(a, o0, rows),
+                    2 => self.gemv512_group::<2, R>(a, o0, rows),
+                    _ => self.gemv512_group::<1, R>(a, o0, rows),
+                }
+                p += g;
+            }
+            if !self.out_pad.is_multiple_of(PANEL) {
+                self.gemv512_tail(a, full * PANEL, rows);
+            }
+        }
+
+        /// G full panels at o0 over the input rows `rows`: two accumulator sets (even / odd
+        /// position in `rows`), i.e. 4·G independent FMA chains.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn gemv512_group<const G: usize, R: InputRows>(
+            &self,
+            a: &Args,
+            o0: usize,
+            rows: &R,
+        ) {
             let k = self.n_in;
             let x = a.x;
             let w = self.w.as_ptr().add(o0 * k);
             let zero = _mm512_setzero_ps();
             let mut e = [[zero; 2]; G];
             let mut o = [[zero; 2]; G];
-            let pairs = idx.chunks_exact(2);
-            let rest = pairs.remainder();
-            for pair in pairs {
-                let (i0, i1) = (pair[0] as usize, pair[1] as usize);
+            let n = rows.count();
+            let mut j = 0;
+            while j + 1 < n {
+                let (i0, i1) = (rows.row(j), rows.row(j + 1));
                 let x0 = _mm512_set1_ps(*x.add(i0));
                 let x1 = _mm512_set1_ps(*x.add(i1));
                 for g in 0..G {
@@ -393,9 +411,10 @@ mod x86 {
                         o[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r1.add(16 * v)), x1, o[g][v]);
                     }
                 }
+                j += 2;
             }
-            if let [i0] = *rest {
-                let i0 = i0 as usize;
+            if j < n {
+                let i0 = rows.row(j);
                 let x0 = _mm512_set1_ps(*x.add(i0));
                 for g in 0..G {
                     let r0 = w.add(g * PANEL * k + i0 * PANEL);
@@ -412,68 +431,29 @@ mod x86 {
             }
         }
 
+        /// The 16-wide last panel at batch 1: four chains over the position in `rows` mod 4.
         #[inline]
         #[target_feature(enable = "avx512f")]
-        unsafe fn gemv512_group<const G: usize>(&self, a: &Args, o0: usize) {
-            let k = self.n_in;
-            let x = a.x;
-            let w = self.w.as_ptr().add(o0 * k);
-            let zero = _mm512_setzero_ps();
-            // Two accumulator sets (even / odd input index): 4·G independent FMA chains.
-            let mut e = [[zero; 2]; G];
-            let mut o = [[zero; 2]; G];
-            let mut i = 0;
-            while i + 1 < k {
-                let x0 = _mm512_set1_ps(*x.add(i));
-                let x1 = _mm512_set1_ps(*x.add(i + 1));
-                for g in 0..G {
-                    let r0 = w.add(g * PANEL * k + i * PANEL);
-                    let r1 = r0.add(PANEL);
-                    for v in 0..2 {
-                        e[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r0.add(16 * v)), x0, e[g][v]);
-                        o[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r1.add(16 * v)), x1, o[g][v]);
-                    }
-                }
-                i += 2;
-            }
-            if i < k {
-                let x0 = _mm512_set1_ps(*x.add(i));
-                for g in 0..G {
-                    let r0 = w.add(g * PANEL * k + i * PANEL);
-                    for v in 0..2 {
-                        e[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r0.add(16 * v)), x0, e[g][v]);
-                    }
-                }
-            }
-            for g in 0..G {
-                for v in 0..2 {
-                    let off = o0 + g * PANEL + 16 * v;
-                    let s = _mm512_add_ps(e[g][v], o[g][v]);
-                    self.finish512(a, 0, off, s);
-                }
-            }
-        }
-
-        /// The 16-wide last panel at batch 1: four chains over input index mod 4.
-        #[inline]
-        #[target_feature(enable = "avx512f")]
-        unsafe fn gemv512_tail(&self, a: &Args, o0: usize) {
+        unsafe fn gemv512_tail<R: InputRows>(&self, a: &Args, o0: usize, rows: &R) {
             let k = self.n_in;
             let w = self.w.as_ptr().add(o0 * k);
             let zero = _mm512_setzero_ps();
             let mut acc = [zero; 4];
-            let mut i = 0;
-            while i + 3 < k {
-                for (j, s) in acc.iter_mut().enumerate() {
-                    let xv = _mm512_set1_ps(*a.x.add(i + j));
-                    *s = _mm512_fmadd_ps(_mm512_loadu_ps(w.add((i + j) * PAD)), xv, *s);
+            let n = rows.count();
+            let mut j = 0;
+            while j + 3 < n {
+                for (t, s) in acc.iter_mut().enumerate() {
+                    let i = rows.row(j + t);
+                    let xv = _mm512_set1_ps(*a.x.add(i));
+                    *s = _mm512_fmadd_ps(_mm512_loadu_ps(w.add(i * PAD)), xv, *s);
                 }
-                i += 4;
+                j += 4;
             }
-            while i < k {
+            while j < n {
+                let i = rows.row(j);
                 let xv = _mm512_set1_ps(*a.x.add(i));
                 acc[0] = _mm512_fmadd_ps(_mm512_loadu_ps(w.add(i * PAD)), xv, acc[0]);
-                i += 1;
+                j += 1;
             }
             let s = _mm512_add_ps(_mm512_add_ps(acc[0], acc[1]), _mm512_add_ps(acc[2], acc[3]));
             self.finish512(a, 0, o0, s);
