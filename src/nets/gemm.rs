@@ -127,27 +127,7 @@ impl Packed {
         if n == 0 {
             return;
         }
-        // The kernels index through raw pointers; these checks make every access in bounds.
-        assert!(ldx >= self.n_in && x.len() >= (n - 1) * ldx + self.n_in);
-        assert!(ldy >= self.out_pad && y.len() >= (n - 1) * ldy + self.out_pad);
-        let (rp, ldr): (*const f32, usize) = match res {
-            Residual::None => (std::ptr::null(), 0),
-            Residual::Other(r, ld) => {
-                assert!(ld >= self.out_pad && r.len() >= (n - 1) * ld + self.out_pad);
-                (r.as_ptr(), ld)
-            }
-            Residual::InPlace => (y.as_ptr(), ldy),
-        };
-        let args = Args {
-            x: x.as_ptr(),
-            ldx,
-            n,
-            y: y.as_mut_ptr(),
-            ldy,
-            r: rp,
-            ldr,
-            relu,
-        };
+        let args = self.checked_args(x, ldx, n, y, ldy, res, relu);
         #[cfg(target_arch = "x86_64")]
         {
             if std::is_x86_feature_detected!("avx512f") {
@@ -171,6 +151,42 @@ impl Packed {
         unsafe { self.apply_scalar(&args) };
     }
 
+    /// Raw kernel arguments for n ≥ 1 poses. The kernels index through raw pointers; the
+    /// checks here make every access in bounds.
+    #[allow(clippy::too_many_arguments)]
+    fn checked_args(
+        &self,
+        x: &[f32],
+        ldx: usize,
+        n: usize,
+        y: &mut [f32],
+        ldy: usize,
+        res: Residual,
+        relu: bool,
+    ) -> Args {
+        assert!(n >= 1);
+        assert!(ldx >= self.n_in && x.len() >= (n - 1) * ldx + self.n_in);
+        assert!(ldy >= self.out_pad && y.len() >= (n - 1) * ldy + self.out_pad);
+        let (r, ldr): (*const f32, usize) = match res {
+            Residual::None => (std::ptr::null(), 0),
+            Residual::Other(r, ld) => {
+                assert!(ld >= self.out_pad && r.len() >= (n - 1) * ld + self.out_pad);
+                (r.as_ptr(), ld)
+            }
+            Residual::InPlace => (y.as_ptr(), ldy),
+        };
+        Args {
+            x: x.as_ptr(),
+            ldx,
+            n,
+            y: y.as_mut_ptr(),
+            ldy,
+            r,
+            ldr,
+            relu,
+        }
+    }
+
     /// `apply` through the portable kernel (`avx2` false) or the AVX2 kernel (`avx2` true, if
     /// this CPU has it), so tests on an AVX-512 machine also check the kernels it skips.
     #[cfg(test)]
@@ -186,22 +202,8 @@ impl Packed {
         r: Option<(&[f32], usize)>,
         relu: bool,
     ) {
-        assert!(ldx >= self.n_in && x.len() >= (n - 1) * ldx + self.n_in);
-        assert!(ldy >= self.out_pad && y.len() >= (n - 1) * ldy + self.out_pad);
-        let (rp, ldr) = r.map_or((std::ptr::null(), 0), |(r, ld)| {
-            assert!(ld >= self.out_pad && r.len() >= (n - 1) * ld + self.out_pad);
-            (r.as_ptr(), ld)
-        });
-        let a = Args {
-            x: x.as_ptr(),
-            ldx,
-            n,
-            y: y.as_mut_ptr(),
-            ldy,
-            r: rp,
-            ldr,
-            relu,
-        };
+        let res = r.map_or(Residual::None, |(r, ld)| Residual::Other(r, ld));
+        let a = self.checked_args(x, ldx, n, y, ldy, res, relu);
         #[cfg(target_arch = "x86_64")]
         {
             if avx2 && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
