@@ -30,14 +30,7 @@ pub fn collision_bars_svg(entries: &[Entry]) -> Result<String> {
             .configure_mesh()
             .disable_y_mesh()
             .y_labels(n + 1)
-            .y_label_formatter(&|v| {
-                let i = v.round();
-                if (v - i).abs() < 1e-6 && i >= 0.0 {
-                    names.get(i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            .y_label_formatter(&|v| solver_label(&names, *v))
             .x_desc("scenes with an arm–obstacle contact (%)")
             .draw()
             .map_err(perr)?;
@@ -111,14 +104,7 @@ pub fn clearance_distribution_svg(table: &SceneTable, entries: &[Entry]) -> Resu
             .configure_mesh()
             .disable_y_mesh()
             .y_labels(n + 1)
-            .y_label_formatter(&|v| {
-                let i = v.round();
-                if (v - i).abs() < 1e-6 && i >= 0.0 {
-                    names.get(i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            .y_label_formatter(&|v| solver_label(&names, *v))
             .x_desc("minimum link–obstacle clearance (mm; negative = penetration)")
             .draw()
             .map_err(perr)?;
@@ -161,4 +147,15 @@ pub fn clearance_distribution_svg(table: &SceneTable, entries: &[Entry]) -> Resu
         root.present().map_err(perr)?;
     }
     Ok(svg)
+}
+
+/// Y-axis label of a one-row-per-solver chart: the solver's name at integer positions, nothing
+/// between them.
+fn solver_label(names: &[String], v: f64) -> String {
+    let i = v.round();
+    if (v - i).abs() < 1e-6 && i >= 0.0 {
+        names.get(i as usize).cloned().unwrap_or_default()
+    } else {
+        String::new()
+    }
 }
