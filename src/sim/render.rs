@@ -236,6 +236,29 @@ fn err(out: &Path, e: impl std::fmt::Display) -> Error {
     Error::Invalid(format!("{}: SVG render failed: {e}", out.display()))
 }
 
+/// A filled polygon with its closed outline drawn over it.
+fn draw_outlined<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    out: &Path,
+    poly: Vec<(f64, f64)>,
+    fill: RGBAColor,
+    edge: RGBAColor,
+) -> Result<()> {
+    chart
+        .draw_series(std::iter::once(Polygon::new(poly.clone(), fill.filled())))
+        .map_err(|e| err(out, e))?;
+    let mut closed = poly;
+    closed.push(closed[0]);
+    chart
+        .draw_series(std::iter::once(PathElement::new(closed, edge)))
+        .map_err(|e| err(out, e))?;
+    Ok(())
+}
+
 struct Panel<'s> {
     title: String,
     view: View,
@@ -313,20 +336,13 @@ fn draw_panel(
                 0.12 + 0.38 * (k + 1) as f64 / n as f64
             };
             let poly = obstacle_outline(&o.shape, &c, p.view);
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    poly.clone(),
-                    OBSTACLE.mix(alpha).filled(),
-                )))
-                .map_err(|e| err(out, e))?;
-            let mut closed = poly;
-            closed.push(closed[0]);
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    closed,
-                    OBSTACLE.mix(alpha + 0.2),
-                )))
-                .map_err(|e| err(out, e))?;
+            draw_outlined(
+                &mut chart,
+                out,
+                poly,
+                OBSTACLE.mix(alpha),
+                OBSTACLE.mix(alpha + 0.2),
+            )?;
             if k + 1 == n {
                 let (x, y) = p.view.project(&c);
                 chart
@@ -369,20 +385,7 @@ fn draw_panel(
                 continue;
             }
             let c = colour(s.link_clearance[*link]);
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    poly.clone(),
-                    c.mix(alpha).filled(),
-                )))
-                .map_err(|e| err(out, e))?;
-            let mut closed = poly;
-            closed.push(closed[0]);
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    closed,
-                    BLACK.mix(alpha * 0.8),
-                )))
-                .map_err(|e| err(out, e))?;
+            draw_outlined(&mut chart, out, poly, c.mix(alpha), BLACK.mix(alpha * 0.8))?;
         }
     }
     if let Some((a, b, label)) = &p.critical {
