@@ -1,25 +1,15 @@
 //! The rigid finger model (fingers welded to link5 at the open position) puts every finger
 //! collider exactly where the sprung model (prismatic DOFs held open) has it, with the same owner.
-use iknet_bench::kinematics::Pose;
+mod common;
+
 use iknet_bench::sim::arm::Owner;
-use iknet_bench::sim::{FingerModel, Scene, SimContext, SimWorld, Suite};
-use nalgebra::{UnitQuaternion, Vector3};
+use iknet_bench::sim::{FingerModel, SimContext, SimWorld};
 
 fn world(fingers: FingerModel, q: [f64; 4]) -> (SimContext, SimWorld) {
     let mut ctx = SimContext::load(None).unwrap();
     ctx.config.solver.fingers = fingers;
     ctx.reload_template(None).unwrap();
-    let scene = Scene {
-        suite: Suite::Static,
-        seed: 0,
-        index: 0,
-        start: q,
-        target: Pose {
-            position: Vector3::zeros(),
-            orientation: UnitQuaternion::identity(),
-        },
-        obstacles: vec![],
-    };
+    let scene = common::obstacle_free_scene(q);
     let w = SimWorld::build(&ctx.template, &scene, ctx.config.dt).unwrap();
     (ctx, w)
 }

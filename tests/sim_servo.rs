@@ -1,8 +1,8 @@
 //! Servo tracking under gravity: an unobstructed arm commanded to hold a configuration settles
 //! within 1 mrad on every joint (the configurations put the largest gravity loads on joints 2–4).
-use iknet_bench::kinematics::Pose;
-use iknet_bench::sim::{measure::EventCollector, Scene, SimContext, SimWorld, Suite};
-use nalgebra::{UnitQuaternion, Vector3};
+mod common;
+
+use iknet_bench::sim::{measure::EventCollector, SimContext, SimWorld};
 
 #[test]
 fn servo_holds_targets_under_gravity_within_1_mrad() {
@@ -15,17 +15,7 @@ fn servo_holds_targets_under_gravity_within_1_mrad() {
         [-1.5, 0.5, 0.5, 0.5],
         [0.0, 0.0, 0.0, 0.0],
     ] {
-        let scene = Scene {
-            suite: Suite::Static,
-            seed: 0,
-            index: 0,
-            start: q,
-            target: Pose {
-                position: Vector3::zeros(),
-                orientation: UnitQuaternion::identity(),
-            },
-            obstacles: vec![],
-        };
+        let scene = common::obstacle_free_scene(q);
         let mut w = SimWorld::build(&ctx.template, &scene, dt).unwrap();
         let ev = EventCollector::default();
         for _ in 0..(1.5 / dt) as usize {
