@@ -252,7 +252,7 @@ enum DatasetAction {
         #[arg(long)]
         joint_states: PathBuf,
         /// Largest timestamp gap for pairing rows (ms).
-        #[arg(long, default_value_t = 5.0)]
+        #[arg(long, default_value_t = iknet_bench::datasets::ros2::DEFAULT_PAIR_TOLERANCE_MS)]
         tolerance_ms: f64,
         #[arg(long)]
         out: PathBuf,

@@ -2,7 +2,7 @@
 //! recording (rows within the joint limits and all rows), with the gap to the analytic solver.
 //! Evaluation data only: nothing here is ever trained on. Wall-clock latency is left out so the
 //! files are byte-identical for any thread count (latency lives in `timings.csv`).
-use crate::datasets::{generate, ros2, DatasetRow};
+use crate::datasets::{generate, ros2, rows_within_limits, DatasetRow};
 use crate::error::Result;
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
@@ -18,7 +18,7 @@ pub struct EvalSet {
 }
 
 /// Largest timestamp gap when pairing the recording's two files (the `import-ros2` default).
-const RECORDING_PAIR_TOLERANCE_NS: i128 = 5_000_000;
+const RECORDING_PAIR_TOLERANCE_NS: i128 = (ros2::DEFAULT_PAIR_TOLERANCE_MS * 1e6) as i128;
 
 /// The synthetic test set (seeded, drawn from a stream no training set uses) and, when its two
 /// files are in `recording_dir`, the recording split into rows within the limits and all rows.
@@ -41,11 +41,7 @@ pub fn eval_sets(
     );
     if kp.is_file() && js.is_file() {
         let (rows, _) = ros2::import(&kp, &js, &chain.joint_names, RECORDING_PAIR_TOLERANCE_NS)?;
-        let inside: Vec<DatasetRow> = rows
-            .iter()
-            .copied()
-            .filter(|r| chain.within_limits(&r.joints, 0.0))
-            .collect();
+        let inside = rows_within_limits(&rows, chain);
         sets.push(EvalSet {
             name: "recording, within limits".into(),
             rows: inside,

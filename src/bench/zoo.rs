@@ -229,7 +229,7 @@ fn check_member(
         );
         return Ok(false);
     };
-    let trained_arch = format!("{:?}", meta.arch.architecture).to_lowercase();
+    let trained_arch = meta.arch.architecture_name();
     let mismatch = |what: String| {
         Err(Error::Invalid(format!(
             "{}: {what}; point zoo_dir elsewhere or delete the folder to retrain",

@@ -27,10 +27,7 @@ pub fn import_ros2(
     let tol = (tolerance_ms * 1e6) as i128;
     let (rows, rep) = ros2::import(kinematics_pose, joint_states, &chain.joint_names, tol)?;
     datasets::write_dataset(out, &rows)?;
-    let inside = rows
-        .iter()
-        .filter(|r| chain.within_limits(&r.joints, 0.0))
-        .count();
+    let inside = datasets::rows_within_limits(&rows, &chain).len();
     let mut msg = format!(
         "{} pose rows, {} joint_states rows → {} rows written to {} ({} within the joint limits)",
         rep.pose_rows,

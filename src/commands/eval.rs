@@ -14,11 +14,7 @@ pub fn eval(
     json: Option<&Path>,
 ) -> Result<String> {
     let rows = read_dataset(data)?;
-    let inside: Vec<_> = rows
-        .iter()
-        .copied()
-        .filter(|r| chain.within_limits(&r.joints, 0.0))
-        .collect();
+    let inside = crate::datasets::rows_within_limits(&rows, chain);
     let all = evaluate(solver, chain, &rows)?;
     let within = if inside.is_empty() {
         None

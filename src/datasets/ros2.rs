@@ -87,6 +87,10 @@ const POSE_FIELDS: [&str; 7] = [
     "orientation_w",
 ];
 
+/// Default largest timestamp gap (ms) when pairing a pose row with a joint_states row: half a
+/// sample period of the 100 Hz recording.
+pub const DEFAULT_PAIR_TOLERANCE_MS: f64 = 5.0;
+
 /// Imports and pairs the two files. `tolerance_ns`: the largest timestamp gap accepted for a pair.
 pub fn import(
     kinematics_pose: &Path,

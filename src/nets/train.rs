@@ -240,7 +240,7 @@ pub fn train(
 
     let _rng_guard = crate::nets::model::torch_rng_lock();
     tch::manual_seed(cfg.seed as i64);
-    let name = format!("{:?}", spec.architecture).to_lowercase();
+    let name = spec.architecture_name();
     let mut net = IkNet::new_rng_locked(spec, norm, name)?;
     let mut lr = cfg.lr;
     let mut opt = nn::Adam {
