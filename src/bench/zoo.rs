@@ -141,24 +141,29 @@ fn train_in_subprocesses(
     let mut queue = members.iter();
     // Every way out of this function (error, panic) kills and reaps the children still running,
     // so none keeps writing into the zoo after bench has given up.
-    let mut running = Running(Vec::new(), bar);
+    let mut running = Running {
+        children: Vec::new(),
+        bar,
+    };
     loop {
-        while running.0.len() < jobs {
+        while running.children.len() < jobs {
             let Some(m) = queue.next() else { break };
             let (child, log) = spawn(m)?;
-            running.0.push((child, log, member_name(m.arch, m.seed)));
+            running
+                .children
+                .push((child, log, member_name(m.arch, m.seed)));
         }
-        if running.0.is_empty() {
+        if running.children.is_empty() {
             break;
         }
-        let names: Vec<&str> = running.0.iter().map(|r| r.2.as_str()).collect();
-        running.1.set_message(names.join(", "));
+        let names: Vec<&str> = running.children.iter().map(|r| r.2.as_str()).collect();
+        running.bar.set_message(names.join(", "));
         let mut i = 0;
-        while i < running.0.len() {
-            match running.0[i].0.try_wait() {
+        while i < running.children.len() {
+            match running.children[i].0.try_wait() {
                 Ok(None) => i += 1,
                 Ok(Some(status)) => {
-                    let (_, log, name) = running.0.swap_remove(i);
+                    let (_, log, name) = running.children.swap_remove(i);
                     if !status.success() {
                         let text = std::fs::read_to_string(&log).unwrap_or_default();
                         let tail: Vec<&str> = text.lines().rev().take(5).collect();
@@ -169,12 +174,12 @@ fn train_in_subprocesses(
                             tail.join("\n")
                         )));
                     }
-                    running.1.inc(1);
+                    running.bar.inc(1);
                 }
                 Err(e) => {
                     return Err(Error::Invalid(format!(
                         "waiting for the training of zoo member {}: {e}",
-                        running.0[i].2
+                        running.children[i].2
                     )))
                 }
             }
@@ -184,16 +189,20 @@ fn train_in_subprocesses(
     Ok(())
 }
 
-/// Running training children (child, log path, member name) and the progress bar.
-struct Running(Vec<(std::process::Child, PathBuf, String)>, ProgressBar);
+/// Running training children and the progress bar.
+struct Running {
+    /// (child, its log, member name)
+    children: Vec<(std::process::Child, PathBuf, String)>,
+    bar: ProgressBar,
+}
 
 impl Drop for Running {
     fn drop(&mut self) {
-        for (child, _, _) in &mut self.0 {
+        for (child, _, _) in &mut self.children {
             let _ = child.kill();
             let _ = child.wait();
         }
-        self.1.finish_and_clear();
+        self.bar.finish_and_clear();
     }
 }
 
