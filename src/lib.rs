@@ -4,7 +4,8 @@
 //! Data flow (one module per stage):
 //! `robot` (URDF → model) → `kinematics` (chain, FK, Jacobian) → `datasets` → `solvers` (one
 //! `IkSolver` trait: analytic, DLS, IKNets, TorchScript, upstream) → `sim` → `xai` → `stats` →
-//! `bench`/`report`. `commands` holds what each CLI subcommand does; `main.rs` only parses flags.
+//! `bench` (pipeline → result files → report). `commands` are thin adapters (arguments → one library
+//! call → message); `main.rs` only parses flags.
 pub mod bench;
 pub mod commands;
 pub mod datasets;

@@ -1,9 +1,10 @@
 //! The `iknet-bench` command line: argument parsing and dispatch only.
 use clap::{Parser, Subcommand};
+use iknet_bench::bench::BenchOverrides;
 use iknet_bench::commands;
-use iknet_bench::kinematics::ArmChain;
-use iknet_bench::robot::{default_urdf_path, load_urdf};
-use iknet_bench::solvers::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
+use iknet_bench::nets::train_model::TrainArgs;
+use iknet_bench::robot::default_urdf_path;
+use iknet_bench::solvers::DlsConfig;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -113,20 +114,13 @@ enum Command {
         #[arg(long)]
         resume: bool,
     },
-    /// Combine shard folders (from `bench --shard i/N`) into exactly what one run produces.
+    /// Combine shard folders (from `bench --shard i/N`) into exactly what one run produces; the settings come from the shards' summary.json.
     Merge {
-        /// Shard result folders.
+        /// Shard result folders (all N shards of one run).
         #[arg(required = true)]
         shards: Vec<PathBuf>,
         #[arg(long)]
         out: PathBuf,
-        /// TOML file with the bench configuration (for the report's bootstrap settings and seed).
-        #[arg(long)]
-        config: Option<PathBuf>,
-        #[arg(long)]
-        quick: bool,
-        #[arg(long)]
-        seed: Option<u64>,
     },
     /// Balance versus safety from a bench `scenes.csv` alone: correlation tables with bootstrap CIs.
     Correlate {
@@ -261,18 +255,22 @@ enum DatasetAction {
 
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
-        eprintln!("error: {e:#}");
-        std::process::exit(1);
+    match run(cli) {
+        Ok(msg) => println!("{msg}"),
+        Err(e) => {
+            // The error's text already names the input and includes its cause.
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
     }
 }
 
-fn run(cli: Cli) -> anyhow::Result<()> {
+fn run(cli: Cli) -> iknet_bench::Result<String> {
     let urdf = cli.urdf.unwrap_or_else(default_urdf_path);
-    let msg = match cli.command {
+    match cli.command {
         Command::Dataset {
             action: DatasetAction::Generate { samples, seed, out },
-        } => commands::dataset::generate(&urdf, samples, seed, &out)?,
+        } => commands::dataset::generate(&urdf, samples, seed, &out),
         Command::Dataset {
             action:
                 DatasetAction::ImportRos2 {
@@ -287,7 +285,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             &joint_states,
             tolerance_ms,
             &out,
-        )?,
+        ),
         Command::Explain {
             solver,
             method,
@@ -295,31 +293,17 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             test,
             seed,
             out,
-        } => {
-            let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
-            let solver = iknet_bench::solvers::registry::resolve(&solver, &chain)?;
-            let methods = if method == "all" {
-                commands::explain::ALL_METHODS
-                    .iter()
-                    .map(|s| s.to_string())
-                    .collect()
-            } else {
-                method.split(',').map(|s| s.trim().to_string()).collect()
-            };
-            let cfg = commands::explain::ExplainConfig {
-                methods,
+        } => commands::explain::explain(
+            &urdf,
+            &commands::explain::ExplainArgs {
+                solver: &solver,
+                methods: &method,
                 background,
                 test,
                 seed,
-            };
-            let s = commands::explain::explain(solver.as_ref(), &chain, &cfg, &out)?;
-            format!(
-                "{}: attributions written to {} ({:?})",
-                s.solver,
-                out.display(),
-                s.seconds
-            )
-        }
+                out: &out,
+            },
+        ),
         Command::Train {
             arch,
             seed,
@@ -328,41 +312,22 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             loss,
             out,
             no_progress,
-        } => {
-            let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
-            let args = commands::train::TrainArgs {
+        } => commands::train::train(
+            &urdf,
+            &TrainArgs {
                 arch,
                 seed,
                 samples,
                 epochs,
                 loss,
                 show_progress: !no_progress,
-            };
-            let report = commands::train::train_model(&chain, &args, &out)?;
-            format!(
-                "model written to {}\n{}",
-                out.display(),
-                report.to_text("synthetic test split")
-            )
-        }
+            },
+            &out,
+        ),
         Command::Eval { model, data, json } => {
-            let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
-            let solver = iknet_bench::solvers::registry::resolve(&model, &chain)?;
-            commands::eval::eval(solver.as_ref(), &chain, &data, json.as_deref())?
+            commands::eval::eval_spec(&urdf, &model, &data, json.as_deref())
         }
-        Command::Merge {
-            shards,
-            out,
-            config,
-            quick,
-            seed,
-        } => {
-            use iknet_bench::bench::BenchConfig;
-            let mut cfg = BenchConfig::load(config.as_deref(), quick)?;
-            cfg.seed = seed.unwrap_or(cfg.seed);
-            cfg.out = out;
-            commands::bench::merge(&cfg, &shards)?
-        }
+        Command::Merge { shards, out } => commands::bench::merge(&shards, &out),
         Command::Bench {
             quick,
             config,
@@ -375,44 +340,32 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             out,
             shard,
             resume,
-        } => {
-            use iknet_bench::bench::BenchConfig;
-            let mut cfg = BenchConfig::load(config.as_deref(), quick)?;
-            if let Some(s) = suite {
-                cfg.suites = s.split(',').map(|x| x.trim().to_string()).collect();
-            }
-            if let Some(s) = solvers {
-                cfg.solvers = s.split(',').map(|x| x.trim().to_string()).collect();
-            }
-            cfg.scenes = scenes.unwrap_or(cfg.scenes);
-            cfg.seed = seed.unwrap_or(cfg.seed);
-            cfg.threads = threads.or(cfg.threads);
-            cfg.upstream = upstream.or(cfg.upstream);
-            cfg.out = out.unwrap_or(cfg.out);
-            let shard = match shard {
-                Some(s) => iknet_bench::bench::run::Shard::parse(&s)?,
-                None => iknet_bench::bench::run::Shard::ALL,
-            };
-            commands::bench::bench(&cfg, shard, resume, true)?
-        }
+        } => commands::bench::bench(
+            &urdf,
+            &commands::bench::BenchArgs {
+                config,
+                quick,
+                overrides: BenchOverrides {
+                    suites: suite,
+                    scenes,
+                    seed,
+                    threads,
+                    solvers,
+                    upstream,
+                    out,
+                },
+                shard,
+                resume,
+            },
+        ),
         Command::Correlate {
             scenes,
             bootstrap,
             permutations,
             seed,
             out,
-        } => {
-            let table = iknet_bench::bench::scene_table::SceneTable::read(&scenes)?;
-            let claim = iknet_bench::bench::correlate::correlate(
-                &table,
-                bootstrap,
-                permutations,
-                seed,
-                &out,
-            )?;
-            format!("{claim}\ncorrelation tables written to {}", out.display())
-        }
-        Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out)?,
+        } => commands::bench::correlate(&scenes, bootstrap, permutations, seed, &out),
+        Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out),
         Command::Ik {
             method,
             input,
@@ -420,29 +373,24 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             damping,
             iterations,
             tolerance,
-        } => {
-            let chain = ArmChain::from_model(&load_urdf(&urdf)?, 0.0)?;
-            let solver: Box<dyn IkSolver> = match method.as_str() {
-                "analytic" => Box::new(AnalyticIk::new(chain)?),
-                "dls" => Box::new(DlsIk::new(
-                    chain,
-                    DlsConfig {
-                        damping,
-                        max_iterations: iterations,
-                        position_tolerance: tolerance,
-                        ..DlsConfig::default()
-                    },
-                )),
-                other => anyhow::bail!("unknown IK method `{other}` (expected analytic or dls)"),
-            };
-            commands::fk_ik::ik(solver.as_ref(), &input, &out)?
-        }
+        } => commands::fk_ik::ik_with_method(
+            &urdf,
+            &method,
+            DlsConfig {
+                damping,
+                max_iterations: iterations,
+                position_tolerance: tolerance,
+                ..DlsConfig::default()
+            },
+            &input,
+            &out,
+        ),
         Command::Simulate {
             flags,
             scenes,
             out,
             quiet,
-        } => commands::simulate::simulate(&sim_args(flags, scenes, out, !quiet))?,
+        } => commands::simulate::simulate(&sim_args(flags, scenes, out, !quiet)),
         Command::Scene {
             flags,
             index,
@@ -451,9 +399,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let threads = flags.threads;
             let mut a = sim_args(flags, 1, PathBuf::new(), false);
             a.threads = threads;
-            commands::scene::scene(&a, index, render.as_deref())?
+            commands::scene::scene(&a, index, render.as_deref())
         }
-    };
-    println!("{msg}");
-    Ok(())
+    }
 }

@@ -36,35 +36,37 @@ fn bench(dir: &std::path::Path, threads: &str) -> std::path::PathBuf {
     )
 }
 
-const REPORT_FILES: [&str; 6] = [
+const REPORT_FILES: [&str; 10] = [
     "scenes.csv",
     "leaderboard.csv",
     "leaderboard.md",
     "correlation.csv",
     "correlation_models.csv",
     "paper2d.md",
+    "paper2d.csv",
+    "accuracy.csv",
+    "accuracy.md",
+    "collision_rate.svg",
 ];
+
+fn merge(shards: &[&std::path::Path], out: &std::path::Path) -> std::process::Output {
+    let mut args = vec!["merge".to_string()];
+    args.extend(shards.iter().map(|s| s.display().to_string()));
+    args.extend(["--out".to_string(), out.display().to_string()]);
+    bin().args(&args).output().unwrap()
+}
 
 #[test]
 fn merged_shards_equal_one_run() {
+    // A non-default seed: merge must take it (and the bootstrap settings) from the shards'
+    // summary.json, with no flag repeated.
     let dir = tempfile::tempdir().unwrap();
-    let whole = bench_with(dir.path(), TINY, "whole", &[]);
-    let s0 = bench_with(dir.path(), TINY, "s0", &["--shard", "0/2"]);
-    let s1 = bench_with(dir.path(), TINY, "s1", &["--shard", "1/2"]);
+    let seed = ["--seed", "9"];
+    let whole = bench_with(dir.path(), TINY, "whole", &seed);
+    let s0 = bench_with(dir.path(), TINY, "s0", &["--shard", "0/2", "--seed", "9"]);
+    let s1 = bench_with(dir.path(), TINY, "s1", &["--shard", "1/2", "--seed", "9"]);
     let merged = dir.path().join("merged");
-    let cfg = dir.path().join("whole.toml");
-    let o = bin()
-        .args([
-            "merge",
-            s1.to_str().unwrap(),
-            s0.to_str().unwrap(),
-            "--config",
-            cfg.to_str().unwrap(),
-            "--out",
-            merged.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let o = merge(&[&s1, &s0], &merged);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let shard_rows = std::fs::read_to_string(s0.join("scenes.csv"))
         .unwrap()
@@ -78,20 +80,25 @@ fn merged_shards_equal_one_run() {
             "{f}: merge differs from one run"
         );
     }
-    // The same shard twice is refused.
-    let o = bin()
-        .args([
-            "merge",
-            s0.to_str().unwrap(),
-            s0.to_str().unwrap(),
-            "--out",
-            dir.path().join("bad").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("more than one shard")
-    );
+    let refused = |shards: &[&std::path::Path], name: &str, wanted: &str| {
+        let out = dir.path().join(name);
+        let o = merge(shards, &out);
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(!o.status.success() && err.contains(wanted), "{name}: {err}");
+        assert!(
+            !out.exists(),
+            "{name}: a refused merge must not create --out"
+        );
+        err
+    };
+    refused(&[&s0, &s0], "twice", "are both shard 0/2");
+    refused(&[&s0], "missing", "shards 1/2 are missing");
+    // A shard of another run (other seed) is refused.
+    let other = bench_with(dir.path(), TINY, "other", &["--shard", "1/2"]);
+    refused(&[&s0, &other], "mixed", "other settings");
+    // Folders that are not shards: one clear message, the OS error said once.
+    let err = refused(&[dir.path()], "not-shards", "summary.json");
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
 }
 
 #[test]
@@ -282,28 +289,22 @@ fn correlate_reads_only_the_scenes_file() {
 fn local_balance_background_error_is_small() {
     // The bench's per-scene balance uses 8 background rows (cost); compare it with 50 rows on a
     // sample of poses for the analytic solver and report the error (entropy is in [0, 1]).
-    use iknet_bench::commands::explain::explain_points;
+    use iknet_bench::bench::local_balance::local_balances_at;
     use iknet_bench::kinematics::ArmChain;
     use iknet_bench::robot::default_robot;
     use iknet_bench::solvers::AnalyticIk;
-    use iknet_bench::xai::{self, solver_model::SolverModel};
+    use iknet_bench::xai::run::explain_points;
     let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
     let solver = AnalyticIk::new(chain.clone()).unwrap();
-    let model = SolverModel { solver: &solver };
     let (_, xs) = explain_points(&chain, 1, 100, 99);
-    let entropy = |bg: &[f64]| -> Vec<f64> {
-        xai::exact_shapley_many(&model, &xs, bg)
+    let entropy = |background: usize| -> Vec<f64> {
+        local_balances_at(&solver, &chain, &xs, background, 0)
             .unwrap()
             .iter()
-            .map(|e| {
-                let m = xai::importance::abs_phi_matrix(e).unwrap();
-                xai::balance_matrix(&m).unwrap().overall.entropy
-            })
+            .map(|b| b.entropy)
             .collect()
     };
-    let (bg8, _) = explain_points(&chain, 8, 1, 0x10ca1);
-    let (bg50, _) = explain_points(&chain, 50, 1, 0x10ca1);
-    let (a, b) = (entropy(&bg8), entropy(&bg50));
+    let (a, b) = (entropy(8), entropy(50));
     let errs: Vec<f64> = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).collect();
     let mean = errs.iter().sum::<f64>() / errs.len() as f64;
     let max = errs.iter().cloned().fold(0.0, f64::max);

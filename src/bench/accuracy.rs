@@ -2,13 +2,15 @@
 //! recording (rows within the joint limits and all rows), with the gap to the analytic solver.
 //! Evaluation data only: nothing here is ever trained on. Wall-clock latency is left out so the
 //! files are byte-identical for any thread count (latency lives in `timings.csv`).
+use super::document::{self, Block, Table};
 use crate::datasets::{generate, ros2, rows_within_limits, DatasetRow};
 use crate::error::Result;
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
 use crate::solvers::IkSolver;
+use crate::util::csv_rows::{self, display, display_opt};
 use crate::util::seed::derive_seed;
-use std::fmt::Write as _;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// One evaluation set: a name, and the rows.
@@ -92,90 +94,138 @@ fn analytic_median(reports: &[EvalReport]) -> Option<f64> {
 }
 
 /// CSV through the csv crate, so set names with commas are quoted.
-pub fn to_csv(table: &AccuracyTable) -> Result<String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let csv_err = |e: csv::Error| crate::error::Error::Invalid(format!("accuracy.csv: {e}"));
-    w.write_record([
-        "set",
-        "solver",
-        "rows",
-        "joint_mae_rad_1",
-        "joint_mae_rad_2",
-        "joint_mae_rad_3",
-        "joint_mae_rad_4",
-        "position_error_mm_mean",
-        "position_error_mm_median",
-        "position_error_mm_p95",
-        "position_error_mm_max",
-        "orientation_error_deg_mean",
-        "orientation_error_deg_median",
-        "orientation_error_deg_p95",
-        "orientation_error_deg_max",
-        "limit_violation_pct",
-        "failures",
-        "median_gap_to_analytic_mm",
-    ])
-    .map_err(csv_err)?;
+/// One row of `accuracy.csv`: one solver on one evaluation set (columns in `results/README.md`).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct AccuracyRow {
+    pub set: String,
+    pub solver: String,
+    pub rows: usize,
+    #[serde(serialize_with = "display")]
+    pub joint_mae_rad_1: f64,
+    #[serde(serialize_with = "display")]
+    pub joint_mae_rad_2: f64,
+    #[serde(serialize_with = "display")]
+    pub joint_mae_rad_3: f64,
+    #[serde(serialize_with = "display")]
+    pub joint_mae_rad_4: f64,
+    #[serde(serialize_with = "display")]
+    pub position_error_mm_mean: f64,
+    #[serde(serialize_with = "display")]
+    pub position_error_mm_median: f64,
+    #[serde(serialize_with = "display")]
+    pub position_error_mm_p95: f64,
+    #[serde(serialize_with = "display")]
+    pub position_error_mm_max: f64,
+    #[serde(serialize_with = "display")]
+    pub orientation_error_deg_mean: f64,
+    #[serde(serialize_with = "display")]
+    pub orientation_error_deg_median: f64,
+    #[serde(serialize_with = "display")]
+    pub orientation_error_deg_p95: f64,
+    #[serde(serialize_with = "display")]
+    pub orientation_error_deg_max: f64,
+    #[serde(serialize_with = "display")]
+    pub limit_violation_pct: f64,
+    pub failures: usize,
+    /// Median position error minus the analytic solver's on the same set; empty without analytic.
+    #[serde(serialize_with = "display_opt")]
+    pub median_gap_to_analytic_mm: Option<f64>,
+}
+
+crate::flat_csv_row!(AccuracyRow);
+
+pub fn rows(table: &AccuracyTable) -> Vec<AccuracyRow> {
+    let mut out = Vec::new();
     for (set, reports) in table {
         let base = analytic_median(reports);
         for r in reports {
-            let gap = base.map_or(String::new(), |b| {
-                (r.position_error_mm.median - b).to_string()
-            });
             let (p, o, m) = (
                 &r.position_error_mm,
                 &r.orientation_error_deg,
                 &r.joint_mae_rad,
             );
-            let mut rec = vec![set.clone(), r.solver.clone(), r.rows.to_string()];
-            rec.extend(m.iter().map(f64::to_string));
-            rec.extend([p.mean, p.median, p.p95, p.max].map(|v| v.to_string()));
-            rec.extend([o.mean, o.median, o.p95, o.max].map(|v| v.to_string()));
-            rec.extend([
-                r.limit_violation_pct.to_string(),
-                r.failures.to_string(),
-                gap,
-            ]);
-            w.write_record(&rec).map_err(csv_err)?;
+            out.push(AccuracyRow {
+                set: set.clone(),
+                solver: r.solver.clone(),
+                rows: r.rows,
+                joint_mae_rad_1: m[0],
+                joint_mae_rad_2: m[1],
+                joint_mae_rad_3: m[2],
+                joint_mae_rad_4: m[3],
+                position_error_mm_mean: p.mean,
+                position_error_mm_median: p.median,
+                position_error_mm_p95: p.p95,
+                position_error_mm_max: p.max,
+                orientation_error_deg_mean: o.mean,
+                orientation_error_deg_median: o.median,
+                orientation_error_deg_p95: o.p95,
+                orientation_error_deg_max: o.max,
+                limit_violation_pct: r.limit_violation_pct,
+                failures: r.failures,
+                median_gap_to_analytic_mm: base.map(|b| p.median - b),
+            });
         }
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| crate::error::Error::Invalid(format!("accuracy.csv: {e}")))?;
-    Ok(String::from_utf8_lossy(&bytes).into_owned())
+    out
+}
+
+pub fn to_csv(table: &AccuracyTable) -> Result<String> {
+    csv_rows::to_csv_string(&rows(table))
+}
+
+/// `accuracy.md` as report blocks, from the rows of `accuracy.csv` alone.
+pub fn blocks(rows: &[AccuracyRow]) -> Vec<Block> {
+    let mut blocks = vec![
+        Block::Heading(1, "IK accuracy".into()),
+        Block::Paragraph(
+            "End-effector error through FK of each solver's joints. The recording is the \
+real-robot evaluation data (never trained on); \"within limits\" keeps the rows whose recorded \
+joints are inside the URDF limits. Gap = median position error minus the analytic solver's."
+                .into(),
+        ),
+    ];
+    let mut sets: Vec<&str> = Vec::new();
+    for r in rows {
+        if !sets.contains(&r.set.as_str()) {
+            sets.push(&r.set);
+        }
+    }
+    for set in sets {
+        let of_set: Vec<&AccuracyRow> = rows.iter().filter(|r| r.set == set).collect();
+        let n = of_set.first().map_or(0, |r| r.rows);
+        blocks.push(Block::Heading(2, format!("{set} ({n} rows)")));
+        let mut t = Table::new(&[
+            "solver",
+            "pos. median (mm)",
+            "mean",
+            "p95",
+            "max",
+            "orient. median (deg)",
+            "limit viol. (%)",
+            "failures",
+            "gap to analytic (mm)",
+        ]);
+        for r in of_set {
+            t.push(vec![
+                r.solver.clone(),
+                format!("{:.2}", r.position_error_mm_median),
+                format!("{:.2}", r.position_error_mm_mean),
+                format!("{:.2}", r.position_error_mm_p95),
+                format!("{:.2}", r.position_error_mm_max),
+                format!("{:.2}", r.orientation_error_deg_median),
+                format!("{:.2}", r.limit_violation_pct),
+                r.failures.to_string(),
+                r.median_gap_to_analytic_mm
+                    .map_or("–".to_string(), |g| format!("{g:.2}")),
+            ]);
+        }
+        blocks.push(Block::Table(t));
+    }
+    blocks
 }
 
 pub fn to_markdown(table: &AccuracyTable) -> String {
-    let mut s = String::from(
-        "# IK accuracy\n\nEnd-effector error through FK of each solver's joints. The recording is the \
-real-robot evaluation data (never trained on); \"within limits\" keeps the rows whose recorded \
-joints are inside the URDF limits. Gap = median position error minus the analytic solver's.\n",
-    );
-    for (set, reports) in table {
-        let base = analytic_median(reports);
-        let rows = reports.first().map_or(0, |r| r.rows);
-        let _ = write!(
-            s,
-            "\n## {set} ({rows} rows)\n\n| solver | pos. median (mm) | mean | p95 | max | orient. median (deg) | limit viol. (%) | failures | gap to analytic (mm) |\n|---|---|---|---|---|---|---|---|---|\n"
-        );
-        for r in reports {
-            let p = &r.position_error_mm;
-            let gap = base.map_or("–".to_string(), |b| format!("{:.2}", p.median - b));
-            let _ = writeln!(
-                s,
-                "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {gap} |",
-                r.solver,
-                p.median,
-                p.mean,
-                p.p95,
-                p.max,
-                r.orientation_error_deg.median,
-                r.limit_violation_pct,
-                r.failures
-            );
-        }
-    }
-    s
+    document::to_markdown(&blocks(&rows(table)))
 }
 
 #[cfg(test)]

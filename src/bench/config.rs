@@ -11,7 +11,8 @@ pub struct BenchConfig {
     pub scenes: u64,
     pub seed: u64,
     pub threads: Option<usize>,
-    /// Solver specs; empty = analytic, dls, upstream (when present) and the zoo.
+    /// Solver specs; empty = analytic, dls, upstream (when present) and the zoo. The entry `zoo`
+    /// stands for every zoo member.
     pub solvers: Vec<String>,
     pub out: PathBuf,
     pub zoo_dir: PathBuf,
@@ -31,6 +32,20 @@ pub struct BenchConfig {
     /// Folder holding the real-robot recording (`kinematics_pose.csv`, `joint_states.csv`);
     /// None = the upstream reference folder beside the checkout.
     pub recording_dir: Option<PathBuf>,
+}
+
+/// The `bench` flags that override configuration fields (None = keep the configured value).
+#[derive(Debug, Clone, Default)]
+pub struct BenchOverrides {
+    /// Comma-separated suites.
+    pub suites: Option<String>,
+    pub scenes: Option<u64>,
+    pub seed: Option<u64>,
+    pub threads: Option<usize>,
+    /// Comma-separated solver specs.
+    pub solvers: Option<String>,
+    pub upstream: Option<PathBuf>,
+    pub out: Option<PathBuf>,
 }
 
 impl Default for BenchConfig {
@@ -83,6 +98,23 @@ impl BenchConfig {
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         toml::from_str(&text).map_err(|e| Error::Invalid(format!("{}: {e}", path.display())))
+    }
+
+    /// Applies command-line overrides on top of a loaded configuration (flags win).
+    pub fn with_overrides(mut self, o: &BenchOverrides) -> Self {
+        let list = |s: &str| s.split(',').map(|x| x.trim().to_string()).collect();
+        if let Some(s) = &o.suites {
+            self.suites = list(s);
+        }
+        if let Some(s) = &o.solvers {
+            self.solvers = list(s);
+        }
+        self.scenes = o.scenes.unwrap_or(self.scenes);
+        self.seed = o.seed.unwrap_or(self.seed);
+        self.threads = o.threads.or(self.threads);
+        self.upstream = o.upstream.clone().or(self.upstream);
+        self.out = o.out.clone().unwrap_or(self.out);
+        self
     }
 
     /// A stable hash of the configuration (for summary.json).

@@ -3,12 +3,13 @@
 //! error (Spearman ρ and Pearson r with bootstrap CIs and permutation p-values; point-biserial and
 //! a logistic fit for collisions), and across models (one point per solver) the paper's headline
 //! claim: more balanced attributions ↔ larger clearance.
-use super::scene_table::SceneTable;
+use super::scene_rows::{self, BenchSceneRow};
 use crate::error::{Error, Result};
 use crate::stats;
 use crate::util::atomic_file::write_bytes_atomically;
+use crate::util::csv_rows::{self, finite_opt, fixed};
 use crate::xai::figures::{scatter_fit_svg, Band, ScatterFit};
-use std::fmt::Write as _;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub const OUTCOMES: [&str; 4] = [
@@ -18,51 +19,85 @@ pub const OUTCOMES: [&str; 4] = [
     "final_error_mm",
 ];
 
-fn outcome(table: &SceneTable, row: &[String], name: &str) -> f64 {
-    if name == "collided" {
-        (table.num(row, "contact_onsets") > 0.0) as u8 as f64
-    } else {
-        table.num(row, name)
+fn outcome(row: &BenchSceneRow, name: &str) -> f64 {
+    match name {
+        "collided" => row.scene.collided() as u8 as f64,
+        "min_clearance_mm" => row.scene.min_clearance_mm,
+        "contact_time_s" => row.scene.contact_time_s,
+        "final_error_mm" => row.scene.final_error_mm,
+        _ => f64::NAN,
     }
 }
 
-fn opt(x: Option<f64>) -> String {
-    x.filter(|v| v.is_finite())
-        .map(|v| format!("{v:.5}"))
-        .unwrap_or_default()
+/// One row of `correlation.csv`: local entropy against one outcome within one scope (a solver or
+/// all scenes pooled). Empty cells: undefined (see `note`).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct CorrelationRow {
+    pub scope: String,
+    pub outcome: String,
+    pub n: usize,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub spearman_rho: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub spearman_ci_lo: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub spearman_ci_hi: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub p_perm_spearman: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub pearson_r: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub pearson_ci_lo: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub pearson_ci_hi: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub p_perm_pearson: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub point_biserial: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub logit_slope: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub logit_ci_lo: Option<f64>,
+    #[serde(serialize_with = "finite_opt::<5, _>")]
+    pub logit_ci_hi: Option<f64>,
+    pub note: String,
 }
+
+/// One row of `correlation_models.csv`: one point per solver of the across-model test.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct ModelPointRow {
+    pub solver: String,
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub mean_local_entropy: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub mean_min_clearance_mm: f64,
+    #[serde(serialize_with = "fixed::<5, _>")]
+    pub collision_rate: f64,
+}
+
+crate::flat_csv_row!(CorrelationRow, ModelPointRow);
 
 /// Writes `correlation.csv`, `correlation_models.csv` and `balance_vs_clearance.svg` into `out`;
 /// returns a short text summary of the across-model test.
 pub fn correlate(
-    table: &SceneTable,
+    table: &[BenchSceneRow],
     n_boot: usize,
     n_perm: usize,
     seed: u64,
     out: &Path,
 ) -> Result<String> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let mut csv = String::from("scope,outcome,n,spearman_rho,spearman_ci_lo,spearman_ci_hi,p_perm_spearman,pearson_r,pearson_ci_lo,pearson_ci_hi,p_perm_pearson,point_biserial,logit_slope,logit_ci_lo,logit_ci_hi,note\n");
-    let mut scopes: Vec<(String, Vec<&Vec<String>>)> = table
-        .solvers()
+    let mut csv: Vec<CorrelationRow> = Vec::new();
+    let mut scopes: Vec<(String, Vec<&BenchSceneRow>)> = scene_rows::solvers(table)
         .into_iter()
-        .map(|s| {
-            (
-                s.clone(),
-                table
-                    .rows
-                    .iter()
-                    .filter(|r| table.text(r, "solver") == s)
-                    .collect(),
-            )
-        })
+        .map(|s| (s.clone(), scene_rows::of_solver(table, &s)))
         .collect();
-    scopes.push(("pooled".into(), table.rows.iter().collect()));
+    scopes.push(("pooled".into(), table.iter().collect()));
     for (scope, rows) in &scopes {
         for name in OUTCOMES {
             let pairs: Vec<(f64, f64)> = rows
                 .iter()
-                .map(|r| (table.num(r, "local_entropy"), outcome(table, r, name)))
+                .map(|r| (r.local.local_entropy, outcome(r, name)))
                 .filter(|(a, b)| a.is_finite() && b.is_finite())
                 .collect();
             let (x, y): (Vec<f64>, Vec<f64>) = pairs.iter().copied().unzip();
@@ -88,53 +123,55 @@ pub fn correlate(
                 Ok(_) => note,
             };
             let s = summary.as_ref().ok();
-            let _ = writeln!(
-                csv,
-                "{scope},{name},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
-                x.len(),
-                opt(s.map(|s| s.spearman_rho)),
-                opt(s.map(|s| s.spearman_ci[0])),
-                opt(s.map(|s| s.spearman_ci[1])),
-                opt(s.map(|s| s.p_perm_spearman)),
-                opt(s.map(|s| s.pearson_r)),
-                opt(s.map(|s| s.pearson_ci[0])),
-                opt(s.map(|s| s.pearson_ci[1])),
-                opt(s.map(|s| s.p_perm_pearson)),
-                opt(pb),
-                opt(logit.map(|l| l.0)),
-                opt(logit.map(|l| l.1)),
-                opt(logit.map(|l| l.2)),
-                note.replace('"', "'")
-            );
+            csv.push(CorrelationRow {
+                scope: scope.clone(),
+                outcome: name.to_string(),
+                n: x.len(),
+                spearman_rho: s.map(|s| s.spearman_rho),
+                spearman_ci_lo: s.map(|s| s.spearman_ci[0]),
+                spearman_ci_hi: s.map(|s| s.spearman_ci[1]),
+                p_perm_spearman: s.map(|s| s.p_perm_spearman),
+                pearson_r: s.map(|s| s.pearson_r),
+                pearson_ci_lo: s.map(|s| s.pearson_ci[0]),
+                pearson_ci_hi: s.map(|s| s.pearson_ci[1]),
+                p_perm_pearson: s.map(|s| s.p_perm_pearson),
+                point_biserial: pb,
+                logit_slope: logit.map(|l| l.0),
+                logit_ci_lo: logit.map(|l| l.1),
+                logit_ci_hi: logit.map(|l| l.2),
+                note,
+            });
         }
     }
-    write_bytes_atomically(&out.join("correlation.csv"), csv.as_bytes())?;
+    csv_rows::write_rows(&out.join("correlation.csv"), &csv)?;
 
     // Across models: one point per solver (mean local entropy, mean minimum clearance).
     let mut points = Vec::new();
-    let mut mcsv = String::from("solver,mean_local_entropy,mean_min_clearance_mm,collision_rate\n");
+    let mut mcsv: Vec<ModelPointRow> = Vec::new();
     for (scope, rows) in scopes.iter().filter(|(s, _)| s != "pooled") {
         let e: Vec<f64> = rows
             .iter()
-            .map(|r| table.num(r, "local_entropy"))
+            .map(|r| r.local.local_entropy)
             .filter(|v| v.is_finite())
             .collect();
         let c: Vec<f64> = rows
             .iter()
-            .map(|r| table.num(r, "min_clearance_mm"))
+            .map(|r| r.scene.min_clearance_mm)
             .filter(|v| v.is_finite())
             .collect();
-        let col = rows
-            .iter()
-            .filter(|r| table.num(r, "contact_onsets") > 0.0)
-            .count() as f64
-            / rows.len().max(1) as f64;
+        let col =
+            rows.iter().filter(|r| r.scene.collided()).count() as f64 / rows.len().max(1) as f64;
         if let (Ok(me), Ok(mc)) = (stats::mean(&e), stats::mean(&c)) {
             points.push((me, mc));
-            let _ = writeln!(mcsv, "{scope},{me:.6},{mc:.4},{col:.5}");
+            mcsv.push(ModelPointRow {
+                solver: scope.clone(),
+                mean_local_entropy: me,
+                mean_min_clearance_mm: mc,
+                collision_rate: col,
+            });
         }
     }
-    write_bytes_atomically(&out.join("correlation_models.csv"), mcsv.as_bytes())?;
+    csv_rows::write_rows(&out.join("correlation_models.csv"), &mcsv)?;
     let (x, y): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
     let text = match stats::correlate(&x, &y, n_boot, n_perm, seed) {
         Ok(s) => {

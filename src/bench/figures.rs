@@ -1,7 +1,7 @@
 //! Leaderboard figures (plotters SVG): collision rate per solver with its Wilson CI, and the
 //! distribution of per-scene minimum clearance per solver (box: p25–p75, whiskers p5–p95, median).
 use super::leaderboard::Entry;
-use super::scene_table::SceneTable;
+use super::scene_rows::BenchSceneRow;
 use crate::error::{Error, Result};
 use plotters::prelude::*;
 
@@ -61,14 +61,13 @@ pub fn collision_bars_svg(entries: &[Entry]) -> Result<String> {
     Ok(svg)
 }
 
-pub fn clearance_distribution_svg(table: &SceneTable, entries: &[Entry]) -> Result<String> {
+pub fn clearance_distribution_svg(table: &[BenchSceneRow], entries: &[Entry]) -> Result<String> {
     let mut stats = Vec::new();
     for e in entries {
         let v: Vec<f64> = table
-            .rows
             .iter()
-            .filter(|r| table.text(r, "solver") == e.solver)
-            .map(|r| table.num(r, "min_clearance_mm"))
+            .filter(|r| r.scene.solver == e.solver)
+            .map(|r| r.scene.min_clearance_mm)
             .filter(|v| v.is_finite())
             .collect();
         let q = |p| crate::stats::quantile(&v, p).unwrap_or(f64::NAN);

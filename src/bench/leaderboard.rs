@@ -1,12 +1,13 @@
 //! The leaderboard, computed from `scenes.csv` alone. Ranking rule: collision rate (ascending),
 //! then the 5th-percentile minimum clearance (descending), then the median target error (ascending).
 //! A scene "collides" when the simulator recorded at least one arm–obstacle contact onset.
-use super::scene_table::SceneTable;
+use super::document::{Block, Table};
+use super::scene_rows::{self, BenchSceneRow};
 use super::zoo::parse_member;
 use crate::error::{Error, Result};
 use crate::stats::{self, BootstrapConfig};
+use crate::util::csv_rows::fixed;
 use serde::Serialize;
-use std::fmt::Write as _;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct Entry {
@@ -53,23 +54,16 @@ fn mean(v: &[f64]) -> f64 {
     stats::mean(v).unwrap_or(f64::NAN)
 }
 
-pub fn compute(table: &SceneTable, seed: u64, resamples: usize) -> Result<Vec<Entry>> {
+pub fn compute(table: &[BenchSceneRow], seed: u64, resamples: usize) -> Result<Vec<Entry>> {
     let mut entries = Vec::new();
-    for solver in table.solvers() {
-        let rows: Vec<&Vec<String>> = table
-            .rows
-            .iter()
-            .filter(|r| table.text(r, "solver") == solver)
-            .collect();
+    for solver in scene_rows::solvers(table) {
+        let rows = scene_rows::of_solver(table, &solver);
         let n = rows.len();
-        let col = |name: &str| finite(rows.iter().map(|r| table.num(r, name)));
-        let collided = rows
-            .iter()
-            .filter(|r| table.num(r, "contact_onsets") > 0.0)
-            .count();
+        let col = |f: &dyn Fn(&BenchSceneRow) -> f64| finite(rows.iter().map(|r| f(r)));
+        let collided = rows.iter().filter(|r| r.scene.collided()).count();
         let w = stats::wilson_ci(collided as u64, n as u64)
             .map_err(|e| Error::Invalid(e.to_string()))?;
-        let clearance = col("min_clearance_mm");
+        let clearance = col(&|r| r.scene.min_clearance_mm);
         let ci = stats::bootstrap_ci_mean(
             &clearance,
             &BootstrapConfig {
@@ -80,20 +74,17 @@ pub fn compute(table: &SceneTable, seed: u64, resamples: usize) -> Result<Vec<En
         )
         .map(|c| [c.lower, c.upper])
         .unwrap_or([f64::NAN; 2]);
-        let err = col("final_error_mm");
-        let t5 = col("time_to_5mm_s");
+        let err = col(&|r| r.scene.final_error_mm);
+        let t5 = col(&|r| r.scene.time_to_5mm_s.unwrap_or(f64::NAN));
         entries.push(Entry {
             rank: 0,
             solver: solver.clone(),
             scenes: n,
-            diverged: rows
-                .iter()
-                .filter(|r| table.text(r, "status") == "diverged")
-                .count(),
+            diverged: rows.iter().filter(|r| r.scene.diverged()).count(),
             collision_rate_pct: 100.0 * w.proportion,
             collision_ci_pct: [100.0 * w.lower, 100.0 * w.upper],
-            contact_onsets_mean: mean(&col("contact_onsets")),
-            contact_time_s_mean: mean(&col("contact_time_s")),
+            contact_onsets_mean: mean(&col(&|r| r.scene.contact_onsets as f64)),
+            contact_time_s_mean: mean(&col(&|r| r.scene.contact_time_s)),
             clearance_mm_mean: mean(&clearance),
             clearance_mm_ci: ci,
             clearance_mm_p5: q(&clearance, 0.05),
@@ -101,10 +92,10 @@ pub fn compute(table: &SceneTable, seed: u64, resamples: usize) -> Result<Vec<En
             target_error_mm_p95: q(&err, 0.95),
             reached_5mm_pct: 100.0 * t5.len() as f64 / n.max(1) as f64,
             time_to_5mm_s_median: q(&t5, 0.5),
-            jerk_rms_median: q(&col("joint_jerk_rms"), 0.5),
-            limit_hits_mean: mean(&col("joint_limit_hits")),
-            ik_failures_mean: mean(&col("ik_failures")),
-            local_entropy_mean: mean(&col("local_entropy")),
+            jerk_rms_median: q(&col(&|r| r.scene.joint_jerk_rms), 0.5),
+            limit_hits_mean: mean(&col(&|r| r.scene.joint_limit_hits as f64)),
+            ik_failures_mean: mean(&col(&|r| r.scene.ik_failures as f64)),
+            local_entropy_mean: mean(&col(&|r| r.local.local_entropy)),
         });
     }
     entries.sort_by(|a, b| {
@@ -153,61 +144,153 @@ pub fn per_architecture(entries: &[Entry]) -> Vec<ArchitectureSummary> {
     out
 }
 
-pub fn to_markdown(entries: &[Entry], archs: &[ArchitectureSummary]) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "| rank | solver | scenes | collision % [95% CI] | contacts | contact time s | clearance mm mean [CI] | clearance p5 mm | target err mm median / p95 | reached 5 mm % | time to 5 mm s | jerk rms | limit hits | local entropy |");
-    let _ = writeln!(
-        s,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-    );
+/// The leaderboard and the per-architecture summary as report blocks (`leaderboard.md`).
+pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
+    let mut t = Table::new(&[
+        "rank",
+        "solver",
+        "scenes",
+        "collision % [95% CI]",
+        "contacts",
+        "contact time s",
+        "clearance mm mean [CI]",
+        "clearance p5 mm",
+        "target err mm median / p95",
+        "reached 5 mm %",
+        "time to 5 mm s",
+        "jerk rms",
+        "limit hits",
+        "local entropy",
+    ]);
     for e in entries {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {:.1} [{:.1}, {:.1}] | {:.2} | {:.3} | {:.1} [{:.1}, {:.1}] | {:.1} | {:.2} / {:.1} | {:.1} | {:.3} | {:.0} | {:.2} | {:.3} |",
-            e.rank, e.solver, e.scenes, e.collision_rate_pct, e.collision_ci_pct[0], e.collision_ci_pct[1], e.contact_onsets_mean,
-            e.contact_time_s_mean, e.clearance_mm_mean, e.clearance_mm_ci[0], e.clearance_mm_ci[1], e.clearance_mm_p5,
-            e.target_error_mm_median, e.target_error_mm_p95, e.reached_5mm_pct, e.time_to_5mm_s_median, e.jerk_rms_median,
-            e.limit_hits_mean, e.local_entropy_mean
-        );
+        t.push(vec![
+            e.rank.to_string(),
+            e.solver.clone(),
+            e.scenes.to_string(),
+            format!(
+                "{:.1} [{:.1}, {:.1}]",
+                e.collision_rate_pct, e.collision_ci_pct[0], e.collision_ci_pct[1]
+            ),
+            format!("{:.2}", e.contact_onsets_mean),
+            format!("{:.3}", e.contact_time_s_mean),
+            format!(
+                "{:.1} [{:.1}, {:.1}]",
+                e.clearance_mm_mean, e.clearance_mm_ci[0], e.clearance_mm_ci[1]
+            ),
+            format!("{:.1}", e.clearance_mm_p5),
+            format!(
+                "{:.2} / {:.1}",
+                e.target_error_mm_median, e.target_error_mm_p95
+            ),
+            format!("{:.1}", e.reached_5mm_pct),
+            format!("{:.3}", e.time_to_5mm_s_median),
+            format!("{:.0}", e.jerk_rms_median),
+            format!("{:.2}", e.limit_hits_mean),
+            format!("{:.3}", e.local_entropy_mean),
+        ]);
     }
+    let mut blocks = vec![Block::Table(t)];
     if !archs.is_empty() {
-        let _ = writeln!(
-            s,
-            "\nPer architecture (mean ± 95% t half-width across seeds):\n"
-        );
-        let _ = writeln!(s, "| architecture | models | collision % | clearance mm | target err mm (median) | local entropy |");
-        let _ = writeln!(s, "|---|---|---|---|---|---|");
+        blocks.push(Block::Paragraph(
+            "Per architecture (mean ± 95% t half-width across seeds):".into(),
+        ));
+        let mut t = Table::new(&[
+            "architecture",
+            "models",
+            "collision %",
+            "clearance mm",
+            "target err mm (median)",
+            "local entropy",
+        ]);
+        let pm = |(m, h): (f64, f64), d: usize| format!("{m:.d$} ± {h:.d$}");
         for a in archs {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {:.1} ± {:.1} | {:.1} ± {:.1} | {:.2} ± {:.2} | {:.3} ± {:.3} |",
-                a.architecture,
-                a.models,
-                a.collision_rate_pct.0,
-                a.collision_rate_pct.1,
-                a.clearance_mm_mean.0,
-                a.clearance_mm_mean.1,
-                a.target_error_mm_median.0,
-                a.target_error_mm_median.1,
-                a.local_entropy_mean.0,
-                a.local_entropy_mean.1
-            );
+            t.push(vec![
+                a.architecture.clone(),
+                a.models.to_string(),
+                pm(a.collision_rate_pct, 1),
+                pm(a.clearance_mm_mean, 1),
+                pm(a.target_error_mm_median, 2),
+                pm(a.local_entropy_mean, 3),
+            ]);
         }
+        blocks.push(Block::Table(t));
     }
-    s
+    blocks
 }
 
-pub fn to_csv(entries: &[Entry]) -> String {
-    let mut s = String::from("rank,solver,scenes,diverged,collision_rate_pct,collision_ci_lo,collision_ci_hi,contact_onsets_mean,contact_time_s_mean,clearance_mm_mean,clearance_ci_lo,clearance_ci_hi,clearance_mm_p5,target_error_mm_median,target_error_mm_p95,reached_5mm_pct,time_to_5mm_s_median,jerk_rms_median,limit_hits_mean,ik_failures_mean,local_entropy_mean\n");
-    for e in entries {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.5},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{:.4},{:.4},{:.4},{:.4},{:.5}",
-            e.rank, e.solver, e.scenes, e.diverged, e.collision_rate_pct, e.collision_ci_pct[0], e.collision_ci_pct[1], e.contact_onsets_mean,
-            e.contact_time_s_mean, e.clearance_mm_mean, e.clearance_mm_ci[0], e.clearance_mm_ci[1], e.clearance_mm_p5, e.target_error_mm_median,
-            e.target_error_mm_p95, e.reached_5mm_pct, e.time_to_5mm_s_median, e.jerk_rms_median, e.limit_hits_mean, e.ik_failures_mean,
-            e.local_entropy_mean
-        );
+/// One row of `leaderboard.csv` (columns documented in `results/README.md`).
+#[derive(Debug, Clone, Default, Serialize, serde::Deserialize)]
+pub struct LeaderboardRow {
+    pub rank: usize,
+    pub solver: String,
+    pub scenes: usize,
+    pub diverged: usize,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub collision_rate_pct: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub collision_ci_lo: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub collision_ci_hi: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub contact_onsets_mean: f64,
+    #[serde(serialize_with = "fixed::<5, _>")]
+    pub contact_time_s_mean: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub clearance_mm_mean: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub clearance_ci_lo: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub clearance_ci_hi: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub clearance_mm_p5: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub target_error_mm_median: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub target_error_mm_p95: f64,
+    #[serde(serialize_with = "fixed::<3, _>")]
+    pub reached_5mm_pct: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub time_to_5mm_s_median: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub jerk_rms_median: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub limit_hits_mean: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub ik_failures_mean: f64,
+    #[serde(serialize_with = "fixed::<5, _>")]
+    pub local_entropy_mean: f64,
+}
+
+crate::flat_csv_row!(LeaderboardRow);
+
+impl From<&Entry> for LeaderboardRow {
+    fn from(e: &Entry) -> Self {
+        LeaderboardRow {
+            rank: e.rank,
+            solver: e.solver.clone(),
+            scenes: e.scenes,
+            diverged: e.diverged,
+            collision_rate_pct: e.collision_rate_pct,
+            collision_ci_lo: e.collision_ci_pct[0],
+            collision_ci_hi: e.collision_ci_pct[1],
+            contact_onsets_mean: e.contact_onsets_mean,
+            contact_time_s_mean: e.contact_time_s_mean,
+            clearance_mm_mean: e.clearance_mm_mean,
+            clearance_ci_lo: e.clearance_mm_ci[0],
+            clearance_ci_hi: e.clearance_mm_ci[1],
+            clearance_mm_p5: e.clearance_mm_p5,
+            target_error_mm_median: e.target_error_mm_median,
+            target_error_mm_p95: e.target_error_mm_p95,
+            reached_5mm_pct: e.reached_5mm_pct,
+            time_to_5mm_s_median: e.time_to_5mm_s_median,
+            jerk_rms_median: e.jerk_rms_median,
+            limit_hits_mean: e.limit_hits_mean,
+            ik_failures_mean: e.ik_failures_mean,
+            local_entropy_mean: e.local_entropy_mean,
+        }
     }
-    s
+}
+
+pub fn rows(entries: &[Entry]) -> Vec<LeaderboardRow> {
+    entries.iter().map(LeaderboardRow::from).collect()
 }

@@ -2,11 +2,11 @@
 //! pose against a small fixed background (seeded), summarised by the balance statistics. Exact
 //! rather than sampled so there is no estimator error; the small background keeps 2,000 scenes ×
 //! many solvers within the bench budget (2⁷ × background rows per scene, one batched call).
-use crate::commands::explain::explain_points;
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::sim::Scene;
 use crate::solvers::IkSolver;
+use crate::xai::run::explain_points;
 use crate::xai::{self, solver_model::SolverModel};
 
 #[derive(Debug, Clone, Copy)]
@@ -33,10 +33,21 @@ pub fn local_balances(
     background: usize,
     seed: u64,
 ) -> Result<Vec<LocalBalance>> {
+    let xs: Vec<f64> = scenes.iter().flat_map(|s| s.target.to_array()).collect();
+    local_balances_at(solver, chain, &xs, background, seed)
+}
+
+/// The local balance at each pose of `xs` (7 values per pose), against `background` seeded rows.
+pub fn local_balances_at(
+    solver: &dyn IkSolver,
+    chain: &ArmChain,
+    xs: &[f64],
+    background: usize,
+    seed: u64,
+) -> Result<Vec<LocalBalance>> {
     let (bg, _) = explain_points(chain, background, 1, seed ^ 0x10ca1);
     let model = SolverModel { solver };
-    let xs: Vec<f64> = scenes.iter().flat_map(|s| s.target.to_array()).collect();
-    let ex = xai::exact_shapley_many(&model, &xs, &bg)
+    let ex = xai::exact_shapley_many(&model, xs, &bg)
         .map_err(|e| Error::Invalid(format!("local attribution: {e:#}")))?;
     Ok(ex
         .iter()

@@ -4,13 +4,16 @@
 pub mod accuracy;
 pub mod config;
 pub mod correlate;
+pub mod document;
 pub mod figures;
 pub mod leaderboard;
 pub mod local_balance;
+pub mod merge;
 pub mod paper2d_table;
-pub mod report_html;
+pub mod pipeline;
+pub mod report;
 pub mod run;
-pub mod scene_table;
+pub mod scene_rows;
 pub mod zoo;
 
-pub use config::BenchConfig;
+pub use config::{BenchConfig, BenchOverrides};

@@ -1,20 +1,32 @@
 //! The paper's planar protocol (suite `paper2d`, Fig. 16 table) for every solver, beside the
 //! published values: mean clearance, mean target error and collisions over 10 and over N scenarios,
 //! with the top SHAP and permutation features per joint from the global attribution analysis.
-use crate::commands::explain::ExplainSummary;
+use super::document::{Block, Table};
 use crate::error::{Error, Result};
 use crate::paper2d::{self, EvalConfig, ScenarioConfig, PUBLISHED};
 use crate::solvers::IkSolver;
-use std::fmt::Write as _;
+use crate::util::csv_rows::display;
+use crate::xai::run::ExplainSummary;
+use serde::{Deserialize, Serialize};
 
+/// One row of `paper2d.csv`: one solver on N scenarios of the planar protocol, with the top
+/// features of its global attributions (comma-separated, one per joint).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Paper2dRow {
     pub solver: String,
     pub scenarios: usize,
+    #[serde(serialize_with = "display")]
     pub mean_clearance: f64,
+    #[serde(serialize_with = "display")]
     pub worst_clearance: f64,
+    #[serde(serialize_with = "display")]
     pub mean_target_error: f64,
     pub collisions: usize,
+    pub top_shap_features: String,
+    pub top_permutation_features: String,
 }
+
+crate::flat_csv_row!(Paper2dRow);
 
 pub fn evaluate(solver: &dyn IkSolver, seed: u64, scenarios: usize) -> Result<Paper2dRow> {
     let sc = paper2d::generate_scenarios(seed, scenarios as u64, &ScenarioConfig::default())
@@ -35,45 +47,70 @@ pub fn evaluate(solver: &dyn IkSolver, seed: u64, scenarios: usize) -> Result<Pa
         worst_clearance: ev.aggregate.worst_clearance,
         mean_target_error: ev.aggregate.mean_target_error,
         collisions: ev.aggregate.collision_count,
+        top_shap_features: String::new(),
+        top_permutation_features: String::new(),
     })
 }
 
-pub fn to_markdown(rows: &[Paper2dRow], explains: &[(String, ExplainSummary)]) -> String {
-    let mut s = String::from("Published (paper §5.1, Fig. 16; 10 scenarios, one obstacle set shown):\n\n| model | clearance | target error | collisions |\n|---|---|---|---|\n");
-    for p in PUBLISHED {
-        let _ = writeln!(
-            s,
-            "| {} | {:.4} | {:.4} | {} |",
-            p.model,
-            p.clearance,
-            p.target_error,
-            if p.collision { "yes" } else { "no" }
-        );
-    }
-    s.push_str("\nMeasured here (same protocol: links [2.0, 1.8, 1.5, 1.0], cumulative-angle FK, target fed as (x, y, 0) with the identity quaternion):\n\n| solver | scenarios | mean clearance | worst clearance | mean target error | collisions | top SHAP feature per joint | top permutation feature per joint |\n|---|---|---|---|---|---|---|---|\n");
+/// Attaches each solver's top SHAP and permutation features from its global attribution run.
+pub fn attach_top_features(rows: &mut [Paper2dRow], explains: &[(String, ExplainSummary)]) {
     for r in rows {
-        let ex = explains
-            .iter()
-            .find(|(n, _)| *n == r.solver)
-            .map(|(_, e)| e);
-        let shap = ex
-            .and_then(|e| e.top_shap_features.as_ref())
-            .map(|v| v.join(", "))
-            .unwrap_or_default();
-        let perm = ex
-            .and_then(|e| e.top_permutation_features.as_ref())
-            .map(|v| v.join(", "))
-            .unwrap_or_default();
-        let _ = writeln!(
-            s,
-            "| {} | {} | {:.4} | {:.4} | {:.4} | {} | {shap} | {perm} |",
-            r.solver,
-            r.scenarios,
-            r.mean_clearance,
-            r.worst_clearance,
-            r.mean_target_error,
-            r.collisions
-        );
+        if let Some((_, e)) = explains.iter().find(|(n, _)| *n == r.solver) {
+            r.top_shap_features = e
+                .top_shap_features
+                .as_ref()
+                .map(|v| v.join(", "))
+                .unwrap_or_default();
+            r.top_permutation_features = e
+                .top_permutation_features
+                .as_ref()
+                .map(|v| v.join(", "))
+                .unwrap_or_default();
+        }
     }
-    s
+}
+
+/// `paper2d.md` as report blocks: the published values, then the rows of `paper2d.csv`.
+pub fn blocks(rows: &[Paper2dRow]) -> Vec<Block> {
+    let mut published = Table::new(&["model", "clearance", "target error", "collisions"]);
+    for p in PUBLISHED {
+        published.push(vec![
+            p.model.to_string(),
+            format!("{:.4}", p.clearance),
+            format!("{:.4}", p.target_error),
+            if p.collision { "yes" } else { "no" }.to_string(),
+        ]);
+    }
+    let mut measured = Table::new(&[
+        "solver",
+        "scenarios",
+        "mean clearance",
+        "worst clearance",
+        "mean target error",
+        "collisions",
+        "top SHAP feature per joint",
+        "top permutation feature per joint",
+    ]);
+    for r in rows {
+        measured.push(vec![
+            r.solver.clone(),
+            r.scenarios.to_string(),
+            format!("{:.4}", r.mean_clearance),
+            format!("{:.4}", r.worst_clearance),
+            format!("{:.4}", r.mean_target_error),
+            r.collisions.to_string(),
+            r.top_shap_features.clone(),
+            r.top_permutation_features.clone(),
+        ]);
+    }
+    vec![
+        Block::Paragraph(
+            "Published (paper §5.1, Fig. 16; 10 scenarios, one obstacle set shown):".into(),
+        ),
+        Block::Table(published),
+        Block::Paragraph(
+            "Measured here (same protocol: links [2.0, 1.8, 1.5, 1.0], cumulative-angle FK, target fed as (x, y, 0) with the identity quaternion):".into(),
+        ),
+        Block::Table(measured),
+    ]
 }

@@ -6,30 +6,18 @@
 //! measurements go to `timings.csv`, never into `scenes.csv`, so that file is byte-identical for
 //! any thread count. `--shard i/N` keeps the scenes whose index ≡ i (mod N).
 use super::local_balance::local_balances;
+use super::scene_rows::{self, BenchSceneRow, LocalBalanceColumns};
 use super::BenchConfig;
 use crate::error::{Error, Result};
-use crate::sim::{report, run_scenes, solve_scenes, SimContext, Suite};
+use crate::sim::report::SceneRow;
+use crate::sim::{run_scenes, solve_scenes, SimContext, Suite};
 use crate::solvers::IkSolver;
-use crate::util::atomic_file::{write_atomically, write_bytes_atomically};
+use crate::util::atomic_file::write_bytes_atomically;
+use crate::util::csv_rows::{self, fixed};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-pub const EXTRA_COLUMNS: [&str; 4] = [
-    "local_entropy",
-    "local_gini",
-    "local_max_share",
-    "local_position_share",
-];
-
-pub fn header() -> Vec<&'static str> {
-    report::COLUMNS
-        .iter()
-        .chain(EXTRA_COLUMNS.iter())
-        .copied()
-        .collect()
-}
 
 /// A deterministic slice of the scenes: index ≡ `index` (mod `count`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -65,23 +53,22 @@ impl Shard {
     }
 }
 
-#[derive(Debug, Clone)]
+/// One row of `timings.csv`: wall-clock cost of one (suite, solver) unit (machine dependent, so
+/// kept out of `scenes.csv`).
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct SolverTiming {
     pub solver: String,
     pub suite: String,
-    pub ik_us_per_pose: f64,
-    pub sim_seconds: f64,
-    pub attribution_seconds: f64,
     pub scenes: usize,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub ik_us_per_pose: f64,
+    #[serde(serialize_with = "fixed::<3, _>")]
+    pub sim_seconds: f64,
+    #[serde(serialize_with = "fixed::<3, _>")]
+    pub attribution_seconds: f64,
 }
 
-fn fmt(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.6}")
-    } else {
-        String::new()
-    }
-}
+crate::flat_csv_row!(SolverTiming);
 
 fn unit_path(dir: &Path, suite: &str, solver: &str) -> PathBuf {
     let safe: String = solver
@@ -97,51 +84,6 @@ fn unit_path(dir: &Path, suite: &str, solver: &str) -> PathBuf {
     dir.join(format!("{suite}__{safe}.csv"))
 }
 
-fn write_rows(path: &Path, rows: &[Vec<String>]) -> Result<()> {
-    write_atomically(path, |w| {
-        let mut csv = csv::Writer::from_writer(w);
-        let err = |e: csv::Error| Error::Csv {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        };
-        csv.write_record(header()).map_err(err)?;
-        for r in rows {
-            csv.write_record(r).map_err(err)?;
-        }
-        csv.flush().map_err(|e| Error::io(path, e))?;
-        Ok(())
-    })
-}
-
-fn read_rows(path: &Path) -> Result<Vec<Vec<String>>> {
-    let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let mut rdr = csv::Reader::from_reader(f);
-    let h: Vec<String> = rdr
-        .headers()
-        .map_err(|e| Error::Csv {
-            path: path.into(),
-            message: e.to_string(),
-        })?
-        .iter()
-        .map(String::from)
-        .collect();
-    if h != header() {
-        return Err(Error::Csv {
-            path: path.into(),
-            message: "unexpected header (written by another version?)".into(),
-        });
-    }
-    rdr.records()
-        .map(|r| {
-            r.map(|r| r.iter().map(String::from).collect())
-                .map_err(|e| Error::Csv {
-                    path: path.into(),
-                    message: e.to_string(),
-                })
-        })
-        .collect()
-}
-
 /// The identity of a run's units: configuration that changes scene rows. A resumed run must match.
 fn run_identity(cfg: &BenchConfig, solvers: &[String], shard: Shard) -> String {
     serde_json::json!({
@@ -153,14 +95,16 @@ fn run_identity(cfg: &BenchConfig, solvers: &[String], shard: Shard) -> String {
 
 pub fn run(
     cfg: &BenchConfig,
+    robot: &crate::robot::RobotModel,
     solvers: &[Box<dyn IkSolver>],
     out: &Path,
     shard: Shard,
     resume: bool,
     progress: bool,
 ) -> Result<Vec<SolverTiming>> {
+    let _ = robot; // INTEGRATE: SimContext from the robot once helper C lands
     let ctx = SimContext::load(None)?;
-    let pool = crate::commands::simulate::pool(cfg.threads)?;
+    let pool = crate::util::pool::pool(cfg.threads)?;
     let partial = out.join("partial");
     let names: Vec<String> = solvers.iter().map(|s| s.name()).collect();
     let identity = run_identity(cfg, &names, shard);
@@ -199,14 +143,14 @@ pub fn run(
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let mut timings = Vec::new();
-    let mut all_rows: Vec<Vec<String>> = Vec::new();
+    let mut all_rows: Vec<BenchSceneRow> = Vec::new();
     for suite_name in &cfg.suites {
         let suite = Suite::parse(suite_name)?;
         let mut scenes = None;
         for solver in solvers {
             let path = unit_path(&partial, suite_name, &solver.name());
             if resume && path.exists() {
-                all_rows.extend(read_rows(&path)?);
+                all_rows.extend(scene_rows::read(&path)?);
                 bar.inc(indices.len() as u64);
                 continue;
             }
@@ -247,19 +191,21 @@ pub fn run(
                 )
             })?;
             let attribution_seconds = t.elapsed().as_secs_f64();
-            let mut rows = Vec::with_capacity(scenes.len());
-            for ((s, r), b) in scenes.iter().zip(&results).zip(&balances) {
-                let mut row =
-                    report::row(s, &solver.name(), r, ctx.config.dt, ctx.config.waypoints);
-                row.extend([
-                    fmt(b.entropy),
-                    fmt(b.gini),
-                    fmt(b.max_share),
-                    fmt(b.position_share),
-                ]);
-                rows.push(row);
-            }
-            write_rows(&path, &rows)?;
+            let rows: Vec<BenchSceneRow> = scenes
+                .iter()
+                .zip(&results)
+                .zip(&balances)
+                .map(|((s, r), b)| BenchSceneRow {
+                    scene: SceneRow::new(s, &solver.name(), r, ctx.config.dt, ctx.config.waypoints),
+                    local: LocalBalanceColumns {
+                        local_entropy: b.entropy,
+                        local_gini: b.gini,
+                        local_max_share: b.max_share,
+                        local_position_share: b.position_share,
+                    },
+                })
+                .collect();
+            scene_rows::write(&path, &rows)?;
             all_rows.extend(rows);
             timings.push(SolverTiming {
                 solver: solver.name(),
@@ -272,59 +218,34 @@ pub fn run(
         }
     }
     bar.finish_and_clear();
-    write_rows(&out.join("scenes.csv"), &all_rows)?;
-    write_timings(&out.join("timings.csv"), &timings)?;
+    scene_rows::write(&out.join("scenes.csv"), &all_rows)?;
+    csv_rows::write_rows(&out.join("timings.csv"), &timings)?;
     Ok(timings)
-}
-
-pub fn write_timings(path: &Path, timings: &[SolverTiming]) -> Result<()> {
-    write_atomically(path, |w| {
-        writeln!(
-            w,
-            "solver,suite,scenes,ik_us_per_pose,sim_seconds,attribution_seconds"
-        )
-        .map_err(|e| Error::io(path, e))?;
-        for t in timings {
-            writeln!(
-                w,
-                "{},{},{},{:.4},{:.3},{:.3}",
-                t.solver, t.suite, t.scenes, t.ik_us_per_pose, t.sim_seconds, t.attribution_seconds
-            )
-            .map_err(|e| Error::io(path, e))?;
-        }
-        Ok(())
-    })
 }
 
 /// Merges the `scenes.csv` of several shard folders into the exact rows one unsharded run writes:
 /// canonical order = suite (first appearance), solver (first appearance), scene index.
-pub fn merge_scene_rows(shard_dirs: &[PathBuf]) -> Result<Vec<Vec<String>>> {
+pub fn merge_scene_rows(shard_dirs: &[PathBuf]) -> Result<Vec<BenchSceneRow>> {
     let mut rows = Vec::new();
     for d in shard_dirs {
-        rows.extend(read_rows(&d.join("scenes.csv"))?);
+        rows.extend(scene_rows::read(&d.join("scenes.csv"))?);
     }
-    let (suite_c, solver_c, index_c) = (0usize, 3usize, 2usize);
-    let order = |col: usize| {
+    let first_seen = |f: &dyn Fn(&BenchSceneRow) -> &str| {
         let mut seen: Vec<String> = Vec::new();
         for r in &rows {
-            if !seen.contains(&r[col]) {
-                seen.push(r[col].clone());
+            if !seen.iter().any(|s| s == f(r)) {
+                seen.push(f(r).to_string());
             }
         }
         seen
     };
-    let (suites, solvers) = (order(suite_c), order(solver_c));
-    let key = |r: &Vec<String>| {
+    let suites = first_seen(&|r| &r.scene.suite);
+    let solvers = first_seen(&|r| &r.scene.solver);
+    let key = |r: &BenchSceneRow| {
         (
-            suites
-                .iter()
-                .position(|s| *s == r[suite_c])
-                .unwrap_or(usize::MAX),
-            solvers
-                .iter()
-                .position(|s| *s == r[solver_c])
-                .unwrap_or(usize::MAX),
-            r[index_c].parse::<u64>().unwrap_or(u64::MAX),
+            suites.iter().position(|s| *s == r.scene.suite),
+            solvers.iter().position(|s| *s == r.scene.solver),
+            r.scene.index,
         )
     };
     rows.sort_by_key(key);
@@ -332,13 +253,9 @@ pub fn merge_scene_rows(shard_dirs: &[PathBuf]) -> Result<Vec<Vec<String>>> {
         if key(&w[0]) == key(&w[1]) {
             return Err(Error::Invalid(format!(
                 "merge: scene {}/{}/{} appears in more than one shard",
-                w[0][suite_c], w[0][solver_c], w[0][index_c]
+                w[0].scene.suite, w[0].scene.solver, w[0].scene.index
             )));
         }
     }
     Ok(rows)
-}
-
-pub fn write_scene_rows(path: &Path, rows: &[Vec<String>]) -> Result<()> {
-    write_rows(path, rows)
 }

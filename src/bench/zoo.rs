@@ -1,10 +1,10 @@
 //! The default model zoo: every architecture × seed, trained on demand with the project's own
 //! `train` procedure when a member is missing.
-use crate::commands::train::{expected_recipe, train_model, TrainArgs};
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::nets::checkpoint::load_metadata;
 use crate::nets::train::Objective;
+use crate::nets::train_model::{expected_recipe, train_model, TrainArgs};
 use crate::solvers::registry::MODEL_FILE;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};

@@ -43,3 +43,10 @@ pub fn eval(
     }
     Ok(msg)
 }
+
+/// `eval --model SPEC`: the solver resolved from its spec on the robot at `urdf`.
+pub fn eval_spec(urdf: &Path, spec: &str, data: &Path, json: Option<&Path>) -> Result<String> {
+    let chain = ArmChain::from_model(&crate::robot::load_urdf(urdf)?, 0.0)?;
+    let solver = crate::solvers::registry::resolve(spec, &chain)?;
+    eval(solver.as_ref(), &chain, data, json)
+}

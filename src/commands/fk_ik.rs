@@ -1,11 +1,34 @@
 //! `fk` (joints → 11-column dataset) and `ik` (poses → joints + status).
 use crate::datasets::{read_joint_rows, read_pose_rows, write_dataset, DatasetRow};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::kinematics::ArmChain;
 use crate::robot::load_urdf;
 use crate::solvers::IkSolver;
-use crate::util::atomic_file::write_atomically;
+use crate::util::csv_rows::{debug, write_rows};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// `ik --method analytic|dls` with the DLS settings from the flags.
+pub fn ik_with_method(
+    urdf: &Path,
+    method: &str,
+    dls: crate::solvers::DlsConfig,
+    input: &Path,
+    out: &Path,
+) -> Result<String> {
+    use crate::solvers::{AnalyticIk, DlsIk};
+    let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
+    let solver: Box<dyn IkSolver> = match method {
+        "analytic" => Box::new(AnalyticIk::new(chain)?),
+        "dls" => Box::new(DlsIk::new(chain, dls)),
+        other => {
+            return Err(crate::error::Error::Invalid(format!(
+                "unknown IK method `{other}` (expected analytic or dls)"
+            )))
+        }
+    };
+    ik(solver.as_ref(), input, out)
+}
 
 pub fn fk(urdf: &Path, input: &Path, out: &Path) -> Result<String> {
     let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
@@ -21,25 +44,66 @@ pub fn fk(urdf: &Path, input: &Path, out: &Path) -> Result<String> {
     Ok(format!("wrote {} poses to {}", rows.len(), out.display()))
 }
 
+/// One row of `ik`'s output: the (canonical) pose, the solver's joints and its status.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct IkRow {
+    #[serde(serialize_with = "debug")]
+    pub x: f64,
+    #[serde(serialize_with = "debug")]
+    pub y: f64,
+    #[serde(serialize_with = "debug")]
+    pub z: f64,
+    #[serde(serialize_with = "debug")]
+    pub qx: f64,
+    #[serde(serialize_with = "debug")]
+    pub qy: f64,
+    #[serde(serialize_with = "debug")]
+    pub qz: f64,
+    #[serde(serialize_with = "debug")]
+    pub qw: f64,
+    #[serde(serialize_with = "debug")]
+    pub joint1: f64,
+    #[serde(serialize_with = "debug")]
+    pub joint2: f64,
+    #[serde(serialize_with = "debug")]
+    pub joint3: f64,
+    #[serde(serialize_with = "debug")]
+    pub joint4: f64,
+    /// ok | unreachable | not_converged
+    pub status: String,
+}
+
+crate::flat_csv_row!(IkRow);
+
 pub fn ik(solver: &dyn IkSolver, input: &Path, out: &Path) -> Result<String> {
     let rows = read_pose_rows(input)?;
     let sols = solver.solve_batch(&rows.poses)?;
     let mut counts = [0usize; 3];
-    write_atomically(out, |w| {
-        let io = |e| Error::io(out, e);
-        writeln!(w, "x,y,z,qx,qy,qz,qw,joint1,joint2,joint3,joint4,status").map_err(io)?;
-        for (p, s) in rows.poses.iter().zip(&sols) {
+    let out_rows: Vec<IkRow> = rows
+        .poses
+        .iter()
+        .zip(&sols)
+        .map(|(p, s)| {
             counts[s.status as usize] += 1;
-            let v: Vec<String> = p
-                .to_array()
-                .iter()
-                .chain(s.joints.iter())
-                .map(|x| format!("{x:?}"))
-                .collect();
-            writeln!(w, "{},{}", v.join(","), s.status.as_str()).map_err(io)?;
-        }
-        Ok(())
-    })?;
+            let [x, y, z, qx, qy, qz, qw] = p.to_array();
+            let [joint1, joint2, joint3, joint4] = s.joints;
+            IkRow {
+                x,
+                y,
+                z,
+                qx,
+                qy,
+                qz,
+                qw,
+                joint1,
+                joint2,
+                joint3,
+                joint4,
+                status: s.status.as_str().to_string(),
+            }
+        })
+        .collect();
+    write_rows(out, &out_rows)?;
     let mut msg = format!(
         "{}: {} poses → {} ok, {} unreachable, {} not converged; wrote {}",
         solver.name(),

@@ -1,7 +1,9 @@
 //! `scene`: regenerate one scene alone, run it, print its metrics and optionally render it.
 use super::simulate::{configure, solver_by_name, SimulateArgs};
 use crate::error::Result;
-use crate::sim::{render, report, SimContext, Suite};
+use crate::sim::report::SceneRow;
+use crate::sim::{render, SimContext, Suite};
+use crate::util::csv_rows;
 use std::path::{Path, PathBuf};
 
 pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<String> {
@@ -11,16 +13,15 @@ pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<S
     let solver = solver_by_name(&a.solver, &ctx.chain)?;
     let scene = ctx.generator.generate(suite, a.seed, index)?;
     let (r, trace) = ctx.run_traced(solver.as_ref(), &scene)?;
-    let row = report::row(
+    let row = SceneRow::new(
         &scene,
         &solver.name(),
         &r,
         ctx.config.dt,
         ctx.config.waypoints,
     );
-    let mut msg: String = report::COLUMNS
+    let mut msg: String = csv_rows::named_fields(&row)?
         .iter()
-        .zip(&row)
         .map(|(c, v)| format!("{c:>28}: {v}\n"))
         .collect();
     if let Some(out) = render_to {

@@ -28,17 +28,7 @@ pub fn solver_by_name(name: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>>
     crate::solvers::registry::resolve(name, chain)
 }
 
-pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = threads {
-        if t == 0 {
-            return Err(Error::Invalid("--threads must be at least 1".into()));
-        }
-        b = b.num_threads(t);
-    }
-    b.build()
-        .map_err(|e| Error::Invalid(format!("cannot start the thread pool: {e}")))
-}
+pub use crate::util::pool::pool;
 
 pub fn configure(ctx: &mut SimContext, a: &SimulateArgs) -> Result<()> {
     if let Some(dt) = a.dt {

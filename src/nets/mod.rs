@@ -18,6 +18,7 @@ pub mod threads;
 pub mod torch_fk;
 pub mod torchscript;
 pub mod train;
+pub mod train_model;
 pub mod upstream;
 
 #[cfg(test)]

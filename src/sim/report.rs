@@ -1,96 +1,126 @@
-//! The per-scene CSV: one row per scene, in scene order.
+//! The per-scene result row (`simulate`'s CSV, the first columns of the bench's `scenes.csv`): one
+//! typed row per scene, in scene order. Columns are documented in `results/README.md`.
 use super::runner::SceneResult;
 use super::scene::Scene;
-use crate::error::{Error, Result};
-use crate::util::atomic_file::write_atomically;
+use crate::error::Result;
+use crate::util::csv_rows::{self, finite, finite_opt, nan_if_empty, none_if_empty};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-pub const COLUMNS: [&str; 32] = [
-    "suite",
-    "seed",
-    "index",
-    "solver",
-    "status",
-    "end_reason",
-    "sim_time_s",
-    "steps",
-    "n_obstacles",
-    "ik_failures",
-    "final_error_mm",
-    "final_orientation_error_deg",
-    "time_to_5mm_s",
-    "settle_time_s",
-    "ee_path_length_m",
-    "joint_jerk_rms",
-    "joint_limit_hits",
-    "contact_onsets",
-    "contact_pairs",
-    "first_contact_s",
-    "contact_time_s",
-    "max_penetration_mm",
-    "max_contact_force_n",
-    "self_contact_onsets",
-    "self_contact_time_s",
-    "min_clearance_mm",
-    "min_clearance_time_s",
-    "critical_link",
-    "critical_obstacle",
-    "dt_s",
-    "waypoints",
-    "obstacle_motions",
-];
+/// One scene-episode. Numbers carry 6 decimals (byte-identical files for any thread count); an
+/// empty cell means "none" (never reached, no contact) or a non-finite value.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SceneRow {
+    pub suite: String,
+    pub seed: u64,
+    pub index: u64,
+    pub solver: String,
+    /// `ok` | `diverged`
+    pub status: String,
+    /// `settled` | `timeout` | `diverged`
+    pub end_reason: String,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub sim_time_s: f64,
+    pub steps: u64,
+    pub n_obstacles: u64,
+    pub ik_failures: u64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub final_error_mm: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub final_orientation_error_deg: f64,
+    #[serde(
+        serialize_with = "finite_opt::<6, _>",
+        deserialize_with = "none_if_empty"
+    )]
+    pub time_to_5mm_s: Option<f64>,
+    #[serde(
+        serialize_with = "finite_opt::<6, _>",
+        deserialize_with = "none_if_empty"
+    )]
+    pub settle_time_s: Option<f64>,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub ee_path_length_m: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub joint_jerk_rms: f64,
+    pub joint_limit_hits: u64,
+    pub contact_onsets: u64,
+    pub contact_pairs: u64,
+    #[serde(
+        serialize_with = "finite_opt::<6, _>",
+        deserialize_with = "none_if_empty"
+    )]
+    pub first_contact_s: Option<f64>,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub contact_time_s: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub max_penetration_mm: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub max_contact_force_n: f64,
+    pub self_contact_onsets: u64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub self_contact_time_s: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub min_clearance_mm: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub min_clearance_time_s: f64,
+    pub critical_link: String,
+    pub critical_obstacle: Option<u64>,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub dt_s: f64,
+    pub waypoints: u64,
+    /// The obstacles' motion patterns, `;`-separated.
+    pub obstacle_motions: String,
+}
 
-/// Fixed formatting so the file is byte-identical across runs and thread counts; empty = none.
-fn f(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.6}")
-    } else {
-        String::new()
+crate::flat_csv_row!(SceneRow);
+
+impl SceneRow {
+    pub fn new(scene: &Scene, solver: &str, r: &SceneResult, dt: f64, waypoints: usize) -> Self {
+        let motions: Vec<&str> = scene.obstacles.iter().map(|o| o.motion.name()).collect();
+        SceneRow {
+            suite: scene.suite.name().into(),
+            seed: scene.seed,
+            index: scene.index,
+            solver: solver.into(),
+            status: if r.diverged { "diverged" } else { "ok" }.into(),
+            end_reason: r.end.as_str().into(),
+            sim_time_s: r.sim_time,
+            steps: r.steps as u64,
+            n_obstacles: r.n_obstacles as u64,
+            ik_failures: r.ik_failures as u64,
+            final_error_mm: r.final_error_mm,
+            final_orientation_error_deg: r.final_orientation_error_deg,
+            time_to_5mm_s: r.time_to_5mm,
+            settle_time_s: r.settle_time,
+            ee_path_length_m: r.ee_path_length,
+            joint_jerk_rms: r.jerk_rms,
+            joint_limit_hits: r.joint_limit_hits as u64,
+            contact_onsets: r.contact_onsets as u64,
+            contact_pairs: r.contact_pairs as u64,
+            first_contact_s: r.first_contact_time,
+            contact_time_s: r.contact_time,
+            max_penetration_mm: r.max_penetration_mm,
+            max_contact_force_n: r.max_contact_force,
+            self_contact_onsets: r.self_contact_onsets as u64,
+            self_contact_time_s: r.self_contact_time,
+            min_clearance_mm: r.min_clearance_mm,
+            min_clearance_time_s: r.min_clearance_time,
+            critical_link: r.critical_link.clone(),
+            critical_obstacle: r.critical_obstacle.map(|o| o as u64),
+            dt_s: dt,
+            waypoints: waypoints as u64,
+            obstacle_motions: motions.join(";"),
+        }
     }
-}
 
-fn opt(x: Option<f64>) -> String {
-    x.map(f).unwrap_or_default()
-}
+    /// At least one arm–obstacle contact onset during the episode.
+    pub fn collided(&self) -> bool {
+        self.contact_onsets > 0
+    }
 
-pub fn row(scene: &Scene, solver: &str, r: &SceneResult, dt: f64, waypoints: usize) -> Vec<String> {
-    let motions: Vec<&str> = scene.obstacles.iter().map(|o| o.motion.name()).collect();
-    vec![
-        scene.suite.name().into(),
-        scene.seed.to_string(),
-        scene.index.to_string(),
-        solver.into(),
-        if r.diverged { "diverged" } else { "ok" }.into(),
-        r.end.as_str().into(),
-        f(r.sim_time),
-        r.steps.to_string(),
-        r.n_obstacles.to_string(),
-        r.ik_failures.to_string(),
-        f(r.final_error_mm),
-        f(r.final_orientation_error_deg),
-        opt(r.time_to_5mm),
-        opt(r.settle_time),
-        f(r.ee_path_length),
-        f(r.jerk_rms),
-        r.joint_limit_hits.to_string(),
-        r.contact_onsets.to_string(),
-        r.contact_pairs.to_string(),
-        opt(r.first_contact_time),
-        f(r.contact_time),
-        f(r.max_penetration_mm),
-        f(r.max_contact_force),
-        r.self_contact_onsets.to_string(),
-        f(r.self_contact_time),
-        f(r.min_clearance_mm),
-        f(r.min_clearance_time),
-        r.critical_link.clone(),
-        r.critical_obstacle
-            .map(|o| o.to_string())
-            .unwrap_or_default(),
-        f(dt),
-        waypoints.to_string(),
-        motions.join(";"),
-    ]
+    pub fn diverged(&self) -> bool {
+        self.status == "diverged"
+    }
 }
 
 pub fn write_results(
@@ -101,18 +131,10 @@ pub fn write_results(
     dt: f64,
     waypoints: usize,
 ) -> Result<()> {
-    write_atomically(path, |w| {
-        let mut csv = csv::Writer::from_writer(w);
-        let err = |e: csv::Error| Error::Csv {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        };
-        csv.write_record(COLUMNS).map_err(err)?;
-        for (s, r) in scenes.iter().zip(results) {
-            csv.write_record(row(s, solver, r, dt, waypoints))
-                .map_err(err)?;
-        }
-        csv.flush().map_err(|e| Error::io(path, e))?;
-        Ok(())
-    })
+    let rows: Vec<SceneRow> = scenes
+        .iter()
+        .zip(results)
+        .map(|(s, r)| SceneRow::new(s, solver, r, dt, waypoints))
+        .collect();
+    csv_rows::write_rows(path, &rows)
 }

@@ -1,0 +1,200 @@
+//! The bench pipeline: zoo → accuracy → static and dynamic suites for every solver (`scenes.csv`)
+//! → global attributions → the paper2d table → renders, then the report stage, which reads only
+//! the files written here (so `merge` of shard folders reports exactly like one run).
+use super::report::{self, StageTimes};
+use super::run::{self, Shard};
+use super::{accuracy, paper2d_table, zoo, BenchConfig};
+use crate::error::{Error, Result};
+use crate::kinematics::ArmChain;
+use crate::robot::RobotModel;
+use crate::solvers::registry::{default_upstream_path, resolve};
+use crate::solvers::IkSolver;
+use crate::util::atomic_file::write_bytes_atomically;
+use crate::util::csv_rows;
+use crate::xai::run::{explain, ExplainConfig};
+use std::path::Path;
+use std::time::Instant;
+
+/// The solver specs of a run: the configured list (where the entry `zoo` stands for every zoo
+/// member, trained on demand), else analytic, DLS, the upstream IKNet (when its weights are
+/// there) and the zoo.
+pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> {
+    if !cfg.solvers.is_empty() {
+        let mut specs = Vec::new();
+        for s in &cfg.solvers {
+            if s == "zoo" {
+                specs.extend(zoo_members(cfg, chain)?);
+            } else {
+                specs.push(s.clone());
+            }
+        }
+        return Ok(specs);
+    }
+    let mut specs = vec!["analytic".to_string(), "dls".to_string()];
+    let upstream = cfg.upstream.clone().unwrap_or_else(default_upstream_path);
+    if cfg.upstream.is_none() && upstream.exists() {
+        specs.push("upstream".to_string());
+    } else if upstream.exists() {
+        specs.push(upstream.display().to_string());
+    } else {
+        eprintln!(
+            "note: upstream IKNet weights not found at {} (pass --upstream PATH); skipping it",
+            upstream.display()
+        );
+    }
+    specs.extend(zoo_members(cfg, chain)?);
+    Ok(specs)
+}
+
+/// The zoo's member folders (trained when missing).
+fn zoo_members(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> {
+    let folders = zoo::ensure_zoo(
+        chain,
+        &cfg.zoo_dir,
+        &cfg.zoo_architectures,
+        &cfg.zoo_seeds,
+        cfg.zoo_samples,
+        cfg.zoo_epochs,
+        cfg.threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+    )?;
+    Ok(folders.iter().map(|f| f.display().to_string()).collect())
+}
+
+pub(crate) fn check_writable(out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    write_bytes_atomically(&out.join(".write-test"), b"")?;
+    std::fs::remove_file(out.join(".write-test")).map_err(|e| Error::io(out, e))
+}
+
+/// Runs the whole benchmark into `cfg.out` for the robot `robot`; returns the printed summary.
+pub fn bench(
+    cfg: &BenchConfig,
+    robot: &RobotModel,
+    shard: Shard,
+    resume: bool,
+    progress: bool,
+) -> Result<String> {
+    let started = Instant::now();
+    let out: &Path = &cfg.out;
+    check_writable(out)?;
+    // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
+    crate::nets::configure_for_rayon_workers()
+        .map_err(|e| Error::Invalid(format!("libtorch threads: {e:#}")))?;
+    let chain = ArmChain::from_model(robot, 0.0)?;
+    let specs = solver_specs(cfg, &chain)?;
+    let solvers: Vec<Box<dyn IkSolver>> = specs
+        .iter()
+        .map(|s| resolve(s, &chain))
+        .collect::<Result<_>>()?;
+    let mut times = StageTimes {
+        setup_and_zoo: started.elapsed().as_secs_f64(),
+        ..StageTimes::default()
+    };
+
+    // Accuracy first: it takes seconds, and a bad recording path fails before the simulation.
+    let t = Instant::now();
+    accuracy_stage(cfg, &chain, &solvers, out)?;
+    times.accuracy = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    run::run(cfg, robot, &solvers, out, shard, resume, progress)?;
+    times.simulation_and_local_attribution = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let explains = global_attribution(cfg, &chain, &solvers, out)?;
+    times.global_attribution = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let mut p2 = Vec::new();
+    for &n in &cfg.paper2d_scenarios {
+        for s in &solvers {
+            p2.push(paper2d_table::evaluate(s.as_ref(), cfg.seed, n)?);
+        }
+    }
+    paper2d_table::attach_top_features(&mut p2, &explains);
+    csv_rows::write_rows(&out.join("paper2d.csv"), &p2)?;
+    times.paper2d = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    render_scenes(cfg, robot, &solvers, out)?;
+    times.renders = t.elapsed().as_secs_f64();
+
+    report::report(cfg, out, &specs, shard, &times.to_json(), started)
+}
+
+fn accuracy_stage(
+    cfg: &BenchConfig,
+    chain: &ArmChain,
+    solvers: &[Box<dyn IkSolver>],
+    out: &Path,
+) -> Result<()> {
+    let recording_dir = cfg.recording_dir.clone().unwrap_or_else(|| {
+        default_upstream_path()
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
+    });
+    let sets = accuracy::eval_sets(
+        chain,
+        cfg.seed,
+        cfg.accuracy_test_rows,
+        &recording_dir,
+        cfg.recording_dir.is_some(),
+    )?;
+    let table = accuracy::evaluate_all(solvers, chain, &sets)?;
+    csv_rows::write_rows(&out.join("accuracy.csv"), &accuracy::rows(&table))
+}
+
+/// Exact Shapley, permutation importance and PDP per solver into `out/xai/<solver>/`.
+fn global_attribution(
+    cfg: &BenchConfig,
+    chain: &ArmChain,
+    solvers: &[Box<dyn IkSolver>],
+    out: &Path,
+) -> Result<Vec<(String, crate::xai::run::ExplainSummary)>> {
+    let ecfg = ExplainConfig {
+        methods: vec!["exact".into(), "permutation".into(), "pdp".into()],
+        background: 50,
+        test: 20,
+        seed: cfg.seed,
+    };
+    solvers
+        .iter()
+        .map(|s| {
+            let dir = out.join("xai").join(s.name());
+            Ok((s.name(), explain(s.as_ref(), chain, &ecfg, &dir)?))
+        })
+        .collect()
+}
+
+/// Step-by-step renders (paper Figs. 10–15, in 3-D truth): the first scene of each suite for the
+/// analytic solver, the upstream IKNet and the first seed of each architecture.
+fn render_scenes(
+    cfg: &BenchConfig,
+    robot: &RobotModel,
+    solvers: &[Box<dyn IkSolver>],
+    out: &Path,
+) -> Result<()> {
+    use crate::sim::{render, SimContext, Suite};
+    let _ = robot; // INTEGRATE: SimContext from the robot once helper C lands
+    let ctx = SimContext::load(None)?;
+    let dir = out.join("renders");
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let wanted = |name: &str| name == "analytic" || name == "upstream" || name.ends_with("-s1");
+    for suite_name in &cfg.suites {
+        let suite = Suite::parse(suite_name)?;
+        let scene = ctx.generator.generate(suite, cfg.seed, 0)?;
+        for s in solvers.iter().filter(|s| wanted(&s.name())) {
+            let (r, trace) = ctx.run_traced(s.as_ref(), &scene)?;
+            render::render_episode(
+                &dir.join(format!("{suite_name}-0-{}.svg", s.name())),
+                &ctx,
+                &scene,
+                &trace,
+                &r,
+            )?;
+        }
+    }
+    Ok(())
+}

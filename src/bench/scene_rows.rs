@@ -1,0 +1,58 @@
+//! `scenes.csv`: one typed row per (suite, solver, scene) — the simulator's `SceneRow` followed by
+//! the scene's local attribution balance. Every report of the bench is a function of this file.
+use crate::error::Result;
+use crate::sim::report::SceneRow;
+use crate::util::csv_rows::{self, finite, header_of, nan_if_empty, CsvRow};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Local attribution balance of the scene's target pose (see `bench::local_balance`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct LocalBalanceColumns {
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub local_entropy: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub local_gini: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub local_max_share: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub local_position_share: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BenchSceneRow {
+    pub scene: SceneRow,
+    pub local: LocalBalanceColumns,
+}
+
+impl CsvRow for BenchSceneRow {
+    fn columns() -> Vec<String> {
+        let mut c = header_of::<SceneRow>();
+        c.extend(header_of::<LocalBalanceColumns>());
+        c
+    }
+}
+
+pub fn read(path: &Path) -> Result<Vec<BenchSceneRow>> {
+    csv_rows::read_rows(path)
+}
+
+pub fn write(path: &Path, rows: &[BenchSceneRow]) -> Result<()> {
+    csv_rows::write_rows(path, rows)
+}
+
+/// Solvers in order of first appearance.
+pub fn solvers(rows: &[BenchSceneRow]) -> Vec<String> {
+    let mut seen: Vec<String> = Vec::new();
+    for r in rows {
+        if !seen.contains(&r.scene.solver) {
+            seen.push(r.scene.solver.clone());
+        }
+    }
+    seen
+}
+
+/// The rows of one solver, in file order.
+pub fn of_solver<'a>(rows: &'a [BenchSceneRow], solver: &str) -> Vec<&'a BenchSceneRow> {
+    rows.iter().filter(|r| r.scene.solver == solver).collect()
+}

@@ -1,0 +1,123 @@
+//! The product path through `bench`: several solvers at once — analytic, DLS, two tiny zoo members
+//! trained by the zoo in child `train` processes, and a seeded untrained network — ranked on one
+//! leaderboard, evaluated for accuracy and correlated across solvers.
+mod common;
+use common::bin;
+use iknet_bench::nets::checkpoint::{save_checkpoint, Provenance};
+use iknet_bench::nets::{ArchSpec, IkNet, Normalization};
+
+fn untrained_checkpoint(dir: &std::path::Path) -> std::path::PathBuf {
+    tch::manual_seed(7);
+    let mut net = IkNet::new(
+        &ArchSpec::improved(),
+        Normalization::identity(),
+        "untrained",
+    )
+    .unwrap();
+    net.finalize().unwrap();
+    let path = dir.join("untrained.safetensors");
+    let prov = Provenance {
+        crate_version: "test".into(),
+        seed: Some(7),
+        dataset_sha256: None,
+        objective: None,
+        loss: None,
+        metrics: Default::default(),
+        recipe: None,
+    };
+    save_checkpoint(&net, &prov, &path).unwrap();
+    path
+}
+
+fn read_csv(path: &std::path::Path) -> Vec<csv::StringRecord> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    r.records().map(|r| r.unwrap()).collect()
+}
+
+#[test]
+fn bench_ranks_classical_trained_and_untrained_solvers_together() {
+    let dir = tempfile::tempdir().unwrap();
+    let untrained = untrained_checkpoint(dir.path());
+    let zoo = dir.path().join("zoo");
+    let config = format!(
+        "suites = [\"static\"]\nscenes = 8\nsolvers = [\"analytic\", \"dls\", \"zoo\", {:?}]\n\
+         zoo_dir = {:?}\nzoo_architectures = [\"improved\"]\nzoo_seeds = [1, 2]\nzoo_samples = 300\n\
+         zoo_epochs = 1\npaper2d_scenarios = [10]\nbootstrap_resamples = 100\npermutations = 49\n\
+         accuracy_test_rows = 200\n",
+        untrained.display().to_string(),
+        zoo.display().to_string()
+    );
+    let cfg = dir.path().join("bench.toml");
+    std::fs::write(&cfg, config).unwrap();
+    let out = dir.path().join("out");
+    let o = bin()
+        .args([
+            "bench",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The zoo trained its two members in child processes, which left their logs.
+    let member = zoo.join("improved-s2");
+    assert!(member.join("model.safetensors").is_file());
+    assert!(
+        member.join("train.log").is_file(),
+        "zoo members train in child processes"
+    );
+
+    let board = read_csv(&out.join("leaderboard.csv"));
+    let mut solvers: Vec<&str> = board.iter().map(|r| &r[1]).collect();
+    solvers.sort();
+    assert_eq!(
+        solvers,
+        ["analytic", "dls", "improved-s1", "improved-s2", "untrained"]
+    );
+    // The ranking rule, checked on the file: collision rate ascending, then p5 clearance
+    // descending, then median target error ascending.
+    let key = |r: &csv::StringRecord| -> (f64, f64, f64) {
+        (
+            r[4].parse().unwrap(),
+            -r[12].parse::<f64>().unwrap(),
+            r[13].parse().unwrap(),
+        )
+    };
+    for w in board.windows(2) {
+        assert!(
+            key(&w[0]) <= key(&w[1]),
+            "rank order broken: {:?} before {:?}",
+            &w[0],
+            &w[1]
+        );
+    }
+    let md = std::fs::read_to_string(out.join("leaderboard.md")).unwrap();
+    assert!(md.contains("Per architecture"), "{md}");
+    assert!(md.contains("| improved | 2 |"), "{md}");
+
+    // Accuracy: the exact solver is exact; the untrained net is far off.
+    let acc = read_csv(&out.join("accuracy.csv"));
+    let median = |solver: &str| -> f64 {
+        acc.iter()
+            .find(|r| &r[0] == "synthetic test" && &r[1] == solver)
+            .map(|r| r[8].parse().unwrap())
+            .unwrap()
+    };
+    assert!(median("analytic") < 1e-6);
+    assert!(median("untrained") > 10.0 * median("improved-s1").min(1.0));
+    assert!(median("untrained") > median("analytic"));
+
+    // Correlation across solvers: one point per solver, and the pooled scope holds all rows.
+    let models = read_csv(&out.join("correlation_models.csv"));
+    assert_eq!(models.len(), 5);
+    let corr = read_csv(&out.join("correlation.csv"));
+    let pooled = corr
+        .iter()
+        .find(|r| &r[0] == "pooled" && &r[1] == "collided")
+        .unwrap();
+    assert_eq!(&pooled[2], "40", "8 scenes × 5 solvers");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("<h2>IK accuracy</h2>") && !html.contains("<p># "));
+}
