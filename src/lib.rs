@@ -10,6 +10,7 @@ pub mod commands;
 pub mod datasets;
 pub mod error;
 pub mod evaluation;
+pub mod figures;
 pub mod kinematics;
 pub mod nets;
 pub mod paper2d;

@@ -1,6 +1,7 @@
 //! `scene --render`: one episode rendered to SVG has the three panels' elements and names the
 //! critical link.
-use iknet_bench::sim::{render, run_episode, solve_scenes, SimContext, Suite, Trace};
+use iknet_bench::figures::scene_render;
+use iknet_bench::sim::{run_episode, solve_scenes, SimContext, Suite, Trace};
 use iknet_bench::solvers::AnalyticIk;
 
 #[test]
@@ -29,7 +30,7 @@ fn render_writes_an_svg_with_views_arm_polygons_and_the_critical_link() {
     assert!(!r.critical_link.is_empty(), "{r:?}");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("scene.svg");
-    render::render_episode(&out, &ctx, &scene, &trace, &r).unwrap();
+    scene_render::render_episode(&out, &ctx, &scene, &trace, &r).unwrap();
     let svg = std::fs::read_to_string(&out).unwrap();
     assert!(
         svg.starts_with("<svg") || svg.contains("<svg"),

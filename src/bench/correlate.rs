@@ -5,9 +5,9 @@
 //! claim: more balanced attributions ↔ larger clearance.
 use super::scene_table::SceneTable;
 use crate::error::{Error, Result};
+use crate::figures::scatter_fit::{scatter_fit_svg, Band, ScatterFit};
 use crate::stats;
 use crate::util::atomic_file::write_bytes_atomically;
-use crate::xai::figures::{scatter_fit_svg, Band, ScatterFit};
 use std::fmt::Write as _;
 use std::path::Path;
 

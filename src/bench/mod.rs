@@ -4,7 +4,6 @@
 pub mod accuracy;
 pub mod config;
 pub mod correlate;
-pub mod figures;
 pub mod leaderboard;
 pub mod local_balance;
 pub mod paper2d_table;

@@ -178,11 +178,11 @@ pub fn report(
     let latency = latency_table(&out.join("timings.csv"));
     write_bytes_atomically(
         &out.join("collision_rate.svg"),
-        crate::bench::figures::collision_bars_svg(&entries)?.as_bytes(),
+        crate::figures::leaderboard::collision_bars_svg(&entries)?.as_bytes(),
     )?;
     write_bytes_atomically(
         &out.join("clearance_distribution.svg"),
-        crate::bench::figures::clearance_distribution_svg(&table, &entries)?.as_bytes(),
+        crate::figures::leaderboard::clearance_distribution_svg(&table, &entries)?.as_bytes(),
     )?;
     let mut figures: Vec<(String, PathBuf)> = vec![
         ("Collision rate".into(), out.join("collision_rate.svg")),
@@ -263,7 +263,8 @@ pub fn report(
 /// Step-by-step renders (paper Figs. 10–15, in 3-D truth): the first scene of each suite for the
 /// analytic solver, the upstream IKNet and the first seed of each architecture.
 fn render_scenes(cfg: &BenchConfig, solvers: &[Box<dyn IkSolver>], out: &Path) -> Result<()> {
-    use crate::sim::{render, SimContext, Suite};
+    use crate::figures::scene_render;
+    use crate::sim::{SimContext, Suite};
     let ctx = SimContext::load(None)?;
     let dir = out.join("renders");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
@@ -273,7 +274,7 @@ fn render_scenes(cfg: &BenchConfig, solvers: &[Box<dyn IkSolver>], out: &Path) -
         let scene = ctx.generator.generate(suite, cfg.seed, 0)?;
         for s in solvers.iter().filter(|s| wanted(&s.name())) {
             let (r, trace) = ctx.run_traced(s.as_ref(), &scene)?;
-            render::render_episode(
+            scene_render::render_episode(
                 &dir.join(format!("{suite_name}-0-{}.svg", s.name())),
                 &ctx,
                 &scene,

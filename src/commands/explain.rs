@@ -3,10 +3,10 @@
 //! SVG figures in one folder, plus the attribution-balance summary.
 use crate::datasets::generate;
 use crate::error::{Error, Result};
+use crate::figures::attribution::{self as figures, FigureLabels};
 use crate::kinematics::ArmChain;
 use crate::solvers::IkSolver;
 use crate::util::atomic_file::write_bytes_atomically;
-use crate::xai::figures::{self, FigureLabels};
 use crate::xai::{self, solver_model::SolverModel, ImportanceMatrix};
 use serde::Serialize;
 use std::fmt::Write as _;

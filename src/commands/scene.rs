@@ -1,7 +1,8 @@
 //! `scene`: regenerate one scene alone, run it, print its metrics and optionally render it.
 use super::simulate::{configure, solver_by_name, SimulateArgs};
 use crate::error::Result;
-use crate::sim::{render, report, SimContext, Suite};
+use crate::figures::scene_render;
+use crate::sim::{report, SimContext, Suite};
 use std::path::{Path, PathBuf};
 
 pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<String> {
@@ -24,7 +25,7 @@ pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<S
         .map(|(c, v)| format!("{c:>28}: {v}\n"))
         .collect();
     if let Some(out) = render_to {
-        render::render_episode(out, &ctx, &scene, &trace, &r)?;
+        scene_render::render_episode(out, &ctx, &scene, &trace, &r)?;
         msg.push_str(&format!("rendered to {}", out.display()));
     }
     Ok(msg)

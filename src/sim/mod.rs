@@ -7,7 +7,6 @@ pub mod generate;
 pub mod geometry;
 pub mod measure;
 pub mod motion;
-pub mod render;
 pub mod report;
 pub mod runner;
 pub mod scene;

@@ -12,7 +12,6 @@
 //!   heatmaps (eq. 13).
 
 pub mod balance;
-pub mod figures;
 pub mod importance;
 pub mod integrated_gradients;
 pub mod interaction;
@@ -22,7 +21,7 @@ pub mod pdp;
 pub mod permutation;
 pub mod shapley_exact;
 pub mod solver_model;
-mod util;
+pub(crate) mod util;
 
 pub use balance::{balance, balance_matrix, balance_with_split, shares, Balance, MatrixBalance};
 pub use importance::{mean_abs_shap, normalise_importance, ImportanceMatrix, Normalisation};
