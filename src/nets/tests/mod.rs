@@ -1,0 +1,99 @@
+//! Unit tests of the networks (fast: tiny data, few epochs), one file per theme. Tests needing
+//! /work/shared skip with a notice.
+mod checkpoint;
+mod forward_kinematics;
+mod gemm_kernels;
+mod inference;
+mod training;
+mod upstream;
+
+use crate::nets::arch::ArchSpec;
+use crate::nets::model::IkNet;
+use crate::nets::normalization::Normalization;
+use crate::nets::recording::UPSTREAM_DIR;
+use crate::nets::torch_fk::open_manipulator_x;
+use crate::nets::train::{synthetic_dataset, train, Dataset, TrainConfig, TrainOutcome};
+use std::path::{Path, PathBuf};
+
+/// The shared upstream recording's folder, or None (with a notice) where it is absent.
+pub(super) fn shared() -> Option<&'static Path> {
+    let p = Path::new(UPSTREAM_DIR);
+    if p.join("joint_states.csv").is_file() {
+        Some(p)
+    } else {
+        println!("NOTICE: {UPSTREAM_DIR} absent; skipping");
+        None
+    }
+}
+
+/// The three architectures every inference path must agree on.
+fn all_architectures() -> [ArchSpec; 3] {
+    [
+        ArchSpec::original(),
+        ArchSpec::improved(),
+        ArchSpec::focused(),
+    ]
+}
+
+/// Largest absolute element-wise difference of two equally long slices.
+fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Largest absolute difference of two batches of joint vectors.
+fn max_joint_diff(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
+    max_abs_diff(a.as_flattened(), b.as_flattened())
+}
+
+/// An untrained network of `spec` with BN running statistics from a few training-mode passes.
+pub(super) fn random_net(spec: ArchSpec, seed: i64) -> IkNet {
+    let fk = open_manipulator_x();
+    let (p, j) = synthetic_dataset(&fk, 256, 1).unwrap();
+    let _g = crate::nets::model::torch_rng_lock();
+    tch::manual_seed(seed);
+    let mut n =
+        IkNet::new_rng_locked(&spec, Normalization::from_data(&p, &j).unwrap(), "t").unwrap();
+    // Give BN non-trivial running statistics so folding is actually exercised.
+    let x = crate::nets::input::poses_to_tensor(&p).unwrap();
+    for _ in 0..3 {
+        let _ = n.forward_train(&x);
+    }
+    n.finalize().unwrap();
+    n
+}
+
+/// `epochs` of training on 384 synthetic poses (validated on 128 others).
+pub(super) fn tiny_train(
+    seed: u64,
+    spec: &ArchSpec,
+    epochs: usize,
+    curve: Option<PathBuf>,
+) -> TrainOutcome {
+    let fk = open_manipulator_x();
+    let (p, j) = synthetic_dataset(&fk, 384, 42).unwrap();
+    let (vp, vj) = synthetic_dataset(&fk, 128, 43).unwrap();
+    let cfg = TrainConfig {
+        max_epochs: epochs,
+        seed,
+        show_progress: false,
+        curve_csv: curve,
+        ..Default::default()
+    };
+    train(
+        spec,
+        &fk,
+        Dataset {
+            poses: &p,
+            joints: &j,
+        },
+        Dataset {
+            poses: &vp,
+            joints: &vj,
+        },
+        &cfg,
+    )
+    .unwrap()
+}
