@@ -5,10 +5,10 @@
 //! claim: more balanced attributions ↔ larger clearance.
 use super::scene_rows::{self, BenchSceneRow};
 use crate::error::{Error, Result};
+use crate::figures::scatter_fit::{scatter_fit_svg, Band, ScatterFit};
 use crate::stats;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, finite_opt, fixed};
-use crate::xai::figures::{scatter_fit_svg, Band, ScatterFit};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -5,7 +5,6 @@ pub mod accuracy;
 pub mod config;
 pub mod correlate;
 pub mod document;
-pub mod figures;
 pub mod leaderboard;
 pub mod local_balance;
 pub mod merge;

@@ -176,7 +176,8 @@ fn render_scenes(
     solvers: &[Box<dyn IkSolver>],
     out: &Path,
 ) -> Result<()> {
-    use crate::sim::{render, SimContext, Suite};
+    use crate::figures::scene_render;
+    use crate::sim::{SimContext, Suite};
     let _ = robot; // INTEGRATE: SimContext from the robot once helper C lands
     let ctx = SimContext::load(None)?;
     let dir = out.join("renders");
@@ -187,7 +188,7 @@ fn render_scenes(
         let scene = ctx.generator.generate(suite, cfg.seed, 0)?;
         for s in solvers.iter().filter(|s| wanted(&s.name())) {
             let (r, trace) = ctx.run_traced(s.as_ref(), &scene)?;
-            render::render_episode(
+            scene_render::render_episode(
                 &dir.join(format!("{suite_name}-0-{}.svg", s.name())),
                 &ctx,
                 &scene,

@@ -4,8 +4,9 @@
 //! and HTML are both rendered from the same blocks. A missing input is an error naming the file.
 use super::document::{self, Block, Table};
 use super::run::{Shard, SolverTiming};
-use super::{accuracy, correlate, figures, leaderboard, paper2d_table, scene_rows, BenchConfig};
+use super::{accuracy, correlate, leaderboard, paper2d_table, scene_rows, BenchConfig};
 use crate::error::{Error, Result};
+use crate::figures::leaderboard as figures;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, CsvRow};
 use serde::Serialize;
