@@ -45,6 +45,12 @@ fn solvers(c: &mut Criterion) {
     }
     let mut g = c.benchmark_group("ik_inference");
     for s in &all {
+        // Which code is timed (folded f32 kernels, libtorch, f64 Rust) goes beside the numbers.
+        eprintln!(
+            "ik_inference/{}: inference path = {}",
+            s.name(),
+            s.inference_path()
+        );
         g.throughput(Throughput::Elements(1));
         g.bench_function(format!("batch1/{}", s.name()), |b| {
             let mut i = 0;

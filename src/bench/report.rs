@@ -67,6 +67,7 @@ fn latency_blocks(timings: &[SolverTiming]) -> Vec<Block> {
         "IK µs/pose (batched)",
         "simulation s",
         "local attribution s",
+        "inference path",
     ]);
     for r in timings {
         t.push(vec![
@@ -76,6 +77,7 @@ fn latency_blocks(timings: &[SolverTiming]) -> Vec<Block> {
             format!("{:.4}", r.ik_us_per_pose),
             format!("{:.3}", r.sim_seconds),
             format!("{:.3}", r.attribution_seconds),
+            r.inference_path.clone(),
         ]);
     }
     vec![Block::Table(t)]
@@ -147,6 +149,10 @@ pub fn report(
         "config_hash": cfg.hash(),
         "shard": shard,
         "solvers": specs,
+        "inference_paths": timings
+            .iter()
+            .map(|t| (t.solver.clone(), serde_json::Value::from(t.inference_path.clone())))
+            .collect::<serde_json::Map<_, _>>(),
         "timings_s": stages,
         "total_s": started.elapsed().as_secs_f64(),
         "balance_vs_clearance": claim,

@@ -66,6 +66,8 @@ pub struct SolverTiming {
     pub sim_seconds: f64,
     #[serde(serialize_with = "fixed::<3, _>")]
     pub attribution_seconds: f64,
+    /// The code that computed the solutions (`IkSolver::inference_path`).
+    pub inference_path: String,
 }
 
 crate::flat_csv_row!(SolverTiming);
@@ -214,6 +216,7 @@ pub fn run(
                 sim_seconds,
                 attribution_seconds,
                 scenes: scenes.len(),
+                inference_path: solver.inference_path(),
             });
         }
     }

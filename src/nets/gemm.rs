@@ -27,6 +27,20 @@
 pub const PANEL: usize = 32;
 /// Output padding granularity (one AVX-512 vector).
 pub const PAD: usize = 16;
+/// The kernel family `apply` dispatches to on this CPU (for reports: timings depend on it).
+pub fn kernel_name() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f") {
+            return "avx512";
+        }
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            return "avx2+fma";
+        }
+    }
+    "portable"
+}
+
 /// Panels walked together by the batch-1 kernel (measured: 1 → 48 B/ns from L2, 2 → 55,
 /// 3–4 → 92; more streams and FMA chains keep more L2 requests in flight).
 const GEMV_GROUP: usize = 4;

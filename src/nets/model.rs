@@ -13,6 +13,10 @@ pub trait PoseToJoints: Send + Sync {
     /// Poses (x, y, z, qx, qy, qz, qw) → joints (rad). Non-finite input is an error.
     fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>>;
     fn name(&self) -> String;
+    /// Which code computes `predict` (reported beside every timing).
+    fn inference_path(&self) -> String {
+        "libtorch".into()
+    }
 }
 
 /// Input gradients for attribution methods (integrated gradients).
@@ -184,6 +188,13 @@ impl PoseToJoints for IkNet {
     }
     fn name(&self) -> String {
         self.name.clone()
+    }
+    fn inference_path(&self) -> String {
+        if self.folded.is_some() {
+            format!("folded f32 ({})", crate::nets::gemm::kernel_name())
+        } else {
+            "libtorch eval mode".into()
+        }
     }
 }
 

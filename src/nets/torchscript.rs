@@ -73,6 +73,9 @@ impl PoseToJoints for TorchScriptSolver {
         }
         tensor_to_joints(&y)
     }
+    fn inference_path(&self) -> String {
+        "TorchScript (libtorch)".into()
+    }
     fn name(&self) -> String {
         self.name.clone()
     }

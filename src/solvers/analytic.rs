@@ -272,6 +272,10 @@ impl AnalyticIk {
 }
 
 impl IkSolver for AnalyticIk {
+    fn inference_path(&self) -> String {
+        "f64 closed form".into()
+    }
+
     fn name(&self) -> String {
         "analytic".into()
     }

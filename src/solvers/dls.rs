@@ -142,6 +142,10 @@ impl DlsIk {
 }
 
 impl IkSolver for DlsIk {
+    fn inference_path(&self) -> String {
+        "f64 damped least squares".into()
+    }
+
     fn name(&self) -> String {
         "dls".into()
     }

@@ -42,6 +42,12 @@ pub trait IkSolver: Send + Sync {
     fn name(&self) -> String;
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>>;
 
+    /// Which code computes the solutions (reported with every timing, since latency depends
+    /// on it): e.g. `f64 closed form`, `folded f32 (avx512)`, `libtorch eval mode`.
+    fn inference_path(&self) -> String {
+        "f64 (native Rust)".into()
+    }
+
     /// d joint_j / d input_i for each pose, row-major [N × 4 × 7], for solvers that are
     /// differentiable (neural networks through autograd); `None` for the others.
     fn jacobian(&self, _poses: &[[f64; 7]]) -> Option<Result<Vec<f64>>> {

@@ -21,6 +21,9 @@ impl crate::nets::PoseToJoints for NetRef<'_> {
     fn name(&self) -> String {
         crate::nets::PoseToJoints::name(self.0)
     }
+    fn inference_path(&self) -> String {
+        self.0.inference_path()
+    }
 }
 
 impl PoseJacobian for NetRef<'_> {
@@ -32,6 +35,10 @@ impl PoseJacobian for NetRef<'_> {
 impl IkSolver for NeuralSolver<'_> {
     fn name(&self) -> String {
         self.label.clone()
+    }
+
+    fn inference_path(&self) -> String {
+        self.net.inference_path()
     }
 
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
