@@ -12,8 +12,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
-pub const FEATURES: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
-pub const JOINTS: [&str; 4] = ["joint1", "joint2", "joint3", "joint4"];
+pub use crate::kinematics::{JOINT_FIELDS as JOINTS, POSE_FIELDS as FEATURES};
 pub const ALL_METHODS: [&str; 6] = ["exact", "kernel", "permutation", "pdp", "interaction", "ig"];
 
 #[derive(Debug, Clone)]

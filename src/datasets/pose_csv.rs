@@ -2,15 +2,24 @@
 //! Readers accept any column order and extra columns; they need only the columns they use and
 //! report missing columns, non-numeric and non-finite fields with file, line and field name.
 use crate::error::{Error, Result};
-use crate::kinematics::{CanonicalPose, Joints, Pose, PoseWarning};
+use crate::kinematics::{CanonicalPose, Joints, Pose, PoseWarning, JOINT_FIELDS, POSE_FIELDS};
 use crate::util::atomic_file::write_atomically;
 use std::path::Path;
 
-pub const HEADER: [&str; 11] = [
-    "x", "y", "z", "qx", "qy", "qz", "qw", "joint1", "joint2", "joint3", "joint4",
-];
-pub const POSE_COLUMNS: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
-pub const JOINT_COLUMNS: [&str; 4] = ["joint1", "joint2", "joint3", "joint4"];
+/// The pose columns then the joint columns.
+pub const HEADER: [&str; 11] = {
+    let mut header = [""; 11];
+    let mut i = 0;
+    while i < POSE_FIELDS.len() {
+        header[i] = POSE_FIELDS[i];
+        i += 1;
+    }
+    while i < header.len() {
+        header[i] = JOINT_FIELDS[i - POSE_FIELDS.len()];
+        i += 1;
+    }
+    header
+};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DatasetRow {
@@ -102,7 +111,7 @@ fn read_columns<const N: usize>(
 pub fn read_pose_rows(path: &Path) -> Result<PoseRows> {
     let mut poses = Vec::new();
     let mut renormalised = 0;
-    read_columns(path, &POSE_COLUMNS, |line, v| {
+    read_columns(path, &POSE_FIELDS, |line, v| {
         let c = CanonicalPose::from_array(&v).map_err(|m| Error::CsvField {
             path: path.into(),
             line,
@@ -124,7 +133,7 @@ pub fn read_pose_rows(path: &Path) -> Result<PoseRows> {
 /// Reads the joint columns.
 pub fn read_joint_rows(path: &Path) -> Result<Vec<Joints>> {
     let mut out = Vec::new();
-    read_columns(path, &JOINT_COLUMNS, |_, v| {
+    read_columns(path, &JOINT_FIELDS, |_, v| {
         out.push(v);
         Ok(())
     })?;

@@ -3,7 +3,7 @@ pub mod chain;
 pub mod pose;
 
 pub use chain::{ArmChain, ChainLink};
-pub use pose::{canonical_quaternion, CanonicalPose, Pose, PoseWarning};
+pub use pose::{canonical_quaternion, CanonicalPose, Pose, PoseWarning, JOINT_FIELDS, POSE_FIELDS};
 
 /// Number of actuated arm joints (joint1..joint4).
 pub const N_JOINTS: usize = 4;

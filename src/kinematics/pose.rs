@@ -1,5 +1,12 @@
 //! End-effector poses as (x, y, z, qx, qy, qz, qw), quaternion canonicalised to unit norm and w ≥ 0.
+use super::{N_JOINTS, POSE_DIM};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+/// Names of the pose vector's components in [`Pose::to_array`] order: the dataset CSV columns,
+/// the networks' input features and the attribution figures' labels all use these.
+pub const POSE_FIELDS: [&str; POSE_DIM] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
+/// Names of the arm's joints in chain order: the dataset CSV columns and the networks' outputs.
+pub const JOINT_FIELDS: [&str; N_JOINTS] = ["joint1", "joint2", "joint3", "joint4"];
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
@@ -57,9 +64,11 @@ pub struct CanonicalPose {
 impl CanonicalPose {
     /// Validates a raw 7-vector: all finite, quaternion non-degenerate; normalises and flips to w ≥ 0.
     pub fn from_array(v: &[f64; 7]) -> Result<Self, String> {
-        const NAMES: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-            return Err(format!("{} is not a finite number ({})", NAMES[i], v[i]));
+            return Err(format!(
+                "{} is not a finite number ({})",
+                POSE_FIELDS[i], v[i]
+            ));
         }
         let q = Quaternion::new(v[6], v[3], v[4], v[5]);
         let norm = q.norm();

@@ -1,15 +1,15 @@
 //! Conversion of f64 interface data to f32 tensors, with validation that names the bad value.
+use crate::kinematics::{JOINT_FIELDS, POSE_FIELDS};
 use anyhow::{bail, Result};
 use tch::Tensor;
 
 /// Poses [N][7] → f32 tensor [N,7]; rejects NaN/∞ naming the row and field.
 pub fn poses_to_tensor(poses: &[[f64; 7]]) -> Result<Tensor> {
-    const FIELDS: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
     let mut flat = Vec::with_capacity(poses.len() * 7);
     for (i, p) in poses.iter().enumerate() {
         for (k, &v) in p.iter().enumerate() {
             if !v.is_finite() {
-                bail!("pose {i} field {} is not finite ({v})", FIELDS[k]);
+                bail!("pose {i} field {} is not finite ({v})", POSE_FIELDS[k]);
             }
             flat.push(v as f32);
         }
@@ -23,7 +23,7 @@ pub fn joints_to_tensor(joints: &[[f64; 4]]) -> Result<Tensor> {
     for (i, j) in joints.iter().enumerate() {
         for (k, &v) in j.iter().enumerate() {
             if !v.is_finite() {
-                bail!("joint sample {i} joint{} is not finite ({v})", k + 1);
+                bail!("joint sample {i} {} is not finite ({v})", JOINT_FIELDS[k]);
             }
             flat.push(v as f32);
         }

@@ -39,10 +39,10 @@ pub use shapley_exact::{
     exact_shapley, exact_shapley_many, shapley_size_weights, ShapleyExplanation, MAX_EXACT_FEATURES,
 };
 
-/// Default input feature names of the IK networks (position then unit quaternion).
-pub const FEATURE_NAMES: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
 /// Default output names (joint angles of the 4-DoF arm).
-pub const OUTPUT_NAMES: [&str; 4] = ["joint1", "joint2", "joint3", "joint4"];
+pub use crate::kinematics::JOINT_FIELDS as OUTPUT_NAMES;
+/// Default input feature names of the IK networks (position then unit quaternion).
+pub use crate::kinematics::POSE_FIELDS as FEATURE_NAMES;
 /// Number of leading position features (x, y, z); the rest are orientation.
 pub const N_POSITION_FEATURES: usize = 3;
 
