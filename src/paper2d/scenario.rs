@@ -81,7 +81,7 @@ impl Default for ScenarioConfig {
 /// further expands it with PCG32). Each scenario is thus independent of how
 /// many others are generated and in what order.
 pub fn scenario_seed(seed: u64, index: u64) -> u64 {
-    seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+    crate::util::seed::derive(seed, crate::util::seed::Stream::GoldenOffset(index))
 }
 
 /// A point at uniform angle in [0, 2π) and uniform distance in [lo, hi) —

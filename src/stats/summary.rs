@@ -6,6 +6,7 @@ use super::bootstrap::{bootstrap_ci_correlation, BootstrapConfig};
 use super::correlation::{pearson, spearman, CorrelationMethod};
 use super::permutation::permutation_test;
 use super::Result;
+use crate::util::seed::{derive, Stream};
 
 /// Confidence level used by [`correlate`].
 pub const SUMMARY_LEVEL: f64 = 0.95;
@@ -33,14 +34,11 @@ pub struct CorrelationSummary {
     pub seed: u64,
 }
 
-/// Derive an independent sub-seed per procedure (SplitMix64 finaliser of
-/// seed + stream·golden-ratio), so the bootstrap and the permutation test
-/// do not share a random stream.
+/// Derive an independent sub-seed per procedure (output `stream` of a
+/// SplitMix64 generator started at `seed`), so the bootstrap and the
+/// permutation test do not share a random stream.
 fn sub_seed(seed: u64, stream: u64) -> u64 {
-    let mut z = seed.wrapping_add(stream.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    derive(seed, Stream::Output(stream))
 }
 
 /// Pearson r and Spearman rho of paired samples, each with a 95 %

@@ -1,6 +1,7 @@
 //! Shared input checks, so every public function rejects bad data the same way.
 
 use super::{Result, StatsError};
+use crate::util::finite::first_non_finite;
 
 /// Non-empty and all finite.
 pub(crate) fn finite_nonempty(x: &[f64]) -> Result<()> {
@@ -12,7 +13,7 @@ pub(crate) fn finite_nonempty(x: &[f64]) -> Result<()> {
 
 /// All finite (empty allowed).
 pub(crate) fn finite(x: &[f64]) -> Result<()> {
-    match x.iter().position(|v| !v.is_finite()) {
+    match first_non_finite(x) {
         Some(index) => Err(StatsError::NonFinite { index }),
         None => Ok(()),
     }

@@ -1,3 +1,4 @@
-//! Small shared utilities: atomic output files and seed derivation.
+//! Small shared utilities: atomic output files, finiteness checks and seed derivation.
 pub mod atomic_file;
+pub mod finite;
 pub mod seed;

@@ -1,22 +1,15 @@
 //! Small shared helpers: validation and deterministic seed derivation.
 
+use crate::util::finite::first_non_finite;
 use crate::xai::XaiError;
 use anyhow::Result;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-/// SplitMix64 finaliser: a bijective, well-mixing map used to derive independent
-/// per-item seeds, so parallel results never depend on scheduling.
-pub(crate) fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// Seed for item `index` of a computation seeded with `seed`.
+/// Seed for item `index` of a computation seeded with `seed`: independent per-item seeds, so
+/// parallel results never depend on scheduling.
 pub(crate) fn derive_seed(seed: u64, index: u64) -> u64 {
-    splitmix64(seed ^ splitmix64(index.wrapping_mul(0xD1B5_4A32_D192_ED03)))
+    crate::util::seed::derive(seed, crate::util::seed::Stream::Item(index))
 }
 
 pub(crate) fn rng(seed: u64) -> ChaCha8Rng {
@@ -56,7 +49,7 @@ pub(crate) fn check_len(what: &'static str, data: &[f64], expected: usize) -> Re
 }
 
 pub(crate) fn check_finite(what: &'static str, data: &[f64]) -> Result<()> {
-    if let Some(index) = data.iter().position(|v| !v.is_finite()) {
+    if let Some(index) = first_non_finite(data) {
         return Err(XaiError::NonFinite { what, index }.into());
     }
     Ok(())
