@@ -8,10 +8,9 @@ use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criteri
 use iknet_bench::nets::arch::ArchSpec;
 use iknet_bench::nets::model::{IkNet, PoseToJoints};
 use iknet_bench::nets::normalization::Normalization;
-use iknet_bench::nets::recording::UPSTREAM_DIR;
 use iknet_bench::nets::torch_fk::open_manipulator_x;
 use iknet_bench::nets::train::synthetic_dataset;
-use std::path::Path;
+use iknet_bench::util::reference::upstream_dir;
 
 fn nets_under_test(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Vec<(String, IkNet)> {
     let mut out = Vec::new();
@@ -32,7 +31,7 @@ fn nets_under_test(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Vec<(String, IkNe
         net.finalize().expect("finalize");
         out.push((name, net));
     }
-    let pth = Path::new(UPSTREAM_DIR).join("iknet.pth");
+    let pth = upstream_dir().join("iknet.pth");
     if pth.is_file() {
         match iknet_bench::nets::upstream::load_upstream(&pth) {
             Ok(net) => out.push(("upstream".to_string(), net)),

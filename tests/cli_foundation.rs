@@ -230,7 +230,10 @@ fn every_subcommand_has_help() {
 
 #[test]
 fn import_ros2_reports_rows() {
-    let Some(reference) = common::shared_reference("iknet_upstream/joint_states.csv") else {
+    let Some(reference) = common::shared_reference(
+        "import_ros2_reports_rows",
+        "iknet_upstream/joint_states.csv",
+    ) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();

@@ -7,7 +7,10 @@ use iknet_bench::robot::default_robot;
 
 #[test]
 fn fk_reproduces_real_recording() {
-    let Some(reference) = common::shared_reference("iknet_upstream/joint_states.csv") else {
+    let Some(reference) = common::shared_reference(
+        "fk_reproduces_real_recording",
+        "iknet_upstream/joint_states.csv",
+    ) else {
         return;
     };
     let dir = reference.join("iknet_upstream");
@@ -34,8 +37,10 @@ fn fk_reproduces_real_recording() {
 
 #[test]
 fn reference_stl_urdf_has_the_same_kinematics() {
-    let Some(reference) = common::shared_reference("open_manipulator_x/open_manipulator_x.urdf")
-    else {
+    let Some(reference) = common::shared_reference(
+        "reference_stl_urdf_has_the_same_kinematics",
+        "open_manipulator_x/open_manipulator_x.urdf",
+    ) else {
         return;
     };
     let ours = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();

@@ -33,8 +33,10 @@ fn read_binary_stl(path: &Path) -> Vec<[Point3<f64>; 3]> {
 
 #[test]
 fn boxes_enclose_reference_meshes() {
-    let Some(reference) = common::shared_reference("open_manipulator_x/open_manipulator_x.urdf")
-    else {
+    let Some(reference) = common::shared_reference(
+        "boxes_enclose_reference_meshes",
+        "open_manipulator_x/open_manipulator_x.urdf",
+    ) else {
         return;
     };
     let theirs = load_urdf(&reference.join("open_manipulator_x/open_manipulator_x.urdf")).unwrap();

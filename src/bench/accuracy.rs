@@ -182,7 +182,7 @@ joints are inside the URDF limits. Gap = median position error minus the analyti
 mod tests {
     use super::*;
     use crate::robot::default_robot;
-    use crate::solvers::registry::{default_upstream_path, resolve};
+    use crate::solvers::registry::resolve;
 
     fn chain() -> ArmChain {
         ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap()
@@ -225,14 +225,13 @@ mod tests {
 
     #[test]
     fn recording_sets_split_rows_by_the_limits() {
-        let dir = default_upstream_path().parent().unwrap().to_path_buf();
-        if !dir.join("kinematics_pose.csv").is_file() {
-            eprintln!(
-                "NOTICE: {} absent; recording accuracy test skipped",
-                dir.display()
-            );
+        let Some(reference) = crate::util::reference::reference_for_test(
+            "recording_sets_split_rows_by_the_limits",
+            "iknet_upstream/kinematics_pose.csv",
+        ) else {
             return;
-        }
+        };
+        let dir = reference.join("iknet_upstream");
         let chain = chain();
         let sets = eval_sets(&chain, 0, 10, &dir, true).unwrap();
         assert_eq!(sets.len(), 3);

@@ -3,20 +3,15 @@ use crate::nets::arch::ArchSpec;
 use crate::nets::checkpoint::{load_checkpoint, metadata_path, save_checkpoint, Provenance};
 use crate::nets::model::{IkNet, PoseJacobian, PoseToJoints};
 use crate::nets::normalization::Normalization;
-use crate::nets::recording::{read_recording, UPSTREAM_DIR};
+use crate::nets::recording::read_recording;
 use crate::nets::torch_fk::open_manipulator_x;
 use crate::nets::train::{synthetic_dataset, train, Dataset, TrainConfig};
 use std::path::Path;
 use tch::Tensor;
 
-fn shared() -> Option<&'static Path> {
-    let p = Path::new(UPSTREAM_DIR);
-    if p.join("joint_states.csv").is_file() {
-        Some(p)
-    } else {
-        println!("NOTICE: {UPSTREAM_DIR} absent; skipping");
-        None
-    }
+fn shared(test: &str) -> Option<std::path::PathBuf> {
+    crate::util::reference::reference_for_test(test, "iknet_upstream/joint_states.csv")
+        .map(|dir| dir.join("iknet_upstream"))
 }
 
 fn random_net(spec: ArchSpec, seed: i64) -> IkNet {
@@ -37,8 +32,10 @@ fn random_net(spec: ArchSpec, seed: i64) -> IkNet {
 
 #[test]
 fn fk_matches_recording() {
-    let Some(dir) = shared() else { return };
-    let (joints, poses) = read_recording(dir).unwrap();
+    let Some(dir) = shared("fk_matches_recording") else {
+        return;
+    };
+    let (joints, poses) = read_recording(&dir).unwrap();
     assert_eq!(joints.len(), 8758);
     let fk = open_manipulator_x();
     let flat: Vec<f64> = joints.iter().flatten().copied().collect();
@@ -86,9 +83,11 @@ fn fk_rejects_bad_shape() {
 
 #[test]
 fn upstream_reproduces_reference_errors() {
-    let Some(dir) = shared() else { return };
+    let Some(dir) = shared("upstream_reproduces_reference_errors") else {
+        return;
+    };
     let net = crate::nets::upstream::load_upstream(&dir.join("iknet.pth")).unwrap();
-    let (_, poses) = read_recording(dir).unwrap();
+    let (_, poses) = read_recording(&dir).unwrap();
     let pred = net.predict(&poses).unwrap();
     let fk = open_manipulator_x();
     let flat: Vec<f64> = pred.iter().flatten().copied().collect();

@@ -1,6 +1,6 @@
 //! Name → solver, shared by every subcommand:
 //! - `analytic`, `dls`: the classical solvers;
-//! - `upstream` (the original IKNet weights in `../shared/reference/iknet_upstream/iknet.pth`) or
+//! - `upstream` (the original IKNet weights `iknet_upstream/iknet.pth` in the reference folder) or
 //!   any `.pth` state_dict of that architecture;
 //! - a model folder written by `train` (`…/model.safetensors` + `model.json`), or a `.safetensors` file;
 //! - a TorchScript file (`.pt`, `.ts`, `.jit`) mapping [N,7] → [N,4].
@@ -12,9 +12,9 @@ use std::path::{Path, PathBuf};
 
 pub const MODEL_FILE: &str = "model.safetensors";
 
-/// The upstream IKNet weights beside the checkout, if present.
+/// The upstream IKNet weights in the reference folder (see [`crate::util::reference`]), if present.
 pub fn default_upstream_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/iknet_upstream/iknet.pth")
+    crate::util::reference::upstream_dir().join("iknet.pth")
 }
 
 /// Resolves a solver specification. `chain` is the arm the classical solvers work on.

@@ -1,4 +1,6 @@
-//! Small shared utilities: atomic output files, finiteness checks and seed derivation.
+//! Small shared utilities: atomic output files, finiteness checks, seed derivation and the
+//! location of the shared reference data.
 pub mod atomic_file;
 pub mod finite;
+pub mod reference;
 pub mod seed;

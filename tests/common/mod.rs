@@ -2,18 +2,10 @@
 #![allow(dead_code)]
 use std::path::PathBuf;
 
-/// `../shared/reference` beside the checkout, or None with a printed notice (outside users lack it).
-pub fn shared_reference(what: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference");
-    if p.join(what).exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "NOTICE: skipping: {} not found (the shared reference data is absent)",
-            p.join(what).display()
-        );
-        None
-    }
+/// The reference folder when `what` (a path inside it) exists; else a printed notice and None
+/// for outside users, and a failure under CI (see `iknet_bench::util::reference`).
+pub fn shared_reference(test: &str, what: &str) -> Option<PathBuf> {
+    iknet_bench::util::reference::reference_for_test(test, what)
 }
 
 pub fn bin() -> std::process::Command {
