@@ -27,9 +27,11 @@ impl ImportReport {
     }
 }
 
-struct Stamped<T> {
-    t_ns: i128,
-    value: T,
+/// One row of a recorded topic: its header stamp (ns) and its values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stamped<T> {
+    pub t_ns: i128,
+    pub value: T,
 }
 
 fn header_index(path: &Path, headers: &csv::StringRecord, name: &str) -> Result<usize> {
@@ -77,7 +79,8 @@ fn stamp(path: &Path, rec: &csv::StringRecord, sec: usize, nsec: usize) -> Resul
     Ok(s as i128 * 1_000_000_000 + n as i128)
 }
 
-const POSE_FIELDS: [&str; 7] = [
+/// The pose columns of `kinematics_pose.csv`, in (x, y, z, qx, qy, qz, qw) order.
+const ROS_POSE_COLUMNS: [&str; 7] = [
     "position_x",
     "position_y",
     "position_z",
@@ -86,6 +89,79 @@ const POSE_FIELDS: [&str; 7] = [
     "orientation_z",
     "orientation_w",
 ];
+
+/// The pose rows of `kinematics_pose.csv` in file order, as recorded (not canonicalised).
+pub fn read_poses(path: &Path) -> Result<Vec<Stamped<[f64; 7]>>> {
+    let (mut rdr, h) = reader(path)?;
+    let (sec, nsec) = (
+        header_index(path, &h, "sec")?,
+        header_index(path, &h, "nanosec")?,
+    );
+    let cols: Vec<usize> = ROS_POSE_COLUMNS
+        .iter()
+        .map(|f| header_index(path, &h, f))
+        .collect::<Result<_>>()?;
+    let mut poses = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::Csv {
+            path: path.into(),
+            message: e.to_string(),
+        })?;
+        let t_ns = stamp(path, &rec, sec, nsec)?;
+        let mut value = [0.0; 7];
+        for k in 0..7 {
+            value[k] = parse_field(path, &rec, cols[k], ROS_POSE_COLUMNS[k])?;
+        }
+        poses.push(Stamped { t_ns, value });
+    }
+    Ok(poses)
+}
+
+/// The rows of `joint_states.csv` in file order: the positions of `joint_names`, looked up by
+/// the name columns (`nameI` ↔ `positionI`), or `None` for a row that lacks one of the names.
+pub fn read_joint_states(
+    path: &Path,
+    joint_names: &[String; 4],
+) -> Result<Vec<Stamped<Option<[f64; 4]>>>> {
+    let (mut rdr, h) = reader(path)?;
+    let (sec, nsec) = (
+        header_index(path, &h, "sec")?,
+        header_index(path, &h, "nanosec")?,
+    );
+    let name_cols: Vec<usize> = h
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.starts_with("name"))
+        .map(|(i, _)| i)
+        .collect();
+    let mut rows = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::Csv {
+            path: path.into(),
+            message: e.to_string(),
+        })?;
+        let t_ns = stamp(path, &rec, sec, nsec)?;
+        let mut q = [f64::NAN; 4];
+        let mut complete = true;
+        for (k, want) in joint_names.iter().enumerate() {
+            let Some(slot) = name_cols
+                .iter()
+                .find(|&&c| rec.get(c) == Some(want.as_str()))
+            else {
+                complete = false;
+                break;
+            };
+            let suffix = &h[*slot]["name".len()..];
+            let pos_col = header_index(path, &h, &format!("position{suffix}"))?;
+            q[k] = parse_field(path, &rec, pos_col, &format!("position{suffix}"))?;
+        }
+        rows.push(Stamped {
+            t_ns,
+            value: complete.then_some(q),
+        });
+    }
+    Ok(rows)
+}
 
 /// Default largest timestamp gap (ms) when pairing a pose row with a joint_states row: half a
 /// sample period of the 100 Hz recording.
@@ -100,34 +176,17 @@ pub fn import(
 ) -> Result<(Vec<DatasetRow>, ImportReport)> {
     let mut report = ImportReport::default();
 
-    let (mut rdr, h) = reader(kinematics_pose)?;
-    let (sec, nsec) = (
-        header_index(kinematics_pose, &h, "sec")?,
-        header_index(kinematics_pose, &h, "nanosec")?,
-    );
-    let pcols: Vec<usize> = POSE_FIELDS
-        .iter()
-        .map(|f| header_index(kinematics_pose, &h, f))
-        .collect::<Result<_>>()?;
+    let raw_poses = read_poses(kinematics_pose)?;
+    report.pose_rows = raw_poses.len();
     let mut poses: Vec<Stamped<[f64; 7]>> = Vec::new();
-    for rec in rdr.records() {
-        let rec = rec.map_err(|e| Error::Csv {
-            path: kinematics_pose.into(),
-            message: e.to_string(),
-        })?;
-        report.pose_rows += 1;
-        let t_ns = stamp(kinematics_pose, &rec, sec, nsec)?;
-        let mut v = [0.0; 7];
-        for k in 0..7 {
-            v[k] = parse_field(kinematics_pose, &rec, pcols[k], POSE_FIELDS[k])?;
-        }
-        match CanonicalPose::from_array(&v) {
+    for p in raw_poses {
+        match CanonicalPose::from_array(&p.value) {
             Ok(c) => {
                 if c.warning == Some(PoseWarning::Renormalised) {
                     report.renormalised += 1;
                 }
                 poses.push(Stamped {
-                    t_ns,
+                    t_ns: p.t_ns,
                     value: c.pose.to_array(),
                 });
             }
@@ -135,46 +194,17 @@ pub fn import(
         }
     }
 
-    let (mut rdr, h) = reader(joint_states)?;
-    let (sec, nsec) = (
-        header_index(joint_states, &h, "sec")?,
-        header_index(joint_states, &h, "nanosec")?,
-    );
-    let name_cols: Vec<usize> = h
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.starts_with("name"))
-        .map(|(i, _)| i)
-        .collect();
+    let raw_joints = read_joint_states(joint_states, joint_names)?;
+    report.joint_rows = raw_joints.len();
     let mut joints: Vec<Stamped<[f64; 4]>> = Vec::new();
-    for rec in rdr.records() {
-        let rec = rec.map_err(|e| Error::Csv {
-            path: joint_states.into(),
-            message: e.to_string(),
-        })?;
-        report.joint_rows += 1;
-        let t_ns = stamp(joint_states, &rec, sec, nsec)?;
-        let mut q = [f64::NAN; 4];
-        let mut ok = true;
-        for (k, want) in joint_names.iter().enumerate() {
-            // nameI ↔ positionI
-            let Some(slot) = name_cols
-                .iter()
-                .find(|&&c| rec.get(c) == Some(want.as_str()))
-            else {
-                ok = false;
-                break;
-            };
-            let suffix = &h[*slot]["name".len()..];
-            let pos_col = header_index(joint_states, &h, &format!("position{suffix}"))?;
-            q[k] = parse_field(joint_states, &rec, pos_col, &format!("position{suffix}"))?;
-        }
-        if !ok {
-            report.drop("joint_states row lacks one of the joint names");
-        } else if q.iter().any(|v| !v.is_finite()) {
-            report.drop("joint position not finite");
-        } else {
-            joints.push(Stamped { t_ns, value: q });
+    for j in raw_joints {
+        match j.value {
+            None => report.drop("joint_states row lacks one of the joint names"),
+            Some(q) if q.iter().any(|v| !v.is_finite()) => report.drop("joint position not finite"),
+            Some(q) => joints.push(Stamped {
+                t_ns: j.t_ns,
+                value: q,
+            }),
         }
     }
 
