@@ -363,25 +363,20 @@ pub fn train(
 /// Poses and the joints that produce them.
 pub type PosesAndJoints = (Vec<[f64; 7]>, Vec<[f64; 4]>);
 
-/// Seeded synthetic dataset: joints uniform within the FK's limits, poses from FK in f64.
+/// Seeded synthetic dataset: joints drawn by the project's one sampler
+/// ([`crate::datasets::generate::sample_joints`]) within the FK's limits, poses from this
+/// differentiable FK in f64.
 pub fn synthetic_dataset(fk: &TorchFk, n: usize, seed: u64) -> Result<PosesAndJoints> {
-    use rand::Rng;
     if fk.dof() != 4 {
         bail!(
             "synthetic_dataset: expected a 4-joint chain, got {}",
             fk.dof()
         );
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let joints: Vec<[f64; 4]> = (0..n)
-        .map(|_| {
-            let mut q = [0.0; 4];
-            for (k, j) in fk.joints().iter().enumerate() {
-                q[k] = rng.random_range(j.lower..=j.upper);
-            }
-            q
-        })
-        .collect();
+    let spec = fk.joints();
+    let lower = [0, 1, 2, 3].map(|k| spec[k].lower);
+    let upper = [0, 1, 2, 3].map(|k| spec[k].upper);
+    let joints = crate::datasets::generate::sample_joints(&lower, &upper, n, seed);
     let flat: Vec<f64> = joints.iter().flatten().copied().collect();
     let t = Tensor::from_slice(&flat).view([n as i64, 4]);
     let (pos, quat) = fk.forward(&t)?;
