@@ -1,10 +1,12 @@
-//! Differentiable forward kinematics in tch, built from a list of revolute joints.
+//! Differentiable forward kinematics in tch, built from a list of revolute joints — in the
+//! project, always the parsed [`ArmChain`]'s ([`TorchFk::from_chain`]).
 //!
 //! Orientation is composed as a product of quaternions (joint axis-angle quaternions and the
 //! constant quaternions of each joint origin's rpy), which is smooth everywhere, so the pose
 //! loss can back-propagate through it without the branch switching of a matrix→quaternion
 //! conversion. Positions are accumulated by rotating each constant origin offset by the
 //! quaternion accumulated so far.
+use crate::kinematics::{ArmChain, N_JOINTS};
 use anyhow::{bail, Result};
 use tch::{Kind, Tensor};
 
@@ -132,6 +134,30 @@ impl TorchFk {
         })
     }
 
+    /// The chain's actuated joints and tool transform as parsed from the robot description
+    /// (fixed joints already folded in), so the differentiable FK is the arm every other
+    /// kinematic routine uses.
+    pub fn from_chain(chain: &ArmChain) -> Result<Self> {
+        let joints = (0..N_JOINTS)
+            .map(|k| {
+                let (origin, axis) = chain.joint_origin(k);
+                let (r, p, y) = origin.rotation.euler_angles();
+                let t = origin.translation.vector;
+                JointSpec {
+                    origin_xyz: [t.x, t.y, t.z],
+                    origin_rpy: [r, p, y],
+                    axis: [axis.x, axis.y, axis.z],
+                    lower: chain.lower[k],
+                    upper: chain.upper[k],
+                }
+            })
+            .collect();
+        let tool = chain.tool_offset();
+        let (r, p, y) = tool.rotation.euler_angles();
+        let t = tool.translation.vector;
+        Self::new(joints, [t.x, t.y, t.z], [r, p, y])
+    }
+
     pub fn joints(&self) -> &[JointSpec] {
         &self.joints
     }
@@ -199,46 +225,43 @@ impl TorchFk {
     }
 }
 
-/// The OpenManipulator-X chain from its URDF, for tests and examples only; the main crate
-/// builds [`TorchFk`] from its URDF parser.
-#[allow(clippy::approx_constant)] // URDF limit values, copied verbatim (1.5707963268 ≠ exactly π/2).
+/// The project's OpenManipulator-X ([`crate::robot::default_robot`]) as a differentiable FK, for
+/// tests and benchmarks.
 pub fn open_manipulator_x() -> TorchFk {
-    let j = |xyz: [f64; 3], axis: [f64; 3], lower: f64, upper: f64| JointSpec {
-        origin_xyz: xyz,
-        origin_rpy: [0.0; 3],
-        axis,
-        lower,
-        upper,
-    };
-    TorchFk::new(
-        vec![
-            j(
-                [0.012, 0.0, 0.017],
-                [0.0, 0.0, 1.0],
-                -2.827_433_388_2,
-                2.827_433_388_2,
-            ),
-            j(
-                [0.0, 0.0, 0.0595],
-                [0.0, 1.0, 0.0],
-                -1.790_707_812_5,
-                1.570_796_326_8,
-            ),
-            j(
-                [0.024, 0.0, 0.128],
-                [0.0, 1.0, 0.0],
-                -0.942_477_796_1,
-                1.382_300_767_6,
-            ),
-            j(
-                [0.124, 0.0, 0.0],
-                [0.0, 1.0, 0.0],
-                -1.790_707_812_5,
-                2.042_035_224_8,
-            ),
-        ],
-        [0.126, 0.0, 0.0],
-        [0.0; 3],
-    )
-    .expect("static OpenManipulator-X chain is valid")
+    let model = crate::robot::default_robot().expect("the project's URDF parses");
+    let chain = ArmChain::from_model(&model, 0.0).expect("the project's URDF is a 4-DoF arm");
+    TorchFk::from_chain(&chain).expect("a parsed chain is a valid TorchFk")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::datasets::generate::sample_joints;
+
+    /// The differentiable FK reproduces the parsed chain's f64 FK on random joints.
+    #[test]
+    fn from_chain_matches_the_chain_fk() {
+        let model = crate::robot::default_robot().unwrap();
+        let chain = ArmChain::from_model(&model, 0.0).unwrap();
+        let fk = TorchFk::from_chain(&chain).unwrap();
+        let joints = sample_joints(&chain.lower, &chain.upper, 500, 17);
+        let flat: Vec<f64> = joints.iter().flatten().copied().collect();
+        let (pos, quat) = fk
+            .forward(&Tensor::from_slice(&flat).view([-1, 4]))
+            .unwrap();
+        let pos = Vec::<f64>::try_from(pos.contiguous().view([-1])).unwrap();
+        let quat = Vec::<f64>::try_from(quat.contiguous().view([-1])).unwrap();
+        for (i, q) in joints.iter().enumerate() {
+            let want = chain.fk(q).to_array();
+            for k in 0..3 {
+                let d = (pos[3 * i + k] - want[k]).abs();
+                assert!(d <= 1e-6, "joints {q:?}: position {k} off by {d}");
+            }
+            // Both are canonicalised to w ≥ 0, so the components compare directly.
+            for k in 0..4 {
+                let d = (quat[4 * i + k] - want[3 + k]).abs();
+                assert!(d <= 1e-6, "joints {q:?}: quaternion {k} off by {d}");
+            }
+        }
+    }
 }

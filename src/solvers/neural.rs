@@ -4,7 +4,7 @@
 use super::{IkSolution, IkSolver, IkStatus};
 use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Pose};
-use crate::nets::{JointSpec, PoseJacobian, TorchFk};
+use crate::nets::{PoseJacobian, TorchFk};
 
 pub struct NeuralSolver<'a> {
     pub net: Box<dyn PoseJacobian + 'a>,
@@ -68,25 +68,7 @@ impl IkSolver for NeuralSolver<'_> {
 
 /// The differentiable FK for training, built from the parsed chain (never hard-coded).
 pub fn torch_fk(chain: &ArmChain) -> Result<TorchFk> {
-    let joints = (0..4)
-        .map(|k| {
-            let (o, axis) = chain.joint_origin(k);
-            let (r, p, y) = o.rotation.euler_angles();
-            let t = o.translation.vector;
-            JointSpec {
-                origin_xyz: [t.x, t.y, t.z],
-                origin_rpy: [r, p, y],
-                axis: [axis.x, axis.y, axis.z],
-                lower: chain.lower[k],
-                upper: chain.upper[k],
-            }
-        })
-        .collect();
-    let tool = chain.tool_offset();
-    let (r, p, y) = tool.rotation.euler_angles();
-    let t = tool.translation.vector;
-    TorchFk::new(joints, [t.x, t.y, t.z], [r, p, y])
-        .map_err(|e| Error::Kinematics(format!("{e:#}")))
+    TorchFk::from_chain(chain).map_err(|e| Error::Kinematics(format!("{e:#}")))
 }
 
 /// A seeded random initialisation of an architecture as a solver: for benchmarks, whose cost
