@@ -186,6 +186,7 @@ enum Command {
 
 fn sim_args(
     f: SimFlags,
+    urdf: PathBuf,
     scenes: u64,
     out: PathBuf,
     progress: bool,
@@ -199,6 +200,7 @@ fn sim_args(
         dt: f.dt,
         waypoints: f.waypoints,
         timeout: f.timeout,
+        urdf,
         sim_urdf: f.sim_urdf,
         out,
         progress,
@@ -442,14 +444,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             scenes,
             out,
             quiet,
-        } => commands::simulate::simulate(&sim_args(flags, scenes, out, !quiet))?,
+        } => commands::simulate::simulate(&sim_args(flags, urdf, scenes, out, !quiet))?,
         Command::Scene {
             flags,
             index,
             render,
         } => {
             let threads = flags.threads;
-            let mut a = sim_args(flags, 1, PathBuf::new(), false);
+            let mut a = sim_args(flags, urdf, 1, PathBuf::new(), false);
             a.threads = threads;
             commands::scene::scene(&a, index, render.as_deref())?
         }

@@ -1,12 +1,12 @@
 //! `scene`: regenerate one scene alone, run it, print its metrics and optionally render it.
-use super::simulate::{configure, solver_by_name, SimulateArgs};
+use super::simulate::{configure, load_context, solver_by_name, SimulateArgs};
 use crate::error::Result;
-use crate::sim::{render, report, SimContext, Suite};
+use crate::sim::{render, report, Suite};
 use std::path::{Path, PathBuf};
 
 pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<String> {
     let suite = Suite::parse(&a.suite)?;
-    let mut ctx = SimContext::load(a.sim_urdf.as_deref())?;
+    let mut ctx = load_context(a)?;
     configure(&mut ctx, a)?;
     let solver = solver_by_name(&a.solver, &ctx.chain)?;
     let scene = ctx.generator.generate(suite, a.seed, index)?;

@@ -2,6 +2,7 @@
 //! them in parallel and write one CSV row per scene.
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
+use crate::robot::load_urdf;
 use crate::sim::{report, run_scenes, solve_scenes, SimContext, Suite};
 use crate::solvers::IkSolver;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -18,6 +19,9 @@ pub struct SimulateArgs {
     pub dt: Option<f64>,
     pub waypoints: Option<usize>,
     pub timeout: Option<f64>,
+    /// The robot (the global `--urdf`): scenes are generated, solved and measured with it.
+    pub urdf: PathBuf,
+    /// Simulate this description instead (`--sim-urdf`).
     pub sim_urdf: Option<PathBuf>,
     pub out: PathBuf,
     pub progress: bool,
@@ -40,6 +44,12 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         .map_err(|e| Error::Invalid(format!("cannot start the thread pool: {e}")))
 }
 
+/// The simulation context of `a`'s robot and simulated description, each loaded once here.
+pub fn load_context(a: &SimulateArgs) -> Result<SimContext> {
+    let simulated = a.sim_urdf.as_deref().map(load_urdf).transpose()?;
+    SimContext::new(load_urdf(&a.urdf)?, simulated)
+}
+
 pub fn configure(ctx: &mut SimContext, a: &SimulateArgs) -> Result<()> {
     if let Some(dt) = a.dt {
         ctx.config.dt = dt;
@@ -58,7 +68,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<String> {
     if a.scenes == 0 {
         return Err(Error::Invalid("--scenes must be at least 1".into()));
     }
-    let mut ctx = SimContext::load(a.sim_urdf.as_deref())?;
+    let mut ctx = load_context(a)?;
     configure(&mut ctx, a)?;
     let solver = solver_by_name(&a.solver, &ctx.chain)?;
     let pool = pool(a.threads)?;

@@ -81,15 +81,23 @@ pub struct Joint {
     pub mimic: Option<(String, f64, f64)>,
 }
 
+/// The description exactly as urdf-rs parsed it, links and joints in the order of `RobotModel`'s.
+/// The physics simulator's loader (rapier3d-urdf) builds its multibody from this type, so the
+/// parse is kept here and the file is read only once; nothing else looks inside.
+#[derive(Debug, Clone)]
+pub struct ParsedUrdf(pub urdf_rs::Robot);
+
 /// A validated tree of links and joints.
 #[derive(Debug, Clone)]
 pub struct RobotModel {
     pub name: String,
     pub source: PathBuf,
     pub links: Vec<Link>,
+    /// In the file's order (as `ParsedUrdf`'s joints).
     pub joints: Vec<Joint>,
     /// Index of the root link (the one that is nobody's child).
     pub root: usize,
+    pub parsed: ParsedUrdf,
 }
 
 impl RobotModel {
@@ -108,11 +116,19 @@ impl RobotModel {
 
     /// The joints from the root to `link`, in order.
     pub fn path_to(&self, link: usize) -> Vec<&Joint> {
+        self.path_indices_to(link)
+            .into_iter()
+            .map(|i| &self.joints[i])
+            .collect()
+    }
+
+    /// Indices into `joints` of the joints from the root to `link`, in order.
+    pub fn path_indices_to(&self, link: usize) -> Vec<usize> {
         let mut path = Vec::new();
         let mut current = link;
-        while let Some(j) = self.parent_joint(current) {
-            path.push(j);
-            current = j.parent;
+        while let Some(i) = self.joints.iter().position(|j| j.child == current) {
+            path.push(i);
+            current = self.joints[i].parent;
         }
         path.reverse();
         path

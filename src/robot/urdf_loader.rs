@@ -119,11 +119,12 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel> {
         )));
     }
     Ok(RobotModel {
-        name: robot.name,
+        name: robot.name.clone(),
         source: path.to_path_buf(),
         links,
         joints,
         root,
+        parsed: ParsedUrdf(robot),
     })
 }
 

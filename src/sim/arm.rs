@@ -5,7 +5,9 @@ use super::geometry::obstacle_shape;
 use super::scene::Scene;
 use super::servo::ServoConfig;
 use crate::error::{Error, Result};
+use crate::kinematics::chain::TOOL_LINK;
 use crate::kinematics::{Joints, N_JOINTS};
+use crate::robot::{JointKind, RobotModel};
 use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use std::path::Path;
@@ -168,14 +170,12 @@ fn weld_leaves(robot: &mut UrdfRobot, urdf: &rapier3d_urdf::urdf_rs::Robot) -> V
 }
 
 impl ArmTemplate {
-    pub fn load(
-        urdf: &Path,
-        joint_names: &[String; N_JOINTS],
-        servo: &ServoConfig,
-        solver: &SolverConfig,
-    ) -> Result<Self> {
+    /// Builds the rapier multibody from the robot as loaded (its URDF is not read again). The
+    /// servoed joints are the actuated joints on the path from the root to the tool link, in
+    /// chain order, as `ArmChain` takes them; the prismatic joints are the fingers.
+    pub fn load(model: &RobotModel, servo: &ServoConfig, solver: &SolverConfig) -> Result<Self> {
         let err = |m: String| Error::Urdf {
-            path: urdf.to_path_buf(),
+            path: model.source.clone(),
             message: m,
         };
         let options = UrdfLoaderOptions {
@@ -188,37 +188,49 @@ impl ArmTemplate {
             rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
             ..UrdfLoaderOptions::default()
         };
-        let (mut robot, urdf_robot) = UrdfRobot::from_file(urdf, options, None)
-            .map_err(|e| err(format!("rapier URDF loader: {e:#}")))?;
+        let urdf_robot = &model.parsed.0;
+        // Meshes are named relative to the URDF's folder.
+        let mesh_dir = model.source.parent().unwrap_or(Path::new("."));
+        let mut robot = UrdfRobot::from_robot(urdf_robot, options, mesh_dir);
         let link_names: Vec<String> = robot
             .links
             .iter()
             .map(|l| urdf_robot.links[l.urdf_link_index].name.clone())
             .collect();
         let collider_links = match solver.fingers {
-            FingerModel::Rigid => weld_leaves(&mut robot, &urdf_robot),
+            FingerModel::Rigid => weld_leaves(&mut robot, urdf_robot),
             FingerModel::Sprung => (0..robot.links.len())
                 .map(|i| vec![i; robot.links[i].colliders.len()])
                 .collect(),
         };
-        let name_of =
-            |j: &rapier3d_urdf::UrdfJoint| urdf_robot.joints[j.urdf_joint_index].name.clone();
+        let tool = model
+            .link_index(TOOL_LINK)
+            .ok_or_else(|| err(format!("no link named `{TOOL_LINK}`")))?;
+        // Indices into `model.joints`, which is also the order of `urdf_robot.joints`.
+        let chain_joints: Vec<usize> = model
+            .path_indices_to(tool)
+            .into_iter()
+            .filter(|&i| model.joints[i].kind != JointKind::Fixed)
+            .collect();
+        let revolute = |&i: &usize| model.joints[i].kind == JointKind::Revolute;
+        if chain_joints.len() != N_JOINTS || !chain_joints.iter().all(revolute) {
+            return Err(err(format!(
+                "expected exactly {N_JOINTS} revolute joints between the root and `{TOOL_LINK}`"
+            )));
+        }
         let mut arm_joints = [usize::MAX; N_JOINTS];
         let mut finger_joints = Vec::new();
         for (i, j) in robot.joints.iter().enumerate() {
-            let name = name_of(j);
-            if let Some(k) = joint_names.iter().position(|n| *n == name) {
+            if let Some(k) = chain_joints.iter().position(|&c| c == j.urdf_joint_index) {
                 arm_joints[k] = i;
-            } else if urdf_robot.joints[j.urdf_joint_index].joint_type
-                == rapier3d_urdf::urdf_rs::JointType::Prismatic
-            {
+            } else if model.joints[j.urdf_joint_index].kind == JointKind::Prismatic {
                 finger_joints.push(i);
             }
         }
         if let Some(k) = arm_joints.iter().position(|&i| i == usize::MAX) {
             return Err(err(format!(
                 "joint `{}` is missing from the rapier model",
-                joint_names[k]
+                model.joints[chain_joints[k]].name
             )));
         }
         for &i in &arm_joints {

@@ -10,7 +10,10 @@ use crate::robot::{default_robot, load_urdf, RobotModel};
 use std::path::Path;
 
 pub struct SimContext {
+    /// The robot: scenes are generated, solved and measured with its kinematics and geometry.
     pub model: RobotModel,
+    /// The description simulated instead of `model`, if any (e.g. the reference STL URDF).
+    pub simulated: Option<RobotModel>,
     pub chain: ArmChain,
     pub geometry: ArmGeometry,
     pub generator: SceneGenerator,
@@ -43,30 +46,32 @@ impl SimContext {
         Ok((r, trace))
     }
 
-    /// `sim_urdf`: the description simulated (the project's primitive URDF by default, or the
-    /// reference STL URDF). Scenes are always generated with the project's primitive model, so a
+    /// The robot described by `robot_urdf` (the project's OpenManipulator-X when `None`),
+    /// simulated as itself.
+    pub fn load(robot_urdf: Option<&Path>) -> Result<Self> {
+        let model = match robot_urdf {
+            Some(path) => load_urdf(path)?,
+            None => default_robot()?,
+        };
+        Self::new(model, None)
+    }
+
+    /// `model`: the robot, loaded once by the caller. `simulated`: a description to simulate
+    /// instead (e.g. the reference STL URDF); scenes are always generated with `model`, so a
     /// scene is the same whichever description is simulated.
-    pub fn load(sim_urdf: Option<&Path>) -> Result<Self> {
-        let model = default_robot()?;
+    pub fn new(model: RobotModel, simulated: Option<RobotModel>) -> Result<Self> {
         let chain = ArmChain::from_model(&model, GRIPPER_OPEN)?;
         let geometry = ArmGeometry::new(&model, &chain);
         let generator = SceneGenerator::new(chain.clone(), geometry.clone(), GenConfig::default())?;
         let config = SimConfig::new(&chain);
-        let (template_chain, path) = match sim_urdf {
-            Some(p) => (
-                ArmChain::from_model(&load_urdf(p)?, GRIPPER_OPEN)?,
-                p.to_path_buf(),
-            ),
-            None => (chain.clone(), model.source.clone()),
-        };
         let template = ArmTemplate::load(
-            &path,
-            &template_chain.joint_names,
+            simulated.as_ref().unwrap_or(&model),
             &config.servo,
             &config.solver,
         )?;
         Ok(SimContext {
             model,
+            simulated,
             chain,
             geometry,
             generator,
@@ -76,13 +81,9 @@ impl SimContext {
     }
 
     /// Rebuilds the rapier template after the servo gains or solver settings changed.
-    pub fn reload_template(&mut self, sim_urdf: Option<&Path>) -> Result<()> {
-        let path = sim_urdf
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|| self.model.source.clone());
+    pub fn reload_template(&mut self) -> Result<()> {
         self.template = ArmTemplate::load(
-            &path,
-            &self.chain.joint_names,
+            self.simulated.as_ref().unwrap_or(&self.model),
             &self.config.servo,
             &self.config.solver,
         )?;
