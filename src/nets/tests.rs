@@ -582,7 +582,7 @@ fn bad_pth_is_error() {
         crate::nets::upstream::load_upstream(&p).unwrap_err()
     );
     assert!(e.contains("bad.pth"), "{e}");
-    if let Some(d) = shared() {
+    if let Some(d) = shared("bad_pth_is_error") {
         let bytes = std::fs::read(d.join("iknet.pth")).unwrap();
         std::fs::write(&p, &bytes[..bytes.len() - 100]).unwrap();
         assert!(crate::nets::upstream::load_upstream(&p).is_err());
