@@ -68,7 +68,10 @@ fn scene_runs_the_robot_it_is_given() {
     let longer = dir.path().join("longer.urdf");
     let text = project_urdf();
     let tool = r#"<origin xyz="0.126 0.0 0.0" rpy="0 0 0"/><parent link="link5"/>"#;
-    assert!(text.contains(tool), "the tool joint's origin moved in the URDF");
+    assert!(
+        text.contains(tool),
+        "the tool joint's origin moved in the URDF"
+    );
     std::fs::write(
         &longer,
         text.replace(

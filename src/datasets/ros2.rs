@@ -90,31 +90,50 @@ const ROS_POSE_COLUMNS: [&str; 7] = [
     "orientation_w",
 ];
 
-/// The pose rows of `kinematics_pose.csv` in file order, as recorded (not canonicalised).
-pub fn read_poses(path: &Path) -> Result<Vec<Stamped<[f64; 7]>>> {
+/// Every row of a topic dump in file order: its stamp and `value(columns, row)`, where
+/// `columns` is what `locate` found in the header (after the `sec` and `nanosec` columns).
+fn read_stamped<C, T>(
+    path: &Path,
+    locate: impl FnOnce(&csv::StringRecord) -> Result<C>,
+    mut value: impl FnMut(&C, &csv::StringRecord) -> Result<T>,
+) -> Result<Vec<Stamped<T>>> {
     let (mut rdr, h) = reader(path)?;
     let (sec, nsec) = (
         header_index(path, &h, "sec")?,
         header_index(path, &h, "nanosec")?,
     );
-    let cols: Vec<usize> = ROS_POSE_COLUMNS
-        .iter()
-        .map(|f| header_index(path, &h, f))
-        .collect::<Result<_>>()?;
-    let mut poses = Vec::new();
+    let columns = locate(&h)?;
+    let mut rows = Vec::new();
     for rec in rdr.records() {
         let rec = rec.map_err(|e| Error::Csv {
             path: path.into(),
             message: e.to_string(),
         })?;
         let t_ns = stamp(path, &rec, sec, nsec)?;
-        let mut value = [0.0; 7];
-        for k in 0..7 {
-            value[k] = parse_field(path, &rec, cols[k], ROS_POSE_COLUMNS[k])?;
-        }
-        poses.push(Stamped { t_ns, value });
+        let value = value(&columns, &rec)?;
+        rows.push(Stamped { t_ns, value });
     }
-    Ok(poses)
+    Ok(rows)
+}
+
+/// The pose rows of `kinematics_pose.csv` in file order, as recorded (not canonicalised).
+pub fn read_poses(path: &Path) -> Result<Vec<Stamped<[f64; 7]>>> {
+    read_stamped(
+        path,
+        |h| {
+            ROS_POSE_COLUMNS
+                .iter()
+                .map(|f| header_index(path, h, f))
+                .collect::<Result<Vec<usize>>>()
+        },
+        |cols, rec| {
+            let mut value = [0.0; 7];
+            for k in 0..7 {
+                value[k] = parse_field(path, rec, cols[k], ROS_POSE_COLUMNS[k])?;
+            }
+            Ok(value)
+        },
+    )
 }
 
 /// The rows of `joint_states.csv` in file order: the positions of `joint_names`, looked up by
@@ -123,44 +142,30 @@ pub fn read_joint_states(
     path: &Path,
     joint_names: &[String; 4],
 ) -> Result<Vec<Stamped<Option<[f64; 4]>>>> {
-    let (mut rdr, h) = reader(path)?;
-    let (sec, nsec) = (
-        header_index(path, &h, "sec")?,
-        header_index(path, &h, "nanosec")?,
-    );
-    let name_cols: Vec<usize> = h
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.starts_with("name"))
-        .map(|(i, _)| i)
-        .collect();
-    let mut rows = Vec::new();
-    for rec in rdr.records() {
-        let rec = rec.map_err(|e| Error::Csv {
-            path: path.into(),
-            message: e.to_string(),
-        })?;
-        let t_ns = stamp(path, &rec, sec, nsec)?;
+    let name_columns = |h: &csv::StringRecord| -> Result<(csv::StringRecord, Vec<usize>)> {
+        let cols = h
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.starts_with("name"))
+            .map(|(i, _)| i)
+            .collect();
+        Ok((h.clone(), cols))
+    };
+    read_stamped(path, name_columns, |(h, name_cols), rec| {
         let mut q = [f64::NAN; 4];
-        let mut complete = true;
         for (k, want) in joint_names.iter().enumerate() {
             let Some(slot) = name_cols
                 .iter()
                 .find(|&&c| rec.get(c) == Some(want.as_str()))
             else {
-                complete = false;
-                break;
+                return Ok(None);
             };
-            let suffix = &h[*slot]["name".len()..];
-            let pos_col = header_index(path, &h, &format!("position{suffix}"))?;
-            q[k] = parse_field(path, &rec, pos_col, &format!("position{suffix}"))?;
+            let position = format!("position{}", &h[*slot]["name".len()..]);
+            let pos_col = header_index(path, h, &position)?;
+            q[k] = parse_field(path, rec, pos_col, &position)?;
         }
-        rows.push(Stamped {
-            t_ns,
-            value: complete.then_some(q),
-        });
-    }
-    Ok(rows)
+        Ok(Some(q))
+    })
 }
 
 /// Default largest timestamp gap (ms) when pairing a pose row with a joint_states row: half a
