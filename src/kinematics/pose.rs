@@ -64,7 +64,7 @@ pub struct CanonicalPose {
 impl CanonicalPose {
     /// Validates a raw 7-vector: all finite, quaternion non-degenerate; normalises and flips to w ≥ 0.
     pub fn from_array(v: &[f64; 7]) -> Result<Self, String> {
-        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        if let Some(i) = crate::util::finite::first_non_finite(v) {
             return Err(format!(
                 "{} is not a finite number ({})",
                 POSE_FIELDS[i], v[i]

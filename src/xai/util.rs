@@ -24,7 +24,7 @@ pub(crate) fn check_rows(what: &'static str, data: &[f64], width: usize) -> Resu
     if data.is_empty() {
         return Err(XaiError::Empty(what).into());
     }
-    if data.len() % width != 0 {
+    if !data.len().is_multiple_of(width) {
         return Err(XaiError::Ragged {
             what,
             len: data.len(),
