@@ -176,6 +176,22 @@ impl TorchFk {
         )
     }
 
+    /// Poses (x, y, z, qx, qy, qz, qw), w ≥ 0, of 4-joint vectors, computed in f64.
+    pub fn poses_f64(&self, joints: &[[f64; 4]]) -> Result<Vec<[f64; 7]>> {
+        let flat: Vec<f64> = joints.iter().flatten().copied().collect();
+        let t = Tensor::from_slice(&flat).view([joints.len() as i64, 4]);
+        let (pos, quat) = self.forward(&t)?;
+        let pose = Tensor::cat(&[pos, quat], 1)
+            .to_kind(Kind::Double)
+            .contiguous()
+            .view([-1]);
+        let pv = Vec::<f64>::try_from(pose)?;
+        Ok(pv
+            .chunks_exact(7)
+            .map(|c| [c[0], c[1], c[2], c[3], c[4], c[5], c[6]])
+            .collect())
+    }
+
     /// joints [N, dof] (f32 or f64) → (position [N,3], quaternion [N,4] (x,y,z,w), w ≥ 0).
     /// Computation stays in the input's kind, so f64 inputs give f64 accuracy.
     pub fn forward(&self, joints: &Tensor) -> Result<(Tensor, Tensor)> {
@@ -245,22 +261,13 @@ mod tests {
         let chain = ArmChain::from_model(&model, 0.0).unwrap();
         let fk = TorchFk::from_chain(&chain).unwrap();
         let joints = sample_joints(&chain.lower, &chain.upper, 500, 17);
-        let flat: Vec<f64> = joints.iter().flatten().copied().collect();
-        let (pos, quat) = fk
-            .forward(&Tensor::from_slice(&flat).view([-1, 4]))
-            .unwrap();
-        let pos = Vec::<f64>::try_from(pos.contiguous().view([-1])).unwrap();
-        let quat = Vec::<f64>::try_from(quat.contiguous().view([-1])).unwrap();
-        for (i, q) in joints.iter().enumerate() {
+        let poses = fk.poses_f64(&joints).unwrap();
+        for (q, got) in joints.iter().zip(&poses) {
+            // Both canonicalise the quaternion to w ≥ 0, so all seven components compare directly.
             let want = chain.fk(q).to_array();
-            for k in 0..3 {
-                let d = (pos[3 * i + k] - want[k]).abs();
-                assert!(d <= 1e-6, "joints {q:?}: position {k} off by {d}");
-            }
-            // Both are canonicalised to w ≥ 0, so the components compare directly.
-            for k in 0..4 {
-                let d = (quat[4 * i + k] - want[3 + k]).abs();
-                assert!(d <= 1e-6, "joints {q:?}: quaternion {k} off by {d}");
+            for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+                let d = (g - w).abs();
+                assert!(d <= 1e-6, "joints {q:?}: pose component {k} off by {d}");
             }
         }
     }

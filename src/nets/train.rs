@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
 use tch::nn::OptimizerConfig;
-use tch::{nn, Kind, Tensor};
+use tch::{nn, Tensor};
 
 /// What the optimiser minimises; both are reported every epoch either way.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -377,17 +377,6 @@ pub fn synthetic_dataset(fk: &TorchFk, n: usize, seed: u64) -> Result<PosesAndJo
     let lower = [0, 1, 2, 3].map(|k| spec[k].lower);
     let upper = [0, 1, 2, 3].map(|k| spec[k].upper);
     let joints = crate::datasets::generate::sample_joints(&lower, &upper, n, seed);
-    let flat: Vec<f64> = joints.iter().flatten().copied().collect();
-    let t = Tensor::from_slice(&flat).view([n as i64, 4]);
-    let (pos, quat) = fk.forward(&t)?;
-    let pose = Tensor::cat(&[pos, quat], 1)
-        .to_kind(Kind::Double)
-        .contiguous()
-        .view([-1]);
-    let pv = Vec::<f64>::try_from(pose)?;
-    let poses = pv
-        .chunks_exact(7)
-        .map(|c| [c[0], c[1], c[2], c[3], c[4], c[5], c[6]])
-        .collect();
+    let poses = fk.poses_f64(&joints)?;
     Ok((poses, joints))
 }
