@@ -1,5 +1,8 @@
-//! Small shared utilities: atomic output files and seed derivation.
+//! Small shared utilities: atomic output files, finiteness checks, seed derivation and the
+//! location of the shared reference data.
 pub mod atomic_file;
 pub mod csv_rows;
+pub mod finite;
 pub mod pool;
+pub mod reference;
 pub mod seed;

@@ -6,8 +6,10 @@ use tch::Tensor;
 
 #[test]
 fn fk_matches_recording() {
-    let Some(dir) = shared() else { return };
-    let (joints, poses) = read_recording(dir).unwrap();
+    let Some(dir) = shared("fk_matches_recording") else {
+        return;
+    };
+    let (joints, poses) = read_recording(&dir).unwrap();
     assert_eq!(joints.len(), 8758);
     let fk = open_manipulator_x();
     let flat: Vec<f64> = joints.iter().flatten().copied().collect();

@@ -10,20 +10,15 @@ mod upstream;
 use crate::nets::arch::ArchSpec;
 use crate::nets::model::IkNet;
 use crate::nets::normalization::Normalization;
-use crate::nets::recording::UPSTREAM_DIR;
 use crate::nets::torch_fk::open_manipulator_x;
 use crate::nets::train::{synthetic_dataset, train, Dataset, TrainConfig, TrainOutcome};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-/// The shared upstream recording's folder, or None (with a notice) where it is absent.
-pub(super) fn shared() -> Option<&'static Path> {
-    let p = Path::new(UPSTREAM_DIR);
-    if p.join("joint_states.csv").is_file() {
-        Some(p)
-    } else {
-        println!("NOTICE: {UPSTREAM_DIR} absent; skipping");
-        None
-    }
+/// The shared upstream recording's folder, or None (with a notice) where it is absent; fails
+/// the test instead when `CI` is set.
+pub(super) fn shared(test: &str) -> Option<PathBuf> {
+    crate::util::reference::reference_for_test(test, "iknet_upstream/joint_states.csv")
+        .map(|dir| dir.join("iknet_upstream"))
 }
 
 /// The three architectures every inference path must agree on.

@@ -8,9 +8,11 @@ use tch::Tensor;
 
 #[test]
 fn upstream_reproduces_reference_errors() {
-    let Some(dir) = shared() else { return };
+    let Some(dir) = shared("upstream_reproduces_reference_errors") else {
+        return;
+    };
     let net = crate::nets::upstream::load_upstream(&dir.join("iknet.pth")).unwrap();
-    let (_, poses) = read_recording(dir).unwrap();
+    let (_, poses) = read_recording(&dir).unwrap();
     let pred = net.predict(&poses).unwrap();
     let fk = open_manipulator_x();
     let flat: Vec<f64> = pred.iter().flatten().copied().collect();
@@ -64,7 +66,7 @@ fn bad_pth_is_error() {
         crate::nets::upstream::load_upstream(&p).unwrap_err()
     );
     assert!(e.contains("bad.pth"), "{e}");
-    if let Some(d) = shared() {
+    if let Some(d) = shared("bad_pth_is_error") {
         let bytes = std::fs::read(d.join("iknet.pth")).unwrap();
         std::fs::write(&p, &bytes[..bytes.len() - 100]).unwrap();
         assert!(crate::nets::upstream::load_upstream(&p).is_err());
