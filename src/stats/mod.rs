@@ -1,4 +1,4 @@
-//! Small, dependency-light statistics toolkit used by the benchmark reports.
+//! Small statistics toolkit used by the benchmark reports.
 //!
 //! Conventions shared by every function here:
 //! * all arithmetic is `f64`;
