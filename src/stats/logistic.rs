@@ -1,8 +1,9 @@
 //! Logistic regression by Newton–Raphson (equivalently IRLS) with Wald inference.
 
+use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use super::linalg::{cholesky, cholesky_solve, inverse_diagonal, SymMatrix};
+use super::linalg::cholesky;
 use super::special::{normal_quantile, normal_sf};
 use super::validate;
 use super::{Result, StatsError};
@@ -122,10 +123,10 @@ pub fn logistic_regression(
     for it in 1..=cfg.max_iter {
         iterations = it;
         let (grad, hess) = gradient_hessian(&beta, &y, &row);
-        let Some(l) = cholesky(&hess) else {
+        let Some(l) = cholesky(hess) else {
             return Err(singular_or_separated(&beta, &row, n, it));
         };
-        let delta = cholesky_solve(&l, &grad);
+        let delta = l.solve(&DVector::from_column_slice(&grad));
         // Step halving keeps the deviance monotone (a safeguard; the
         // logistic log-likelihood is concave so full steps almost always work).
         let mut scale = 1.0;
@@ -173,10 +174,10 @@ pub fn logistic_regression(
         return Err(StatsError::NotConverged { iterations });
     }
     let (_, hess) = gradient_hessian(&beta, &y, &row);
-    let Some(l) = cholesky(&hess) else {
+    let Some(l) = cholesky(hess) else {
         return Err(singular_or_separated(&beta, &row, n, iterations));
     };
-    let std_errors: Vec<f64> = inverse_diagonal(&l).iter().map(|v| v.sqrt()).collect();
+    let std_errors: Vec<f64> = l.inverse().diagonal().iter().map(|v| v.sqrt()).collect();
     let zc = normal_quantile(0.5 + cfg.level / 2.0)?;
     let z_values: Vec<f64> = beta.iter().zip(&std_errors).map(|(b, s)| b / s).collect();
     let p_values = z_values.iter().map(|z| 2.0 * normal_sf(z.abs())).collect();
@@ -240,10 +241,10 @@ fn gradient_hessian(
     beta: &[f64],
     y: &[f64],
     row: &dyn Fn(usize, usize) -> f64,
-) -> (Vec<f64>, SymMatrix) {
+) -> (Vec<f64>, DMatrix<f64>) {
     let k = beta.len();
     let mut g = vec![0.0; k];
-    let mut h = SymMatrix::zeros(k);
+    let mut h = DMatrix::zeros(k, k);
     for (i, yi) in y.iter().enumerate() {
         let eta = linear_predictor(beta, row, i);
         let p = 1.0 / (1.0 + (-eta).exp());
@@ -252,7 +253,7 @@ fn gradient_hessian(
             let xa = row(i, a);
             *ga += xa * (yi - p);
             for b in 0..k {
-                h.add(a, b, w * xa * row(i, b));
+                h[(a, b)] += w * xa * row(i, b);
             }
         }
     }
