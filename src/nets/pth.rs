@@ -6,66 +6,32 @@
 //! the CPU whatever their saved location.
 use anyhow::{anyhow, bail, Context, Result};
 use std::collections::HashMap;
+use std::io::{Cursor, Read};
 use std::path::Path;
 use tch::{Kind, Tensor};
+use zip::{CompressionMethod, ZipArchive};
 
-/// Uncompressed zip members by name. PyTorch writes stored (method 0) entries only.
-fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, &[u8]>> {
-    let u16_at = |o: usize| -> Result<u16> {
-        bytes
-            .get(o..o + 2)
-            .map(|b| u16::from_le_bytes([b[0], b[1]]))
-            .ok_or_else(|| anyhow!("zip: truncated at byte {o}"))
-    };
-    let u32_at = |o: usize| -> Result<u32> {
-        bytes
-            .get(o..o + 4)
-            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-            .ok_or_else(|| anyhow!("zip: truncated at byte {o}"))
-    };
-    // End-of-central-directory record: last occurrence of its signature (comment ≤ 64 KiB).
-    let min = bytes.len().saturating_sub(22 + 65535);
-    let eocd = (min..bytes.len().saturating_sub(21))
-        .rev()
-        .find(|&o| bytes[o..o + 4] == [0x50, 0x4b, 0x05, 0x06])
-        .ok_or_else(|| {
-            anyhow!("zip: end-of-central-directory record not found (not a zip / truncated)")
-        })?;
-    let count = u16_at(eocd + 10)? as usize;
-    let mut off = u32_at(eocd + 16)? as usize;
-    if count == 0xffff || off == 0xffff_ffff {
-        bail!("zip: ZIP64 archives are not supported");
-    }
-    let mut out = HashMap::new();
-    for _ in 0..count {
-        if u32_at(off)? != 0x0201_4b50 {
-            bail!("zip: bad central directory entry at byte {off}");
+/// Members of the zip container by name. PyTorch writes stored (uncompressed) entries only;
+/// anything else is rejected so that what loads does not depend on which decompressors the
+/// `zip` crate happens to be built with.
+fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, Vec<u8>>> {
+    let mut archive =
+        ZipArchive::new(Cursor::new(bytes)).context("zip: not a zip archive, or truncated")?;
+    let mut out = HashMap::with_capacity(archive.len());
+    for index in 0..archive.len() {
+        let mut entry = archive
+            .by_index(index)
+            .with_context(|| format!("zip: unreadable entry #{index}"))?;
+        let name = entry.name().to_owned();
+        let method = entry.compression();
+        if method != CompressionMethod::Stored {
+            bail!("zip: entry {name} is compressed ({method}); only stored entries are supported");
         }
-        let method = u16_at(off + 10)?;
-        let csize = u32_at(off + 20)? as usize;
-        let usize_ = u32_at(off + 24)? as usize;
-        let (nlen, elen, clen) = (
-            u16_at(off + 28)? as usize,
-            u16_at(off + 30)? as usize,
-            u16_at(off + 32)? as usize,
-        );
-        let local = u32_at(off + 42)? as usize;
-        let name = bytes
-            .get(off + 46..off + 46 + nlen)
-            .ok_or_else(|| anyhow!("zip: truncated entry name"))?;
-        let name = String::from_utf8_lossy(name).into_owned();
-        if method != 0 || csize != usize_ {
-            bail!("zip: entry {name} is compressed (method {method}); only stored entries are supported");
-        }
-        if u32_at(local)? != 0x0403_4b50 {
-            bail!("zip: bad local header for {name}");
-        }
-        let start = local + 30 + u16_at(local + 26)? as usize + u16_at(local + 28)? as usize;
-        let data = bytes
-            .get(start..start + csize)
-            .ok_or_else(|| anyhow!("zip: entry {name} truncated"))?;
+        let mut data = Vec::with_capacity(entry.size() as usize);
+        entry
+            .read_to_end(&mut data)
+            .with_context(|| format!("zip: entry {name} truncated or corrupt"))?;
         out.insert(name, data);
-        off += 46 + nlen + elen + clen;
     }
     Ok(out)
 }
@@ -364,7 +330,7 @@ pub fn read_state_dict_bytes(bytes: &[u8]) -> Result<Vec<(String, Tensor)>> {
         .ok_or_else(|| anyhow!("no data.pkl in archive"))?
         .clone();
     let prefix = &pkl_name[..pkl_name.len() - "data.pkl".len()];
-    let Value::Dict(items) = unpickle(entries[&pkl_name])? else {
+    let Value::Dict(items) = unpickle(&entries[&pkl_name])? else {
         bail!("data.pkl is not a dict (not a state_dict)")
     };
     let mut out = Vec::with_capacity(items.len());
@@ -414,4 +380,53 @@ pub fn read_state_dict_bytes(bytes: &[u8]) -> Result<Vec<(String, Tensor)>> {
         out.push((name, t));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::read_state_dict_bytes;
+    use std::io::{Cursor, Write};
+    use zip::write::{FileOptions, ZipWriter};
+    use zip::CompressionMethod;
+
+    /// A `torch.save`-shaped archive (stored entries) whose pickle is an empty dict.
+    fn empty_state_dict_zip() -> Vec<u8> {
+        let mut writer = ZipWriter::new(Cursor::new(Vec::new()));
+        let stored = FileOptions::default().compression_method(CompressionMethod::Stored);
+        writer.start_file("archive/data.pkl", stored).unwrap();
+        writer.write_all(b"\x80\x02}q\x00.").unwrap();
+        writer.finish().unwrap().into_inner()
+    }
+
+    #[test]
+    fn empty_state_dict_reads() {
+        assert!(read_state_dict_bytes(&empty_state_dict_zip())
+            .unwrap()
+            .is_empty());
+    }
+
+    #[test]
+    fn compressed_entry_is_rejected() {
+        let mut bytes = empty_state_dict_zip();
+        // Mark the entry deflated in its local header (method at +8) and in the
+        // central directory (method at +10).
+        let local = 0;
+        let central = bytes.windows(4).position(|w| w == b"PK\x01\x02").unwrap();
+        bytes[local + 8] = 8;
+        bytes[central + 10] = 8;
+        let e = format!("{:#}", read_state_dict_bytes(&bytes).unwrap_err());
+        assert!(e.contains("archive/data.pkl is compressed"), "{e}");
+    }
+
+    #[test]
+    fn non_zip_and_truncated_zip_are_rejected() {
+        let e = format!("{:#}", read_state_dict_bytes(b"not a zip").unwrap_err());
+        assert!(e.contains("not a zip archive"), "{e}");
+        let bytes = empty_state_dict_zip();
+        let e = format!(
+            "{:#}",
+            read_state_dict_bytes(&bytes[..bytes.len() - 10]).unwrap_err()
+        );
+        assert!(e.contains("not a zip archive"), "{e}");
+    }
 }
