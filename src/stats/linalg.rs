@@ -16,13 +16,11 @@ pub(crate) fn cholesky(a: DMatrix<f64>) -> Option<Cholesky<f64, Dyn>> {
     }
     let factor = Cholesky::new(a)?;
     let min_pivot = 1e-12 * max_diag;
-    // `!(p > min)` also rejects NaN pivots.
-    if factor
-        .l_dirty()
-        .diagonal()
-        .iter()
-        .any(|l| !(l * l > min_pivot))
-    {
+    let singular = |l: &f64| {
+        let pivot = l * l;
+        pivot.is_nan() || pivot <= min_pivot
+    };
+    if factor.l_dirty().diagonal().iter().any(singular) {
         return None;
     }
     Some(factor)
