@@ -84,8 +84,9 @@ pub fn normal_quantile(p: f64) -> Result<f64> {
 }
 
 /// Beyond this many degrees of freedom the t and normal quantiles agree to
-/// better than 1e-12, and the incomplete beta would need far more
-/// continued-fraction terms than statrs evaluates.
+/// better than 1e-12; the incomplete beta is no help there (its log-gamma
+/// prefactor has cancelled to a few digits, and statrs stops its continued
+/// fraction after 140 terms).
 const NORMAL_LIMIT_DF: f64 = 1e12;
 
 /// The standard t distribution, or the error the reports expect for a bad df.
