@@ -27,7 +27,9 @@ fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, Vec<u8>>> {
         if method != CompressionMethod::Stored {
             bail!("zip: entry {name} is compressed ({method}); only stored entries are supported");
         }
-        let mut data = Vec::with_capacity(entry.size() as usize);
+        // A stored entry cannot outgrow the archive; a corrupt size field must not
+        // turn into a huge allocation.
+        let mut data = Vec::with_capacity(entry.size().min(bytes.len() as u64) as usize);
         entry
             .read_to_end(&mut data)
             .with_context(|| format!("zip: entry {name} truncated or corrupt"))?;
