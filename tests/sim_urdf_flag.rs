@@ -1,4 +1,5 @@
-//! `simulate` and `scene` use the robot named by the global `--urdf` (they used to ignore it).
+//! `simulate`, `scene` and `bench` use the robot named by the global `--urdf` (they used to
+//! ignore it).
 mod common;
 use common::bin;
 use std::path::Path;
@@ -31,7 +32,7 @@ fn scene_with(urdf: &Path) -> String {
 }
 
 #[test]
-fn a_missing_robot_file_is_an_error_in_simulate_and_scene() {
+fn a_missing_robot_file_is_an_error_in_simulate_scene_and_bench() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("no_such_robot.urdf");
     let out = dir.path().join("out");
@@ -42,6 +43,17 @@ fn a_missing_robot_file_is_an_error_in_simulate_and_scene() {
             "--urdf",
             m,
             "simulate",
+            "--scenes",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        vec![
+            "--urdf",
+            m,
+            "bench",
+            "--solvers",
+            "analytic",
             "--scenes",
             "1",
             "--out",

@@ -178,8 +178,7 @@ fn render_scenes(
 ) -> Result<()> {
     use crate::figures::scene_render;
     use crate::sim::{SimContext, Suite};
-    let _ = robot; // INTEGRATE: SimContext from the robot once helper C lands
-    let ctx = SimContext::load(None)?;
+    let ctx = SimContext::new(robot.clone(), None)?;
     let dir = out.join("renders");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let wanted = |name: &str| name == "analytic" || name == "upstream" || name.ends_with("-s1");

@@ -104,8 +104,7 @@ pub fn run(
     resume: bool,
     progress: bool,
 ) -> Result<Vec<SolverTiming>> {
-    let _ = robot; // INTEGRATE: SimContext from the robot once helper C lands
-    let ctx = SimContext::load(None)?;
+    let ctx = SimContext::new(robot.clone(), None)?;
     let pool = crate::util::pool::pool(cfg.threads)?;
     let partial = out.join("partial");
     let names: Vec<String> = solvers.iter().map(|s| s.name()).collect();
