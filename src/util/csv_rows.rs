@@ -59,26 +59,17 @@ pub fn display_opt<S: Serializer>(x: &Option<f64>, s: S) -> std::result::Result<
     }
 }
 
-/// Reads a number cell; an empty cell (written for "none" or a non-finite value) is NaN.
+/// Reads a number cell; an empty cell (written for "none" or a non-finite value) is NaN. Parsing
+/// goes through the csv crate's own number reader, so a bad cell's error names its column.
 pub fn nan_if_empty<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
-    let text = <std::borrow::Cow<'de, str>>::deserialize(d)?;
-    let text = text.trim();
-    if text.is_empty() {
-        return Ok(f64::NAN);
-    }
-    text.parse().map_err(serde::de::Error::custom)
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// Reads an optional number cell; empty = `None`.
 pub fn none_if_empty<'de, D: Deserializer<'de>>(
     d: D,
 ) -> std::result::Result<Option<f64>, D::Error> {
-    let text = <std::borrow::Cow<'de, str>>::deserialize(d)?;
-    let text = text.trim();
-    if text.is_empty() {
-        return Ok(None);
-    }
-    text.parse().map(Some).map_err(serde::de::Error::custom)
+    Option::<f64>::deserialize(d)
 }
 
 /// The column names of a flat row type, as the csv crate derives them from its fields.
