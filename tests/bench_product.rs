@@ -29,6 +29,12 @@ fn untrained_checkpoint(dir: &std::path::Path) -> std::path::PathBuf {
     path
 }
 
+fn read_csv_with_header(path: &std::path::Path) -> (Vec<String>, Vec<csv::StringRecord>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    (header, r.records().map(|r| r.unwrap()).collect())
+}
+
 fn read_csv(path: &std::path::Path) -> Vec<csv::StringRecord> {
     let mut r = csv::Reader::from_path(path).unwrap();
     r.records().map(|r| r.unwrap()).collect()
@@ -69,20 +75,22 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
         "zoo members train in child processes"
     );
 
-    let board = read_csv(&out.join("leaderboard.csv"));
-    let mut solvers: Vec<&str> = board.iter().map(|r| &r[1]).collect();
+    let (header, board) = read_csv_with_header(&out.join("leaderboard.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let mut solvers: Vec<&str> = board.iter().map(|r| &r[col("solver")]).collect();
     solvers.sort();
     assert_eq!(
         solvers,
         ["analytic", "dls", "improved-s1", "improved-s2", "untrained"]
     );
-    // The ranking rule, checked on the file: collision rate ascending, then p5 clearance
-    // descending, then median target error ascending.
+    // The ranking rule, checked on the file: success ascending in rank means success
+    // descending, then collision rate ascending, then median final error ascending.
+    let num = |r: &csv::StringRecord, name: &str| -> f64 { r[col(name)].parse().unwrap() };
     let key = |r: &csv::StringRecord| -> (f64, f64, f64) {
         (
-            r[4].parse().unwrap(),
-            -r[12].parse::<f64>().unwrap(),
-            r[13].parse().unwrap(),
+            -num(r, "success_5mm_pct"),
+            num(r, "collision_pct"),
+            num(r, "final_error_mm_median"),
         )
     };
     for w in board.windows(2) {
@@ -92,7 +100,13 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
             &w[0],
             &w[1]
         );
+        assert!(num(&w[0], "rank_group") <= num(&w[1], "rank_group"));
     }
+    let analytic = board
+        .iter()
+        .find(|r| &r[col("solver")] == "analytic")
+        .unwrap();
+    assert_eq!(num(analytic, "success_diff_vs_analytic_pp"), 0.0);
     let md = std::fs::read_to_string(out.join("leaderboard.md")).unwrap();
     assert!(md.contains("Per architecture"), "{md}");
     assert!(md.contains("| improved | 2 |"), "{md}");

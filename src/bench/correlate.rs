@@ -21,7 +21,7 @@ pub const OUTCOMES: [&str; 4] = [
 
 fn outcome(row: &BenchSceneRow, name: &str) -> f64 {
     match name {
-        "collided" => row.scene.collided() as u8 as f64,
+        "collided" => row.scene.collided as u8 as f64,
         "min_clearance_mm" => row.scene.min_clearance_mm,
         "contact_time_s" => row.scene.contact_time_s,
         "final_error_mm" => row.scene.final_error_mm,
@@ -160,7 +160,7 @@ pub fn correlate(
             .filter(|v| v.is_finite())
             .collect();
         let col =
-            rows.iter().filter(|r| r.scene.collided()).count() as f64 / rows.len().max(1) as f64;
+            rows.iter().filter(|r| r.scene.collided).count() as f64 / rows.len().max(1) as f64;
         if let (Ok(me), Ok(mc)) = (stats::mean(&e), stats::mean(&c)) {
             points.push((me, mc));
             mcsv.push(ModelPointRow {

@@ -1,34 +1,60 @@
-//! The leaderboard, computed from `scenes.csv` alone. Ranking rule: collision rate (ascending),
-//! then the 5th-percentile minimum clearance (descending), then the median target error (ascending).
-//! A scene "collides" when the simulator recorded at least one arm–obstacle contact onset.
+//! The leaderboard, computed from `scenes.csv` alone. It ranks what users care about: the share
+//! of scenes a solver *succeeds* in (`success_5mm`: final error ≤ 5 mm and no contact), with its
+//! Wilson 95% CI. Solvers are compared on the same scenes: the exact McNemar test of every pair,
+//! Holm-corrected over all pairs (α = 0.05), puts solvers whose difference is not significant into
+//! one rank group (walking down the ranking, a solver joins the current group unless it differs
+//! significantly from the group's first member). Each row also carries the paired difference in
+//! success to the analytic solver with a scene-bootstrap CI, collisions with their CI, final and
+//! IK error, clipped clearance, the engine's penetration and force tails, and per-stratum success
+//! and collision (`straight` / `detour` / `narrow` scenes of the feasibility certificate).
 use super::document::{Block, Table};
 use super::scene_rows::{self, BenchSceneRow};
 use super::zoo::parse_member;
 use crate::error::{Error, Result};
-use crate::stats::{self, BootstrapConfig};
+use crate::stats::{self, BootstrapConfig, Discordant};
 use crate::util::csv_rows::fixed;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 
-#[derive(Debug, Clone, Serialize)]
+/// Family-wise error rate of the rank groups.
+pub const RANK_GROUP_ALPHA: f64 = 0.05;
+/// The strata of the feasibility certificate reported per solver.
+pub const STRATA: [&str; 3] = ["straight", "detour", "narrow"];
+/// The reference every solver is compared with (the sanity rule: the exact solver).
+pub const REFERENCE_SOLVER: &str = "analytic";
+
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct StratumStats {
+    pub scenes: usize,
+    pub success_5mm_pct: f64,
+    pub collision_pct: f64,
+}
+
+#[derive(Debug, Clone, Default, Serialize)]
 pub struct Entry {
     pub rank: usize,
+    pub rank_group: usize,
     pub solver: String,
     pub scenes: usize,
     pub diverged: usize,
-    pub collision_rate_pct: f64,
+    pub success_5mm_pct: f64,
+    pub success_5mm_ci_pct: [f64; 2],
+    pub success_10mm_pct: f64,
+    pub success_20mm_pct: f64,
+    /// Paired difference in success_5mm to the analytic solver (percentage points) with its CI,
+    /// and the Holm-adjusted McNemar p-value of that pair.
+    pub success_diff_vs_analytic_pp: f64,
+    pub success_diff_ci_pp: [f64; 2],
+    pub p_vs_analytic_holm: f64,
+    pub collision_pct: f64,
     pub collision_ci_pct: [f64; 2],
-    pub contact_onsets_mean: f64,
-    pub contact_time_s_mean: f64,
+    pub final_error_mm_median: f64,
+    pub final_error_mm_p95: f64,
+    pub ik_error_mm_median: f64,
     pub clearance_mm_mean: f64,
-    pub clearance_mm_ci: [f64; 2],
-    pub clearance_mm_p5: f64,
-    pub target_error_mm_median: f64,
-    pub target_error_mm_p95: f64,
-    pub reached_5mm_pct: f64,
-    pub time_to_5mm_s_median: f64,
-    pub jerk_rms_median: f64,
-    pub limit_hits_mean: f64,
-    pub ik_failures_mean: f64,
+    pub penetration_mm_p99: f64,
+    pub contact_force_n_p99: f64,
+    pub strata: Vec<StratumStats>,
     pub local_entropy_mean: f64,
 }
 
@@ -36,9 +62,9 @@ pub struct Entry {
 pub struct ArchitectureSummary {
     pub architecture: String,
     pub models: usize,
-    pub collision_rate_pct: (f64, f64),
-    pub clearance_mm_mean: (f64, f64),
-    pub target_error_mm_median: (f64, f64),
+    pub success_5mm_pct: (f64, f64),
+    pub collision_pct: (f64, f64),
+    pub final_error_mm_median: (f64, f64),
     pub local_entropy_mean: (f64, f64),
 }
 
@@ -54,63 +80,159 @@ fn mean(v: &[f64]) -> f64 {
     stats::mean(v).unwrap_or(f64::NAN)
 }
 
+fn pct(count: usize, n: usize) -> f64 {
+    if n == 0 {
+        f64::NAN
+    } else {
+        100.0 * count as f64 / n as f64
+    }
+}
+
+/// The scene a row belongs to: rows of different solvers with the same key are paired.
+fn scene_key(r: &BenchSceneRow) -> (String, u64) {
+    (r.scene.suite.clone(), r.scene.index)
+}
+
+/// success_5mm per scene key of one solver's rows.
+fn successes(rows: &[&BenchSceneRow]) -> HashMap<(String, u64), bool> {
+    rows.iter()
+        .map(|r| (scene_key(r), r.scene.success_5mm))
+        .collect()
+}
+
+/// The paired outcomes of two solvers on the scenes both ran, in the first solver's row order.
+fn paired(a: &[&BenchSceneRow], b: &HashMap<(String, u64), bool>) -> (Vec<bool>, Vec<bool>) {
+    a.iter()
+        .filter_map(|r| b.get(&scene_key(r)).map(|&y| (r.scene.success_5mm, y)))
+        .unzip()
+}
+
+fn stratum_stats(rows: &[&BenchSceneRow], stratum: &str) -> StratumStats {
+    let of: Vec<&&BenchSceneRow> = rows.iter().filter(|r| r.scene.stratum == stratum).collect();
+    StratumStats {
+        scenes: of.len(),
+        success_5mm_pct: pct(of.iter().filter(|r| r.scene.success_5mm).count(), of.len()),
+        collision_pct: pct(of.iter().filter(|r| r.scene.collided).count(), of.len()),
+    }
+}
+
+fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<Entry> {
+    let n = rows.len();
+    let col = |f: &dyn Fn(&BenchSceneRow) -> f64| finite(rows.iter().map(|r| f(r)));
+    let count = |f: &dyn Fn(&BenchSceneRow) -> bool| rows.iter().filter(|r| f(r)).count();
+    let wilson = |k: usize| -> Result<[f64; 2]> {
+        let w = stats::wilson_ci(k as u64, n as u64).map_err(|e| Error::Invalid(e.to_string()))?;
+        Ok([100.0 * w.lower, 100.0 * w.upper])
+    };
+    let success = count(&|r| r.scene.success_5mm);
+    let collided = count(&|r| r.scene.collided);
+    let err = col(&|r| r.scene.final_error_mm);
+    Ok(Entry {
+        solver: solver.to_string(),
+        scenes: n,
+        diverged: count(&|r| r.scene.diverged()),
+        success_5mm_pct: pct(success, n),
+        success_5mm_ci_pct: wilson(success)?,
+        success_10mm_pct: pct(count(&|r| r.scene.success_10mm), n),
+        success_20mm_pct: pct(count(&|r| r.scene.success_20mm), n),
+        collision_pct: pct(collided, n),
+        collision_ci_pct: wilson(collided)?,
+        final_error_mm_median: q(&err, 0.5),
+        final_error_mm_p95: q(&err, 0.95),
+        ik_error_mm_median: q(&col(&|r| r.scene.ik_error_mm), 0.5),
+        clearance_mm_mean: mean(&col(&|r| r.scene.min_clearance_mm)),
+        penetration_mm_p99: q(&col(&|r| r.scene.max_penetration_mm), 0.99),
+        contact_force_n_p99: q(&col(&|r| r.scene.max_contact_force_n), 0.99),
+        strata: STRATA.iter().map(|s| stratum_stats(rows, s)).collect(),
+        local_entropy_mean: mean(&col(&|r| r.local.local_entropy)),
+        success_diff_vs_analytic_pp: f64::NAN,
+        success_diff_ci_pp: [f64::NAN; 2],
+        p_vs_analytic_holm: f64::NAN,
+        ..Entry::default()
+    })
+}
+
+/// Every solver's leaderboard entry, ranked, with rank groups and the comparison to analytic.
 pub fn compute(table: &[BenchSceneRow], seed: u64, resamples: usize) -> Result<Vec<Entry>> {
-    let mut entries = Vec::new();
-    for solver in scene_rows::solvers(table) {
-        let rows = scene_rows::of_solver(table, &solver);
-        let n = rows.len();
-        let col = |f: &dyn Fn(&BenchSceneRow) -> f64| finite(rows.iter().map(|r| f(r)));
-        let collided = rows.iter().filter(|r| r.scene.collided()).count();
-        let w = stats::wilson_ci(collided as u64, n as u64)
-            .map_err(|e| Error::Invalid(e.to_string()))?;
-        let clearance = col(&|r| r.scene.min_clearance_mm);
-        let ci = stats::bootstrap_ci_mean(
-            &clearance,
-            &BootstrapConfig {
+    let solvers = scene_rows::solvers(table);
+    let rows: Vec<Vec<&BenchSceneRow>> = solvers
+        .iter()
+        .map(|s| scene_rows::of_solver(table, s))
+        .collect();
+    let mut entries: Vec<Entry> = solvers
+        .iter()
+        .zip(&rows)
+        .map(|(s, r)| entry(r, s))
+        .collect::<Result<_>>()?;
+
+    // Exact McNemar for every pair of solvers on their common scenes, Holm over all pairs.
+    let by_key: Vec<HashMap<(String, u64), bool>> = rows.iter().map(|r| successes(r)).collect();
+    let mut pairs = Vec::new();
+    let mut raw_p = Vec::new();
+    for a in 0..solvers.len() {
+        for b in a + 1..solvers.len() {
+            let (x, y) = paired(&rows[a], &by_key[b]);
+            let d = Discordant::count(&x, &y).map_err(|e| Error::Invalid(e.to_string()))?;
+            pairs.push((a, b));
+            raw_p.push(stats::mcnemar_exact(d));
+        }
+    }
+    let adjusted = stats::holm_adjust(&raw_p).map_err(|e| Error::Invalid(e.to_string()))?;
+    let p_of = |a: usize, b: usize| -> f64 {
+        let key = (a.min(b), a.max(b));
+        pairs
+            .iter()
+            .position(|&p| p == key)
+            .map_or(1.0, |i| adjusted[i])
+    };
+
+    // Paired difference to the reference, bootstrapped over the common scenes.
+    if let Some(r) = solvers.iter().position(|s| s == REFERENCE_SOLVER) {
+        for (i, e) in entries.iter_mut().enumerate() {
+            let (x, y) = paired(&rows[i], &by_key[r]);
+            let diffs: Vec<f64> = x
+                .iter()
+                .zip(&y)
+                .map(|(&a, &b)| 100.0 * (a as u8 as f64 - b as u8 as f64))
+                .collect();
+            e.success_diff_vs_analytic_pp = mean(&diffs);
+            let cfg = BootstrapConfig {
                 n_resamples: resamples,
                 level: 0.95,
                 seed,
-            },
-        )
-        .map(|c| [c.lower, c.upper])
-        .unwrap_or([f64::NAN; 2]);
-        let err = col(&|r| r.scene.final_error_mm);
-        let t5 = col(&|r| r.scene.time_to_5mm_s.unwrap_or(f64::NAN));
-        entries.push(Entry {
-            rank: 0,
-            solver: solver.clone(),
-            scenes: n,
-            diverged: rows.iter().filter(|r| r.scene.diverged()).count(),
-            collision_rate_pct: 100.0 * w.proportion,
-            collision_ci_pct: [100.0 * w.lower, 100.0 * w.upper],
-            contact_onsets_mean: mean(&col(&|r| r.scene.contact_onsets as f64)),
-            contact_time_s_mean: mean(&col(&|r| r.scene.contact_time_s)),
-            clearance_mm_mean: mean(&clearance),
-            clearance_mm_ci: ci,
-            clearance_mm_p5: q(&clearance, 0.05),
-            target_error_mm_median: q(&err, 0.5),
-            target_error_mm_p95: q(&err, 0.95),
-            reached_5mm_pct: 100.0 * t5.len() as f64 / n.max(1) as f64,
-            time_to_5mm_s_median: q(&t5, 0.5),
-            jerk_rms_median: q(&col(&|r| r.scene.joint_jerk_rms), 0.5),
-            limit_hits_mean: mean(&col(&|r| r.scene.joint_limit_hits as f64)),
-            ik_failures_mean: mean(&col(&|r| r.scene.ik_failures as f64)),
-            local_entropy_mean: mean(&col(&|r| r.local.local_entropy)),
-        });
+            };
+            e.success_diff_ci_pp = stats::bootstrap_ci_mean(&diffs, &cfg)
+                .map(|c| [c.lower, c.upper])
+                .unwrap_or([f64::NAN; 2]);
+            e.p_vs_analytic_holm = if i == r { 1.0 } else { p_of(i, r) };
+        }
     }
-    entries.sort_by(|a, b| {
-        a.collision_rate_pct
-            .total_cmp(&b.collision_rate_pct)
-            .then(b.clearance_mm_p5.total_cmp(&a.clearance_mm_p5))
+
+    // Rank by success, then fewer collisions, then smaller final error; then group.
+    let mut order: Vec<usize> = (0..entries.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (ea, eb) = (&entries[a], &entries[b]);
+        eb.success_5mm_pct
+            .total_cmp(&ea.success_5mm_pct)
+            .then(ea.collision_pct.total_cmp(&eb.collision_pct))
             .then(
-                a.target_error_mm_median
-                    .total_cmp(&b.target_error_mm_median),
+                ea.final_error_mm_median
+                    .total_cmp(&eb.final_error_mm_median),
             )
-            .then(a.solver.cmp(&b.solver))
+            .then(ea.solver.cmp(&eb.solver))
     });
-    for (i, e) in entries.iter_mut().enumerate() {
-        e.rank = i + 1;
+    let mut group = 0;
+    let mut leader = None;
+    for (rank, &i) in order.iter().enumerate() {
+        let same_group = leader.is_some_and(|l| p_of(l, i) >= RANK_GROUP_ALPHA);
+        if !same_group {
+            group += 1;
+            leader = Some(i);
+        }
+        entries[i].rank = rank + 1;
+        entries[i].rank_group = group;
     }
+    entries.sort_by_key(|e| e.rank);
     Ok(entries)
 }
 
@@ -135,61 +257,82 @@ pub fn per_architecture(entries: &[Entry]) -> Vec<ArchitectureSummary> {
         out.push(ArchitectureSummary {
             architecture: arch.to_string(),
             models: members.len(),
-            collision_rate_pct: ci(&|e| e.collision_rate_pct),
-            clearance_mm_mean: ci(&|e| e.clearance_mm_mean),
-            target_error_mm_median: ci(&|e| e.target_error_mm_median),
+            success_5mm_pct: ci(&|e| e.success_5mm_pct),
+            collision_pct: ci(&|e| e.collision_pct),
+            final_error_mm_median: ci(&|e| e.final_error_mm_median),
             local_entropy_mean: ci(&|e| e.local_entropy_mean),
         });
     }
     out
 }
 
+fn ci_cell(v: f64, ci: [f64; 2]) -> String {
+    format!("{v:.1} [{:.1}, {:.1}]", ci[0], ci[1])
+}
+
 /// The leaderboard and the per-architecture summary as report blocks (`leaderboard.md`).
 pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
-    let mut t = Table::new(&[
-        "rank",
+    let mut header = vec![
+        "rank (group)",
         "solver",
         "scenes",
-        "collision % [95% CI]",
-        "contacts",
-        "contact time s",
-        "clearance mm mean [CI]",
-        "clearance p5 mm",
-        "target err mm median / p95",
-        "reached 5 mm %",
-        "time to 5 mm s",
-        "jerk rms",
-        "limit hits",
-        "local entropy",
-    ]);
+        "success 5 mm % [95% CI]",
+        "10 mm %",
+        "20 mm %",
+        "Δ success vs analytic pp [CI]",
+        "collision % [CI]",
+        "final err mm median / p95",
+        "IK err mm median",
+        "clearance mm mean",
+        "penetration p99 mm",
+    ];
+    let stratum_headers: Vec<String> = STRATA
+        .iter()
+        .map(|s| format!("{s}: success / collision %"))
+        .collect();
+    header.extend(stratum_headers.iter().map(String::as_str));
+    header.push("local entropy");
+    let mut t = Table::new(&header);
     for e in entries {
-        t.push(vec![
-            e.rank.to_string(),
+        let mut row = vec![
+            format!("{} ({})", e.rank, e.rank_group),
             e.solver.clone(),
             e.scenes.to_string(),
-            format!(
-                "{:.1} [{:.1}, {:.1}]",
-                e.collision_rate_pct, e.collision_ci_pct[0], e.collision_ci_pct[1]
-            ),
-            format!("{:.2}", e.contact_onsets_mean),
-            format!("{:.3}", e.contact_time_s_mean),
-            format!(
-                "{:.1} [{:.1}, {:.1}]",
-                e.clearance_mm_mean, e.clearance_mm_ci[0], e.clearance_mm_ci[1]
-            ),
-            format!("{:.1}", e.clearance_mm_p5),
+            ci_cell(e.success_5mm_pct, e.success_5mm_ci_pct),
+            format!("{:.1}", e.success_10mm_pct),
+            format!("{:.1}", e.success_20mm_pct),
+            ci_cell(e.success_diff_vs_analytic_pp, e.success_diff_ci_pp),
+            ci_cell(e.collision_pct, e.collision_ci_pct),
             format!(
                 "{:.2} / {:.1}",
-                e.target_error_mm_median, e.target_error_mm_p95
+                e.final_error_mm_median, e.final_error_mm_p95
             ),
-            format!("{:.1}", e.reached_5mm_pct),
-            format!("{:.3}", e.time_to_5mm_s_median),
-            format!("{:.0}", e.jerk_rms_median),
-            format!("{:.2}", e.limit_hits_mean),
-            format!("{:.3}", e.local_entropy_mean),
-        ]);
+            format!("{:.2}", e.ik_error_mm_median),
+            format!("{:.1}", e.clearance_mm_mean),
+            format!("{:.2}", e.penetration_mm_p99),
+        ];
+        row.extend(e.strata.iter().map(|s| {
+            if s.scenes == 0 {
+                "–".to_string()
+            } else {
+                format!(
+                    "{:.1} / {:.1} (n={})",
+                    s.success_5mm_pct, s.collision_pct, s.scenes
+                )
+            }
+        }));
+        row.push(format!("{:.3}", e.local_entropy_mean));
+        t.push(row);
     }
-    let mut blocks = vec![Block::Table(t)];
+    let mut blocks = vec![
+        Block::Paragraph(format!(
+            "Ranked by success (final error ≤ 5 mm and no contact). Solvers in one rank group do \
+             not differ significantly in success on the same scenes (exact McNemar, Holm-corrected \
+             over all pairs, α = {RANK_GROUP_ALPHA}). Δ vs analytic: paired difference in success, \
+             95% scene-bootstrap CI."
+        )),
+        Block::Table(t),
+    ];
     if !archs.is_empty() {
         blocks.push(Block::Paragraph(
             "Per architecture (mean ± 95% t half-width across seeds):".into(),
@@ -197,9 +340,9 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
         let mut t = Table::new(&[
             "architecture",
             "models",
+            "success 5 mm %",
             "collision %",
-            "clearance mm",
-            "target err mm (median)",
+            "final err mm (median)",
             "local entropy",
         ]);
         let pm = |(m, h): (f64, f64), d: usize| format!("{m:.d$} ± {h:.d$}");
@@ -207,9 +350,9 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
             t.push(vec![
                 a.architecture.clone(),
                 a.models.to_string(),
-                pm(a.collision_rate_pct, 1),
-                pm(a.clearance_mm_mean, 1),
-                pm(a.target_error_mm_median, 2),
+                pm(a.success_5mm_pct, 1),
+                pm(a.collision_pct, 1),
+                pm(a.final_error_mm_median, 2),
                 pm(a.local_entropy_mean, 3),
             ]);
         }
@@ -219,44 +362,64 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
 }
 
 /// One row of `leaderboard.csv` (columns documented in `results/README.md`).
-#[derive(Debug, Clone, Default, Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct LeaderboardRow {
     pub rank: usize,
+    pub rank_group: usize,
     pub solver: String,
     pub scenes: usize,
     pub diverged: usize,
     #[serde(serialize_with = "fixed::<4, _>")]
-    pub collision_rate_pct: f64,
+    pub success_5mm_pct: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub success_5mm_ci_lo: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub success_5mm_ci_hi: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub success_10mm_pct: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub success_20mm_pct: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub success_diff_vs_analytic_pp: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub success_diff_ci_lo: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub success_diff_ci_hi: f64,
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub p_vs_analytic_holm: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub collision_pct: f64,
     #[serde(serialize_with = "fixed::<4, _>")]
     pub collision_ci_lo: f64,
     #[serde(serialize_with = "fixed::<4, _>")]
     pub collision_ci_hi: f64,
     #[serde(serialize_with = "fixed::<4, _>")]
-    pub contact_onsets_mean: f64,
-    #[serde(serialize_with = "fixed::<5, _>")]
-    pub contact_time_s_mean: f64,
+    pub final_error_mm_median: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub final_error_mm_p95: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub ik_error_mm_median: f64,
     #[serde(serialize_with = "fixed::<4, _>")]
     pub clearance_mm_mean: f64,
     #[serde(serialize_with = "fixed::<4, _>")]
-    pub clearance_ci_lo: f64,
-    #[serde(serialize_with = "fixed::<4, _>")]
-    pub clearance_ci_hi: f64,
-    #[serde(serialize_with = "fixed::<4, _>")]
-    pub clearance_mm_p5: f64,
-    #[serde(serialize_with = "fixed::<4, _>")]
-    pub target_error_mm_median: f64,
-    #[serde(serialize_with = "fixed::<4, _>")]
-    pub target_error_mm_p95: f64,
+    pub penetration_mm_p99: f64,
     #[serde(serialize_with = "fixed::<3, _>")]
-    pub reached_5mm_pct: f64,
+    pub contact_force_n_p99: f64,
+    pub straight_scenes: usize,
     #[serde(serialize_with = "fixed::<4, _>")]
-    pub time_to_5mm_s_median: f64,
+    pub straight_success_5mm_pct: f64,
     #[serde(serialize_with = "fixed::<4, _>")]
-    pub jerk_rms_median: f64,
+    pub straight_collision_pct: f64,
+    pub detour_scenes: usize,
     #[serde(serialize_with = "fixed::<4, _>")]
-    pub limit_hits_mean: f64,
+    pub detour_success_5mm_pct: f64,
     #[serde(serialize_with = "fixed::<4, _>")]
-    pub ik_failures_mean: f64,
+    pub detour_collision_pct: f64,
+    pub narrow_scenes: usize,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub narrow_success_5mm_pct: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub narrow_collision_pct: f64,
     #[serde(serialize_with = "fixed::<5, _>")]
     pub local_entropy_mean: f64,
 }
@@ -265,27 +428,41 @@ crate::flat_csv_row!(LeaderboardRow);
 
 impl From<&Entry> for LeaderboardRow {
     fn from(e: &Entry) -> Self {
+        let s = |i: usize| e.strata.get(i).cloned().unwrap_or_default();
+        let (straight, detour, narrow) = (s(0), s(1), s(2));
         LeaderboardRow {
             rank: e.rank,
+            rank_group: e.rank_group,
             solver: e.solver.clone(),
             scenes: e.scenes,
             diverged: e.diverged,
-            collision_rate_pct: e.collision_rate_pct,
+            success_5mm_pct: e.success_5mm_pct,
+            success_5mm_ci_lo: e.success_5mm_ci_pct[0],
+            success_5mm_ci_hi: e.success_5mm_ci_pct[1],
+            success_10mm_pct: e.success_10mm_pct,
+            success_20mm_pct: e.success_20mm_pct,
+            success_diff_vs_analytic_pp: e.success_diff_vs_analytic_pp,
+            success_diff_ci_lo: e.success_diff_ci_pp[0],
+            success_diff_ci_hi: e.success_diff_ci_pp[1],
+            p_vs_analytic_holm: e.p_vs_analytic_holm,
+            collision_pct: e.collision_pct,
             collision_ci_lo: e.collision_ci_pct[0],
             collision_ci_hi: e.collision_ci_pct[1],
-            contact_onsets_mean: e.contact_onsets_mean,
-            contact_time_s_mean: e.contact_time_s_mean,
+            final_error_mm_median: e.final_error_mm_median,
+            final_error_mm_p95: e.final_error_mm_p95,
+            ik_error_mm_median: e.ik_error_mm_median,
             clearance_mm_mean: e.clearance_mm_mean,
-            clearance_ci_lo: e.clearance_mm_ci[0],
-            clearance_ci_hi: e.clearance_mm_ci[1],
-            clearance_mm_p5: e.clearance_mm_p5,
-            target_error_mm_median: e.target_error_mm_median,
-            target_error_mm_p95: e.target_error_mm_p95,
-            reached_5mm_pct: e.reached_5mm_pct,
-            time_to_5mm_s_median: e.time_to_5mm_s_median,
-            jerk_rms_median: e.jerk_rms_median,
-            limit_hits_mean: e.limit_hits_mean,
-            ik_failures_mean: e.ik_failures_mean,
+            penetration_mm_p99: e.penetration_mm_p99,
+            contact_force_n_p99: e.contact_force_n_p99,
+            straight_scenes: straight.scenes,
+            straight_success_5mm_pct: straight.success_5mm_pct,
+            straight_collision_pct: straight.collision_pct,
+            detour_scenes: detour.scenes,
+            detour_success_5mm_pct: detour.success_5mm_pct,
+            detour_collision_pct: detour.collision_pct,
+            narrow_scenes: narrow.scenes,
+            narrow_success_5mm_pct: narrow.success_5mm_pct,
+            narrow_collision_pct: narrow.collision_pct,
             local_entropy_mean: e.local_entropy_mean,
         }
     }
@@ -293,4 +470,94 @@ impl From<&Entry> for LeaderboardRow {
 
 pub fn rows(entries: &[Entry]) -> Vec<LeaderboardRow> {
     entries.iter().map(LeaderboardRow::from).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::scene_rows::LocalBalanceColumns;
+    use crate::sim::report::SceneRow;
+
+    /// A scene row of `solver` on scene `index`: final error, collided, stratum.
+    fn row(
+        solver: &str,
+        index: u64,
+        error_mm: f64,
+        collided: bool,
+        stratum: &str,
+    ) -> BenchSceneRow {
+        BenchSceneRow {
+            scene: SceneRow {
+                suite: "static".into(),
+                index,
+                solver: solver.into(),
+                status: "ok".into(),
+                final_error_mm: error_mm,
+                ik_error_mm: error_mm,
+                collided,
+                contact_onsets: collided as u64,
+                success_5mm: error_mm <= 5.0 && !collided,
+                success_10mm: error_mm <= 10.0 && !collided,
+                success_20mm: error_mm <= 20.0 && !collided,
+                min_clearance_mm: if collided { 0.0 } else { 30.0 + error_mm },
+                stratum: stratum.into(),
+                ..SceneRow::default()
+            },
+            local: LocalBalanceColumns::default(),
+        }
+    }
+
+    /// The sanity rule: on feasible scenes the exact solver succeeds; a solver that stops short
+    /// of the target (and so touches nothing) must not rank above it. The old clearance-first
+    /// ranking put it first.
+    #[test]
+    fn a_solver_that_misses_the_target_never_outranks_the_exact_one() {
+        let mut table = Vec::new();
+        for i in 0..40 {
+            // analytic: exact, touches an obstacle on 2 detour scenes.
+            let detour = i % 10 == 0;
+            let stratum = if detour { "detour" } else { "straight" };
+            table.push(row("analytic", i, 0.0, detour && i < 20, stratum));
+            // short: 60 mm short of every target, never in contact, larger clearance.
+            table.push(row("short", i, 60.0, false, stratum));
+            // close: 3 mm off, collides on 3 straight scenes — statistically tied with analytic.
+            table.push(row("close", i, 3.0, i % 10 == 7 && i < 30, stratum));
+        }
+        let e = compute(&table, 1, 200).unwrap();
+        let names: Vec<&str> = e.iter().map(|e| e.solver.as_str()).collect();
+        assert_eq!(names, ["analytic", "close", "short"], "{e:#?}");
+        assert_eq!(e[0].success_5mm_pct, 95.0);
+        assert_eq!(e[2].success_5mm_pct, 0.0);
+        // analytic (38/40) and close (37/40) share a group; short is significantly worse.
+        assert_eq!(
+            (e[0].rank_group, e[1].rank_group, e[2].rank_group),
+            (1, 1, 2)
+        );
+        assert!(e[2].p_vs_analytic_holm < 0.05);
+        assert!(e[1].p_vs_analytic_holm >= 0.05);
+        assert_eq!(e[2].success_diff_vs_analytic_pp, -95.0);
+        assert!(e[2].success_diff_ci_pp[1] < 0.0);
+        assert_eq!(e[0].success_diff_vs_analytic_pp, 0.0);
+        // Per stratum: analytic collides on 2 of its 4 detour scenes, on no straight one.
+        assert_eq!(e[0].strata[0].scenes, 36);
+        assert_eq!(e[0].strata[0].collision_pct, 0.0);
+        assert_eq!(e[0].strata[1].scenes, 4);
+        assert_eq!(e[0].strata[1].collision_pct, 50.0);
+        assert_eq!(e[0].strata[2].scenes, 0);
+        // The clearance of the solver that stops short is larger: ranking by it would be wrong.
+        assert!(e[2].clearance_mm_mean > e[0].clearance_mm_mean);
+    }
+
+    #[test]
+    fn unpaired_scenes_are_left_out_of_the_paired_tests() {
+        let table = vec![
+            row("analytic", 0, 0.0, false, "straight"),
+            row("analytic", 1, 0.0, false, "straight"),
+            row("other", 1, 50.0, false, "straight"),
+        ];
+        let e = compute(&table, 1, 100).unwrap();
+        let other = e.iter().find(|e| e.solver == "other").unwrap();
+        assert_eq!(other.scenes, 1);
+        assert_eq!(other.success_diff_vs_analytic_pp, -100.0);
+    }
 }

@@ -120,9 +120,15 @@ pub fn report(
 
     write_text(
         out,
+        "success_rate.svg",
+        &figures::success_bars_svg(&entries)?,
+    )?;
+    write_text(
+        out,
         "collision_rate.svg",
         &figures::collision_bars_svg(&entries)?,
     )?;
+    write_text(out, "pareto.svg", &figures::pareto_svg(&entries)?)?;
     write_text(
         out,
         "clearance_distribution.svg",
@@ -173,6 +179,11 @@ pub fn report(
 /// The figures of `report.html`, in order: bench charts, scene renders, per-solver heatmaps.
 fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Result<Vec<(String, PathBuf)>> {
     let mut figures: Vec<(String, PathBuf)> = vec![
+        ("Success rate".into(), out.join("success_rate.svg")),
+        (
+            "Final error vs collision rate (Pareto)".into(),
+            out.join("pareto.svg"),
+        ),
         ("Collision rate".into(), out.join("collision_rate.svg")),
         (
             "Clearance distributions".into(),

@@ -325,8 +325,13 @@ pub struct TaskMeter {
     at_limit: [bool; N_JOINTS],
     pub path_length: f64,
     pub time_to_5mm: Option<f64>,
+    /// When the end effector last entered the 5 mm ball around the target (None while outside).
+    pub within_5mm_since: Option<f64>,
     pub limit_hits: usize,
 }
+
+/// The tightest success radius (m): `success_5mm`, `time_to_success_s`.
+pub const SUCCESS_RADIUS_M: f64 = 0.005;
 
 /// A joint counts as at its limit within this distance (rad).
 const LIMIT_BAND: f64 = 1e-3;
@@ -342,6 +347,7 @@ impl TaskMeter {
             at_limit: [false; N_JOINTS],
             path_length: 0.0,
             time_to_5mm: None,
+            within_5mm_since: None,
             limit_hits: 0,
         }
     }
@@ -359,8 +365,14 @@ impl TaskMeter {
             self.path_length += (ee - p).norm();
         }
         self.last_ee = Some(*ee);
-        if self.time_to_5mm.is_none() && (ee - self.target).norm() <= 0.005 {
+        let within = (ee - self.target).norm() <= SUCCESS_RADIUS_M;
+        if self.time_to_5mm.is_none() && within {
             self.time_to_5mm = Some(t);
+        }
+        match (within, self.within_5mm_since) {
+            (true, None) => self.within_5mm_since = Some(t),
+            (false, Some(_)) => self.within_5mm_since = None,
+            _ => {}
         }
         if self.history.len() == 3 {
             let h = &self.history;

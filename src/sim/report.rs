@@ -27,12 +27,28 @@ pub struct SceneRow {
     #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
     pub final_error_mm: f64,
     #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
-    pub final_orientation_error_deg: f64,
+    pub final_orientation_deg: f64,
+    /// FK of the solver's goal joints vs the target: pure IK accuracy, no physics.
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub ik_error_mm: f64,
+    /// At least one arm–obstacle contact onset during the episode.
+    pub collided: bool,
+    /// Final error ≤ 5 / 10 / 20 mm, no contact, not diverged.
+    pub success_5mm: bool,
+    pub success_10mm: bool,
+    pub success_20mm: bool,
+    /// For a `success_5mm` episode: since when the end effector stayed within 5 mm.
     #[serde(
         serialize_with = "finite_opt::<6, _>",
         deserialize_with = "none_if_empty"
     )]
-    pub time_to_5mm_s: Option<f64>,
+    pub time_to_success_s: Option<f64>,
+    /// The first time the end effector passed within 5 mm of the target (it may leave again).
+    #[serde(
+        serialize_with = "finite_opt::<6, _>",
+        deserialize_with = "none_if_empty"
+    )]
+    pub first_within_5mm_s: Option<f64>,
     #[serde(
         serialize_with = "finite_opt::<6, _>",
         deserialize_with = "none_if_empty"
@@ -59,8 +75,12 @@ pub struct SceneRow {
     pub self_contact_onsets: u64,
     #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
     pub self_contact_time_s: f64,
+    /// Minimum link–obstacle distance, clipped at 0 (contact).
     #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
     pub min_clearance_mm: f64,
+    /// The same minimum unclipped: negative = penetration depth found by parry (diagnostic).
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub min_signed_distance_mm: f64,
     #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
     pub min_clearance_time_s: f64,
     pub critical_link: String,
@@ -70,6 +90,8 @@ pub struct SceneRow {
     pub waypoints: u64,
     /// The obstacles' motion patterns, `;`-separated.
     pub obstacle_motions: String,
+    /// Difficulty from the scene's feasibility certificate: straight | detour | narrow | infeasible.
+    pub stratum: String,
 }
 
 crate::flat_csv_row!(SceneRow);
@@ -77,6 +99,9 @@ crate::flat_csv_row!(SceneRow);
 impl SceneRow {
     pub fn new(scene: &Scene, solver: &str, r: &SceneResult, dt: f64, waypoints: usize) -> Self {
         let motions: Vec<&str> = scene.obstacles.iter().map(|o| o.motion.name()).collect();
+        let collided = r.contact_onsets > 0;
+        // Success: the task done (final error within the radius) without touching anything.
+        let succeeded = |radius_mm: f64| !r.diverged && !collided && r.final_error_mm <= radius_mm;
         SceneRow {
             suite: scene.suite.name().into(),
             seed: scene.seed,
@@ -89,8 +114,18 @@ impl SceneRow {
             n_obstacles: r.n_obstacles as u64,
             ik_failures: r.ik_failures as u64,
             final_error_mm: r.final_error_mm,
-            final_orientation_error_deg: r.final_orientation_error_deg,
-            time_to_5mm_s: r.time_to_5mm,
+            final_orientation_deg: r.final_orientation_error_deg,
+            ik_error_mm: r.ik_error_mm,
+            collided,
+            success_5mm: succeeded(5.0),
+            success_10mm: succeeded(10.0),
+            success_20mm: succeeded(20.0),
+            time_to_success_s: if succeeded(5.0) {
+                r.within_5mm_since
+            } else {
+                None
+            },
+            first_within_5mm_s: r.time_to_5mm,
             settle_time_s: r.settle_time,
             ee_path_length_m: r.ee_path_length,
             joint_jerk_rms: r.jerk_rms,
@@ -103,19 +138,16 @@ impl SceneRow {
             max_contact_force_n: r.max_contact_force,
             self_contact_onsets: r.self_contact_onsets as u64,
             self_contact_time_s: r.self_contact_time,
-            min_clearance_mm: r.min_clearance_mm,
+            min_clearance_mm: r.min_clearance_mm.max(0.0),
+            min_signed_distance_mm: r.min_clearance_mm,
             min_clearance_time_s: r.min_clearance_time,
             critical_link: r.critical_link.clone(),
             critical_obstacle: r.critical_obstacle.map(|o| o as u64),
             dt_s: dt,
             waypoints: waypoints as u64,
             obstacle_motions: motions.join(";"),
+            stratum: String::new(),
         }
-    }
-
-    /// At least one arm–obstacle contact onset during the episode.
-    pub fn collided(&self) -> bool {
-        self.contact_onsets > 0
     }
 
     pub fn diverged(&self) -> bool {

@@ -86,7 +86,12 @@ pub struct SceneResult {
     pub ik_failures: usize,
     pub final_error_mm: f64,
     pub final_orientation_error_deg: f64,
+    /// FK of the solver's goal joints (its answer for the target, unclamped) vs the target, in
+    /// mm: pure IK accuracy, no physics.
+    pub ik_error_mm: f64,
     pub time_to_5mm: Option<f64>,
+    /// Since when the end effector stayed within 5 mm of the target until the episode ended.
+    pub within_5mm_since: Option<f64>,
     pub settle_time: Option<f64>,
     pub ee_path_length: f64,
     pub jerk_rms: f64,
@@ -188,11 +193,18 @@ pub fn run_episode(
     }
     match r {
         Ok(r) => r,
-        Err(_) => Ok(diverged_result(scene, solutions)),
+        Err(_) => Ok(diverged_result(chain, scene, solutions)),
     }
 }
 
-fn diverged_result(scene: &Scene, solutions: &[IkSolution]) -> SceneResult {
+/// FK of the last waypoint's solution (the solver's answer for the target) vs the target (mm).
+fn ik_error_mm(chain: &ArmChain, scene: &Scene, solutions: &[IkSolution]) -> f64 {
+    solutions.last().map_or(f64::NAN, |s| {
+        (chain.fk(&s.joints).position - scene.target.position).norm() * 1000.0
+    })
+}
+
+fn diverged_result(chain: &ArmChain, scene: &Scene, solutions: &[IkSolution]) -> SceneResult {
     SceneResult {
         diverged: true,
         end: EndReason::Diverged,
@@ -205,7 +217,9 @@ fn diverged_result(scene: &Scene, solutions: &[IkSolution]) -> SceneResult {
             .count(),
         final_error_mm: f64::NAN,
         final_orientation_error_deg: f64::NAN,
+        ik_error_mm: ik_error_mm(chain, scene, solutions),
         time_to_5mm: None,
+        within_5mm_since: None,
         settle_time: None,
         ee_path_length: f64::NAN,
         jerk_rms: f64::NAN,
@@ -316,7 +330,13 @@ fn episode(
         ik_failures,
         final_error_mm: if diverged { f64::NAN } else { mm(pe) },
         final_orientation_error_deg: if diverged { f64::NAN } else { oe.to_degrees() },
+        ik_error_mm: ik_error_mm(chain, scene, solutions),
         time_to_5mm: task.time_to_5mm,
+        within_5mm_since: if diverged {
+            None
+        } else {
+            task.within_5mm_since
+        },
         settle_time: if end == EndReason::Settled {
             settle_time
         } else {
