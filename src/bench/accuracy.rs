@@ -13,6 +13,10 @@ use crate::util::seed::derive_seed;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// Columns of the per-set accuracy table in `accuracy.md`.
+const ACCURACY_COLUMNS: &str =
+    "solver | pos. median (mm) | mean | p95 | max | orient. median (deg) | limit viol. (%) | failures | gap to analytic (mm)";
+
 /// One evaluation set: a name, and the rows.
 pub struct EvalSet {
     pub name: String,
@@ -194,17 +198,7 @@ joints are inside the URDF limits. Gap = median position error minus the analyti
         let of_set: Vec<&AccuracyRow> = rows.iter().filter(|r| r.set == set).collect();
         let n = of_set.first().map_or(0, |r| r.rows);
         blocks.push(Block::Heading(2, format!("{set} ({n} rows)")));
-        let mut t = Table::new(&[
-            "solver",
-            "pos. median (mm)",
-            "mean",
-            "p95",
-            "max",
-            "orient. median (deg)",
-            "limit viol. (%)",
-            "failures",
-            "gap to analytic (mm)",
-        ]);
+        let mut t = Table::with_columns(ACCURACY_COLUMNS);
         for r in of_set {
             t.push(vec![
                 r.solver.clone(),

@@ -25,6 +25,14 @@ impl Table {
         }
     }
 
+    /// A table whose header is written as in Markdown: `"solver | scenes | mean"`.
+    pub fn with_columns(header: &str) -> Self {
+        Table {
+            header: header.split(" | ").map(|h| h.trim().to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+
     pub fn push(&mut self, row: Vec<String>) {
         self.rows.push(row);
     }

@@ -16,6 +16,10 @@ use crate::util::csv_rows::fixed;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
+/// Columns of the per-architecture table in `leaderboard.md`.
+const ARCHITECTURE_COLUMNS: &str =
+    "architecture | models | success 5 mm % | collision % | final err mm (median) | local entropy";
+
 /// Family-wise error rate of the rank groups.
 pub const RANK_GROUP_ALPHA: f64 = 0.05;
 /// The strata of the feasibility certificate reported per solver.
@@ -337,14 +341,7 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
         blocks.push(Block::Paragraph(
             "Per architecture (mean ± 95% t half-width across seeds):".into(),
         ));
-        let mut t = Table::new(&[
-            "architecture",
-            "models",
-            "success 5 mm %",
-            "collision %",
-            "final err mm (median)",
-            "local entropy",
-        ]);
+        let mut t = Table::with_columns(ARCHITECTURE_COLUMNS);
         let pm = |(m, h): (f64, f64), d: usize| format!("{m:.d$} ± {h:.d$}");
         for a in archs {
             t.push(vec![

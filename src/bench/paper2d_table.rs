@@ -9,6 +9,10 @@ use crate::util::csv_rows::display;
 use crate::xai::run::ExplainSummary;
 use serde::{Deserialize, Serialize};
 
+/// Columns of the measured table in `paper2d.md`.
+const MEASURED_COLUMNS: &str =
+    "solver | scenarios | mean clearance | worst clearance | mean target error | collisions | top SHAP feature per joint | top permutation feature per joint";
+
 /// One row of `paper2d.csv`: one solver on N scenarios of the planar protocol, with the top
 /// features of its global attributions (comma-separated, one per joint).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -72,7 +76,7 @@ pub fn attach_top_features(rows: &mut [Paper2dRow], explains: &[(String, Explain
 
 /// `paper2d.md` as report blocks: the published values, then the rows of `paper2d.csv`.
 pub fn blocks(rows: &[Paper2dRow]) -> Vec<Block> {
-    let mut published = Table::new(&["model", "clearance", "target error", "collisions"]);
+    let mut published = Table::with_columns("model | clearance | target error | collisions");
     for p in PUBLISHED {
         published.push(vec![
             p.model.to_string(),
@@ -81,16 +85,7 @@ pub fn blocks(rows: &[Paper2dRow]) -> Vec<Block> {
             if p.collision { "yes" } else { "no" }.to_string(),
         ]);
     }
-    let mut measured = Table::new(&[
-        "solver",
-        "scenarios",
-        "mean clearance",
-        "worst clearance",
-        "mean target error",
-        "collisions",
-        "top SHAP feature per joint",
-        "top permutation feature per joint",
-    ]);
+    let mut measured = Table::with_columns(MEASURED_COLUMNS);
     for r in rows {
         measured.push(vec![
             r.solver.clone(),

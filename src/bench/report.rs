@@ -13,6 +13,10 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// Columns of the latency table (from `timings.csv`).
+const LATENCY_COLUMNS: &str =
+    "solver | suite | scenes | IK µs/pose (batched) | simulation s | local attribution s | inference path";
+
 pub const RESULTS_README: &str = include_str!("../../results/README.md");
 
 /// Wall-clock seconds per stage of one run (for `summary.json`).
@@ -60,15 +64,7 @@ fn write_text(out: &Path, name: &str, text: &str) -> Result<()> {
 
 /// The latency table from `timings.csv` (wall clock, machine dependent).
 fn latency_blocks(timings: &[SolverTiming]) -> Vec<Block> {
-    let mut t = Table::new(&[
-        "solver",
-        "suite",
-        "scenes",
-        "IK µs/pose (batched)",
-        "simulation s",
-        "local attribution s",
-        "inference path",
-    ]);
+    let mut t = Table::with_columns(LATENCY_COLUMNS);
     for r in timings {
         t.push(vec![
             r.solver.clone(),
