@@ -128,6 +128,9 @@ pub fn pareto_svg(entries: &[Entry]) -> Result<String> {
             .build_cartesian_2d((lo..hi).log_scale(), 0.0..ymax)?;
         chart
             .configure_mesh()
+            .x_labels(6)
+            .x_label_formatter(&|v| super::common::tick(*v, if *v < 1.0 { 3 } else { 1 }))
+            .max_light_lines(1)
             .x_desc("median final error (mm, log scale)")
             .y_desc("collision rate (%)")
             .draw()?;
@@ -194,7 +197,7 @@ pub fn clearance_distribution_svg(table: &[BenchSceneRow], entries: &[Entry]) ->
             entries,
             "Minimum clearance per scene (box p25–p75, whiskers p5–p95, median)",
             lo * 1.05..hi * 1.05,
-            "minimum link–obstacle clearance (mm; negative = penetration)",
+            "minimum link–obstacle clearance (mm, clipped at 0 = contact)",
         )?;
         let ok: Vec<(usize, [f64; 5])> = stats
             .iter()
