@@ -2,7 +2,7 @@
 //! published values: mean clearance, mean target error and collisions over 10 and over N scenarios,
 //! with the top SHAP and permutation features per joint from the global attribution analysis.
 use super::document::{Block, Table};
-use crate::error::{Error, Result};
+use crate::error::{Context, Result};
 use crate::paper2d::{self, EvalConfig, ScenarioConfig, PUBLISHED};
 use crate::solvers::IkSolver;
 use crate::util::csv_rows::display;
@@ -30,16 +30,15 @@ crate::flat_csv_row!(Paper2dRow);
 
 pub fn evaluate(solver: &dyn IkSolver, seed: u64, scenarios: usize) -> Result<Paper2dRow> {
     let sc = paper2d::generate_scenarios(seed, scenarios as u64, &ScenarioConfig::default())
-        .map_err(|e| Error::Invalid(format!("paper2d: {e:#}")))?;
-    let f = |poses: &[[f64; 7]]| -> anyhow::Result<Vec<[f64; 4]>> {
+        .context("paper2d")?;
+    let f = |poses: &[[f64; 7]]| -> Result<Vec<[f64; 4]>> {
         Ok(solver
             .solve_raw(poses)?
             .into_iter()
             .map(|s| s.joints)
             .collect())
     };
-    let ev = paper2d::evaluate(&f, &sc, &EvalConfig::default())
-        .map_err(|e| Error::Invalid(format!("paper2d: {e:#}")))?;
+    let ev = paper2d::evaluate(&f, &sc, &EvalConfig::default()).context("paper2d")?;
     Ok(Paper2dRow {
         solver: solver.name(),
         scenarios,

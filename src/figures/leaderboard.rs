@@ -11,7 +11,7 @@ type RowChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 fn figure_error(e: DrawError) -> Error {
-    Error::Invalid(format!("figure: {e}"))
+    Error::from(e).context("figure")
 }
 
 /// Document size of a chart with one row per solver.

@@ -1,9 +1,9 @@
 //! Scatter plot with a fitted line and an optional confidence band (generic; the bench draws
 //! attribution balance vs obstacle clearance with it).
 use super::common::{finite_range, series_colour, svg_document, tick};
+use crate::error::Result;
 use crate::xai::util::check_finite;
 use crate::xai::XaiError;
-use anyhow::Result;
 use plotters::prelude::*;
 
 /// Confidence band for [`scatter_fit_svg`]: `lower[k]..upper[k]` at `x[k]` (x ascending).

@@ -1,5 +1,5 @@
 //! Architecture descriptions (paper §3.1, Table 1) and construction of the tch modules.
-use anyhow::{bail, Result};
+use crate::error::{bail_as, Result};
 use serde::{Deserialize, Serialize};
 use tch::nn;
 
@@ -60,10 +60,11 @@ impl ArchSpec {
 
     pub fn validate(&self) -> Result<()> {
         if !(0.0..1.0).contains(&self.dropout) {
-            bail!("ArchSpec: dropout {} outside [0, 1)", self.dropout);
+            bail_as!(Model, "ArchSpec: dropout {} outside [0, 1)", self.dropout);
         }
         if self.hidden.iter().any(|&w| w <= 0 || w > 1 << 16) {
-            bail!(
+            bail_as!(
+                Model,
                 "ArchSpec: hidden widths {:?} must be in 1..=65536",
                 self.hidden
             );
@@ -73,7 +74,8 @@ impl ArchSpec {
             Architecture::Focused => self.hidden.len() == 3,
         };
         if !ok {
-            bail!(
+            bail_as!(
+                Model,
                 "ArchSpec: {:?} cannot use hidden widths {:?}",
                 self.architecture,
                 self.hidden

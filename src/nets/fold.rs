@@ -6,10 +6,10 @@
 //! of a batch-1 call through tch (~1 µs per op), and, with the register-tiled kernels of
 //! `gemm`, also beats libtorch's per-op GEMMs on large batches (no per-op tensor creation,
 //! bias/residual/ReLU fused into each layer's store, activations kept in L2 by chunking).
+use crate::error::{bail_as, err_as, Result};
 use crate::nets::arch::{ArchSpec, Architecture};
 use crate::nets::gemm::{Packed, Residual};
 use crate::nets::normalization::Normalization;
-use anyhow::{anyhow, bail, Result};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use tch::{nn, Tensor};
@@ -29,13 +29,17 @@ impl Affine {
         let b = get(vars, &format!("{prefix}.bias"))?;
         let size = w.size();
         if size.len() != 2 {
-            bail!("{prefix}.weight: expected 2-D, got {size:?}");
+            bail_as!(Model, "{prefix}.weight: expected 2-D, got {size:?}");
         }
         let (n_out, n_in) = (size[0] as usize, size[1] as usize);
         let w = to_vec(&w)?;
         let b = to_vec(&b)?;
         if b.len() != n_out {
-            bail!("{prefix}.bias: expected {n_out} values, got {}", b.len());
+            bail_as!(
+                Model,
+                "{prefix}.bias: expected {n_out} values, got {}",
+                b.len()
+            );
         }
         Ok(Self { n_in, n_out, w, b })
     }
@@ -109,7 +113,7 @@ impl Affine {
 fn get(vars: &HashMap<String, Tensor>, name: &str) -> Result<Tensor> {
     vars.get(name)
         .map(|t| t.shallow_clone())
-        .ok_or_else(|| anyhow!("missing variable {name}"))
+        .ok_or_else(|| err_as!(Model, "missing variable {name}"))
 }
 
 fn to_vec(t: &Tensor) -> Result<Vec<f64>> {

@@ -1,6 +1,6 @@
 //! Conversion of f64 interface data to f32 tensors, with validation that names the bad value.
+use crate::error::{bail_as, Result};
 use crate::kinematics::{JOINT_FIELDS, POSE_FIELDS};
-use anyhow::{bail, Result};
 use tch::Tensor;
 
 /// Poses [N][7] → f32 tensor [N,7]; rejects NaN/∞ naming the row and field.
@@ -9,7 +9,11 @@ pub fn poses_to_tensor(poses: &[[f64; 7]]) -> Result<Tensor> {
     for (i, p) in poses.iter().enumerate() {
         for (k, &v) in p.iter().enumerate() {
             if !v.is_finite() {
-                bail!("pose {i} field {} is not finite ({v})", POSE_FIELDS[k]);
+                bail_as!(
+                    Model,
+                    "pose {i} field {} is not finite ({v})",
+                    POSE_FIELDS[k]
+                );
             }
             flat.push(v as f32);
         }
@@ -23,7 +27,11 @@ pub fn joints_to_tensor(joints: &[[f64; 4]]) -> Result<Tensor> {
     for (i, j) in joints.iter().enumerate() {
         for (k, &v) in j.iter().enumerate() {
             if !v.is_finite() {
-                bail!("joint sample {i} {} is not finite ({v})", JOINT_FIELDS[k]);
+                bail_as!(
+                    Model,
+                    "joint sample {i} {} is not finite ({v})",
+                    JOINT_FIELDS[k]
+                );
             }
             flat.push(v as f32);
         }
@@ -35,7 +43,10 @@ pub fn joints_to_tensor(joints: &[[f64; 4]]) -> Result<Tensor> {
 pub fn tensor_to_joints(t: &Tensor) -> Result<Vec<[f64; 4]>> {
     let size = t.size();
     if size.len() != 2 || size[1] != 4 {
-        bail!("expected network output of shape [N, 4], got {size:?}");
+        bail_as!(
+            Model,
+            "expected network output of shape [N, 4], got {size:?}"
+        );
     }
     let n = size[0] as usize;
     let flat: Vec<f32> = Vec::<f32>::try_from(t.to_kind(tch::Kind::Float).contiguous().view([-1]))?;

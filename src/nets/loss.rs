@@ -12,8 +12,8 @@
 //! - Joint limits: Σ_i [max(0, θ_i − upper_i)² + max(0, lower_i − θ_i)²], mean over the
 //!   batch. This generalises the paper's max(0, |θ_i| − θ_i,max)² to asymmetric limits (the
 //!   two coincide when lower = −upper).
+use crate::error::{bail_as, Result};
 use crate::nets::torch_fk::TorchFk;
-use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
 use tch::{Kind, Tensor};
 
@@ -54,7 +54,8 @@ pub fn pose_loss(
 ) -> Result<PoseLoss> {
     let n = pred_joints.size()[0];
     if target_poses.size() != [n, 7] {
-        bail!(
+        bail_as!(
+            Model,
             "pose_loss: target poses {:?} do not match predictions {:?}",
             target_poses.size(),
             pred_joints.size()

@@ -1,10 +1,10 @@
 //! A native IK network: architecture + normalisation + weights, and the common inference
 //! interface.
+use crate::error::{bail_as, Result};
 use crate::nets::arch::ArchSpec;
 use crate::nets::fold::FoldedNet;
 use crate::nets::input::{poses_to_tensor, tensor_to_joints};
 use crate::nets::normalization::Normalization;
-use anyhow::{bail, Result};
 use tch::{nn, Kind, Tensor};
 
 /// Common inference interface of every solver (native nets, upstream import, TorchScript).
@@ -165,11 +165,11 @@ impl IkNet {
     /// Prediction through the folded f32 path only; error if `finalize` was not called.
     pub fn predict_folded(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
         let Some(f) = &self.folded else {
-            bail!("{}: predict_folded before finalize()", self.name)
+            bail_as!(Model, "{}: predict_folded before finalize()", self.name)
         };
         for (i, p) in poses.iter().enumerate() {
             if let Some(k) = p.iter().position(|v| !v.is_finite()) {
-                bail!("pose {i} field {k} is not finite ({})", p[k]);
+                bail_as!(Model, "pose {i} field {k} is not finite ({})", p[k]);
             }
         }
         let mut out = Vec::with_capacity(poses.len());
@@ -214,7 +214,11 @@ pub fn jacobian_of(poses: &[[f64; 7]], f: impl Fn(&Tensor) -> Result<Tensor>) ->
     let x = poses_to_tensor(poses)?.set_requires_grad(true);
     let y = f(&x)?;
     if y.size() != [n as i64, 4] {
-        bail!("jacobian: expected output [{n}, 4], got {:?}", y.size());
+        bail_as!(
+            Model,
+            "jacobian: expected output [{n}, 4], got {:?}",
+            y.size()
+        );
     }
     let mut rows: Vec<Tensor> = Vec::with_capacity(4);
     for j in 0..4 {

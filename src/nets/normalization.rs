@@ -3,7 +3,7 @@
 //! training joints' mean and std; this keeps the 7 pose fields (metres vs. unit quaternion
 //! components) and the 4 joints (different ranges) on comparable scales. The statistics are
 //! stored in checkpoint metadata. The upstream network takes raw poses: `identity()`.
-use anyhow::{bail, Result};
+use crate::error::{bail_as, Result};
 use serde::{Deserialize, Serialize};
 
 /// A field whose training std is below this is left unscaled (std = 1) instead of blowing up.
@@ -49,7 +49,8 @@ impl Normalization {
     /// Statistics of the training set (never of validation/test data).
     pub fn from_data(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Result<Self> {
         if poses.is_empty() || poses.len() != joints.len() {
-            bail!(
+            bail_as!(
+                Model,
                 "Normalization::from_data: need equally many (>0) poses and joints, got {} and {}",
                 poses.len(),
                 joints.len()
@@ -77,10 +78,10 @@ impl Normalization {
         for (name, v) in fields {
             for (i, &x) in v.iter().enumerate() {
                 if !x.is_finite() {
-                    bail!("normalization.{name}[{i}] is not finite ({x})");
+                    bail_as!(Model, "normalization.{name}[{i}] is not finite ({x})");
                 }
                 if name.ends_with("std") && x <= 0.0 {
-                    bail!("normalization.{name}[{i}] must be > 0, got {x}");
+                    bail_as!(Model, "normalization.{name}[{i}] must be > 0, got {x}");
                 }
             }
         }

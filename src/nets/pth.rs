@@ -4,7 +4,7 @@
 //! tagged `cuda:0`). Only what state_dicts use is supported: an OrderedDict of
 //! `torch._utils._rebuild_tensor_v2` tensors over Float/Double/Long/Int storages, read onto
 //! the CPU whatever their saved location.
-use anyhow::{anyhow, bail, Context, Result};
+use crate::error::{bail_as, err_as, Context, Result};
 use std::collections::HashMap;
 use std::io::{Cursor, Read};
 use std::path::Path;
@@ -25,7 +25,10 @@ fn zip_entries(bytes: &[u8]) -> Result<HashMap<String, Vec<u8>>> {
         let name = entry.name().to_owned();
         let method = entry.compression();
         if method != CompressionMethod::Stored {
-            bail!("zip: entry {name} is compressed ({method}); only stored entries are supported");
+            bail_as!(
+                Import,
+                "zip: entry {name} is compressed ({method}); only stored entries are supported"
+            );
         }
         // A stored entry cannot outgrow the archive; a corrupt size field must not
         // turn into a huge allocation.
@@ -69,10 +72,10 @@ fn as_int_vec(v: &Value, what: &str) -> Result<Vec<i64>> {
             .iter()
             .map(|x| match x {
                 Value::Int(i) => Ok(*i),
-                _ => bail!("pickle: {what} holds a non-integer"),
+                _ => bail_as!(Import, "pickle: {what} holds a non-integer"),
             })
             .collect(),
-        _ => bail!("pickle: {what} is not a tuple"),
+        _ => bail_as!(Import, "pickle: {what} is not a tuple"),
     }
 }
 
@@ -82,7 +85,7 @@ fn storage_kind(name: &str) -> Result<Kind> {
         "DoubleStorage" => Kind::Double,
         "LongStorage" => Kind::Int64,
         "IntStorage" => Kind::Int,
-        other => bail!("pickle: unsupported storage type torch.{other}"),
+        other => bail_as!(Import, "pickle: unsupported storage type torch.{other}"),
     })
 }
 
@@ -94,20 +97,20 @@ fn unpickle(data: &[u8]) -> Result<Value> {
     let take = |pos: &mut usize, n: usize| -> Result<&[u8]> {
         let s = data
             .get(*pos..*pos + n)
-            .ok_or_else(|| anyhow!("pickle: truncated at byte {}", *pos))?;
+            .ok_or_else(|| err_as!(Import, "pickle: truncated at byte {}", *pos))?;
         *pos += n;
         Ok(s)
     };
     let pop = |stack: &mut Vec<Value>| {
         stack
             .pop()
-            .ok_or_else(|| anyhow!("pickle: stack underflow"))
+            .ok_or_else(|| err_as!(Import, "pickle: stack underflow"))
     };
     let pop_mark = |stack: &mut Vec<Value>| -> Result<Vec<Value>> {
         let m = stack
             .iter()
             .rposition(|v| matches!(v, Value::Mark))
-            .ok_or_else(|| anyhow!("pickle: missing MARK"))?;
+            .ok_or_else(|| err_as!(Import, "pickle: missing MARK"))?;
         let items = stack.split_off(m + 1);
         stack.pop();
         Ok(items)
@@ -124,7 +127,7 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                     let end = data[pos..]
                         .iter()
                         .position(|&b| b == b'\n')
-                        .ok_or_else(|| anyhow!("pickle: bad GLOBAL"))?;
+                        .ok_or_else(|| err_as!(Import, "pickle: bad GLOBAL"))?;
                     let s = String::from_utf8_lossy(&data[pos..pos + end]).into_owned();
                     pos += end + 1;
                     Ok(s)
@@ -140,7 +143,7 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                     stack
                         .last()
                         .cloned()
-                        .ok_or_else(|| anyhow!("pickle: BINPUT on empty stack"))?,
+                        .ok_or_else(|| err_as!(Import, "pickle: BINPUT on empty stack"))?,
                 );
             }
             b'r' => {
@@ -151,7 +154,7 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                     stack
                         .last()
                         .cloned()
-                        .ok_or_else(|| anyhow!("pickle: LONG_BINPUT on empty stack"))?,
+                        .ok_or_else(|| err_as!(Import, "pickle: LONG_BINPUT on empty stack"))?,
                 );
             }
             b'h' | b'j' => {
@@ -164,7 +167,7 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                 stack.push(
                     memo.get(&k)
                         .cloned()
-                        .ok_or_else(|| anyhow!("pickle: memo {k} unset"))?,
+                        .ok_or_else(|| err_as!(Import, "pickle: memo {k} unset"))?,
                 );
             }
             b'(' => stack.push(Value::Mark),
@@ -189,7 +192,7 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                 let n = take(&mut pos, 1)?[0] as usize;
                 let b = take(&mut pos, n)?;
                 if n > 8 {
-                    bail!("pickle: LONG1 of {n} bytes unsupported");
+                    bail_as!(Import, "pickle: LONG1 of {n} bytes unsupported");
                 }
                 let mut v: i64 = 0;
                 for (i, &x) in b.iter().enumerate() {
@@ -220,7 +223,7 @@ fn unpickle(data: &[u8]) -> Result<Value> {
             0x85..=0x87 => {
                 let n = (op - 0x84) as usize;
                 if stack.len() < n {
-                    bail!("pickle: stack underflow in TUPLE{n}");
+                    bail_as!(Import, "pickle: stack underflow in TUPLE{n}");
                 }
                 let items = stack.split_off(stack.len() - n);
                 stack.push(Value::Tuple(items));
@@ -229,14 +232,14 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                 let v = pop(&mut stack)?;
                 match stack.last_mut() {
                     Some(Value::List(l)) => l.push(v),
-                    _ => bail!("pickle: APPEND to non-list"),
+                    _ => bail_as!(Import, "pickle: APPEND to non-list"),
                 }
             }
             b'e' => {
                 let items = pop_mark(&mut stack)?;
                 match stack.last_mut() {
                     Some(Value::List(l)) => l.extend(items),
-                    _ => bail!("pickle: APPENDS to non-list"),
+                    _ => bail_as!(Import, "pickle: APPENDS to non-list"),
                 }
             }
             b's' => {
@@ -244,16 +247,16 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                 let k = pop(&mut stack)?;
                 match stack.last_mut() {
                     Some(Value::Dict(d)) => d.push((k, v)),
-                    _ => bail!("pickle: SETITEM on non-dict"),
+                    _ => bail_as!(Import, "pickle: SETITEM on non-dict"),
                 }
             }
             b'u' => {
                 let items = pop_mark(&mut stack)?;
                 if items.len() % 2 != 0 {
-                    bail!("pickle: SETITEMS with odd item count");
+                    bail_as!(Import, "pickle: SETITEMS with odd item count");
                 }
                 let Some(Value::Dict(d)) = stack.last_mut() else {
-                    bail!("pickle: SETITEMS on non-dict")
+                    bail_as!(Import, "pickle: SETITEMS on non-dict")
                 };
                 let mut it = items.into_iter();
                 while let (Some(k), Some(v)) = (it.next(), it.next()) {
@@ -267,7 +270,7 @@ fn unpickle(data: &[u8]) -> Result<Value> {
             b'Q' => {
                 let pid = pop(&mut stack)?;
                 let Value::Tuple(t) = pid else {
-                    bail!("pickle: persistent id is not a tuple")
+                    bail_as!(Import, "pickle: persistent id is not a tuple")
                 };
                 match t.as_slice() {
                     [Value::Str(tag), Value::Global(_, ty), Value::Str(key), ..]
@@ -278,14 +281,14 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                             key: key.clone(),
                         });
                     }
-                    _ => bail!("pickle: unsupported persistent id"),
+                    _ => bail_as!(Import, "pickle: unsupported persistent id"),
                 }
             }
             b'R' => {
                 let args = pop(&mut stack)?;
                 let f = pop(&mut stack)?;
                 let Value::Tuple(args) = args else {
-                    bail!("pickle: REDUCE args are not a tuple")
+                    bail_as!(Import, "pickle: REDUCE args are not a tuple")
                 };
                 let v = match &f {
                     Value::Global(m, n) if m == "collections" && n == "OrderedDict" => {
@@ -293,10 +296,14 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                     }
                     Value::Global(m, n) if m == "torch._utils" && n == "_rebuild_tensor_v2" => {
                         if args.len() < 4 {
-                            bail!("pickle: _rebuild_tensor_v2 with {} args", args.len());
+                            bail_as!(
+                                Import,
+                                "pickle: _rebuild_tensor_v2 with {} args",
+                                args.len()
+                            );
                         }
                         let Value::Int(offset) = args[1] else {
-                            bail!("pickle: tensor offset is not an int")
+                            bail_as!(Import, "pickle: tensor offset is not an int")
                         };
                         Value::Tensor {
                             storage: Box::new(args[0].clone()),
@@ -309,7 +316,8 @@ fn unpickle(data: &[u8]) -> Result<Value> {
                 };
                 stack.push(v);
             }
-            other => bail!(
+            other => bail_as!(
+                Import,
                 "pickle: unsupported opcode 0x{other:02x} at byte {}",
                 pos - 1
             ),
@@ -329,16 +337,16 @@ pub fn read_state_dict_bytes(bytes: &[u8]) -> Result<Vec<(String, Tensor)>> {
     let pkl_name = entries
         .keys()
         .find(|k| k.ends_with("/data.pkl") || k.as_str() == "data.pkl")
-        .ok_or_else(|| anyhow!("no data.pkl in archive"))?
+        .ok_or_else(|| err_as!(Import, "no data.pkl in archive"))?
         .clone();
     let prefix = &pkl_name[..pkl_name.len() - "data.pkl".len()];
     let Value::Dict(items) = unpickle(&entries[&pkl_name])? else {
-        bail!("data.pkl is not a dict (not a state_dict)")
+        bail_as!(Import, "data.pkl is not a dict (not a state_dict)")
     };
     let mut out = Vec::with_capacity(items.len());
     for (k, v) in items {
         let Value::Str(name) = k else {
-            bail!("state_dict key is not a string")
+            bail_as!(Import, "state_dict key is not a string")
         };
         let Value::Tensor {
             storage,
@@ -347,24 +355,28 @@ pub fn read_state_dict_bytes(bytes: &[u8]) -> Result<Vec<(String, Tensor)>> {
             stride,
         } = v
         else {
-            bail!("state_dict entry {name} is not a tensor")
+            bail_as!(Import, "state_dict entry {name} is not a tensor")
         };
         let Value::Storage { kind, key } = *storage else {
-            bail!("{name}: tensor without storage")
+            bail_as!(Import, "{name}: tensor without storage")
         };
         let raw = entries
             .get(&format!("{prefix}data/{key}"))
-            .ok_or_else(|| anyhow!("{name}: storage data/{key} missing from archive"))?;
+            .ok_or_else(|| err_as!(Import, "{name}: storage data/{key} missing from archive"))?;
         let elem = kind.elt_size_in_bytes();
         if raw.len() % elem != 0 {
-            bail!(
+            bail_as!(
+                Import,
                 "{name}: storage size {} is not a multiple of {elem}",
                 raw.len()
             );
         }
         let numel = (raw.len() / elem) as i64;
         if size.len() != stride.len() || size.iter().chain(&stride).any(|&x| x < 0) || offset < 0 {
-            bail!("{name}: invalid size {size:?} / stride {stride:?} / offset {offset}");
+            bail_as!(
+                Import,
+                "{name}: invalid size {size:?} / stride {stride:?} / offset {offset}"
+            );
         }
         let last = offset
             + size
@@ -373,7 +385,10 @@ pub fn read_state_dict_bytes(bytes: &[u8]) -> Result<Vec<(String, Tensor)>> {
                 .map(|(s, st)| (s - 1).max(0) * st)
                 .sum::<i64>();
         if size.iter().all(|&s| s > 0) && last >= numel {
-            bail!("{name}: view {size:?}/{stride:?}+{offset} exceeds storage of {numel} elements");
+            bail_as!(
+                Import,
+                "{name}: view {size:?}/{stride:?}+{offset} exceeds storage of {numel} elements"
+            );
         }
         let flat = Tensor::f_from_data_size(raw, &[numel], kind)?;
         let t = flat

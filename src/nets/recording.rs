@@ -3,8 +3,8 @@
 //! two files align 1:1 by index, and the values are kept as recorded. The files are parsed by
 //! [`crate::datasets::ros2`], like every other ROS 2 recording.
 use crate::datasets::ros2::{read_joint_states, read_poses};
+use crate::error::{bail_as, Error, Result};
 use crate::kinematics::JOINT_FIELDS;
-use anyhow::{bail, Context, Result};
 use std::path::Path;
 
 /// Joints (joint1..4) and poses of the same rows.
@@ -19,11 +19,9 @@ pub fn read_recording(dir: &Path) -> Result<JointsAndPoses> {
         .into_iter()
         .enumerate()
         .map(|(row, j)| {
-            j.value.with_context(|| {
-                format!(
-                    "{}: row {row} lacks one of the joints {names:?}",
-                    joint_path.display()
-                )
+            j.value.ok_or_else(|| Error::Csv {
+                path: joint_path.clone(),
+                message: format!("row {row} lacks one of the joints {names:?}"),
             })
         })
         .collect::<Result<Vec<_>>>()?;
@@ -32,7 +30,8 @@ pub fn read_recording(dir: &Path) -> Result<JointsAndPoses> {
         .map(|p| p.value)
         .collect();
     if joints.len() != poses.len() {
-        bail!(
+        bail_as!(
+            Invalid,
             "{}: {} joint rows but {} pose rows",
             dir.display(),
             joints.len(),

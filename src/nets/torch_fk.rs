@@ -6,8 +6,8 @@
 //! loss can back-propagate through it without the branch switching of a matrix→quaternion
 //! conversion. Positions are accumulated by rotating each constant origin offset by the
 //! quaternion accumulated so far.
+use crate::error::{bail_as, Result};
 use crate::kinematics::{ArmChain, N_JOINTS};
-use anyhow::{bail, Result};
 use tch::{Kind, Tensor};
 
 /// One revolute joint as it appears in a URDF: fixed origin (parent→joint frame), unit axis
@@ -98,7 +98,7 @@ impl TorchFk {
     /// Builds the chain; axes are normalised here, and zero axes or inverted limits are errors.
     pub fn new(joints: Vec<JointSpec>, tool_xyz: [f64; 3], tool_rpy: [f64; 3]) -> Result<Self> {
         if joints.is_empty() {
-            bail!("TorchFk: joint list is empty");
+            bail_as!(Model, "TorchFk: joint list is empty");
         }
         let mut joints = joints;
         for (i, j) in joints.iter_mut().enumerate() {
@@ -109,15 +109,16 @@ impl TorchFk {
                 .chain(&j.axis)
                 .chain([&j.lower, &j.upper]);
             if all.into_iter().any(|v| !v.is_finite()) {
-                bail!("TorchFk: joint {i} has a non-finite field");
+                bail_as!(Model, "TorchFk: joint {i} has a non-finite field");
             }
             let n = j.axis.iter().map(|a| a * a).sum::<f64>().sqrt();
             if n < 1e-12 {
-                bail!("TorchFk: joint {i} axis is zero");
+                bail_as!(Model, "TorchFk: joint {i} axis is zero");
             }
             j.axis = j.axis.map(|a| a / n);
             if j.lower > j.upper {
-                bail!(
+                bail_as!(
+                    Model,
                     "TorchFk: joint {i} lower limit {} > upper limit {}",
                     j.lower,
                     j.upper
@@ -125,7 +126,7 @@ impl TorchFk {
             }
         }
         if tool_xyz.iter().chain(&tool_rpy).any(|v| !v.is_finite()) {
-            bail!("TorchFk: tool transform has a non-finite field");
+            bail_as!(Model, "TorchFk: tool transform has a non-finite field");
         }
         Ok(Self {
             joints,
@@ -197,7 +198,8 @@ impl TorchFk {
     pub fn forward(&self, joints: &Tensor) -> Result<(Tensor, Tensor)> {
         let size = joints.size();
         if size.len() != 2 || size[1] != self.dof() as i64 {
-            bail!(
+            bail_as!(
+                Model,
                 "TorchFk::forward: expected joints of shape [N, {}], got {:?}",
                 self.dof(),
                 size
@@ -205,7 +207,10 @@ impl TorchFk {
         }
         let kind = joints.kind();
         if kind != Kind::Float && kind != Kind::Double {
-            bail!("TorchFk::forward: expected f32 or f64 joints, got {kind:?}");
+            bail_as!(
+                Model,
+                "TorchFk::forward: expected f32 or f64 joints, got {kind:?}"
+            );
         }
         let n = size[0];
         let dev = joints.device();

@@ -1,8 +1,8 @@
 //! TorchScript solvers: a `tch::CModule` mapping f32 poses [N,7] → joints [N,4], plus export
 //! of a native network to TorchScript by tracing (no Python needed).
+use crate::error::{bail_as, Context, Result};
 use crate::nets::input::{poses_to_tensor, tensor_to_joints};
 use crate::nets::model::{jacobian_of, IkNet, PoseJacobian, PoseToJoints};
-use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use tch::{CModule, Tensor};
 
@@ -16,7 +16,7 @@ impl TorchScriptSolver {
     /// Loads a TorchScript file and checks, with one probe pose, that it maps [1,7] → [1,4].
     pub fn load(path: &Path) -> Result<Self> {
         if !path.is_file() {
-            bail!("TorchScript file {} does not exist", path.display());
+            bail_as!(Import, "TorchScript file {} does not exist", path.display());
         }
         let mut module = CModule::load(path)
             .with_context(|| format!("loading TorchScript {}", path.display()))?;
@@ -37,7 +37,8 @@ impl TorchScriptSolver {
             .forward(&probe)
             .with_context(|| format!("probing {}", path.display()))?;
         if out.size() != [1, 4] {
-            bail!(
+            bail_as!(
+                Import,
                 "{}: maps [1,7] to {:?}, expected [1,4]",
                 path.display(),
                 out.size()
@@ -64,7 +65,8 @@ impl PoseToJoints for TorchScriptSolver {
         let x = poses_to_tensor(poses)?;
         let y = tch::no_grad(|| self.forward(&x))?;
         if y.size() != [poses.len() as i64, 4] {
-            bail!(
+            bail_as!(
+                Import,
                 "{}: output shape {:?} for {} poses",
                 self.path.display(),
                 y.size(),
@@ -109,6 +111,7 @@ pub fn export_torchscript(net: &IkNet, path: &Path) -> Result<()> {
         .save(tmp.path())
         .with_context(|| format!("saving TorchScript {}", path.display()))?;
     tmp.persist(path)
+        .map_err(|e| e.error)
         .with_context(|| format!("renaming into {}", path.display()))?;
     Ok(())
 }

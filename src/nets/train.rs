@@ -4,13 +4,13 @@
 //! best weights restored). Determinism: `tch::manual_seed(seed)` before initialisation
 //! (also drives dropout) and a ChaCha8 RNG seeded with `seed` for shuffling; with one
 //! intra-op thread the same seed and data give bit-identical weights.
+use crate::error::{bail_as, err_as, Context, Result};
 use crate::nets::arch::ArchSpec;
 use crate::nets::input::{joints_to_tensor, poses_to_tensor};
 use crate::nets::loss::{joint_mse, pose_loss, LossConfig};
 use crate::nets::model::IkNet;
 use crate::nets::normalization::Normalization;
 use crate::nets::torch_fk::TorchFk;
-use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -80,7 +80,8 @@ pub struct Dataset<'a> {
 impl Dataset<'_> {
     fn check(&self, what: &str) -> Result<()> {
         if self.poses.is_empty() || self.poses.len() != self.joints.len() {
-            bail!(
+            bail_as!(
+                Training,
                 "{what} set: need equally many (>0) poses and joints, got {} and {}",
                 self.poses.len(),
                 self.joints.len()
@@ -201,7 +202,7 @@ fn restore(vs: &nn::VarStore, snap: &[(String, Tensor)]) -> Result<()> {
         for (k, t) in snap {
             let mut v = vars
                 .get(k)
-                .with_context(|| format!("restore: variable {k} vanished"))?
+                .ok_or_else(|| err_as!(Training, "restore: variable {k} vanished"))?
                 .shallow_clone();
             v.f_copy_(t)?;
         }
@@ -219,10 +220,13 @@ pub fn train(
     train_set.check("training")?;
     val_set.check("validation")?;
     if cfg.batch_size == 0 || cfg.max_epochs == 0 {
-        bail!("TrainConfig: batch_size and max_epochs must be > 0");
+        bail_as!(
+            Training,
+            "TrainConfig: batch_size and max_epochs must be > 0"
+        );
     }
     if !(cfg.lr > 0.0 && cfg.lr.is_finite()) {
-        bail!("TrainConfig: lr must be positive, got {}", cfg.lr);
+        bail_as!(Training, "TrainConfig: lr must be positive, got {}", cfg.lr);
     }
     let norm = if cfg.normalize {
         Normalization::from_data(train_set.poses, train_set.joints)?
@@ -300,7 +304,10 @@ pub fn train(
             opt.backward_step(&loss);
             let l = loss.double_value(&[]);
             if !l.is_finite() {
-                bail!("training diverged: non-finite loss at epoch {epoch}");
+                bail_as!(
+                    Training,
+                    "training diverged: non-finite loss at epoch {epoch}"
+                );
             }
             sum += l * len as f64;
             count += len;
@@ -368,7 +375,8 @@ pub type PosesAndJoints = (Vec<[f64; 7]>, Vec<[f64; 4]>);
 /// differentiable FK in f64.
 pub fn synthetic_dataset(fk: &TorchFk, n: usize, seed: u64) -> Result<PosesAndJoints> {
     if fk.dof() != 4 {
-        bail!(
+        bail_as!(
+            Training,
             "synthetic_dataset: expected a 4-joint chain, got {}",
             fk.dof()
         );

@@ -1,10 +1,10 @@
 //! Import of the upstream IKNet weights (`iknet.pth`, a PyTorch state_dict of the Original
 //! architecture). The upstream network was trained on raw poses, so it gets identity
 //! normalisation.
+use crate::error::{bail_as, err_as, Result};
 use crate::nets::arch::ArchSpec;
 use crate::nets::model::IkNet;
 use crate::nets::normalization::Normalization;
-use anyhow::{bail, Context, Result};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -22,9 +22,10 @@ pub fn load_upstream(path: &Path) -> Result<IkNet> {
     for (name, shape) in &expected {
         let t = tensors
             .get(name)
-            .with_context(|| format!("{}: missing tensor {name}", path.display()))?;
+            .ok_or_else(|| err_as!(Import, "{}: missing tensor {name}", path.display()))?;
         if &t.size() != shape {
-            bail!(
+            bail_as!(
+                Import,
                 "{}: tensor {name} has shape {:?}, expected {shape:?}",
                 path.display(),
                 t.size()
@@ -35,7 +36,8 @@ pub fn load_upstream(path: &Path) -> Result<IkNet> {
         .keys()
         .find(|k| !expected.iter().any(|(n, _)| n == *k))
     {
-        bail!(
+        bail_as!(
+            Import,
             "{}: unexpected tensor {extra} (not an Original IKNet state_dict?)",
             path.display()
         );

@@ -1,13 +1,13 @@
 //! Running a solver through the protocol and aggregating (Algorithms 7 and 11).
 
-use anyhow::{bail, ensure, Result};
+use crate::error::{bail_as, Result};
 use serde::Serialize;
 
 use super::arm::forward_kinematics;
 use super::collision::check_collisions;
 use super::scenario::Scenario;
 
-/// A batch IK solver, i.e. `dyn Fn(&[[f64; 7]]) -> anyhow::Result<Vec<[f64; 4]>>`: network inputs [x, y, z, qx, qy, qz, qw] in, joint
+/// A batch IK solver, i.e. `dyn Fn(&[[f64; 7]]) -> crate::Result<Vec<[f64; 4]>>`: network inputs [x, y, z, qx, qy, qz, qw] in, joint
 /// angles [θ1, θ2, θ3, θ4] (radians) out, one row per input.
 pub type Solver<'a> = dyn Fn(&[[f64; 7]]) -> Result<Vec<[f64; 4]>> + 'a;
 
@@ -86,23 +86,30 @@ pub fn evaluate(
     scenarios: &[Scenario],
     cfg: &EvalConfig,
 ) -> Result<Evaluation> {
-    ensure!(!scenarios.is_empty(), "evaluate: no scenarios");
-    ensure!(cfg.z_input.is_finite(), "evaluate: z_input must be finite");
+    if scenarios.is_empty() {
+        bail_as!(Paper2d, "evaluate: no scenarios");
+    }
+    if !cfg.z_input.is_finite() {
+        bail_as!(Paper2d, "evaluate: z_input must be finite");
+    }
     let inputs: Vec<[f64; 7]> = scenarios
         .iter()
         .map(|s| network_input(s.target, cfg.z_input))
         .collect();
     let outputs = solver(&inputs)?;
-    ensure!(
-        outputs.len() == inputs.len(),
-        "evaluate: solver returned {} rows for {} inputs",
-        outputs.len(),
-        inputs.len()
-    );
+    if outputs.len() != inputs.len() {
+        bail_as!(
+            Paper2d,
+            "evaluate: solver returned {} rows for {} inputs",
+            outputs.len(),
+            inputs.len()
+        );
+    }
     let mut results = Vec::with_capacity(scenarios.len());
     for (s, theta) in scenarios.iter().zip(&outputs) {
         if theta.iter().any(|v| !v.is_finite()) {
-            bail!(
+            bail_as!(
+                Paper2d,
                 "evaluate: non-finite joint angles {theta:?} for scenario {}",
                 s.index
             );

@@ -1,6 +1,6 @@
 //! Random multi-obstacle scenarios (§3.3.4 and Algorithm 9).
 
-use anyhow::{bail, Result};
+use crate::error::{bail_as, Result};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -104,13 +104,19 @@ fn check(cfg: &ScenarioConfig) -> Result<()> {
         .iter()
         .any(|(a, b)| !(a.is_finite() && b.is_finite() && a < b && *a >= 0.0))
     {
-        bail!("scenario config: every range must be finite with 0 <= min < max");
+        bail_as!(
+            Paper2d,
+            "scenario config: every range must be finite with 0 <= min < max"
+        );
     }
     if cfg.min_obstacles > cfg.max_obstacles
         || cfg.target_buffer.is_nan()
         || cfg.target_buffer < 0.0
     {
-        bail!("scenario config: bad obstacle count range or buffer");
+        bail_as!(
+            Paper2d,
+            "scenario config: bad obstacle count range or buffer"
+        );
     }
     Ok(())
 }
@@ -150,7 +156,8 @@ pub fn generate_scenario(seed: u64, index: u64, cfg: &ScenarioConfig) -> Result<
             });
         }
     }
-    bail!(
+    bail_as!(
+        Paper2d,
         "scenario (seed {seed}, index {index}): no admissible target in {} attempts",
         cfg.max_target_attempts
     )

@@ -15,7 +15,7 @@ pub struct NeuralSolver<'a> {
 pub struct NetRef<'a>(pub &'a crate::nets::IkNet);
 
 impl crate::nets::PoseToJoints for NetRef<'_> {
-    fn predict(&self, poses: &[[f64; 7]]) -> anyhow::Result<Vec<[f64; 4]>> {
+    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
         self.0.predict(poses)
     }
     fn name(&self) -> String {
@@ -27,7 +27,7 @@ impl crate::nets::PoseToJoints for NetRef<'_> {
 }
 
 impl PoseJacobian for NetRef<'_> {
-    fn jacobian(&self, poses: &[[f64; 7]]) -> anyhow::Result<Vec<f64>> {
+    fn jacobian(&self, poses: &[[f64; 7]]) -> Result<Vec<f64>> {
         self.0.jacobian(poses)
     }
 }
@@ -43,12 +43,12 @@ impl IkSolver for NeuralSolver<'_> {
 
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
         let raw: Vec<[f64; 7]> = poses.iter().map(|p| p.to_array()).collect();
-        let joints = self
-            .net
-            .predict(&raw)
-            .map_err(|e| Error::Invalid(format!("{}: {e:#}", self.label)))?;
+        let joints = self.net.predict(&raw).map_err(|e| Error::Solver {
+            solver: self.label.clone(),
+            source: Box::new(e),
+        })?;
         if joints.len() != poses.len() {
-            return Err(Error::Invalid(format!(
+            return Err(Error::Model(format!(
                 "{}: {} outputs for {} poses",
                 self.label,
                 joints.len(),
@@ -65,17 +65,16 @@ impl IkSolver for NeuralSolver<'_> {
     }
 
     fn jacobian(&self, poses: &[[f64; 7]]) -> Option<Result<Vec<f64>>> {
-        Some(
-            self.net
-                .jacobian(poses)
-                .map_err(|e| Error::Invalid(format!("{}: {e:#}", self.label))),
-        )
+        Some(self.net.jacobian(poses).map_err(|e| Error::Solver {
+            solver: self.label.clone(),
+            source: Box::new(e),
+        }))
     }
 }
 
 /// The differentiable FK for training, built from the parsed chain (never hard-coded).
 pub fn torch_fk(chain: &ArmChain) -> Result<TorchFk> {
-    TorchFk::from_chain(chain).map_err(|e| Error::Kinematics(format!("{e:#}")))
+    TorchFk::from_chain(chain)
 }
 
 /// A seeded random initialisation of an architecture as a solver: for benchmarks, whose cost
@@ -87,9 +86,14 @@ pub fn seeded_untrained(
 ) -> Result<Box<dyn IkSolver>> {
     tch::manual_seed(seed);
     let mut n = crate::nets::IkNet::new(spec, crate::nets::Normalization::identity(), name)
-        .map_err(|e| Error::Invalid(format!("{name}: {e:#}")))?;
-    n.finalize()
-        .map_err(|e| Error::Invalid(format!("{name}: {e:#}")))?;
+        .map_err(|e| Error::Solver {
+            solver: name.into(),
+            source: Box::new(e),
+        })?;
+    n.finalize().map_err(|e| Error::Solver {
+        solver: name.into(),
+        source: Box::new(e),
+    })?;
     Ok(Box::new(NeuralSolver {
         net: Box::new(n),
         label: name.into(),

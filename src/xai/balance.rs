@@ -1,9 +1,9 @@
 //! Attribution balance: how evenly an attribution spreads over the input features.
 
+use crate::error::Result;
 use crate::xai::importance::ImportanceMatrix;
 use crate::xai::util::check_finite;
 use crate::xai::{XaiError, N_POSITION_FEATURES};
-use anyhow::Result;
 use serde::Serialize;
 
 /// Balance summary of one attribution vector, computed on the shares

@@ -1,9 +1,9 @@
 //! Importance matrices (joints × features) and their normalisation (paper eq. 13).
 
+use crate::error::Result;
 use crate::xai::shapley_exact::ShapleyExplanation;
 use crate::xai::util::check_len;
 use crate::xai::XaiError;
-use anyhow::Result;
 use serde::Serialize;
 
 /// A joints × features matrix (row-major `[m × d]`: `values[j * d + i]`).
@@ -102,7 +102,7 @@ pub fn normalise_importance(
     }
     let d = matrix.n_features;
     let mut out = matrix.values.clone();
-    let zero = |what: String| -> anyhow::Error {
+    let zero = |what: String| -> crate::Error {
         XaiError::Invalid(format!("{what} is all zero; cannot normalise")).into()
     };
     match mode {

@@ -1,8 +1,8 @@
 //! Integrated gradients for any differentiable model given its batched Jacobian.
 
+use crate::error::Result;
 use crate::xai::util::check_len;
 use crate::xai::XaiError;
-use anyhow::Result;
 use serde::Serialize;
 
 /// Quadrature rule along the straight path from baseline to input.
@@ -16,7 +16,7 @@ pub enum IgRule {
 
 /// Integrated gradients with the midpoint rule (see [`integrated_gradients_with_rule`]).
 pub fn integrated_gradients(
-    grad: impl Fn(&[f64]) -> anyhow::Result<Vec<f64>>,
+    grad: impl Fn(&[f64]) -> crate::Result<Vec<f64>>,
     x: &[f64],
     baseline: &[f64],
     steps: usize,
@@ -32,7 +32,7 @@ pub fn integrated_gradients(
 /// (`ig[i * m + j]`). Completeness, `sum_i IG_ij ≈ f_j(x) − f_j(x')`, holds up to the
 /// quadrature error.
 pub fn integrated_gradients_with_rule(
-    grad: impl Fn(&[f64]) -> anyhow::Result<Vec<f64>>,
+    grad: impl Fn(&[f64]) -> crate::Result<Vec<f64>>,
     x: &[f64],
     baseline: &[f64],
     steps: usize,

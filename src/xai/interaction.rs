@@ -1,11 +1,11 @@
 //! Pairwise feature interaction (paper Algorithm 4 / eq. 9) and Friedman's H-statistic.
 
+use crate::error::Result;
 use crate::xai::importance::ImportanceMatrix;
 use crate::xai::model::{model_dims, predict_checked, BatchModel};
 use crate::xai::pdp::{block_means, feature_grid, push_modified};
 use crate::xai::util::{check_finite, check_rows};
 use crate::xai::XaiError;
-use anyhow::Result;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

@@ -2,13 +2,13 @@
 //! weighted least-squares problem over coalitions, with the efficiency constraint
 //! imposed exactly.
 
+use crate::error::Result;
 use crate::xai::model::BatchModel;
 use crate::xai::shapley_exact::{
     binomial, coalition_values, validate_point_and_background, ShapleyExplanation,
 };
 use crate::xai::util::{check_rows, derive_seed, rng};
 use crate::xai::XaiError;
-use anyhow::Result;
 use nalgebra::DMatrix;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -304,7 +304,9 @@ pub fn kernel_shap<M: BatchModel + ?Sized>(
     all_masks.push(full);
     all_masks.extend_from_slice(&des.masks);
     let (v, fx) = coalition_values(model, x, background, &all_masks)?;
-    let fx = fx.ok_or_else(|| anyhow::anyhow!("internal error: full coalition not evaluated"))?;
+    let fx = fx.ok_or_else(|| {
+        crate::Error::Invalid("internal error: full coalition not evaluated".into())
+    })?;
     let base = v[..m].to_vec();
     // The constraint uses v(full) (the background-averaged value, equal to f(x) up to
     // round-off) so that the fitted model is consistent with exact Shapley.

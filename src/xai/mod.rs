@@ -47,7 +47,7 @@ pub use crate::kinematics::POSE_FIELDS as FEATURE_NAMES;
 /// Number of leading position features (x, y, z); the rest are orientation.
 pub const N_POSITION_FEATURES: usize = 3;
 
-/// Input-validation errors. All public functions return `anyhow::Result`; these are the
+/// Input-validation errors. All public functions return `crate::Result`; these are the
 /// typed causes, so callers can `downcast_ref::<XaiError>()`.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum XaiError {

@@ -1,14 +1,14 @@
 //! The black-box model contract and adapters.
 
+use crate::error::Result;
 use crate::xai::XaiError;
-use anyhow::Result;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A batched black-box function. rows: row-major, n_rows*n_inputs values. Returns n_rows*n_outputs values, row-major.
 pub trait BatchModel: Sync {
     fn n_inputs(&self) -> usize;
     fn n_outputs(&self) -> usize;
-    fn predict(&self, rows: &[f64]) -> anyhow::Result<Vec<f64>>;
+    fn predict(&self, rows: &[f64]) -> crate::Result<Vec<f64>>;
 }
 
 impl<M: BatchModel + ?Sized> BatchModel for &M {

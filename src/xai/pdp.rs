@@ -1,9 +1,9 @@
 //! One-dimensional partial dependence (paper Algorithm 3 / eq. 8).
 
+use crate::error::Result;
 use crate::xai::model::{model_dims, predict_checked, BatchModel};
 use crate::xai::util::{check_rows, column_range};
 use crate::xai::XaiError;
-use anyhow::Result;
 use serde::Serialize;
 
 /// Paper default grid size for 1-D partial dependence.

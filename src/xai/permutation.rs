@@ -1,9 +1,9 @@
 //! Permutation feature importance (paper Algorithm 2 / eq. 7).
 
+use crate::error::Result;
 use crate::xai::model::{model_dims, predict_checked, BatchModel};
 use crate::xai::util::{check_rows, rng};
 use crate::xai::XaiError;
-use anyhow::Result;
 use rand::Rng;
 use serde::Serialize;
 

@@ -81,8 +81,10 @@ pub struct ExplainSummary {
     pub notes: Vec<String>,
 }
 
-fn xerr(e: anyhow::Error) -> Error {
-    Error::Invalid(format!("attribution failed: {e:#}"))
+fn xerr(e: Error) -> Error {
+    Error::Attribution {
+        source: Box::new(e),
+    }
 }
 
 /// Everything one method needs: the model, the points, the output folder, the summary to fill.
@@ -112,7 +114,7 @@ impl Run<'_> {
         write_rows(&self.out.join(name), rows)
     }
 
-    fn svg(&self, name: &str, svg: anyhow::Result<String>) -> Result<()> {
+    fn svg(&self, name: &str, svg: crate::Result<String>) -> Result<()> {
         write_bytes_atomically(&self.out.join(name), svg.map_err(xerr)?.as_bytes())
     }
 }
@@ -417,14 +419,17 @@ fn integrated_gradients(run: &mut Run) -> Result<()> {
         ));
         return run.csv::<IgRow>("integrated_gradients.csv", &[]);
     }
-    let grad = |rows: &[f64]| -> anyhow::Result<Vec<f64>> {
+    let grad = |rows: &[f64]| -> crate::Result<Vec<f64>> {
         let poses: Vec<[f64; 7]> = rows
             .chunks_exact(7)
             .map(|c| c.try_into().expect("chunks of 7"))
             .collect();
         match solver.jacobian(&poses) {
             Some(r) => Ok(r?),
-            None => anyhow::bail!("{} is not differentiable", solver.name()),
+            None => Err(Error::Invalid(format!(
+                "{} is not differentiable",
+                solver.name()
+            ))),
         }
     };
     let t = Instant::now();

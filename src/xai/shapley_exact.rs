@@ -1,9 +1,9 @@
 //! Exact interventional Shapley values (paper eq. 6) by enumerating all 2^d coalitions.
 
+use crate::error::Result;
 use crate::xai::model::{model_dims, predict_checked, BatchModel};
 use crate::xai::util::{check_len, check_rows};
 use crate::xai::XaiError;
-use anyhow::Result;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -128,7 +128,9 @@ pub fn exact_shapley<M: BatchModel + ?Sized>(
     let n_masks = 1usize << d;
     let masks: Vec<u64> = (0..n_masks as u64).collect();
     let (v, fx) = coalition_values(model, x, background, &masks)?;
-    let fx = fx.ok_or_else(|| anyhow::anyhow!("internal error: full coalition not evaluated"))?;
+    let fx = fx.ok_or_else(|| {
+        crate::Error::Invalid("internal error: full coalition not evaluated".into())
+    })?;
     let w = shapley_size_weights(d);
     let mut phi = vec![0.0; d * m];
     for i in 0..d {
@@ -366,8 +368,8 @@ pub(crate) mod tests {
         });
         let err = exact_shapley(&nan, &[1.0, 2.0, 3.0], &[0.0; 3]).unwrap_err();
         assert!(matches!(
-            err.downcast_ref::<XaiError>(),
-            Some(XaiError::NonFiniteOutput { .. })
+            err,
+            crate::Error::Xai(XaiError::NonFiniteOutput { .. })
         ));
         let short = BatchFnModel {
             n_inputs: 3,

@@ -15,7 +15,7 @@ impl BatchModel for SolverModel<'_> {
     fn n_outputs(&self) -> usize {
         4
     }
-    fn predict(&self, rows: &[f64]) -> anyhow::Result<Vec<f64>> {
+    fn predict(&self, rows: &[f64]) -> crate::Result<Vec<f64>> {
         let raw: Vec<[f64; 7]> = rows
             .chunks_exact(7)
             .map(|c| c.try_into().unwrap())

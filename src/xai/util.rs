@@ -1,8 +1,8 @@
 //! Small shared helpers: validation and deterministic seed derivation.
 
+use crate::error::Result;
 use crate::util::finite::first_non_finite;
 use crate::xai::XaiError;
-use anyhow::Result;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 

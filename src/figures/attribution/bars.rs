@@ -1,11 +1,11 @@
 //! Bar charts of per-feature importance, one panel per joint.
 use super::FigureLabels;
+use crate::error::Result;
 use crate::figures::common::{category_label, grid_shape, series_colour, svg_document, tick};
 use crate::xai::importance::ImportanceMatrix;
 use crate::xai::permutation::PermutationImportance;
 use crate::xai::util::check_finite;
 use crate::xai::XaiError;
-use anyhow::Result;
 use plotters::prelude::*;
 
 /// Bar panels, one per output, optional symmetric error bars.

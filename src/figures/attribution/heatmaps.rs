@@ -1,12 +1,12 @@
 //! Heatmaps: the joints × features importance matrix, and one 2-D partial-dependence surface of a
 //! feature pair with its colour bar.
 use super::FigureLabels;
+use crate::error::Result;
 use crate::figures::common::{category_label, colormap, colour_scale, svg_document, tick};
 use crate::xai::importance::ImportanceMatrix;
 use crate::xai::interaction::PairInteraction;
 use crate::xai::util::check_finite;
 use crate::xai::XaiError;
-use anyhow::Result;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 

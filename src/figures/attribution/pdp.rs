@@ -1,10 +1,10 @@
 //! Partial-dependence curves: one panel per feature, one line per joint.
 use super::FigureLabels;
+use crate::error::Result;
 use crate::figures::common::{finite_range, grid_shape, series_colour, svg_document, tick};
 use crate::xai::pdp::PartialDependence;
 use crate::xai::util::check_finite;
 use crate::xai::XaiError;
-use anyhow::Result;
 use plotters::prelude::*;
 
 /// Partial-dependence lines: one panel per feature (up to 4 columns), one line per

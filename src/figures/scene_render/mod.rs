@@ -46,7 +46,7 @@ pub fn render_episode(
         ))?;
         draw_views(&body.split_evenly((1, 3)), ctx, scene, trace, r)
     })
-    .map_err(|e| Error::Invalid(format!("{}: SVG render failed: {e}", out.display())))?;
+    .map_err(|e| Error::from(e).context(format!("{}: SVG render failed", out.display())))?;
     write_bytes_atomically(out, svg.as_bytes())
 }
 

@@ -38,7 +38,7 @@ fn scenarios() -> Vec<Scenario> {
 #[test]
 fn known_configurations_give_hand_values() {
     // Solver: straight along +x for the first target, along +y for the second.
-    let solver = |inputs: &[[f64; 7]]| -> anyhow::Result<Vec<[f64; 4]>> {
+    let solver = |inputs: &[[f64; 7]]| -> crate::Result<Vec<[f64; 4]>> {
         // Inputs are [x, y, z = 0, identity quaternion (0,0,0,1)].
         assert_eq!(inputs[0], [5.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         assert_eq!(inputs[1], [0.0, 6.3, 0.0, 0.0, 0.0, 0.0, 1.0]);
@@ -75,19 +75,20 @@ fn known_configurations_give_hand_values() {
 #[test]
 fn solver_failures_are_errors() {
     let sc = scenarios();
-    let short = |_: &[[f64; 7]]| -> anyhow::Result<Vec<[f64; 4]>> { Ok(vec![[0.0; 4]]) };
+    let short = |_: &[[f64; 7]]| -> crate::Result<Vec<[f64; 4]>> { Ok(vec![[0.0; 4]]) };
     assert!(evaluate(&short, &sc, &EvalConfig::default()).is_err());
-    let nan =
-        |i: &[[f64; 7]]| -> anyhow::Result<Vec<[f64; 4]>> { Ok(vec![[f64::NAN; 4]; i.len()]) };
+    let nan = |i: &[[f64; 7]]| -> crate::Result<Vec<[f64; 4]>> { Ok(vec![[f64::NAN; 4]; i.len()]) };
     assert!(evaluate(&nan, &sc, &EvalConfig::default()).is_err());
-    let fail = |_: &[[f64; 7]]| -> anyhow::Result<Vec<[f64; 4]>> { anyhow::bail!("model missing") };
+    let fail = |_: &[[f64; 7]]| -> crate::Result<Vec<[f64; 4]>> {
+        Err(crate::Error::Invalid("model missing".into()))
+    };
     assert!(evaluate(&fail, &sc, &EvalConfig::default()).is_err());
     assert!(evaluate(&short, &[], &EvalConfig::default()).is_err());
 }
 
 #[test]
 fn z_input_is_configurable() {
-    let solver = |i: &[[f64; 7]]| -> anyhow::Result<Vec<[f64; 4]>> {
+    let solver = |i: &[[f64; 7]]| -> crate::Result<Vec<[f64; 4]>> {
         assert!(i.iter().all(|r| r[2] == 0.25));
         Ok(vec![[0.0; 4]; i.len()])
     };
