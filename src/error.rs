@@ -42,6 +42,12 @@ pub enum Error {
         name: String,
         expected: String,
     },
+    /// A file or folder given as a solver cannot be used (missing, wrong kind).
+    #[error("{path}: {message}")]
+    ModelFile { path: PathBuf, message: String },
+    /// Shard folders that cannot be merged into one run.
+    #[error("merge: {0}")]
+    Merge(String),
     #[error("invalid pose: {0}")]
     Pose(String),
     #[error("{0}")]
@@ -52,9 +58,9 @@ pub enum Error {
     /// A foreign model file (PyTorch pickle, TorchScript, upstream weights) cannot be read.
     #[error("{0}")]
     Import(String),
-    /// libtorch refused a setting (thread counts, …).
+    /// A thread count or pool (libtorch's or rayon's) cannot be set up.
     #[error("{0}")]
-    Libtorch(String),
+    Threads(String),
     /// Training could not run or produced an unusable network.
     #[error("{0}")]
     Training(String),

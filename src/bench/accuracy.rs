@@ -53,10 +53,10 @@ pub fn eval_sets(
             rows,
         });
     } else if recording_required {
-        return Err(crate::error::Error::Invalid(format!(
-            "recording_dir {}: kinematics_pose.csv and joint_states.csv not found",
-            recording_dir.display()
-        )));
+        return Err(crate::error::Error::Config {
+            path: recording_dir.to_path_buf(),
+            message: "kinematics_pose.csv and joint_states.csv not found (recording_dir)".into(),
+        });
     } else {
         eprintln!(
             "NOTICE: real-robot recording not found in {}; accuracy is reported on the synthetic test set only",

@@ -4,7 +4,7 @@
 use super::document::{Block, Table};
 use super::scene_rows::{self, BenchSceneRow};
 use super::zoo::parse_member;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::stats::{self, BootstrapConfig};
 use crate::util::csv_rows::fixed;
 use serde::Serialize;
@@ -61,8 +61,7 @@ pub fn compute(table: &[BenchSceneRow], seed: u64, resamples: usize) -> Result<V
         let n = rows.len();
         let col = |f: &dyn Fn(&BenchSceneRow) -> f64| finite(rows.iter().map(|r| f(r)));
         let collided = rows.iter().filter(|r| r.scene.collided()).count();
-        let w = stats::wilson_ci(collided as u64, n as u64)
-            .map_err(|e| Error::Invalid(e.to_string()))?;
+        let w = stats::wilson_ci(collided as u64, n as u64)?;
         let clearance = col(&|r| r.scene.min_clearance_mm);
         let ci = stats::bootstrap_ci_mean(
             &clearance,

@@ -2,7 +2,7 @@
 //! pose against a small fixed background (seeded), summarised by the balance statistics. Exact
 //! rather than sampled so there is no estimator error; the small background keeps 2,000 scenes ×
 //! many solvers within the bench budget (2⁷ × background rows per scene, one batched call).
-use crate::error::{Error, Result};
+use crate::error::{Context, Result};
 use crate::kinematics::ArmChain;
 use crate::sim::Scene;
 use crate::solvers::IkSolver;
@@ -47,8 +47,7 @@ pub fn local_balances_at(
 ) -> Result<Vec<LocalBalance>> {
     let (bg, _) = explain_points(chain, background, 1, seed ^ 0x10ca1);
     let model = SolverModel { solver };
-    let ex = xai::exact_shapley_many(&model, xs, &bg)
-        .map_err(|e| Error::Invalid(format!("local attribution: {e:#}")))?;
+    let ex = xai::exact_shapley_many(&model, xs, &bg).context("local attribution")?;
     Ok(ex
         .iter()
         .map(|e| {

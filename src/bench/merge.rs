@@ -20,13 +20,14 @@ struct ShardInfo {
 
 fn read_shard_info(dir: &Path) -> Result<ShardInfo> {
     let path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        Error::Invalid(format!(
-            "{}: {e} — not a finished bench shard folder",
-            path.display()
-        ))
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::Config {
+        path: path.clone(),
+        message: format!("{e} — not a finished bench shard folder"),
     })?;
-    let bad = |what: &str| Error::Invalid(format!("{}: {what}", path.display()));
+    let bad = |what: &str| Error::Config {
+        path: path.clone(),
+        message: what.to_string(),
+    };
     let v: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| bad(&format!("not JSON: {e}")))?;
     let config: BenchConfig = serde_json::from_value(v["config"].clone())
@@ -59,15 +60,15 @@ fn common_config(shard_dirs: &[PathBuf], infos: &[ShardInfo]) -> Result<BenchCon
         if result_settings(&info.config) != result_settings(&first.config)
             || info.solvers != first.solvers
         {
-            return Err(Error::Invalid(format!(
-                "merge: {} was run with other settings than {} (compare the `config` and `solvers` of their summary.json)",
+            return Err(Error::Merge(format!(
+                "{} was run with other settings than {} (compare the `config` and `solvers` of their summary.json)",
                 dir.display(),
                 shard_dirs[0].display()
             )));
         }
         if info.shard.count != count {
-            return Err(Error::Invalid(format!(
-                "merge: {} is shard {}/{}, but {} is one of {count}",
+            return Err(Error::Merge(format!(
+                "{} is shard {}/{}, but {} is one of {count}",
                 dir.display(),
                 info.shard.index,
                 info.shard.count,
@@ -76,8 +77,8 @@ fn common_config(shard_dirs: &[PathBuf], infos: &[ShardInfo]) -> Result<BenchCon
         }
         let slot = &mut seen[info.shard.index as usize];
         if let Some(other) = slot {
-            return Err(Error::Invalid(format!(
-                "merge: {} and {} are both shard {}/{count}",
+            return Err(Error::Merge(format!(
+                "{} and {} are both shard {}/{count}",
                 other.display(),
                 dir.display(),
                 info.shard.index
@@ -90,8 +91,8 @@ fn common_config(shard_dirs: &[PathBuf], infos: &[ShardInfo]) -> Result<BenchCon
         .map(|i| format!("{i}/{count}"))
         .collect();
     if !missing.is_empty() {
-        return Err(Error::Invalid(format!(
-            "merge: shards {} are missing; the merged files would not be those of one run",
+        return Err(Error::Merge(format!(
+            "shards {} are missing; the merged files would not be those of one run",
             missing.join(", ")
         )));
     }

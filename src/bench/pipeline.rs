@@ -4,7 +4,7 @@
 use super::report::{self, StageTimes};
 use super::run::{self, Shard};
 use super::{accuracy, paper2d_table, zoo, BenchConfig};
-use crate::error::{Error, Result};
+use crate::error::{Context, Error, Result};
 use crate::kinematics::ArmChain;
 use crate::robot::RobotModel;
 use crate::solvers::registry::{default_upstream_path, resolve};
@@ -79,8 +79,7 @@ pub fn bench(
     let out: &Path = &cfg.out;
     check_writable(out)?;
     // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
-    crate::nets::configure_for_rayon_workers()
-        .map_err(|e| Error::Invalid(format!("libtorch threads: {e:#}")))?;
+    crate::nets::configure_for_rayon_workers().context("libtorch threads")?;
     let chain = ArmChain::from_model(robot, 0.0)?;
     let specs = solver_specs(cfg, &chain)?;
     let solvers: Vec<Box<dyn IkSolver>> = specs

@@ -253,8 +253,8 @@ pub fn merge_scene_rows(shard_dirs: &[PathBuf]) -> Result<Vec<BenchSceneRow>> {
     rows.sort_by_key(key);
     for w in rows.windows(2) {
         if key(&w[0]) == key(&w[1]) {
-            return Err(Error::Invalid(format!(
-                "merge: scene {}/{}/{} appears in more than one shard",
+            return Err(Error::Merge(format!(
+                "scene {}/{}/{} appears in more than one shard",
                 w[0].scene.suite, w[0].scene.solver, w[0].scene.index
             )));
         }

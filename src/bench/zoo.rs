@@ -39,9 +39,12 @@ pub fn ensure_zoo(
             .copied()
             .find(|a| a == name)
             .ok_or_else(|| {
-                Error::Invalid(format!(
-                    "zoo_architectures: unknown architecture `{name}` (expected original, improved or focused)"
-                ))
+                Error::unknown_name(
+                    "architecture",
+                    name.as_str(),
+                    "original, improved or focused",
+                )
+                .context("zoo_architectures")
             })?;
         for &seed in seeds {
             let folder = dir.join(member_name(arch, seed));
@@ -168,7 +171,7 @@ fn train_in_subprocesses(
                         let text = std::fs::read_to_string(&log).unwrap_or_default();
                         let tail: Vec<&str> = text.lines().rev().take(5).collect();
                         let tail: Vec<&str> = tail.into_iter().rev().collect();
-                        return Err(Error::Invalid(format!(
+                        return Err(Error::Training(format!(
                             "training zoo member {name} failed ({status}); see {}:\n{}",
                             log.display(),
                             tail.join("\n")
@@ -177,8 +180,8 @@ fn train_in_subprocesses(
                     running.bar.inc(1);
                 }
                 Err(e) => {
-                    return Err(Error::Invalid(format!(
-                        "waiting for the training of zoo member {}: {e}",
+                    return Err(Error::from(e).context(format!(
+                        "waiting for the training of zoo member {}",
                         running.children[i].2
                     )))
                 }
@@ -240,10 +243,10 @@ fn check_member(
     };
     let trained_arch = meta.arch.architecture_name();
     let mismatch = |what: String| {
-        Err(Error::Invalid(format!(
-            "{}: {what}; point zoo_dir elsewhere or delete the folder to retrain",
-            folder.display()
-        )))
+        Err(Error::ModelFile {
+            path: folder.to_path_buf(),
+            message: format!("{what}; point zoo_dir elsewhere or delete the folder to retrain"),
+        })
     };
     if trained_arch != arch || meta.seed != Some(seed) {
         return mismatch(format!(

@@ -1,6 +1,6 @@
 //! `eval`: accuracy of any solver on a dataset file, for all rows and for rows within the limits.
 use crate::datasets::pose_csv::read_dataset;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
 use crate::solvers::IkSolver;
@@ -32,8 +32,7 @@ pub fn eval(
             data: data.display().to_string(),
             all_rows: &all,
             rows_within_limits: within.as_ref(),
-        })
-        .map_err(|e| Error::Invalid(e.to_string()))?;
+        })?;
         write_bytes_atomically(path, text.as_bytes())?;
     }
     let mut msg = all.to_text("all rows");

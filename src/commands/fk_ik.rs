@@ -22,9 +22,11 @@ pub fn ik_with_method(
         "analytic" => Box::new(AnalyticIk::new(chain)?),
         "dls" => Box::new(DlsIk::new(chain, dls)),
         other => {
-            return Err(crate::error::Error::Invalid(format!(
-                "unknown IK method `{other}` (expected analytic or dls)"
-            )))
+            return Err(crate::error::Error::unknown_name(
+                "IK method",
+                other,
+                "analytic or dls",
+            ))
         }
     };
     ik(solver.as_ref(), input, out)

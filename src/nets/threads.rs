@@ -5,21 +5,21 @@ use crate::error::{err_as, Result};
 
 /// Sets libtorch's intra-op thread count (threads used inside one op, e.g. a GEMM).
 pub fn set_intra_op_threads(n: usize) -> Result<()> {
-    let n = i32::try_from(n.max(1)).map_err(|_| err_as!(Libtorch, "thread count {n} too large"))?;
+    let n = i32::try_from(n.max(1)).map_err(|_| err_as!(Threads, "thread count {n} too large"))?;
     // tch panics on libtorch errors here; convert to an error instead.
     std::panic::catch_unwind(|| tch::set_num_threads(n))
-        .map_err(|_| err_as!(Libtorch, "libtorch refused set_num_threads({n})"))
+        .map_err(|_| err_as!(Threads, "libtorch refused set_num_threads({n})"))
 }
 
 /// Sets libtorch's inter-op pool size. libtorch allows this only once and only before any
 /// parallel work has run; later calls return an error rather than aborting.
 pub fn set_inter_op_threads(n: usize) -> Result<()> {
-    let n = i32::try_from(n.max(1)).map_err(|_| err_as!(Libtorch, "thread count {n} too large"))?;
+    let n = i32::try_from(n.max(1)).map_err(|_| err_as!(Threads, "thread count {n} too large"))?;
     if tch::get_num_interop_threads() == n {
         return Ok(());
     }
     std::panic::catch_unwind(|| tch::set_num_interop_threads(n)).map_err(|_| {
-        err_as!(Libtorch, "libtorch refused set_num_interop_threads({n}); it must be called before any torch work")
+        err_as!(Threads, "libtorch refused set_num_interop_threads({n}); it must be called before any torch work")
     })
 }
 

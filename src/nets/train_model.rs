@@ -1,7 +1,7 @@
 //! Training one model into a folder (the `train` subcommand and the zoo): the paper's training procedure (§3.1.4) on a seeded synthetic dataset, saved as a
 //! model folder: `model.safetensors` + `model.json` (metadata) + `training_curve.csv`.
 use crate::datasets::generate;
-use crate::error::{Error, Result};
+use crate::error::{Context, Error, Result};
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
 use crate::nets::checkpoint::{save_checkpoint, Provenance, TrainingRecipe};
@@ -65,9 +65,11 @@ pub fn arch_spec(name: &str) -> Result<ArchSpec> {
         "original" => Ok(ArchSpec::original()),
         "improved" => Ok(ArchSpec::improved()),
         "focused" => Ok(ArchSpec::focused()),
-        other => Err(Error::Invalid(format!(
-            "unknown architecture `{other}` (expected original, improved or focused)"
-        ))),
+        other => Err(Error::unknown_name(
+            "architecture",
+            other,
+            "original, improved or focused",
+        )),
     }
 }
 
@@ -78,11 +80,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
     let objective = match args.loss.as_str() {
         "fk" => Objective::Pose,
         "joint" => Objective::JointMse,
-        other => {
-            return Err(Error::Invalid(format!(
-                "unknown loss `{other}` (expected fk or joint)"
-            )))
-        }
+        other => return Err(Error::unknown_name("loss", other, "fk or joint")),
     };
     if args.samples < 100 {
         return Err(Error::Invalid("--samples must be at least 100".into()));
@@ -91,8 +89,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
     // the same weights on any core count (with 2 threads they differ in the last bits, and
     // training amplifies that). It also keeps the zoo trainer from oversubscribing the cores.
     let _restore = IntraOpThreadsGuard(tch::get_num_threads());
-    crate::nets::set_intra_op_threads(TRAIN_INTRA_OP_THREADS)
-        .map_err(|e| Error::Invalid(format!("libtorch threads: {e:#}")))?;
+    crate::nets::set_intra_op_threads(TRAIN_INTRA_OP_THREADS).context("libtorch threads")?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let rows = generate(
         chain,
@@ -120,8 +117,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
         ..TrainConfig::default()
     };
     let fk = torch_fk(chain)?;
-    let outcome = train(&spec, &fk, train_set, val_set, &cfg)
-        .map_err(|e| Error::Invalid(format!("training failed: {e:#}")))?;
+    let outcome = train(&spec, &fk, train_set, val_set, &cfg).context("training failed")?;
     let test_rows = &rows[n_train + n_val..];
     let report = {
         let solver = NeuralSolver {
@@ -154,7 +150,6 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
         metrics,
         recipe: Some(recipe(args.samples, &cfg)),
     };
-    save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE))
-        .map_err(|e| Error::Invalid(e.to_string()))?;
+    save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE))?;
     Ok(report)
 }

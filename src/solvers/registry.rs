@@ -27,19 +27,18 @@ pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
     }
 }
 
-fn neural_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Invalid(format!("{}: {e}", path.display()))
+fn neural_err(path: &Path, e: impl Into<Error>) -> Error {
+    e.into().context(path.display().to_string())
 }
 
 fn load_pth(path: &Path, label: &str) -> Result<Box<dyn IkSolver>> {
     if !path.exists() {
-        return Err(Error::Invalid(format!(
-            "{}: upstream IKNet weights not found",
-            path.display()
-        )));
+        return Err(Error::ModelFile {
+            path: path.into(),
+            message: "upstream IKNet weights not found".into(),
+        });
     }
-    let net = crate::nets::upstream::load_upstream(path)
-        .map_err(|e| neural_err(path, format!("{e:#}")))?;
+    let net = crate::nets::upstream::load_upstream(path).map_err(|e| neural_err(path, e))?;
     Ok(Box::new(NeuralSolver {
         net: Box::new(net),
         label: label.to_string(),
@@ -55,10 +54,10 @@ fn resolve_path(path: &Path) -> Result<Box<dyn IkSolver>> {
     if path.is_dir() {
         let weights = path.join(MODEL_FILE);
         if !weights.exists() {
-            return Err(Error::Invalid(format!(
-                "{}: not a model folder (no {MODEL_FILE})",
-                path.display()
-            )));
+            return Err(Error::ModelFile {
+                path: path.into(),
+                message: format!("not a model folder (no {MODEL_FILE})"),
+            });
         }
         let (net, _) = crate::nets::checkpoint::load_checkpoint(&weights)
             .map_err(|e| neural_err(&weights, e))?;
@@ -73,19 +72,23 @@ fn resolve_path(path: &Path) -> Result<Box<dyn IkSolver>> {
         }));
     }
     match path.extension().and_then(|e| e.to_str()) {
-        _ if !path.exists() => Err(Error::Invalid(format!(
-            "unknown solver `{}`: expected analytic, dls, upstream, a model folder, a .safetensors checkpoint, a .pth state_dict or a TorchScript file (no such file)",
-            path.display()
-        ))),
+        _ if !path.exists() => Err(Error::unknown_name(
+            "solver",
+            path.display().to_string(),
+            "analytic, dls, upstream, a model folder, a .safetensors checkpoint, a .pth state_dict or a TorchScript file; no such file",
+        )),
         Some("safetensors") => {
             let (net, _) = crate::nets::checkpoint::load_checkpoint(path).map_err(|e| neural_err(path, e))?;
             Ok(Box::new(NeuralSolver { net: Box::new(net), label }))
         }
         Some("pth") => load_pth(path, &label),
         Some("pt") | Some("ts") | Some("jit") => {
-            let net = crate::nets::torchscript::TorchScriptSolver::load(path).map_err(|e| neural_err(path, format!("{e:#}")))?;
+            let net = crate::nets::torchscript::TorchScriptSolver::load(path).map_err(|e| neural_err(path, e))?;
             Ok(Box::new(NeuralSolver { net: Box::new(net), label }))
         }
-        _ => Err(Error::Invalid(format!("{}: unrecognised solver file (expected .safetensors, .pth, .pt/.ts)", path.display()))),
+        _ => Err(Error::ModelFile {
+            path: path.into(),
+            message: "unrecognised solver file (expected .safetensors, .pth, .pt/.ts)".into(),
+        }),
     }
 }

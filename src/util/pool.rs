@@ -1,5 +1,5 @@
 //! The rayon pool every parallel stage runs in (`--threads`; default all cores).
-use crate::error::{Error, Result};
+use crate::error::{err_as, Error, Result};
 
 pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
     let mut b = rayon::ThreadPoolBuilder::new();
@@ -10,5 +10,5 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         b = b.num_threads(t);
     }
     b.build()
-        .map_err(|e| Error::Invalid(format!("cannot start the thread pool: {e}")))
+        .map_err(|e| err_as!(Threads, "cannot start the thread pool: {e}"))
 }

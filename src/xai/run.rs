@@ -47,9 +47,11 @@ impl ExplainConfig {
             .iter()
             .find(|m| !ALL_METHODS.contains(&m.as_str()))
         {
-            return Err(Error::Invalid(format!(
-                "unknown attribution method `{m}` (expected one of {ALL_METHODS:?} or all)"
-            )));
+            return Err(Error::unknown_name(
+                "attribution method",
+                m.as_str(),
+                format!("one of {ALL_METHODS:?} or all"),
+            ));
         }
         if self.background == 0 || self.test == 0 {
             return Err(Error::Invalid(
@@ -198,8 +200,7 @@ pub fn explain(
     if cfg.wants("ig") {
         integrated_gradients(&mut run)?;
     }
-    let json =
-        serde_json::to_string_pretty(&run.summary).map_err(|e| Error::Invalid(e.to_string()))?;
+    let json = serde_json::to_string_pretty(&run.summary)?;
     write_bytes_atomically(&out.join("summary.json"), json.as_bytes())?;
     Ok(run.summary)
 }
