@@ -38,7 +38,7 @@ pub fn scatter_fit_svg(s: &ScatterFit) -> Result<String> {
     check_finite("fit coefficients", &[s.intercept, s.slope])?;
     if let Some(b) = s.band {
         if b.x.len() != b.lower.len() || b.x.len() != b.upper.len() || b.x.is_empty() {
-            return Err(XaiError::Invalid(
+            return Err(XaiError::Shape(
                 "band arrays must be non-empty and of equal length".into(),
             )
             .into());

@@ -26,9 +26,7 @@ impl Suite {
         match s {
             "static" => Ok(Suite::Static),
             "dynamic" => Ok(Suite::Dynamic),
-            other => Err(Error::Invalid(format!(
-                "unknown suite `{other}` (expected static or dynamic)"
-            ))),
+            other => Err(Error::unknown_name("suite", other, "static or dynamic")),
         }
     }
 }

@@ -37,7 +37,7 @@ pub struct MatrixBalance {
 /// an all-zero vector (shares undefined — no attribution to distribute).
 pub fn shares(a: &[f64]) -> Result<Vec<f64>> {
     if a.len() < 2 {
-        return Err(XaiError::Invalid(format!(
+        return Err(XaiError::Shape(format!(
             "balance needs at least 2 features, got {}",
             a.len()
         ))
@@ -47,7 +47,7 @@ pub fn shares(a: &[f64]) -> Result<Vec<f64>> {
     let total: f64 = a.iter().map(|v| v.abs()).sum();
     if total <= 0.0 {
         return Err(
-            XaiError::Invalid("attribution vector is all zero: balance undefined".into()).into(),
+            XaiError::AllZero("attribution vector is all zero: balance undefined".into()).into(),
         );
     }
     Ok(a.iter().map(|v| v.abs() / total).collect())
@@ -58,7 +58,7 @@ pub fn shares(a: &[f64]) -> Result<Vec<f64>> {
 pub fn balance_with_split(a: &[f64], n_position: usize) -> Result<Balance> {
     if n_position > a.len() {
         return Err(
-            XaiError::Invalid(format!("n_position {n_position} > {} features", a.len())).into(),
+            XaiError::Shape(format!("n_position {n_position} > {} features", a.len())).into(),
         );
     }
     let p = shares(a)?;

@@ -59,7 +59,7 @@ pub fn mean_abs_shap(explanations: &[ShapleyExplanation]) -> Result<ImportanceMa
     let mut acc = vec![0.0; d * m];
     for e in explanations {
         if (e.n_inputs, e.n_outputs) != (d, m) {
-            return Err(XaiError::Invalid("explanations have different shapes".into()).into());
+            return Err(XaiError::Shape("explanations have different shapes".into()).into());
         }
         for (a, p) in acc.iter_mut().zip(&e.phi) {
             *a += p.abs();
@@ -103,7 +103,7 @@ pub fn normalise_importance(
     let d = matrix.n_features;
     let mut out = matrix.values.clone();
     let zero = |what: String| -> crate::Error {
-        XaiError::Invalid(format!("{what} is all zero; cannot normalise")).into()
+        XaiError::AllZero(format!("{what} is all zero; cannot normalise")).into()
     };
     match mode {
         Normalisation::ModelMax => {

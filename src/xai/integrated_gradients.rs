@@ -41,15 +41,14 @@ pub fn integrated_gradients_with_rule(
 ) -> Result<Vec<f64>> {
     let d = x.len();
     if d == 0 || n_outputs == 0 {
-        return Err(XaiError::Invalid(
-            "integrated gradients needs d >= 1 and n_outputs >= 1".into(),
-        )
-        .into());
+        return Err(
+            XaiError::Shape("integrated gradients needs d >= 1 and n_outputs >= 1".into()).into(),
+        );
     }
     check_len("x", x, d)?;
     check_len("baseline", baseline, d)?;
     if steps == 0 {
-        return Err(XaiError::Invalid("steps must be >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("steps").into());
     }
     let (alphas, weights): (Vec<f64>, Vec<f64>) = match rule {
         IgRule::Midpoint => (0..steps)

@@ -125,7 +125,7 @@ fn h_from_blocks(pd_ij: &[f64], pd_i: &[f64], pd_j: &[f64], n_h: usize, m: usize
 fn check_pair(d: usize, i: usize, j: usize) -> Result<()> {
     if i >= d || j >= d || i == j {
         return Err(
-            XaiError::Invalid(format!("feature pair ({i}, {j}) invalid for {d} features")).into(),
+            XaiError::Shape(format!("feature pair ({i}, {j}) invalid for {d} features")).into(),
         );
     }
     Ok(())
@@ -149,7 +149,7 @@ pub fn h_statistic<M: BatchModel + ?Sized>(
     check_rows("X", x, d)?;
     check_pair(d, i, j)?;
     if h_max_points == 0 {
-        return Err(XaiError::Invalid("h_max_points must be >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("h_max_points").into());
     }
     let xs = strided_subset(x, d, h_max_points);
     let n_h = xs.len() / d;
@@ -183,7 +183,7 @@ pub fn pair_interaction<M: BatchModel + ?Sized>(
     let n = check_rows("X", x, d)?;
     check_pair(d, i, j)?;
     if cfg.n_grid == 0 || cfg.h_max_points == 0 {
-        return Err(XaiError::Invalid("n_grid and h_max_points must be >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("n_grid and h_max_points").into());
     }
     let (i, j) = (i.min(j), i.max(j));
     let g = cfg.n_grid;
@@ -259,7 +259,7 @@ pub fn interaction_analysis<M: BatchModel + ?Sized>(
 ) -> Result<InteractionAnalysis> {
     let (d, m) = model_dims(model)?;
     if importance.n_outputs != m || importance.n_features != d {
-        return Err(XaiError::Invalid(format!(
+        return Err(XaiError::Shape(format!(
             "importance matrix is {}×{}, model is {m} outputs × {d} features",
             importance.n_outputs, importance.n_features
         ))

@@ -281,12 +281,15 @@ pub fn kernel_shap<M: BatchModel + ?Sized>(
 ) -> Result<KernelShapExplanation> {
     let (d, m) = validate_point_and_background(model, x, background)?;
     if d > 62 {
-        return Err(
-            XaiError::Invalid(format!("KernelSHAP supports at most 62 features, got {d}")).into(),
-        );
+        return Err(XaiError::TooManyFeatures {
+            method: "KernelSHAP",
+            max: 62,
+            got: d,
+        }
+        .into());
     }
     if cfg.nsamples == 0 && d > 1 {
-        return Err(XaiError::Invalid("KernelSHAP needs nsamples >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("KernelSHAP nsamples").into());
     }
     let full = (1u64 << d) - 1;
     let mut r = rng(cfg.seed);

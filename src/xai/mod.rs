@@ -69,6 +69,22 @@ pub enum XaiError {
     NonFinite { what: &'static str, index: usize },
     #[error("model output is not finite at row {row}, output {output}")]
     NonFiniteOutput { row: usize, output: usize },
+    /// A count parameter (grid size, repeats, steps, …) is zero.
+    #[error("invalid argument: {0} must be >= 1")]
+    AtLeastOne(&'static str),
+    /// The method's cost grows as 2^d; d is above its limit.
+    #[error("invalid argument: {method} supports at most {max} features, got {got}")]
+    TooManyFeatures {
+        method: &'static str,
+        max: usize,
+        got: usize,
+    },
+    /// Inputs whose shapes (dimensions, matrix sizes, array lengths) do not fit together.
+    #[error("invalid argument: {0}")]
+    Shape(String),
+    /// Magnitudes that are all zero cannot be normalised into shares.
+    #[error("invalid argument: {0}")]
+    AllZero(String),
     #[error("invalid argument: {0}")]
     Invalid(String),
 }

@@ -141,7 +141,7 @@ impl<M: BatchModel> BatchModel for CountingModel<M> {
 
 fn check_input_batch(n_inputs: usize, rows: &[f64]) -> Result<usize> {
     if n_inputs == 0 {
-        return Err(XaiError::Invalid("model has 0 inputs".into()).into());
+        return Err(XaiError::Shape("model has 0 inputs".into()).into());
     }
     if rows.len() % n_inputs != 0 {
         return Err(XaiError::Ragged {
@@ -160,7 +160,7 @@ fn check_input_batch(n_inputs: usize, rows: &[f64]) -> Result<usize> {
 pub(crate) fn predict_checked<M: BatchModel + ?Sized>(model: &M, rows: &[f64]) -> Result<Vec<f64>> {
     let m = model.n_outputs();
     if m == 0 {
-        return Err(XaiError::Invalid("model has 0 outputs".into()).into());
+        return Err(XaiError::Shape("model has 0 outputs".into()).into());
     }
     let n = check_input_batch(model.n_inputs(), rows)?;
     if n == 0 {
@@ -189,7 +189,7 @@ pub(crate) fn predict_checked<M: BatchModel + ?Sized>(model: &M, rows: &[f64]) -
 pub(crate) fn model_dims<M: BatchModel + ?Sized>(model: &M) -> Result<(usize, usize)> {
     let (d, m) = (model.n_inputs(), model.n_outputs());
     if d == 0 || m == 0 {
-        return Err(XaiError::Invalid(format!(
+        return Err(XaiError::Shape(format!(
             "model dimensions must be non-zero (got {d} inputs, {m} outputs)"
         ))
         .into());

@@ -95,7 +95,7 @@ pub fn partial_dependence<M: BatchModel + ?Sized>(
     let (d, m) = model_dims(model)?;
     let n = check_rows("X", x, d)?;
     if n_grid == 0 {
-        return Err(XaiError::Invalid("n_grid must be >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("n_grid").into());
     }
     let mut grid = Vec::with_capacity(d * n_grid);
     let mut rows = Vec::with_capacity(d * n_grid * n * d);

@@ -61,7 +61,7 @@ pub fn permutation_importance<M: BatchModel + ?Sized>(
     let (d, m) = model_dims(model)?;
     let n = check_rows("X", x, d)?;
     if cfg.n_repeats == 0 {
-        return Err(XaiError::Invalid("n_repeats must be >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("n_repeats").into());
     }
     let reps = cfg.n_repeats;
     let mut r = rng(cfg.seed);

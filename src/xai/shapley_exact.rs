@@ -120,9 +120,11 @@ pub fn exact_shapley<M: BatchModel + ?Sized>(
 ) -> Result<ShapleyExplanation> {
     let (d, m) = validate_point_and_background(model, x, background)?;
     if d > MAX_EXACT_FEATURES {
-        return Err(XaiError::Invalid(format!(
-            "exact Shapley supports at most {MAX_EXACT_FEATURES} features, got {d}"
-        ))
+        return Err(XaiError::TooManyFeatures {
+            method: "exact Shapley",
+            max: MAX_EXACT_FEATURES,
+            got: d,
+        }
         .into());
     }
     let n_masks = 1usize << d;

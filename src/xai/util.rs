@@ -19,7 +19,7 @@ pub(crate) fn rng(seed: u64) -> ChaCha8Rng {
 /// Checks that `data` is a non-empty, finite matrix with rows of `width`; returns n_rows.
 pub(crate) fn check_rows(what: &'static str, data: &[f64], width: usize) -> Result<usize> {
     if width == 0 {
-        return Err(XaiError::Invalid(format!("{what}: row width is 0")).into());
+        return Err(XaiError::Shape(format!("{what}: row width is 0")).into());
     }
     if data.is_empty() {
         return Err(XaiError::Empty(what).into());

@@ -85,9 +85,7 @@ pub fn interaction_heatmap_svg(
     check_finite("interaction surface", &pair.surface)?;
     let (gi, gj) = (pair.grid_i.len(), pair.grid_j.len());
     if gi == 0 || gj == 0 || pair.surface.len() != gi * gj {
-        return Err(
-            XaiError::Invalid("interaction surface does not match its grids".into()).into(),
-        );
+        return Err(XaiError::Shape("interaction surface does not match its grids".into()).into());
     }
     let (lo, span) = colour_scale(&pair.surface);
     let (ei, ej) = (cell_edges(&pair.grid_i), cell_edges(&pair.grid_j));
