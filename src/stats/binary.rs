@@ -1,6 +1,7 @@
 //! Point-biserial correlation between a binary outcome and a continuous variable.
 
 use super::correlation::pearson;
+use super::error::err;
 use super::{Result, StatsError};
 
 /// Point-biserial correlation r_pb: the Pearson correlation between the 0/1
@@ -11,9 +12,9 @@ use super::{Result, StatsError};
 pub fn point_biserial(outcome: &[bool], x: &[f64]) -> Result<f64> {
     if outcome.iter().all(|&b| b) || outcome.iter().all(|&b| !b) {
         if outcome.is_empty() {
-            return Err(StatsError::Empty);
+            return err(StatsError::Empty);
         }
-        return Err(StatsError::Undefined(
+        return err(StatsError::Undefined(
             "point-biserial correlation with an all-true or all-false outcome".into(),
         ));
     }

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::correlation::{pearson_unchecked, spearman_unchecked, CorrelationMethod};
 use super::descriptive::quantile_sorted;
+use super::error::err;
 use super::validate;
 use super::{Result, StatsError};
 
@@ -60,7 +61,7 @@ pub struct BootstrapCi {
 fn check_config(cfg: &BootstrapConfig) -> Result<()> {
     validate::level(cfg.level)?;
     if cfg.n_resamples == 0 {
-        return Err(StatsError::InvalidArgument(
+        return err(StatsError::InvalidArgument(
             "n_resamples must be >= 1".into(),
         ));
     }
@@ -71,7 +72,7 @@ fn check_config(cfg: &BootstrapConfig) -> Result<()> {
 fn percentile_ci(estimate: f64, mut reps: Vec<f64>, cfg: &BootstrapConfig) -> Result<BootstrapCi> {
     reps.retain(|v| v.is_finite());
     if reps.is_empty() {
-        return Err(StatsError::Undefined(
+        return err(StatsError::Undefined(
             "statistic undefined on every bootstrap resample".into(),
         ));
     }
@@ -102,7 +103,7 @@ where
     check_config(cfg)?;
     let estimate = stat(x);
     if !estimate.is_finite() {
-        return Err(StatsError::Undefined(
+        return err(StatsError::Undefined(
             "statistic is not finite on the sample".into(),
         ));
     }
@@ -141,7 +142,7 @@ where
     check_config(cfg)?;
     let estimate = stat(x, y);
     if !estimate.is_finite() {
-        return Err(StatsError::Undefined(
+        return err(StatsError::Undefined(
             "statistic is not finite on the sample".into(),
         ));
     }

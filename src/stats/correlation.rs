@@ -32,7 +32,7 @@ pub fn pearson(x: &[f64], y: &[f64]) -> Result<f64> {
     validate::paired(x, y)?;
     validate::at_least(x.len(), 2)?;
     pearson_unchecked(x, y)
-        .ok_or_else(|| StatsError::Undefined("Pearson r of a constant vector".into()))
+        .ok_or_else(|| StatsError::Undefined("Pearson r of a constant vector".into()).into())
 }
 
 /// Spearman's rho: Pearson r of the average-tie ranks (scipy `spearmanr`).
@@ -43,7 +43,7 @@ pub fn spearman(x: &[f64], y: &[f64]) -> Result<f64> {
     let rx = rank_average(x)?;
     let ry = rank_average(y)?;
     pearson_unchecked(&rx, &ry)
-        .ok_or_else(|| StatsError::Undefined("Spearman rho of a constant vector".into()))
+        .ok_or_else(|| StatsError::Undefined("Spearman rho of a constant vector".into()).into())
 }
 
 /// Pearson r on validated input; `None` when a vector has zero variance.

@@ -1,5 +1,6 @@
 //! Descriptive statistics: mean, sample standard deviation and quantiles.
 
+use super::error::err;
 use super::validate;
 use super::{Result, StatsError};
 
@@ -51,7 +52,7 @@ fn check_q(q: f64) -> Result<()> {
     if (0.0..=1.0).contains(&q) {
         Ok(())
     } else {
-        Err(StatsError::InvalidArgument(format!(
+        err(StatsError::InvalidArgument(format!(
             "quantile level must be in [0, 1], got {q}"
         )))
     }

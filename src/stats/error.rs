@@ -32,3 +32,8 @@ pub enum StatsError {
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
 }
+
+/// `Err` of a statistics error as the crate's error.
+pub(crate) fn err<T>(e: StatsError) -> crate::Result<T> {
+    Err(e.into())
+}

@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use super::error::err;
 use super::special::t_quantile;
 use super::validate;
 use super::{Result, StatsError};
@@ -47,7 +48,7 @@ pub fn fit_line(x: &[f64], y: &[f64]) -> Result<LineFit> {
     validate::paired(x, y)?;
     validate::at_least(x.len(), 3)?;
     if x.iter().all(|v| *v == x[0]) {
-        return Err(StatsError::Undefined("line fit with constant x".into()));
+        return err(StatsError::Undefined("line fit with constant x".into()));
     }
     let n = x.len() as f64;
     let mx = x.iter().sum::<f64>() / n;

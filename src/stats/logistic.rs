@@ -3,6 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+use super::error::err;
 use super::linalg::cholesky;
 use super::special::{normal_quantile, normal_sf};
 use super::validate;
@@ -79,12 +80,12 @@ pub fn logistic_regression(
 ) -> Result<LogisticFit> {
     let n = outcome.len();
     if n == 0 {
-        return Err(StatsError::Empty);
+        return err(StatsError::Empty);
     }
     validate::level(cfg.level)?;
     for col in predictors {
         if col.len() != n {
-            return Err(StatsError::LengthMismatch {
+            return err(StatsError::LengthMismatch {
                 left: col.len(),
                 right: n,
             });
@@ -95,18 +96,18 @@ pub fn logistic_regression(
     validate::at_least(n, k + 1)?;
     let n1 = outcome.iter().filter(|&&b| b).count();
     if n1 == 0 || n1 == n {
-        return Err(StatsError::Undefined(
+        return err(StatsError::Undefined(
             "logistic regression with an all-zero or all-one outcome".into(),
         ));
     }
     if predictors.iter().any(|c| c.iter().all(|v| *v == c[0])) {
-        return Err(StatsError::Undefined(
+        return err(StatsError::Undefined(
             "a predictor is constant (collinear with the intercept)".into(),
         ));
     }
     if predictors.len() == 1 {
         if let Some(detail) = single_predictor_separation(predictors[0], outcome) {
-            return Err(StatsError::PerfectSeparation {
+            return err(StatsError::PerfectSeparation {
                 iterations: 0,
                 detail,
             });
@@ -124,7 +125,7 @@ pub fn logistic_regression(
         iterations = it;
         let (grad, hess) = gradient_hessian(&beta, &y, &row);
         let Some(l) = cholesky(hess) else {
-            return Err(singular_or_separated(&beta, &row, n, it));
+            return Err(singular_or_separated(&beta, &row, n, it).into());
         };
         let delta = l.solve(&DVector::from_column_slice(&grad));
         // Step halving keeps the deviance monotone (a safeguard; the
@@ -154,7 +155,7 @@ pub fn logistic_regression(
         beta = cand;
         dev = cand_dev;
         if dev < 1e-8 {
-            return Err(StatsError::PerfectSeparation {
+            return err(StatsError::PerfectSeparation {
                 iterations: it,
                 detail: "deviance went to zero (complete separation)".into(),
             });
@@ -166,16 +167,16 @@ pub fn logistic_regression(
     }
     if !converged {
         if extreme_fitted(&beta, &row, n, 1e-8) {
-            return Err(StatsError::PerfectSeparation {
+            return err(StatsError::PerfectSeparation {
                 iterations,
                 detail: "no convergence and fitted probabilities numerically 0 or 1 (quasi-complete separation)".into(),
             });
         }
-        return Err(StatsError::NotConverged { iterations });
+        return err(StatsError::NotConverged { iterations });
     }
     let (_, hess) = gradient_hessian(&beta, &y, &row);
     let Some(l) = cholesky(hess) else {
-        return Err(singular_or_separated(&beta, &row, n, iterations));
+        return Err(singular_or_separated(&beta, &row, n, iterations).into());
     };
     let std_errors: Vec<f64> = l.inverse().diagonal().iter().map(|v| v.sqrt()).collect();
     let zc = normal_quantile(0.5 + cfg.level / 2.0)?;

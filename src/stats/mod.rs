@@ -44,7 +44,7 @@ pub use summary::{correlate, CorrelationSummary};
 pub use tinterval::{mean_ci_t, MeanCi};
 
 /// Convenience alias used throughout the module.
-pub type Result<T> = std::result::Result<T, StatsError>;
+pub type Result<T> = crate::Result<T>;
 
 #[cfg(test)]
 mod tests;

@@ -1,5 +1,6 @@
 //! Paired comparisons of binary outcomes on the same scenes: the exact McNemar test and Holm's
 //! step-down correction for a family of tests.
+use super::error::err;
 use super::{Result, StatsError};
 
 /// The discordant counts of two paired binary outcomes: `only_a` = A succeeded and B failed,
@@ -14,7 +15,7 @@ impl Discordant {
     /// Counts the discordant pairs; the slices are paired element by element.
     pub fn count(a: &[bool], b: &[bool]) -> Result<Self> {
         if a.len() != b.len() {
-            return Err(StatsError::LengthMismatch {
+            return err(StatsError::LengthMismatch {
                 left: a.len(),
                 right: b.len(),
             });
@@ -50,7 +51,7 @@ pub fn mcnemar_exact(d: Discordant) -> f64 {
 /// multiplied by (m − i), made monotone, capped at 1. Controls the family-wise error rate.
 pub fn holm_adjust(p: &[f64]) -> Result<Vec<f64>> {
     if let Some(index) = p.iter().position(|v| !v.is_finite()) {
-        return Err(StatsError::NonFinite { index });
+        return err(StatsError::NonFinite { index });
     }
     let m = p.len();
     let mut order: Vec<usize> = (0..m).collect();

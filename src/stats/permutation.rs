@@ -6,6 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::correlation::CorrelationMethod;
+use super::error::err;
 use super::ranks::rank_average;
 use super::validate;
 use super::{Result, StatsError};
@@ -43,7 +44,7 @@ pub fn permutation_test(
     validate::paired(x, y)?;
     validate::at_least(x.len(), 3)?;
     if n_perm == 0 {
-        return Err(StatsError::InvalidArgument("n_perm must be >= 1".into()));
+        return err(StatsError::InvalidArgument("n_perm must be >= 1".into()));
     }
     let observed = method.compute(x, y)?;
     // Spearman is Pearson on ranks; permuting y's ranks is permuting y.

@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use super::error::err;
 use super::special::normal_quantile;
 use super::{Result, StatsError};
 
@@ -29,15 +30,15 @@ pub fn wilson_ci(successes: u64, trials: u64) -> Result<WilsonCi> {
 /// Unlike the Wald interval it stays inside [0, 1] and is sensible at k = 0 or n.
 pub fn wilson_ci_z(successes: u64, trials: u64, z: f64) -> Result<WilsonCi> {
     if trials == 0 {
-        return Err(StatsError::Empty);
+        return err(StatsError::Empty);
     }
     if successes > trials {
-        return Err(StatsError::InvalidArgument(format!(
+        return err(StatsError::InvalidArgument(format!(
             "successes ({successes}) exceed trials ({trials})"
         )));
     }
     if !(z.is_finite() && z > 0.0) {
-        return Err(StatsError::InvalidArgument(format!(
+        return err(StatsError::InvalidArgument(format!(
             "z must be finite and > 0, got {z}"
         )));
     }

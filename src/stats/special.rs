@@ -16,6 +16,7 @@ use statrs::distribution::{Continuous, ContinuousCDF, Normal, StudentsT};
 use statrs::function::beta::checked_beta_reg;
 use statrs::function::gamma::{gamma_lr, gamma_ur};
 
+use crate::stats::error::err;
 use crate::stats::{Result, StatsError};
 
 /// Natural log of Γ(x) for x > 0 (statrs' Lanczos approximation).
@@ -76,7 +77,7 @@ pub fn normal_sf(x: f64) -> f64 {
 /// Standard normal quantile Φ⁻¹(p) for p in (0, 1).
 pub fn normal_quantile(p: f64) -> Result<f64> {
     if !(p > 0.0 && p < 1.0) {
-        return Err(StatsError::InvalidArgument(format!(
+        return err(StatsError::InvalidArgument(format!(
             "normal quantile needs p in (0, 1), got {p}"
         )));
     }
@@ -97,9 +98,9 @@ fn student_t(df: f64) -> Result<StudentsT> {
         ))
     };
     if !df.is_finite() {
-        return Err(invalid());
+        return Err(invalid().into());
     }
-    StudentsT::new(0.0, 1.0, df).map_err(|_| invalid())
+    StudentsT::new(0.0, 1.0, df).map_err(|_| invalid().into())
 }
 
 /// Upper tail P(T > t) for t >= 0: ½ I_{ν/(ν+t²)}(ν/2, ½).
@@ -113,7 +114,7 @@ fn upper_tail(t: f64, df: f64) -> f64 {
 pub fn t_cdf(t: f64, df: f64) -> Result<f64> {
     student_t(df)?;
     if t.is_nan() {
-        return Err(StatsError::NonFinite { index: 0 });
+        return err(StatsError::NonFinite { index: 0 });
     }
     if t.is_infinite() {
         return Ok(if t > 0.0 { 1.0 } else { 0.0 });
@@ -131,7 +132,7 @@ pub fn t_cdf(t: f64, df: f64) -> Result<f64> {
 pub fn t_quantile(p: f64, df: f64) -> Result<f64> {
     let dist = student_t(df)?;
     if !(p > 0.0 && p < 1.0) {
-        return Err(StatsError::InvalidArgument(format!(
+        return err(StatsError::InvalidArgument(format!(
             "t quantile needs p in (0, 1), got {p}"
         )));
     }
@@ -161,7 +162,7 @@ pub fn t_quantile(p: f64, df: f64) -> Result<f64> {
         hi *= 2.0;
         grow += 1;
         if grow > 2000 || !hi.is_finite() {
-            return Err(StatsError::NotConverged { iterations: grow });
+            return err(StatsError::NotConverged { iterations: grow });
         }
     }
     t = t.clamp(lo, hi);
@@ -186,6 +187,6 @@ pub fn t_quantile(p: f64, df: f64) -> Result<f64> {
     if t.is_finite() {
         Ok(sign * t)
     } else {
-        Err(StatsError::NotConverged { iterations: 200 })
+        err(StatsError::NotConverged { iterations: 200 })
     }
 }

@@ -1,12 +1,13 @@
 //! Shared input checks, so every public function rejects bad data the same way.
 
+use super::error::err;
 use super::{Result, StatsError};
 use crate::util::finite::first_non_finite;
 
 /// Non-empty and all finite.
 pub(crate) fn finite_nonempty(x: &[f64]) -> Result<()> {
     if x.is_empty() {
-        return Err(StatsError::Empty);
+        return err(StatsError::Empty);
     }
     finite(x)
 }
@@ -14,7 +15,7 @@ pub(crate) fn finite_nonempty(x: &[f64]) -> Result<()> {
 /// All finite (empty allowed).
 pub(crate) fn finite(x: &[f64]) -> Result<()> {
     match first_non_finite(x) {
-        Some(index) => Err(StatsError::NonFinite { index }),
+        Some(index) => err(StatsError::NonFinite { index }),
         None => Ok(()),
     }
 }
@@ -22,7 +23,7 @@ pub(crate) fn finite(x: &[f64]) -> Result<()> {
 /// Same length, non-empty, all finite.
 pub(crate) fn paired(x: &[f64], y: &[f64]) -> Result<()> {
     if x.len() != y.len() {
-        return Err(StatsError::LengthMismatch {
+        return err(StatsError::LengthMismatch {
             left: x.len(),
             right: y.len(),
         });
@@ -34,7 +35,7 @@ pub(crate) fn paired(x: &[f64], y: &[f64]) -> Result<()> {
 /// At least `need` observations.
 pub(crate) fn at_least(n: usize, need: usize) -> Result<()> {
     if n < need {
-        Err(StatsError::TooFew { need, got: n })
+        err(StatsError::TooFew { need, got: n })
     } else {
         Ok(())
     }
@@ -45,7 +46,7 @@ pub(crate) fn level(level: f64) -> Result<()> {
     if level.is_finite() && level > 0.0 && level < 1.0 {
         Ok(())
     } else {
-        Err(StatsError::InvalidArgument(format!(
+        err(StatsError::InvalidArgument(format!(
             "confidence level must be in (0, 1), got {level}"
         )))
     }

@@ -88,17 +88,17 @@ fn bad_config_and_input() {
     };
     assert!(matches!(
         bootstrap_ci_mean(&x, &zero),
-        Err(StatsError::InvalidArgument(_))
+        Err(crate::Error::Stats(StatsError::InvalidArgument(_)))
     ));
     let bad_level = BootstrapConfig {
         level: 1.0,
         ..BootstrapConfig::default()
     };
     assert!(bootstrap_ci_mean(&x, &bad_level).is_err());
-    assert_eq!(
+    assert!(matches!(
         bootstrap_ci_mean(&[], &BootstrapConfig::default()),
-        Err(StatsError::Empty)
-    );
+        Err(crate::Error::Stats(StatsError::Empty))
+    ));
     assert!(matches!(
         bootstrap_ci_correlation(
             &x,
@@ -106,6 +106,6 @@ fn bad_config_and_input() {
             CorrelationMethod::Spearman,
             &BootstrapConfig::default()
         ),
-        Err(StatsError::Undefined(_))
+        Err(crate::Error::Stats(StatsError::Undefined(_)))
     ));
 }

@@ -34,28 +34,34 @@ fn point_biserial_value() {
     );
     assert!(matches!(
         point_biserial(&[true, true], &[1.0, 2.0]),
-        Err(StatsError::Undefined(_))
+        Err(crate::Error::Stats(StatsError::Undefined(_)))
     ));
-    assert_eq!(point_biserial(&[], &[]), Err(StatsError::Empty));
+    assert!(matches!(
+        point_biserial(&[], &[]),
+        Err(crate::Error::Stats(StatsError::Empty))
+    ));
 }
 
 #[test]
 fn undefined_and_bad_input() {
     assert!(matches!(
         pearson(&[1.0, 2.0, 3.0], &[0.1, 0.1, 0.1]),
-        Err(StatsError::Undefined(_))
+        Err(crate::Error::Stats(StatsError::Undefined(_)))
     ));
     assert!(matches!(
         spearman(&[5.0, 5.0, 5.0], &[1.0, 2.0, 3.0]),
-        Err(StatsError::Undefined(_))
+        Err(crate::Error::Stats(StatsError::Undefined(_)))
     ));
-    assert_eq!(
+    assert!(matches!(
         pearson(&[1.0, 2.0], &[1.0]),
-        Err(StatsError::LengthMismatch { left: 2, right: 1 })
-    );
-    assert_eq!(
+        Err(crate::Error::Stats(StatsError::LengthMismatch {
+            left: 2,
+            right: 1
+        }))
+    ));
+    assert!(matches!(
         pearson(&[1.0, f64::NAN], &[1.0, 2.0]),
-        Err(StatsError::NonFinite { index: 1 })
-    );
+        Err(crate::Error::Stats(StatsError::NonFinite { index: 1 }))
+    ));
     assert!(pearson(&[1.0], &[1.0]).is_err());
 }

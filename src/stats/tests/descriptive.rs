@@ -35,15 +35,18 @@ fn ranks_with_ties() {
 
 #[test]
 fn bad_input() {
-    assert_eq!(mean(&[]), Err(StatsError::Empty));
-    assert_eq!(
+    assert!(matches!(
+        mean(&[]),
+        Err(crate::Error::Stats(StatsError::Empty))
+    ));
+    assert!(matches!(
         mean(&[1.0, f64::NAN]),
-        Err(StatsError::NonFinite { index: 1 })
-    );
-    assert_eq!(
+        Err(crate::Error::Stats(StatsError::NonFinite { index: 1 }))
+    ));
+    assert!(matches!(
         sample_std(&[1.0]),
-        Err(StatsError::TooFew { need: 2, got: 1 })
-    );
+        Err(crate::Error::Stats(StatsError::TooFew { need: 2, got: 1 }))
+    ));
     assert!(quantile(&A, 1.5).is_err());
     assert!(quantile(&A, f64::NAN).is_err());
     assert!(rank_average(&[f64::INFINITY]).is_err());

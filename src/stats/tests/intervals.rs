@@ -23,7 +23,10 @@ fn wilson_edges_and_z() {
     // By hand with z = 1, k = 5, n = 10: centre 0.5, half = (1/1.1)·sqrt(0.025 + 0.0025) = 0.150755.
     let w = wilson_ci_z(5, 10, 1.0).unwrap();
     close(w.upper - 0.5, (0.0275f64).sqrt() / 1.1, 1e-14);
-    assert_eq!(wilson_ci(1, 0), Err(StatsError::Empty));
+    assert!(matches!(
+        wilson_ci(1, 0),
+        Err(crate::Error::Stats(StatsError::Empty))
+    ));
     assert!(wilson_ci(11, 10).is_err());
     assert!(wilson_ci_z(1, 10, -1.0).is_err());
 }
@@ -61,7 +64,7 @@ fn line_fit_and_band() {
     assert!(f.band[1].upper - f.band[1].lower < f.band[0].upper - f.band[0].lower);
     assert!(matches!(
         fit_line(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]),
-        Err(StatsError::Undefined(_))
+        Err(crate::Error::Stats(StatsError::Undefined(_)))
     ));
     assert!(fit_line(&[1.0, 2.0], &[1.0, 2.0]).is_err());
 }

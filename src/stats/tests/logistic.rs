@@ -40,7 +40,10 @@ fn complete_separation_single_predictor() {
         &LogisticConfig::default(),
     );
     assert!(
-        matches!(r, Err(StatsError::PerfectSeparation { .. })),
+        matches!(
+            r,
+            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
+        ),
         "{r:?}"
     );
     let r = logistic_regression(
@@ -49,7 +52,10 @@ fn complete_separation_single_predictor() {
         &LogisticConfig::default(),
     );
     assert!(
-        matches!(r, Err(StatsError::PerfectSeparation { .. })),
+        matches!(
+            r,
+            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
+        ),
         "{r:?}"
     );
 }
@@ -62,7 +68,10 @@ fn separation_with_two_predictors_is_detected_in_iteration() {
     let y: Vec<bool> = x1.iter().zip(&x2).map(|(a, b)| a + b > 0.0).collect();
     let r = logistic_regression(&[&x1, &x2], &y, &LogisticConfig::default());
     assert!(
-        matches!(r, Err(StatsError::PerfectSeparation { .. })),
+        matches!(
+            r,
+            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
+        ),
         "{r:?}"
     );
 }
@@ -77,7 +86,10 @@ fn quasi_separation_with_two_predictors() {
     ];
     let r = logistic_regression(&[&x1, &x2], &y, &LogisticConfig::default());
     assert!(
-        matches!(r, Err(StatsError::PerfectSeparation { .. })),
+        matches!(
+            r,
+            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
+        ),
         "{r:?}"
     );
 }
@@ -87,12 +99,15 @@ fn degenerate_outcomes_and_inputs() {
     let x = [1.0, 2.0, 3.0, 4.0];
     for y in [[false; 4], [true; 4]] {
         let r = logistic_regression(&[&x], &y, &LogisticConfig::default());
-        assert!(matches!(r, Err(StatsError::Undefined(_))), "{r:?}");
+        assert!(
+            matches!(r, Err(crate::Error::Stats(StatsError::Undefined(_)))),
+            "{r:?}"
+        );
     }
     let mixed = [false, true, false, true];
     assert!(matches!(
         logistic_regression(&[&[2.0; 4]], &mixed, &LogisticConfig::default()),
-        Err(StatsError::Undefined(_))
+        Err(crate::Error::Stats(StatsError::Undefined(_)))
     ));
     assert!(logistic_regression(&[&[1.0, 2.0]], &mixed, &LogisticConfig::default()).is_err());
     assert!(logistic_regression(
@@ -108,5 +123,8 @@ fn degenerate_outcomes_and_inputs() {
         &[false, true, true, false],
         &LogisticConfig::default(),
     );
-    assert!(matches!(r, Err(StatsError::Undefined(_))), "{r:?}");
+    assert!(
+        matches!(r, Err(crate::Error::Stats(StatsError::Undefined(_)))),
+        "{r:?}"
+    );
 }

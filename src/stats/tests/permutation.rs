@@ -38,6 +38,6 @@ fn reproducible_and_bad_input() {
             10,
             0
         ),
-        Err(StatsError::Undefined(_))
+        Err(crate::Error::Stats(StatsError::Undefined(_)))
     ));
 }

@@ -96,15 +96,15 @@ fn gamma_and_beta() {
 fn bad_arguments_error() {
     assert!(matches!(
         t_quantile(1.0, 3.0),
-        Err(StatsError::InvalidArgument(_))
+        Err(crate::Error::Stats(StatsError::InvalidArgument(_)))
     ));
     assert!(matches!(
         t_quantile(0.5, 0.0),
-        Err(StatsError::InvalidArgument(_))
+        Err(crate::Error::Stats(StatsError::InvalidArgument(_)))
     ));
     assert!(matches!(
         t_quantile(f64::NAN, 3.0),
-        Err(StatsError::InvalidArgument(_))
+        Err(crate::Error::Stats(StatsError::InvalidArgument(_)))
     ));
     assert!(normal_quantile(0.0).is_err());
     assert!(t_cdf(f64::NAN, 3.0).is_err());
