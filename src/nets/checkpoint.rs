@@ -14,6 +14,11 @@ use std::collections::{BTreeMap, HashMap};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// `Err` of a checkpoint error as the crate's error.
+fn fail<T>(e: CheckpointError) -> crate::Result<T> {
+    Err(e.into())
+}
+
 pub const FORMAT_VERSION: u32 = 1;
 
 #[derive(Debug, thiserror::Error)]
@@ -133,13 +138,13 @@ pub fn save_checkpoint(
     net: &IkNet,
     prov: &Provenance,
     weights: &Path,
-) -> Result<CheckpointMeta, CheckpointError> {
+) -> crate::Result<CheckpointMeta> {
     let other = |m: String| CheckpointError::Other {
         path: weights.into(),
         message: m,
     };
     if weights.extension().and_then(|e| e.to_str()) != Some("safetensors") {
-        return Err(other("weights path must end in .safetensors".into()));
+        return fail(other("weights path must end in .safetensors".into()));
     }
     let dir = match weights.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -196,7 +201,7 @@ pub fn save_checkpoint(
 }
 
 /// Reads and validates the metadata only.
-pub fn load_metadata(weights: &Path) -> Result<CheckpointMeta, CheckpointError> {
+pub fn load_metadata(weights: &Path) -> crate::Result<CheckpointMeta> {
     let path = metadata_path(weights);
     let text = std::fs::read_to_string(&path).map_err(|e| CheckpointError::Io {
         path: path.clone(),
@@ -212,7 +217,7 @@ pub fn load_metadata(weights: &Path) -> Result<CheckpointMeta, CheckpointError> 
         message: m,
     };
     if meta.format_version != FORMAT_VERSION {
-        return Err(field(
+        return fail(field(
             "format_version",
             format!(
                 "{} is not supported (expected {FORMAT_VERSION})",
@@ -230,11 +235,11 @@ pub fn load_metadata(weights: &Path) -> Result<CheckpointMeta, CheckpointError> 
 }
 
 /// Loads a checkpoint into a finalized network.
-pub fn load_checkpoint(weights: &Path) -> Result<(IkNet, CheckpointMeta), CheckpointError> {
+pub fn load_checkpoint(weights: &Path) -> crate::Result<(IkNet, CheckpointMeta)> {
     let meta = load_metadata(weights)?;
     let wpath = weights.to_path_buf();
     if !weights.exists() {
-        return Err(CheckpointError::Io {
+        return fail(CheckpointError::Io {
             path: wpath,
             source: std::io::Error::from(std::io::ErrorKind::NotFound),
         });
@@ -261,7 +266,7 @@ pub fn load_checkpoint(weights: &Path) -> Result<(IkNet, CheckpointMeta), Checkp
                 tensor: name.clone(),
             })?;
         if &t.size() != shape {
-            return Err(CheckpointError::Shape {
+            return fail(CheckpointError::Shape {
                 path: wpath.clone(),
                 tensor: name.clone(),
                 found: t.size(),
@@ -273,7 +278,7 @@ pub fn load_checkpoint(weights: &Path) -> Result<(IkNet, CheckpointMeta), Checkp
         .keys()
         .find(|k| !expected.iter().any(|(n, _)| n == *k))
     {
-        return Err(CheckpointError::ExtraTensor {
+        return fail(CheckpointError::ExtraTensor {
             path: wpath.clone(),
             tensor: extra.clone(),
             arch: meta.arch.architecture_name(),
@@ -281,7 +286,7 @@ pub fn load_checkpoint(weights: &Path) -> Result<(IkNet, CheckpointMeta), Checkp
     }
     let found = sha256_file(weights)?;
     if found != meta.weights_sha256 {
-        return Err(CheckpointError::Hash {
+        return fail(CheckpointError::Hash {
             path: wpath.clone(),
             found,
             expected: meta.weights_sha256.clone(),
@@ -300,12 +305,12 @@ pub fn load_checkpoint(weights: &Path) -> Result<(IkNet, CheckpointMeta), Checkp
     };
     {
         let vars = net.var_store_mut().variables();
-        tch::no_grad(|| -> Result<(), CheckpointError> {
+        tch::no_grad(|| -> crate::Result<()> {
             for (name, mut var) in vars {
                 let src = tensors[&name].to_kind(tch::Kind::Float);
                 // Non-finite weights would make every prediction NaN; reject them here.
                 if !bool::try_from(src.isfinite().all()).map_err(|e| other(e.to_string()))? {
-                    return Err(other(format!("tensor {name} contains non-finite values")));
+                    return fail(other(format!("tensor {name} contains non-finite values")));
                 }
                 var.f_copy_(&src)
                     .map_err(|e| other(format!("tensor {name}: {e}")))?;

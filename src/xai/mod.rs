@@ -47,8 +47,8 @@ pub use crate::kinematics::POSE_FIELDS as FEATURE_NAMES;
 /// Number of leading position features (x, y, z); the rest are orientation.
 pub const N_POSITION_FEATURES: usize = 3;
 
-/// Input-validation errors. All public functions return `crate::Result`; these are the
-/// typed causes, so callers can `downcast_ref::<XaiError>()`.
+/// Input-validation errors of the attribution methods; callers receive them as
+/// [`crate::Error::Xai`] and can match on the precise case.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum XaiError {
     #[error("{what}: expected {expected} values, got {got}")]
