@@ -10,7 +10,7 @@
 use super::document::{Block, Table};
 use super::scene_rows::{self, BenchSceneRow};
 use super::zoo::parse_member;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::stats::{self, BootstrapConfig, Discordant};
 use crate::util::csv_rows::fixed;
 use serde::{Deserialize, Serialize};
@@ -125,7 +125,7 @@ fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<Entry> {
     let col = |f: &dyn Fn(&BenchSceneRow) -> f64| finite(rows.iter().map(|r| f(r)));
     let count = |f: &dyn Fn(&BenchSceneRow) -> bool| rows.iter().filter(|r| f(r)).count();
     let wilson = |k: usize| -> Result<[f64; 2]> {
-        let w = stats::wilson_ci(k as u64, n as u64).map_err(|e| Error::Invalid(e.to_string()))?;
+        let w = stats::wilson_ci(k as u64, n as u64)?;
         Ok([100.0 * w.lower, 100.0 * w.upper])
     };
     let success = count(&|r| r.scene.success_5mm);
@@ -176,12 +176,12 @@ pub fn compute(table: &[BenchSceneRow], seed: u64, resamples: usize) -> Result<V
     for a in 0..solvers.len() {
         for b in a + 1..solvers.len() {
             let (x, y) = paired(&rows[a], &by_key[b]);
-            let d = Discordant::count(&x, &y).map_err(|e| Error::Invalid(e.to_string()))?;
+            let d = Discordant::count(&x, &y)?;
             pairs.push((a, b));
             raw_p.push(stats::mcnemar_exact(d));
         }
     }
-    let adjusted = stats::holm_adjust(&raw_p).map_err(|e| Error::Invalid(e.to_string()))?;
+    let adjusted = stats::holm_adjust(&raw_p)?;
     let p_of = |a: usize, b: usize| -> f64 {
         let key = (a.min(b), a.max(b));
         pairs

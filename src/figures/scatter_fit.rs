@@ -1,9 +1,9 @@
 //! Scatter plot with a fitted line and an optional confidence band (generic; the bench draws
 //! attribution balance vs obstacle clearance with it).
 use super::common::{finite_range, series_colour, svg_document, tick};
+use crate::error::Result;
 use crate::xai::util::check_finite;
 use crate::xai::XaiError;
-use anyhow::Result;
 use plotters::prelude::*;
 
 /// Confidence band for [`scatter_fit_svg`]: `lower[k]..upper[k]` at `x[k]` (x ascending).
@@ -38,7 +38,7 @@ pub fn scatter_fit_svg(s: &ScatterFit) -> Result<String> {
     check_finite("fit coefficients", &[s.intercept, s.slope])?;
     if let Some(b) = s.band {
         if b.x.len() != b.lower.len() || b.x.len() != b.upper.len() || b.x.is_empty() {
-            return Err(XaiError::Invalid(
+            return Err(XaiError::Shape(
                 "band arrays must be non-empty and of equal length".into(),
             )
             .into());

@@ -1,9 +1,9 @@
 //! Importance matrices (joints × features) and their normalisation (paper eq. 13).
 
+use crate::error::Result;
 use crate::xai::shapley_exact::ShapleyExplanation;
 use crate::xai::util::check_len;
 use crate::xai::XaiError;
-use anyhow::Result;
 use serde::Serialize;
 
 /// A joints × features matrix (row-major `[m × d]`: `values[j * d + i]`).
@@ -59,7 +59,7 @@ pub fn mean_abs_shap(explanations: &[ShapleyExplanation]) -> Result<ImportanceMa
     let mut acc = vec![0.0; d * m];
     for e in explanations {
         if (e.n_inputs, e.n_outputs) != (d, m) {
-            return Err(XaiError::Invalid("explanations have different shapes".into()).into());
+            return Err(XaiError::Shape("explanations have different shapes".into()).into());
         }
         for (a, p) in acc.iter_mut().zip(&e.phi) {
             *a += p.abs();
@@ -102,8 +102,8 @@ pub fn normalise_importance(
     }
     let d = matrix.n_features;
     let mut out = matrix.values.clone();
-    let zero = |what: String| -> anyhow::Error {
-        XaiError::Invalid(format!("{what} is all zero; cannot normalise")).into()
+    let zero = |what: String| -> crate::Error {
+        XaiError::AllZero(format!("{what} is all zero; cannot normalise")).into()
     };
     match mode {
         Normalisation::ModelMax => {

@@ -1,8 +1,8 @@
 //! Integrated gradients for any differentiable model given its batched Jacobian.
 
+use crate::error::Result;
 use crate::xai::util::check_len;
 use crate::xai::XaiError;
-use anyhow::Result;
 use serde::Serialize;
 
 /// Quadrature rule along the straight path from baseline to input.
@@ -16,7 +16,7 @@ pub enum IgRule {
 
 /// Integrated gradients with the midpoint rule (see [`integrated_gradients_with_rule`]).
 pub fn integrated_gradients(
-    grad: impl Fn(&[f64]) -> anyhow::Result<Vec<f64>>,
+    grad: impl Fn(&[f64]) -> crate::Result<Vec<f64>>,
     x: &[f64],
     baseline: &[f64],
     steps: usize,
@@ -32,7 +32,7 @@ pub fn integrated_gradients(
 /// (`ig[i * m + j]`). Completeness, `sum_i IG_ij ≈ f_j(x) − f_j(x')`, holds up to the
 /// quadrature error.
 pub fn integrated_gradients_with_rule(
-    grad: impl Fn(&[f64]) -> anyhow::Result<Vec<f64>>,
+    grad: impl Fn(&[f64]) -> crate::Result<Vec<f64>>,
     x: &[f64],
     baseline: &[f64],
     steps: usize,
@@ -41,15 +41,14 @@ pub fn integrated_gradients_with_rule(
 ) -> Result<Vec<f64>> {
     let d = x.len();
     if d == 0 || n_outputs == 0 {
-        return Err(XaiError::Invalid(
-            "integrated gradients needs d >= 1 and n_outputs >= 1".into(),
-        )
-        .into());
+        return Err(
+            XaiError::Shape("integrated gradients needs d >= 1 and n_outputs >= 1".into()).into(),
+        );
     }
     check_len("x", x, d)?;
     check_len("baseline", baseline, d)?;
     if steps == 0 {
-        return Err(XaiError::Invalid("steps must be >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("steps").into());
     }
     let (alphas, weights): (Vec<f64>, Vec<f64>) = match rule {
         IgRule::Midpoint => (0..steps)

@@ -1,9 +1,9 @@
 //! One-dimensional partial dependence (paper Algorithm 3 / eq. 8).
 
+use crate::error::Result;
 use crate::xai::model::{model_dims, predict_checked, BatchModel};
 use crate::xai::util::{check_rows, column_range};
 use crate::xai::XaiError;
-use anyhow::Result;
 use serde::Serialize;
 
 /// Paper default grid size for 1-D partial dependence.
@@ -95,7 +95,7 @@ pub fn partial_dependence<M: BatchModel + ?Sized>(
     let (d, m) = model_dims(model)?;
     let n = check_rows("X", x, d)?;
     if n_grid == 0 {
-        return Err(XaiError::Invalid("n_grid must be >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("n_grid").into());
     }
     let mut grid = Vec::with_capacity(d * n_grid);
     let mut rows = Vec::with_capacity(d * n_grid * n * d);

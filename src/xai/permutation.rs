@@ -1,9 +1,9 @@
 //! Permutation feature importance (paper Algorithm 2 / eq. 7).
 
+use crate::error::Result;
 use crate::xai::model::{model_dims, predict_checked, BatchModel};
 use crate::xai::util::{check_rows, rng};
 use crate::xai::XaiError;
-use anyhow::Result;
 use rand::Rng;
 use serde::Serialize;
 
@@ -61,7 +61,7 @@ pub fn permutation_importance<M: BatchModel + ?Sized>(
     let (d, m) = model_dims(model)?;
     let n = check_rows("X", x, d)?;
     if cfg.n_repeats == 0 {
-        return Err(XaiError::Invalid("n_repeats must be >= 1".into()).into());
+        return Err(XaiError::AtLeastOne("n_repeats").into());
     }
     let reps = cfg.n_repeats;
     let mut r = rng(cfg.seed);

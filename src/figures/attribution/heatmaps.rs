@@ -1,12 +1,12 @@
 //! Heatmaps: the joints × features importance matrix, and one 2-D partial-dependence surface of a
 //! feature pair with its colour bar.
 use super::FigureLabels;
+use crate::error::Result;
 use crate::figures::common::{category_label, colormap, colour_scale, svg_document, tick};
 use crate::xai::importance::ImportanceMatrix;
 use crate::xai::interaction::PairInteraction;
 use crate::xai::util::check_finite;
 use crate::xai::XaiError;
-use anyhow::Result;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -85,9 +85,7 @@ pub fn interaction_heatmap_svg(
     check_finite("interaction surface", &pair.surface)?;
     let (gi, gj) = (pair.grid_i.len(), pair.grid_j.len());
     if gi == 0 || gj == 0 || pair.surface.len() != gi * gj {
-        return Err(
-            XaiError::Invalid("interaction surface does not match its grids".into()).into(),
-        );
+        return Err(XaiError::Shape("interaction surface does not match its grids".into()).into());
     }
     let (lo, span) = colour_scale(&pair.surface);
     let (ei, ej) = (cell_edges(&pair.grid_i), cell_edges(&pair.grid_j));
