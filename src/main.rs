@@ -175,6 +175,9 @@ enum Command {
         index: u64,
         #[arg(long)]
         render: Option<PathBuf>,
+        /// Write the scene itself (start, target, obstacles with their motion, certificate) as JSON
+        #[arg(long)]
+        json: Option<PathBuf>,
     },
 }
 
@@ -395,11 +398,12 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             flags,
             index,
             render,
+            json,
         } => {
             let threads = flags.threads;
             let mut a = sim_args(flags, 1, PathBuf::new(), false);
             a.threads = threads;
-            commands::scene::scene(&a, index, render.as_deref())
+            commands::scene::scene(&a, index, render.as_deref(), json.as_deref())
         }
     }
 }

@@ -24,6 +24,7 @@ fn scene_with(ctx: &SimContext, start: Joints, goal: Joints, obstacles: Vec<Obst
         start,
         target: ctx.chain.fk(&goal),
         obstacles,
+        certificate: Default::default(),
     }
 }
 

@@ -1,18 +1,30 @@
 //! `scene`: regenerate one scene alone, run it, print its metrics and optionally render it.
 use super::simulate::{configure, solver_by_name, SimulateArgs};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::figures::scene_render;
 use crate::sim::report::SceneRow;
+use crate::sim::scene_json::scene_json;
 use crate::sim::{SimContext, Suite};
 use crate::util::csv_rows;
 use std::path::{Path, PathBuf};
 
-pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<String> {
+/// `json_to`: also write the scene itself (with its certificate) as JSON there.
+pub fn scene(
+    a: &SimulateArgs,
+    index: u64,
+    render_to: Option<&Path>,
+    json_to: Option<&Path>,
+) -> Result<String> {
     let suite = Suite::parse(&a.suite)?;
     let mut ctx = SimContext::load(a.sim_urdf.as_deref())?;
     configure(&mut ctx, a)?;
     let solver = solver_by_name(&a.solver, &ctx.chain)?;
     let scene = ctx.generator.generate(suite, a.seed, index)?;
+    if let Some(out) = json_to {
+        let text = serde_json::to_string_pretty(&scene_json(&scene))
+            .map_err(|e| Error::Invalid(format!("scene JSON: {e}")))?;
+        std::fs::write(out, text + "\n").map_err(|e| Error::io(out, e))?;
+    }
     let (r, trace) = ctx.run_traced(solver.as_ref(), &scene)?;
     let row = SceneRow::new(
         &scene,
@@ -25,6 +37,9 @@ pub fn scene(a: &SimulateArgs, index: u64, render_to: Option<&Path>) -> Result<S
         .iter()
         .map(|(c, v)| format!("{c:>28}: {v}\n"))
         .collect();
+    if let Some(out) = json_to {
+        msg.push_str(&format!("scene written to {}\n", out.display()));
+    }
     if let Some(out) = render_to {
         scene_render::render_episode(out, &ctx, &scene, &trace, &r)?;
         msg.push_str(&format!("rendered to {}", out.display()));

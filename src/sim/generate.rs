@@ -1,9 +1,19 @@
 //! Scene generation (the paper's Algorithm 9, scaled to the OpenManipulator-X, reach ≈ 0.38 m).
 //! A scene is a pure function of (suite, master seed, index): its random stream is
-//! `rng_for(seed, suite name, index)`, so any scene can be regenerated alone.
+//! `rng_for(seed, suite stream label, index)`, so any scene can be regenerated alone.
+//!
+//! Every scene carries a feasibility certificate (`certificate.rs`). The unfiltered suites are the
+//! original draws, certified but kept whatever the verdict. The default suites redraw infeasible
+//! candidates from the same stream, and make the dynamic patterns avoidable: each obstacle must
+//! clear the goal configuration by the goal margin at every time, an appearing obstacle must clear
+//! the arm on the executor's path at the instant it appears, and closing passages end at least as
+//! wide as the arm plus the path margin on both sides.
+use super::certificate::{CertConfig, Certificate, Certifier};
 use super::geometry::{obstacle_shape, signed_distance, ArmGeometry};
 use super::motion::Motion;
 use super::scene::{Obstacle, ObstacleShape, Scene, Suite};
+use super::timed_clearance::{ClearanceProbe, TimedPath};
+use super::waypoints::{exact_targets, executor_path, path_at, waypoints_between};
 use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Joints, Pose};
 use crate::solvers::{AnalyticIk, IkStatus};
@@ -28,6 +38,11 @@ pub struct GenConfig {
     pub start_margin: f64,
     /// Times over which moving obstacles must respect `target_margin` (s).
     pub horizon: f64,
+    /// Default suites: the narrowest end gap of a closing passage (m): the widest link (53 mm)
+    /// plus the path margin on either side.
+    pub passage_min_gap: f64,
+    /// Default suites: candidates drawn per scene before giving up.
+    pub max_draws: u32,
 }
 
 impl Default for GenConfig {
@@ -40,6 +55,8 @@ impl Default for GenConfig {
             target_margin: 0.018,
             start_margin: 0.01,
             horizon: 3.0,
+            passage_min_gap: 0.063,
+            max_draws: 200,
         }
     }
 }
@@ -49,6 +66,14 @@ pub struct SceneGenerator {
     pub geometry: ArmGeometry,
     ik: AnalyticIk,
     pub config: GenConfig,
+    pub certifier: Certifier,
+}
+
+/// What the default suites check each obstacle against: the goal configuration the executor
+/// ends in with an exact IK, and the executor's timed path (for appearing obstacles).
+struct AvoidableChecks {
+    goal: Joints,
+    path: TimedPath,
 }
 
 const MAX_ATTEMPTS: usize = 2000;
@@ -56,11 +81,15 @@ const MAX_ATTEMPTS: usize = 2000;
 impl SceneGenerator {
     pub fn new(chain: ArmChain, geometry: ArmGeometry, config: GenConfig) -> Result<Self> {
         let ik = AnalyticIk::new(chain.clone())?;
+        let mut cert = CertConfig::for_chain(&chain);
+        cert.horizon = config.horizon;
+        let certifier = Certifier::new(chain.clone(), geometry.clone(), cert)?;
         Ok(SceneGenerator {
             chain,
             geometry,
             ik,
             config,
+            certifier,
         })
     }
 
@@ -190,6 +219,48 @@ impl SceneGenerator {
         o: &Obstacle,
         target: &Vector3<f64>,
         start_poses: &[Isometry3<f64>],
+        avoidable: Option<&AvoidableChecks>,
+    ) -> bool {
+        if !self.admissible_original(o, target, start_poses) {
+            return false;
+        }
+        let Some(checks) = avoidable else {
+            return true;
+        };
+        let cert = &self.certifier.config;
+        let alone = Scene {
+            suite: Suite::Static,
+            seed: 0,
+            index: 0,
+            start: checks.goal,
+            target: self.chain.fk(&checks.goal),
+            obstacles: vec![o.clone()],
+            certificate: Certificate::uncertified(),
+        };
+        let probe = ClearanceProbe::new(&self.chain, &self.geometry, &alone);
+        let goal_margin = cert.goal_margin;
+        if probe.min_over_time(
+            &checks.goal,
+            0.0,
+            self.config.horizon,
+            goal_margin,
+            goal_margin,
+        ) < goal_margin
+        {
+            return false;
+        }
+        match o.motion.appears_at() {
+            Some(at) => probe.clearance(&path_at(&checks.path, at), at) >= cert.path_margin,
+            None => true,
+        }
+    }
+
+    /// The placement rules of the original generator.
+    fn admissible_original(
+        &self,
+        o: &Obstacle,
+        target: &Vector3<f64>,
+        start_poses: &[Isometry3<f64>],
     ) -> bool {
         let c = &self.config;
         let steps = if o.motion == Motion::Static {
@@ -219,8 +290,42 @@ impl SceneGenerator {
         true
     }
 
+    /// Scene `index` of `suite`, with its certificate. Unfiltered suites keep the first draw;
+    /// the default suites draw again from the same stream until a candidate is feasible.
     pub fn generate(&self, suite: Suite, seed: u64, index: u64) -> Result<Scene> {
-        let mut rng = rng_for(seed, suite.name(), index);
+        let mut rng = rng_for(seed, suite.stream_label(), index);
+        for redraws in 0..self.config.max_draws.max(1) {
+            let mut scene = self.draw(suite, seed, index, &mut rng)?;
+            let planner_seed: u64 = rng.random();
+            let mut certificate = self.certifier.certify(&scene, planner_seed);
+            if certificate.feasible || !suite.feasible_only() {
+                certificate.redraws = redraws;
+                scene.certificate = certificate;
+                return Ok(scene);
+            }
+        }
+        Err(Error::Invalid(format!(
+            "scene {} #{index} (seed {seed}): no feasible candidate in {} draws",
+            suite.name(),
+            self.config.max_draws
+        )))
+    }
+
+    /// The avoidable-pattern checks of the default suites for one (start, target) candidate.
+    fn avoidable_checks(&self, start: &Joints, target: &Pose) -> AvoidableChecks {
+        let cert = &self.certifier.config;
+        let (waypoints, _) = waypoints_between(&self.ik, start, target, cert.waypoints);
+        let targets = exact_targets(&self.ik, &waypoints);
+        let goal = *targets.last().expect("at least one waypoint");
+        let (path, _) = executor_path(*start, targets, &cert.servo, cert.dt, cert.horizon);
+        AvoidableChecks { goal, path }
+    }
+
+    /// One candidate scene (uncertified). For the unfiltered suites this is exactly the original
+    /// generator, random draw for random draw.
+    fn draw(&self, suite: Suite, seed: u64, index: u64, rng: &mut ChaCha8Rng) -> Result<Scene> {
+        let dynamic = suite.is_dynamic();
+        let avoidable = suite.feasible_only();
         let fail = |what: &str| {
             Error::Invalid(format!(
                 "scene {} #{index} (seed {seed}): could not {what} in {MAX_ATTEMPTS} attempts",
@@ -229,29 +334,30 @@ impl SceneGenerator {
         };
         for _ in 0..50 {
             let target = self
-                .sample_target(&mut rng)
+                .sample_target(rng)
                 .ok_or_else(|| fail("sample a reachable target"))?;
             let (start, start_poses) = self
-                .sample_start(&mut rng)
+                .sample_start(rng)
                 .ok_or_else(|| fail("sample a collision-free start"))?;
             let ee0 = self.chain.fk(&start).position;
+            let checks = avoidable.then(|| self.avoidable_checks(&start, &target));
             let n = rng.random_range(self.config.obstacles.0..=self.config.obstacles.1);
             let mut obstacles: Vec<Obstacle> = Vec::with_capacity(n);
             let mut tries = 0;
             while obstacles.len() < n && tries < 400 {
                 tries += 1;
-                let shape = self.sample_shape(&mut rng);
+                let shape = self.sample_shape(rng);
                 // Half of the obstacles are put near the path, the rest anywhere in the workspace.
                 let near = rng.random_bool(0.5);
                 let base = if near {
-                    self.near_path(&mut rng, &ee0, &target.position, 0.06)
+                    self.near_path(rng, &ee0, &target.position, 0.06)
                 } else {
-                    self.in_workspace(&mut rng)
+                    self.in_workspace(rng)
                 };
                 let remaining = n - obstacles.len();
-                if suite == Suite::Dynamic && remaining >= 2 && rng.random_bool(0.2) {
+                if dynamic && remaining >= 2 && rng.random_bool(0.2) {
                     // (b) two obstacles on either side of the path, closing the gap between them.
-                    let mid = self.near_path(&mut rng, &ee0, &target.position, 0.0);
+                    let mid = self.near_path(rng, &ee0, &target.position, 0.0);
                     let dir = (target.position - ee0).cross(&Vector3::z());
                     let side = if dir.norm() > 1e-9 {
                         dir.normalize()
@@ -259,7 +365,13 @@ impl SceneGenerator {
                         Vector3::x()
                     };
                     let gap = rng.random_range(0.08..=0.14);
-                    let closed = rng.random_range(0.0..=0.02);
+                    // Originally the passage could close to 0–40 mm, narrower than the links.
+                    let closed = if avoidable {
+                        let half = 0.5 * self.config.passage_min_gap;
+                        rng.random_range(half..=half + 0.02)
+                    } else {
+                        rng.random_range(0.0..=0.02)
+                    };
                     let (start_t, dur) = (rng.random_range(0.0..=0.6), rng.random_range(0.6..=1.5));
                     let pair = [1.0, -1.0].map(|s: f64| Obstacle {
                         shape,
@@ -270,21 +382,21 @@ impl SceneGenerator {
                             duration: dur,
                         },
                     });
-                    if pair
-                        .iter()
-                        .all(|o| self.admissible(o, &target.position, &start_poses))
-                    {
+                    if pair.iter().all(|o| {
+                        self.admissible(o, &target.position, &start_poses, checks.as_ref())
+                    }) {
                         obstacles.extend(pair);
                     }
                     continue;
                 }
-                let motion = match suite {
-                    Suite::Static => Motion::Static,
-                    Suite::Dynamic => self.motion(&mut rng, &base, (&ee0, &target.position)),
+                let motion = if dynamic {
+                    self.motion(rng, &base, (&ee0, &target.position))
+                } else {
+                    Motion::Static
                 };
                 // (c) a sudden obstacle is placed right on the path, where it is most disruptive.
                 let base = if matches!(motion, Motion::Appear { .. }) {
-                    self.near_path(&mut rng, &ee0, &target.position, 0.0)
+                    self.near_path(rng, &ee0, &target.position, 0.0)
                 } else {
                     base
                 };
@@ -293,7 +405,7 @@ impl SceneGenerator {
                     base,
                     motion,
                 };
-                if self.admissible(&o, &target.position, &start_poses) {
+                if self.admissible(&o, &target.position, &start_poses, checks.as_ref()) {
                     obstacles.push(o);
                 }
             }
@@ -305,6 +417,7 @@ impl SceneGenerator {
                     start,
                     target,
                     obstacles,
+                    certificate: Certificate::uncertified(),
                 });
             }
         }

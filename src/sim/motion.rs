@@ -103,6 +103,37 @@ impl Motion {
         })
     }
 
+    /// An upper bound on the obstacle's speed (m/s) while present, so clearance checks can skip
+    /// ahead in time by (clearance − margin) / speed. The smoothstep's slope peaks at 1.5.
+    pub fn max_speed(&self, base: &Vector3<f64>) -> f64 {
+        match self {
+            Motion::Static | Motion::Appear { .. } => 0.0,
+            Motion::Approach { to, duration, .. } | Motion::ClosePassage { to, duration, .. } => {
+                if *duration > 0.0 {
+                    1.5 * (to - base).norm() / duration
+                } else {
+                    f64::INFINITY
+                }
+            }
+            Motion::Perturb {
+                amplitude,
+                frequency,
+                ..
+            } => amplitude * TAU * frequency.iter().map(|f| f * f).sum::<f64>().sqrt(),
+            // The triangle wave covers the span twice per period, smoothstepped.
+            Motion::LinearPatrol { to, period, .. } => 3.0 * (to - base).norm() / period,
+            Motion::CircularPatrol { radius, period, .. } => TAU * radius / period,
+        }
+    }
+
+    /// When an `Appear` obstacle materialises (its position jumps from absent to present).
+    pub fn appears_at(&self) -> Option<f64> {
+        match self {
+            Motion::Appear { at } => Some(*at),
+            _ => None,
+        }
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             Motion::Static => "static",
@@ -148,5 +179,59 @@ mod tests {
             phase: 0.0,
         };
         assert!((l.position(&base, 1.0).unwrap() - to).norm() < 1e-12);
+    }
+
+    #[test]
+    fn speed_bounds_hold_on_fine_samples() {
+        let base = Vector3::new(0.2, 0.0, 0.1);
+        let to = Vector3::new(0.1, 0.05, 0.1);
+        let motions = [
+            Motion::Approach {
+                to,
+                start: 0.3,
+                duration: 0.7,
+            },
+            Motion::Perturb {
+                amplitude: 0.01,
+                frequency: [0.3, 1.5, 0.9],
+                phase: [0.0, 1.0, 2.0],
+            },
+            Motion::LinearPatrol {
+                to,
+                period: 1.3,
+                phase: 0.2,
+            },
+            Motion::CircularPatrol {
+                radius: 0.05,
+                period: 1.5,
+                phase: 0.1,
+            },
+        ];
+        let dt = 1e-4;
+        for m in motions {
+            let bound = m.max_speed(&base);
+            let fastest = (0..30_000)
+                .map(|i| {
+                    let t = i as f64 * dt;
+                    let a = m.position(&base, t).unwrap();
+                    let b = m.position(&base, t + dt).unwrap();
+                    (b - a).norm() / dt
+                })
+                .fold(0.0, f64::max);
+            assert!(
+                fastest <= bound * (1.0 + 1e-6),
+                "{}: {fastest} > {bound}",
+                m.name()
+            );
+            // The per-axis sinusoids of a perturbation never peak together, so only the glides
+            // and patrols are expected to be tight.
+            if m.name() != "perturb" {
+                assert!(
+                    fastest >= 0.9 * bound,
+                    "{}: loose bound {bound} ({fastest})",
+                    m.name()
+                );
+            }
+        }
     }
 }

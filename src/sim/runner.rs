@@ -7,9 +7,10 @@ use super::measure::{
 };
 use super::scene::Scene;
 use super::servo::{ServoConfig, WaypointFollower};
+use super::waypoints::{plan_waypoints_with, unreachable_waypoints};
 use crate::error::{Error, Result};
-use crate::kinematics::{canonical_quaternion, ArmChain, Joints, Pose, N_JOINTS};
-use crate::solvers::{IkSolution, IkSolver, IkStatus};
+use crate::kinematics::{ArmChain, Joints, Pose, N_JOINTS};
+use crate::solvers::{AnalyticIk, IkSolution, IkSolver, IkStatus};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -84,6 +85,8 @@ pub struct SceneResult {
     pub steps: usize,
     pub n_obstacles: usize,
     pub ik_failures: usize,
+    /// Waypoints of the scene's plan out of the exact IK's reach (solver-independent).
+    pub unreachable_waypoints: usize,
     pub final_error_mm: f64,
     pub final_orientation_error_deg: f64,
     pub time_to_5mm: Option<f64>,
@@ -114,28 +117,34 @@ pub struct Trace {
     pub joints: Vec<Joints>,
 }
 
-/// The end effector's straight path from the start pose to the target: K poses (position lerp,
-/// orientation slerp), the last one exactly the target.
+/// The end effector's path from the start pose to the target: K poses a 4-joint arm can take
+/// (position linear, yaw following the azimuth, pitch linear; joint space where that leaves the
+/// workspace, see `waypoints.rs`), the last one exactly the target.
 pub fn plan_waypoints(chain: &ArmChain, scene: &Scene, k: usize) -> Vec<Pose> {
-    let from = chain.fk(&scene.start);
-    let to = scene.target;
-    (1..=k)
-        .map(|i| {
-            let u = i as f64 / k as f64;
-            let orientation = from
-                .orientation
-                .try_slerp(&to.orientation, u, 1e-9)
-                .unwrap_or(if u < 0.5 {
-                    from.orientation
-                } else {
-                    to.orientation
-                });
-            Pose {
-                position: from.position.lerp(&to.position, u),
-                orientation: canonical_quaternion(orientation),
-            }
-        })
-        .collect()
+    match AnalyticIk::new(chain.clone()) {
+        Ok(ik) => plan_waypoints_with(&ik, scene, k).0,
+        // A chain outside the analytic solver's family: a joint-free straight line of positions
+        // at the target orientation.
+        Err(_) => {
+            let from = chain.fk(&scene.start);
+            (1..=k)
+                .map(|i| Pose {
+                    position: from
+                        .position
+                        .lerp(&scene.target.position, i as f64 / k as f64),
+                    orientation: scene.target.orientation,
+                })
+                .collect()
+        }
+    }
+}
+
+/// Waypoints of `scene`'s plan that the exact analytic IK cannot reach (0 when the chain is
+/// outside its family and reachability is unknown).
+pub fn scene_unreachable_waypoints(chain: &ArmChain, scene: &Scene, k: usize) -> usize {
+    AnalyticIk::new(chain.clone())
+        .map(|ik| unreachable_waypoints(&ik, &plan_waypoints_with(&ik, scene, k).0))
+        .unwrap_or(0)
 }
 
 /// Solves the waypoints of many scenes with ONE solver call (a neural solver's overhead is per call).
@@ -188,11 +197,19 @@ pub fn run_episode(
     }
     match r {
         Ok(r) => r,
-        Err(_) => Ok(diverged_result(scene, solutions)),
+        Err(_) => Ok(diverged_result(
+            scene,
+            solutions,
+            scene_unreachable_waypoints(chain, scene, cfg.waypoints),
+        )),
     }
 }
 
-fn diverged_result(scene: &Scene, solutions: &[IkSolution]) -> SceneResult {
+fn diverged_result(
+    scene: &Scene,
+    solutions: &[IkSolution],
+    unreachable_waypoints: usize,
+) -> SceneResult {
     SceneResult {
         diverged: true,
         end: EndReason::Diverged,
@@ -203,6 +220,7 @@ fn diverged_result(scene: &Scene, solutions: &[IkSolution]) -> SceneResult {
             .iter()
             .filter(|s| s.status != IkStatus::Ok)
             .count(),
+        unreachable_waypoints,
         final_error_mm: f64::NAN,
         final_orientation_error_deg: f64::NAN,
         time_to_5mm: None,
@@ -245,7 +263,7 @@ fn episode(
         .iter()
         .filter(|s| s.status != IkStatus::Ok)
         .count();
-    let mut follower = WaypointFollower::new(scene.start, targets);
+    let mut follower = WaypointFollower::new(scene.start, targets, cfg.timeout, &cfg.servo);
     let dt = cfg.dt;
     let max_steps = (cfg.timeout / dt).ceil() as usize;
     let hold_steps = (cfg.servo.settle_hold / dt).ceil().max(1.0) as usize;
@@ -314,6 +332,7 @@ fn episode(
         steps,
         n_obstacles: scene.obstacles.len(),
         ik_failures,
+        unreachable_waypoints: scene_unreachable_waypoints(chain, scene, cfg.waypoints),
         final_error_mm: if diverged { f64::NAN } else { mm(pe) },
         final_orientation_error_deg: if diverged { f64::NAN } else { oe.to_degrees() },
         time_to_5mm: task.time_to_5mm,

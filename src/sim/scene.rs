@@ -1,35 +1,72 @@
 //! Scene descriptions as plain data: the start configuration, the target pose and the obstacles.
 //! Nothing here touches the physics engine; `arm.rs` turns a scene into a rapier world.
+use super::certificate::Certificate;
 use super::motion::Motion;
 use crate::error::{Error, Result};
 use crate::kinematics::{Joints, Pose};
 use nalgebra::Vector3;
 
-/// The scene families of the benchmark.
+/// The scene families of the benchmark. `Static` and `Dynamic` hold certified-feasible scenes
+/// only; the `*Unfiltered` suites are the original draws, every scene certified but none rejected.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Suite {
-    /// Every obstacle stays put.
+    /// Every obstacle stays put; feasible scenes only.
     Static,
-    /// Obstacles approach, close passages, appear, jitter or patrol.
+    /// Obstacles approach, close passages, appear, jitter or patrol, avoidably; feasible only.
     Dynamic,
+    /// The original static draws, feasible or not.
+    StaticUnfiltered,
+    /// The original dynamic draws (unavoidable patterns included), feasible or not.
+    DynamicUnfiltered,
 }
 
 impl Suite {
+    pub const ALL: [Suite; 4] = [
+        Suite::Static,
+        Suite::Dynamic,
+        Suite::StaticUnfiltered,
+        Suite::DynamicUnfiltered,
+    ];
+
     pub fn name(&self) -> &'static str {
         match self {
             Suite::Static => "static",
             Suite::Dynamic => "dynamic",
+            Suite::StaticUnfiltered => "static-unfiltered",
+            Suite::DynamicUnfiltered => "dynamic-unfiltered",
         }
     }
 
-    pub fn parse(s: &str) -> Result<Self> {
-        match s {
-            "static" => Ok(Suite::Static),
-            "dynamic" => Ok(Suite::Dynamic),
-            other => Err(Error::Invalid(format!(
-                "unknown suite `{other}` (expected static or dynamic)"
-            ))),
+    /// Label of the random stream: a filtered suite draws from its unfiltered twin's stream, so a
+    /// scene accepted without redraw is the same draw in both (static) and the unfiltered suites
+    /// reproduce the draws made before certificates existed.
+    pub fn stream_label(&self) -> &'static str {
+        if self.is_dynamic() {
+            "dynamic"
+        } else {
+            "static"
         }
+    }
+
+    pub fn is_dynamic(&self) -> bool {
+        matches!(self, Suite::Dynamic | Suite::DynamicUnfiltered)
+    }
+
+    /// Whether infeasible candidates are redrawn (and dynamic patterns made avoidable).
+    pub fn feasible_only(&self) -> bool {
+        matches!(self, Suite::Static | Suite::Dynamic)
+    }
+
+    pub fn parse(s: &str) -> Result<Self> {
+        Suite::ALL
+            .into_iter()
+            .find(|suite| suite.name() == s)
+            .ok_or_else(|| {
+                Error::Invalid(format!(
+                    "unknown suite `{s}` (expected static, dynamic, static-unfiltered or \
+                     dynamic-unfiltered)"
+                ))
+            })
     }
 }
 
@@ -109,4 +146,6 @@ pub struct Scene {
     pub start: Joints,
     pub target: Pose,
     pub obstacles: Vec<Obstacle>,
+    /// Feasibility evidence computed by the generator, independently of any solver under test.
+    pub certificate: Certificate,
 }

@@ -21,6 +21,12 @@ pub struct ServoConfig {
     pub settle_velocity: f64,
     /// …for this long (s).
     pub settle_hold: f64,
+    /// The set-point holds while any joint lags it by more than this (rad): a blocked arm is not
+    /// wound up into the obstacle, and resumes from where it is once free.
+    pub hold_error: f64,
+    /// Share of the episode timeout by which the schedule has reached the last waypoint, so even a
+    /// slowed or blocked arm is always commanded the target with time left to get there.
+    pub schedule_share: f64,
 }
 
 impl ServoConfig {
@@ -38,6 +44,8 @@ impl ServoConfig {
             settle_tolerance: 0.002,
             settle_velocity: 0.02,
             settle_hold: 0.05,
+            hold_error: 0.1,
+            schedule_share: 0.5,
         }
     }
 }
@@ -49,15 +57,28 @@ pub struct WaypointFollower {
     current: usize,
     setpoint: Joints,
     time_on_current: f64,
+    elapsed: f64,
+    /// Longest stay on one waypoint (s): the configured budget, shortened so that all of them fit
+    /// before `deadline`.
+    budget: f64,
+    /// From this time on (s) the last waypoint is commanded, whatever the progress.
+    deadline: f64,
 }
 
 impl WaypointFollower {
-    pub fn new(start: Joints, waypoints: Vec<Joints>) -> Self {
+    pub fn new(start: Joints, waypoints: Vec<Joints>, timeout: f64, cfg: &ServoConfig) -> Self {
+        let deadline = cfg.schedule_share * timeout;
+        let budget = cfg
+            .waypoint_budget
+            .min(deadline / waypoints.len().max(1) as f64);
         WaypointFollower {
             waypoints,
             current: 0,
             setpoint: start,
             time_on_current: 0.0,
+            elapsed: 0.0,
+            budget,
+            deadline,
         }
     }
 
@@ -85,12 +106,20 @@ impl WaypointFollower {
             return (self.setpoint, [0.0; N_JOINTS]);
         };
         self.time_on_current += dt;
+        self.elapsed += dt;
         let close = (0..N_JOINTS).all(|k| (q[k] - wp[k]).abs() <= cfg.waypoint_tolerance);
         if !self.on_last()
-            && ((self.setpoint_reached() && close) || self.time_on_current >= cfg.waypoint_budget)
+            && ((self.setpoint_reached() && close) || self.time_on_current >= self.budget)
         {
             self.current += 1;
             self.time_on_current = 0.0;
+        }
+        if self.elapsed >= self.deadline {
+            self.current = self.waypoints.len() - 1;
+        }
+        let lagging = (0..N_JOINTS).any(|k| (q[k] - self.setpoint[k]).abs() > cfg.hold_error);
+        if lagging {
+            return (self.setpoint, [0.0; N_JOINTS]);
         }
         let wp = self.waypoints[self.current];
         let step = cfg.max_velocity * dt;
@@ -113,9 +142,8 @@ impl WaypointFollower {
 mod tests {
     use super::*;
 
-    #[test]
-    fn setpoint_rate_is_limited() {
-        let cfg = ServoConfig {
+    fn test_config() -> ServoConfig {
+        ServoConfig {
             stiffness: 1.0,
             damping: 1.0,
             max_torque: 1.0,
@@ -125,9 +153,47 @@ mod tests {
             settle_tolerance: 0.002,
             settle_velocity: 0.02,
             settle_hold: 0.05,
-        };
+            hold_error: 0.1,
+            schedule_share: 0.5,
+        }
+    }
+
+    #[test]
+    fn setpoint_holds_while_the_arm_lags() {
+        let cfg = test_config();
         let dt = 1.0 / 240.0;
-        let mut f = WaypointFollower::new([0.0; 4], vec![[1.0, -1.0, 0.0, 0.5]]);
+        let mut f = WaypointFollower::new([0.0; 4], vec![[1.0, 0.0, 0.0, 0.0]], 3.0, &cfg);
+        // The arm stays blocked at 0: the set-point advances only until it leads by hold_error.
+        let mut sp = [0.0; 4];
+        for _ in 0..240 {
+            sp = f.update(&[0.0; 4], dt, &cfg).0;
+        }
+        assert!(sp[0] > cfg.hold_error && sp[0] <= cfg.hold_error + 4.8 * dt + 1e-12);
+    }
+
+    #[test]
+    fn schedule_reaches_the_last_waypoint_by_the_deadline() {
+        let cfg = test_config();
+        let dt = 1.0 / 240.0;
+        // 40 waypoints × 0.25 s budget would take 10 s; the arm never moves (fully blocked).
+        let wps: Vec<Joints> = (1..=40).map(|i| [i as f64 * 0.05, 0.0, 0.0, 0.0]).collect();
+        let mut f = WaypointFollower::new([0.0; 4], wps, 3.0, &cfg);
+        let mut on_last_at = None;
+        for step in 1..=720 {
+            f.update(&[0.0; 4], dt, &cfg);
+            if f.on_last() && on_last_at.is_none() {
+                on_last_at = Some(step as f64 * dt);
+            }
+        }
+        let t = on_last_at.expect("the last waypoint is never commanded");
+        assert!(t <= 0.5 * 3.0 + dt, "last waypoint commanded at {t} s");
+    }
+
+    #[test]
+    fn setpoint_rate_is_limited() {
+        let cfg = test_config();
+        let dt = 1.0 / 240.0;
+        let mut f = WaypointFollower::new([0.0; 4], vec![[1.0, -1.0, 0.0, 0.5]], 3.0, &cfg);
         let mut prev = [0.0; 4];
         for _ in 0..100 {
             let (sp, v) = f.update(&prev, dt, &cfg);

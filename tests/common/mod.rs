@@ -33,5 +33,6 @@ pub fn obstacle_free_scene(q: [f64; 4]) -> iknet_bench::sim::Scene {
             orientation: UnitQuaternion::identity(),
         },
         obstacles: vec![],
+        certificate: Default::default(),
     }
 }

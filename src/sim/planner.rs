@@ -1,0 +1,147 @@
+//! A collision-free joint-space path for the feasibility certificate, from openrr's RRT-Connect
+//! (`rrt` crate). The planner itself is time-blind, so a configuration counts as free only if it
+//! clears every obstacle at every time of the horizon; the certifier then times the path at the
+//! servo speed limit and re-checks it continuously against the obstacles' motion.
+use super::geometry::ArmGeometry;
+use super::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
+use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use rand::Rng;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::cell::RefCell;
+
+#[derive(Debug, Clone)]
+pub struct PlannerConfig {
+    /// RRT step in joint space (rad, Euclidean).
+    pub extend_length: f64,
+    /// Sampling rounds before giving up.
+    pub max_tries: usize,
+    /// Smallest distance between non-adjacent links of the arm along the path (m).
+    pub self_margin: f64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            extend_length: 0.05,
+            max_tries: 1500,
+            self_margin: 0.001,
+        }
+    }
+}
+
+/// Plans start → goal with clearance ≥ `margin` to every obstacle over [0, horizon] at every tree
+/// vertex. Deterministic for a given `seed`.
+#[allow(clippy::too_many_arguments)]
+pub fn plan_path(
+    chain: &ArmChain,
+    geometry: &ArmGeometry,
+    probe: &ClearanceProbe,
+    start: &Joints,
+    goal: &Joints,
+    margin: f64,
+    horizon: f64,
+    cfg: &PlannerConfig,
+    seed: u64,
+) -> Option<Vec<Joints>> {
+    let rng = RefCell::new(ChaCha8Rng::seed_from_u64(seed));
+    let sample = || -> Vec<f64> {
+        let mut r = rng.borrow_mut();
+        (0..N_JOINTS)
+            .map(|k| r.random_range(chain.lower[k]..=chain.upper[k]))
+            .collect()
+    };
+    let is_free = |q: &[f64]| -> bool {
+        let q: Joints = [q[0], q[1], q[2], q[3]];
+        if !chain.within_limits(&q, 0.0) {
+            return false;
+        }
+        if probe.min_over_time(&q, 0.0, horizon, margin, margin) < margin {
+            return false;
+        }
+        let poses = geometry.shape_poses(chain, &q);
+        geometry.self_clearance(&poses) >= cfg.self_margin
+    };
+    let path = rrt::dual_rrt_connect(
+        start,
+        goal,
+        is_free,
+        sample,
+        cfg.extend_length,
+        cfg.max_tries,
+    )
+    .ok()?;
+    let mut out: Vec<Joints> = path.iter().map(|q| [q[0], q[1], q[2], q[3]]).collect();
+    // The crate's path runs root to root; make sure both ends are exactly ours.
+    if out.first() != Some(start) {
+        out.insert(0, *start);
+    }
+    if out.last() != Some(goal) {
+        out.push(*goal);
+    }
+    Some(shortcut(probe, out, margin, horizon))
+}
+
+/// Greedy deterministic shortcutting: from each kept vertex jump to the farthest later vertex
+/// whose straight joint-space segment stays clear (checked continuously over the horizon).
+fn shortcut(probe: &ClearanceProbe, path: Vec<Joints>, margin: f64, horizon: f64) -> Vec<Joints> {
+    let mut out = vec![path[0]];
+    let mut i = 0;
+    while i + 1 < path.len() {
+        let mut next = i + 1;
+        for j in (i + 2..path.len()).rev() {
+            if segment_clear_always(probe, &path[i], &path[j], margin, horizon) {
+                next = j;
+                break;
+            }
+        }
+        out.push(path[next]);
+        i = next;
+    }
+    out
+}
+
+/// A joint-space segment clear of every obstacle at every time, checked continuously: the
+/// clearance over the whole horizon (a lower bound for every time, exact to the time sampling)
+/// lets the check skip the link motion it leaves above the margin, and at least 1 mm.
+fn segment_clear_always(
+    probe: &ClearanceProbe,
+    a: &Joints,
+    b: &Joints,
+    margin: f64,
+    horizon: f64,
+) -> bool {
+    let dq: Joints = [0, 1, 2, 3].map(|k| b[k] - a[k]);
+    let length = probe.arm_motion_bound(&dq);
+    let mut u = 0.0;
+    loop {
+        let q = [0, 1, 2, 3].map(|k| a[k] + dq[k] * u);
+        // An infinite cap: no time is skipped above the running minimum, so the value bounds
+        // the clearance at every time.
+        let c = probe.min_over_time(&q, 0.0, horizon, f64::INFINITY, margin);
+        if c < margin {
+            return false;
+        }
+        if u >= 1.0 || length <= 0.0 {
+            return true;
+        }
+        u = (u + (c - margin).max(MIN_STEP) / length).min(1.0);
+    }
+}
+
+/// Times a joint-space polyline at the servo speed limit (every joint ≤ `max_velocity`).
+pub fn time_path(path: &[Joints], max_velocity: f64) -> TimedPath {
+    let mut t = 0.0;
+    let mut out = Vec::with_capacity(path.len());
+    for (i, q) in path.iter().enumerate() {
+        if i > 0 {
+            let p = &path[i - 1];
+            let longest = (0..N_JOINTS)
+                .map(|k| (q[k] - p[k]).abs())
+                .fold(0.0, f64::max);
+            t += longest / max_velocity;
+        }
+        out.push((t, *q));
+    }
+    out
+}
