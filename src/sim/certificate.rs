@@ -225,6 +225,9 @@ impl Certifier {
     }
 
     /// A planned path to the clearest goal branch that admits one: its minimum clearance (m).
+    /// Planned first with the `narrow_below` clearance, so that `narrow` means no roomy path was
+    /// found (a path planned and shortcut at the bare margin hugs the obstacles), then with the
+    /// path margin.
     fn planned(
         &self,
         probe: &ClearanceProbe,
@@ -233,30 +236,39 @@ impl Certifier {
         seed: u64,
     ) -> Option<f64> {
         let c = &self.config;
-        for (i, (goal, clearance)) in branches.iter().enumerate() {
-            if *clearance < c.goal_margin {
-                break;
-            }
-            let Some(path) = plan_path(
-                &self.chain,
-                &self.geometry,
-                probe,
-                &scene.start,
-                goal,
-                c.path_margin,
-                c.horizon,
-                &c.planner,
-                seed.wrapping_add(i as u64),
-            ) else {
-                continue;
-            };
-            let timed = time_path(&path, c.servo.max_velocity);
-            if timed.last().is_some_and(|(t, _)| *t > c.horizon) {
-                continue;
-            }
-            let min = probe.path_min_clearance(&timed, EXACT_BELOW, c.path_margin);
-            if min >= c.path_margin {
-                return Some(min);
+        let roomy = PlannerConfig {
+            max_tries: c.planner.max_tries / 3,
+            ..c.planner.clone()
+        };
+        for (tier, (clearance, planner)) in [(c.narrow_below, &roomy), (c.path_margin, &c.planner)]
+            .into_iter()
+            .enumerate()
+        {
+            for (i, (goal, goal_clearance)) in branches.iter().enumerate() {
+                if *goal_clearance < c.goal_margin {
+                    break;
+                }
+                let Some(path) = plan_path(
+                    &self.chain,
+                    &self.geometry,
+                    probe,
+                    &scene.start,
+                    goal,
+                    clearance,
+                    c.horizon,
+                    planner,
+                    seed.wrapping_add((2 * tier + i) as u64),
+                ) else {
+                    continue;
+                };
+                let timed = time_path(&path, c.servo.max_velocity);
+                if timed.last().is_some_and(|(t, _)| *t > c.horizon) {
+                    continue;
+                }
+                let min = probe.path_min_clearance(&timed, EXACT_BELOW, c.path_margin);
+                if min >= c.path_margin {
+                    return Some(min);
+                }
             }
         }
         None
