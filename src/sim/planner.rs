@@ -2,7 +2,7 @@
 //! (`rrt` crate). The planner itself is time-blind, so a configuration counts as free only if it
 //! clears every obstacle at every time of the horizon; the certifier then times the path at the
 //! servo speed limit and re-checks it continuously against the obstacles' motion.
-use super::geometry::ArmGeometry;
+use super::geometry::{shape_distance, ArmGeometry};
 use super::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
 use crate::kinematics::{ArmChain, Joints, N_JOINTS};
 use rand::Rng;
@@ -24,7 +24,7 @@ impl Default for PlannerConfig {
     fn default() -> Self {
         PlannerConfig {
             extend_length: 0.05,
-            max_tries: 1500,
+            max_tries: 1000,
             self_margin: 0.001,
         }
     }
@@ -59,8 +59,7 @@ pub fn plan_path(
         if probe.min_over_time(&q, 0.0, horizon, margin, margin) < margin {
             return false;
         }
-        let poses = geometry.shape_poses(chain, &q);
-        geometry.self_clearance(&poses) >= cfg.self_margin
+        self_clear(geometry, &geometry.shape_poses(chain, &q), cfg.self_margin)
     };
     let path = rrt::dual_rrt_connect(
         start,
@@ -82,14 +81,59 @@ pub fn plan_path(
     Some(shortcut(probe, out, margin, horizon))
 }
 
-/// Greedy deterministic shortcutting: from each kept vertex jump to the farthest later vertex
-/// whose straight joint-space segment stays clear (checked continuously over the horizon).
+/// Whether non-adjacent links of the arm stay `margin` apart: `ArmGeometry::self_clearance` with
+/// the exact query only for pairs whose bounding spheres come that close (most never do).
+fn self_clear(geometry: &ArmGeometry, poses: &[nalgebra::Isometry3<f64>], margin: f64) -> bool {
+    let spheres: Vec<(nalgebra::Vector3<f64>, f64)> = geometry
+        .shapes
+        .iter()
+        .zip(poses)
+        .map(|(s, p)| {
+            let b = s.shape.compute_local_bounding_sphere();
+            let c = nalgebra::Point3::new(b.center.x as f64, b.center.y as f64, b.center.z as f64);
+            ((p * c).coords, b.radius as f64)
+        })
+        .collect();
+    let joined = |a: usize, b: usize| {
+        a == b
+            || geometry
+                .adjacent
+                .iter()
+                .any(|&(x, y)| (x == a && y == b) || (x == b && y == a))
+    };
+    for i in 0..geometry.shapes.len() {
+        for j in i + 1..geometry.shapes.len() {
+            let (a, b) = (&geometry.shapes[i], &geometry.shapes[j]);
+            if joined(a.chain_link, b.chain_link) {
+                continue;
+            }
+            let lower = (spheres[i].0 - spheres[j].0).norm() - spheres[i].1 - spheres[j].1;
+            if lower >= margin {
+                continue;
+            }
+            if shape_distance(&poses[i], &a.shape, &poses[j], &b.shape) < margin {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Greedy deterministic shortcutting: from each kept vertex jump to the farthest of a few later
+/// vertices (the last, then halving the span) whose straight joint-space segment stays clear
+/// (checked continuously over the horizon). Logarithmically many segment checks per vertex.
 fn shortcut(probe: &ClearanceProbe, path: Vec<Joints>, margin: f64, horizon: f64) -> Vec<Joints> {
     let mut out = vec![path[0]];
     let mut i = 0;
     while i + 1 < path.len() {
         let mut next = i + 1;
-        for j in (i + 2..path.len()).rev() {
+        let mut candidates = Vec::new();
+        let mut span = path.len() - 1 - i;
+        while span >= 2 {
+            candidates.push(i + span);
+            span /= 2;
+        }
+        for j in candidates {
             if segment_clear_always(probe, &path[i], &path[j], margin, horizon) {
                 next = j;
                 break;

@@ -23,6 +23,35 @@ struct ObstacleProbe {
     bounding_radius: f64,
     max_speed: f64,
     appears_at: Option<f64>,
+    /// A sphere holding the obstacle at every time of `SWEPT_SPAN`: one query against it can
+    /// clear a configuration of this obstacle for the whole horizon.
+    swept: (Vector3<f64>, f64),
+}
+
+/// The time span the swept spheres cover (s): the episode horizon and then some.
+const SWEPT_SPAN: f64 = 10.0;
+
+/// A bounding sphere of the obstacle's centre over [0, SWEPT_SPAN], widened by its own radius:
+/// positions sampled every `dt`, and between samples within `speed · dt / 2` of one.
+fn swept_sphere(o: &super::scene::Obstacle, speed: f64) -> (Vector3<f64>, f64) {
+    let dt = 0.01;
+    let samples: Vec<Vector3<f64>> = (0..=(SWEPT_SPAN / dt) as usize)
+        .filter_map(|i| o.position(i as f64 * dt))
+        .collect();
+    if samples.is_empty() {
+        return (o.base, 0.0);
+    }
+    let centre = samples.iter().sum::<Vector3<f64>>() / samples.len() as f64;
+    let spread = samples
+        .iter()
+        .map(|p| (p - centre).norm())
+        .fold(0.0, f64::max);
+    let slack = if speed.is_finite() {
+        0.5 * speed * dt
+    } else {
+        f64::INFINITY
+    };
+    (centre, spread + slack + o.shape.bounding_radius())
 }
 
 /// A joint-space path with times: the configuration moves linearly between consecutive points.
@@ -81,6 +110,7 @@ impl<'a> ClearanceProbe<'a> {
                 bounding_radius: o.shape.bounding_radius(),
                 max_speed: o.motion.max_speed(&o.base),
                 appears_at: o.motion.appears_at(),
+                swept: swept_sphere(o, o.motion.max_speed(&o.base)),
             })
             .collect();
         let spheres = geometry
@@ -147,6 +177,16 @@ impl<'a> ClearanceProbe<'a> {
         best
     }
 
+    /// Lower bound on the distance from the arm at `poses` to anything inside `sphere`.
+    fn swept_lower_bound(&self, poses: &[Isometry3<f64>], sphere: &(Vector3<f64>, f64)) -> f64 {
+        poses
+            .iter()
+            .zip(&self.spheres)
+            .map(|(p, (c, r))| ((p * nalgebra::Point3::from(*c)).coords - sphere.0).norm() - r)
+            .fold(f64::INFINITY, f64::min)
+            - sphere.1
+    }
+
     /// Clearance of configuration `q` to every obstacle present at time `t` (∞ without any).
     pub fn clearance(&self, q: &Joints, t: f64) -> f64 {
         let poses = self.poses(q);
@@ -178,7 +218,12 @@ impl<'a> ClearanceProbe<'a> {
                     .position(t)
                     .map(|p| self.obstacle_distance(&poses, i, &p))
             };
-            if let Some(at) = o.appears_at {
+            let floor = stop_below.max(best.min(cap));
+            let swept_lower = self.swept_lower_bound(&poses, &o.swept);
+            if swept_lower >= floor && t1 <= SWEPT_SPAN {
+                // Clear of this obstacle at every time by more than matters.
+                best = best.min(swept_lower);
+            } else if let Some(at) = o.appears_at {
                 if at <= t1 {
                     best = best.min(single(at.max(t0)).unwrap_or(f64::INFINITY));
                 }
