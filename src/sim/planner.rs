@@ -56,7 +56,7 @@ pub fn plan_path(
         if !chain.within_limits(&q, 0.0) {
             return false;
         }
-        if probe.min_over_time(&q, 0.0, horizon, margin, margin) < margin {
+        if !probe.clear_at_all_times(&q, 0.0, horizon, margin) {
             return false;
         }
         self_clear(geometry, &geometry.shape_poses(chain, &q), cfg.self_margin)

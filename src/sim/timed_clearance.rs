@@ -13,6 +13,8 @@ use rapier3d::parry::shape::SharedShape;
 pub const MIN_STEP: f64 = 0.001;
 /// Smallest advance in time between two checks of a fixed configuration (s).
 pub const MIN_TIME_STEP: f64 = 0.01;
+/// Smallest time step of `clear_at_all_times` (s).
+pub const COARSE_TIME_STEP: f64 = 0.05;
 /// Beyond this, a bounding-sphere lower bound stands in for the exact distance (m): every margin
 /// and reported minimum that matters is far below it.
 const FAR: f64 = 0.1;
@@ -247,6 +249,51 @@ impl<'a> ClearanceProbe<'a> {
             }
         }
         best
+    }
+
+    /// Whether the fixed configuration `q` clears every obstacle by `margin` at every time of
+    /// [t0, t1], at a coarser sampling than `min_over_time` (for the planner, which asks this of
+    /// every tree vertex): samples `COARSE_TIME_STEP` apart at least, each required to clear the
+    /// margin plus the distance the obstacle can move in half a step, which covers the times
+    /// between samples.
+    pub fn clear_at_all_times(&self, q: &Joints, t0: f64, t1: f64, margin: f64) -> bool {
+        let poses = self.poses(q);
+        for (i, o) in self.obstacles.iter().enumerate() {
+            if t1 <= SWEPT_SPAN && self.swept_lower_bound(&poses, &o.swept) >= margin {
+                continue;
+            }
+            let motion = &self.scene.obstacles[i];
+            let at = |t: f64| {
+                motion
+                    .position(t)
+                    .map_or(f64::INFINITY, |p| self.obstacle_distance(&poses, i, &p))
+            };
+            if let Some(appear) = o.appears_at {
+                if appear <= t1 && at(appear.max(t0)) < margin {
+                    return false;
+                }
+                continue;
+            }
+            if o.max_speed == 0.0 {
+                if at(t0) < margin {
+                    return false;
+                }
+                continue;
+            }
+            let required = margin + 0.5 * o.max_speed * COARSE_TIME_STEP;
+            let mut t = t0;
+            loop {
+                let c = at(t);
+                if c < required {
+                    return false;
+                }
+                if t >= t1 {
+                    break;
+                }
+                t = (t + ((c - required) / o.max_speed).max(COARSE_TIME_STEP)).min(t1);
+            }
+        }
+        true
     }
 
     /// Smallest clearance along a timed path, checked continuously: between two checks the bounded
