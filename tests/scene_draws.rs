@@ -48,16 +48,27 @@ fn unfiltered_suites_reproduce_the_original_draws() {
 }
 
 #[test]
-fn a_static_scene_accepted_first_time_is_the_same_draw_in_both_suites() {
+fn a_static_draw_whose_straight_path_is_free_is_kept_as_drawn() {
+    // A free straight path means every obstacle clears the executor's goal configuration, so the
+    // default suite's extra placement check rejects none and the first draw is accepted as is.
     let ctx = SimContext::load(None).unwrap();
-    // Scene 1 of seed 0 is feasible as drawn (see the certificate tests' strata): the default
-    // suite keeps it, so both suites hold the same draw.
-    let filtered = ctx.generator.generate(Suite::Static, 0, 1).unwrap();
-    let unfiltered = ctx
-        .generator
-        .generate(Suite::StaticUnfiltered, 0, 1)
-        .unwrap();
-    assert_eq!(filtered.certificate.redraws, 0);
-    assert!(unfiltered.certificate.feasible);
-    assert_eq!(draw_digest(&filtered), draw_digest(&unfiltered));
+    let mut compared = 0;
+    for index in 0..20 {
+        let unfiltered = ctx
+            .generator
+            .generate(Suite::StaticUnfiltered, 0, index)
+            .unwrap();
+        if !unfiltered.certificate.straight_path_free {
+            continue;
+        }
+        let filtered = ctx.generator.generate(Suite::Static, 0, index).unwrap();
+        assert_eq!(filtered.certificate.redraws, 0, "index {index}");
+        assert_eq!(
+            draw_digest(&filtered),
+            draw_digest(&unfiltered),
+            "index {index}"
+        );
+        compared += 1;
+    }
+    assert!(compared >= 3, "only {compared} straight scenes among 20");
 }

@@ -236,13 +236,10 @@ impl Certifier {
         seed: u64,
     ) -> Option<f64> {
         let c = &self.config;
-        let roomy = PlannerConfig {
-            max_tries: c.planner.max_tries / 3,
-            ..c.planner.clone()
-        };
-        for (tier, (clearance, planner)) in [(c.narrow_below, &roomy), (c.path_margin, &c.planner)]
-            .into_iter()
-            .enumerate()
+        for (tier, (clearance, planner)) in
+            [(c.narrow_below, &c.planner), (c.path_margin, &c.planner)]
+                .into_iter()
+                .enumerate()
         {
             for (i, (goal, goal_clearance)) in branches.iter().enumerate() {
                 if *goal_clearance < c.goal_margin {

@@ -24,7 +24,7 @@ impl Default for PlannerConfig {
     fn default() -> Self {
         PlannerConfig {
             extend_length: 0.05,
-            max_tries: 1000,
+            max_tries: 500,
             self_margin: 0.001,
         }
     }
