@@ -3,7 +3,7 @@
 use super::runner::SceneResult;
 use super::scene::Scene;
 use crate::error::Result;
-use crate::util::csv_rows::{self, finite, finite_opt, nan_if_empty, none_if_empty};
+use crate::util::csv_rows::{self, finite, finite_opt, fixed, nan_if_empty, none_if_empty};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -90,8 +90,22 @@ pub struct SceneRow {
     pub waypoints: u64,
     /// The obstacles' motion patterns, `;`-separated.
     pub obstacle_motions: String,
-    /// Difficulty from the scene's feasibility certificate: straight | detour | narrow | infeasible.
+    /// Waypoints an exact IK cannot reach (a property of the scene, not of the solver).
+    pub unreachable_waypoints: u64,
+    /// The scene's feasibility certificate (computed by the generator, before any solver ran):
+    /// the best IK branch's goal clearance over the time window (`inf` without obstacles).
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub goal_clearance_mm: f64,
+    /// The executor's path with an exact IK is clear by the margins.
+    pub straight_path_free: bool,
+    /// `straight` | `planned` | `none`: the path the certificate found.
+    pub reference_path: String,
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub reference_clearance_mm: f64,
+    /// Difficulty: straight | detour | narrow | infeasible.
     pub stratum: String,
+    /// Infeasible candidates drawn and rejected before this scene.
+    pub redraws: u32,
 }
 
 crate::flat_csv_row!(SceneRow);
@@ -146,7 +160,13 @@ impl SceneRow {
             dt_s: dt,
             waypoints: waypoints as u64,
             obstacle_motions: motions.join(";"),
-            stratum: String::new(),
+            unreachable_waypoints: r.unreachable_waypoints as u64,
+            goal_clearance_mm: scene.certificate.goal_clearance_mm,
+            straight_path_free: scene.certificate.straight_path_free,
+            reference_path: scene.certificate.reference_path.as_str().into(),
+            reference_clearance_mm: scene.certificate.reference_clearance_mm,
+            stratum: scene.certificate.stratum.as_str().into(),
+            redraws: scene.certificate.redraws,
         }
     }
 
