@@ -77,8 +77,8 @@ pub fn evaluate(
     let mut violations = 0;
     let mut failures = 0;
     for ((row, pose), sol) in rows.iter().zip(&poses).zip(&sols) {
-        for k in 0..4 {
-            mae[k] += (sol.joints[k] - row.joints[k]).abs() / rows.len() as f64;
+        for (m, (a, b)) in mae.iter_mut().zip(sol.joints.iter().zip(&row.joints)) {
+            *m += (a - b).abs() / rows.len() as f64;
         }
         let (dp, dq) = chain.fk(&sol.joints).error_to(pose);
         pos.push(dp * 1e3);

@@ -173,9 +173,9 @@ pub fn compute(table: &[BenchSceneRow], seed: u64, resamples: usize) -> Result<V
     let by_key: Vec<HashMap<(String, u64), bool>> = rows.iter().map(|r| successes(r)).collect();
     let mut pairs = Vec::new();
     let mut raw_p = Vec::new();
-    for a in 0..solvers.len() {
-        for b in a + 1..solvers.len() {
-            let (x, y) = paired(&rows[a], &by_key[b]);
+    for (a, rows_a) in rows.iter().enumerate() {
+        for (b, key_b) in by_key.iter().enumerate().skip(a + 1) {
+            let (x, y) = paired(rows_a, key_b);
             let d = Discordant::count(&x, &y)?;
             pairs.push((a, b));
             raw_p.push(stats::mcnemar_exact(d));

@@ -36,9 +36,9 @@ impl<T: RealField + Copy> ChainConstants<T> {
     #[inline]
     fn tool_pose(&self, q: &[T; N_JOINTS]) -> Isometry3<T> {
         let mut t = Isometry3::identity();
-        for k in 0..N_JOINTS {
-            t *= self.origin[k];
-            t.rotation *= UnitQuaternion::from_axis_angle(&self.axis[k], q[k]);
+        for ((origin, axis), &angle) in self.origin.iter().zip(&self.axis).zip(q) {
+            t *= *origin;
+            t.rotation *= UnitQuaternion::from_axis_angle(axis, angle);
         }
         t * self.tool
     }
@@ -245,9 +245,9 @@ impl ArmChain {
         let jf = self.f64c.joint_frames(q);
         let tip = (jf[3] * self.f64c.tool).translation.vector;
         let mut j = Matrix6x4::zeros();
-        for k in 0..N_JOINTS {
-            let z = jf[k].rotation * self.f64c.axis[k].into_inner();
-            let lin = z.cross(&(tip - jf[k].translation.vector));
+        for (k, (frame, axis)) in jf.iter().zip(&self.f64c.axis).enumerate() {
+            let z = frame.rotation * axis.into_inner();
+            let lin = z.cross(&(tip - frame.translation.vector));
             j.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
             j.fixed_view_mut::<3, 1>(3, k).copy_from(&z);
         }

@@ -130,6 +130,19 @@ pub fn normalise_importance(
     ImportanceMatrix::new(matrix.n_outputs, d, out)
 }
 
+/// The joints × features matrix of |φ| of one explanation (a local importance matrix).
+pub fn abs_phi_matrix(e: &crate::xai::ShapleyExplanation) -> Result<ImportanceMatrix> {
+    let (d, m) = (e.n_inputs, e.n_outputs);
+    ImportanceMatrix::new(
+        m,
+        d,
+        (0..m)
+            .flat_map(|j| (0..d).map(move |i| (i, j)))
+            .map(|(i, j)| e.phi(i, j).abs())
+            .collect(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,17 +181,4 @@ mod tests {
         assert!(mean_abs_shap(&[]).is_err());
         assert!(ImportanceMatrix::new(2, 2, vec![1.0; 3]).is_err());
     }
-}
-
-/// The joints × features matrix of |φ| of one explanation (a local importance matrix).
-pub fn abs_phi_matrix(e: &crate::xai::ShapleyExplanation) -> Result<ImportanceMatrix> {
-    let (d, m) = (e.n_inputs, e.n_outputs);
-    ImportanceMatrix::new(
-        m,
-        d,
-        (0..m)
-            .flat_map(|j| (0..d).map(move |i| (i, j)))
-            .map(|(i, j)| e.phi(i, j).abs())
-            .collect(),
-    )
 }

@@ -143,7 +143,7 @@ fn check_input_batch(n_inputs: usize, rows: &[f64]) -> Result<usize> {
     if n_inputs == 0 {
         return Err(XaiError::Shape("model has 0 inputs".into()).into());
     }
-    if rows.len() % n_inputs != 0 {
+    if !rows.len().is_multiple_of(n_inputs) {
         return Err(XaiError::Ragged {
             what: "input rows",
             len: rows.len(),
