@@ -52,6 +52,18 @@ pub struct SolverConfig {
     /// motors converge (see `tests/sim_servo.rs`).
     pub pgs_iterations: usize,
     pub fingers: FingerModel,
+    /// rapier's `length_unit`: scales the prediction distance (0.02·unit), the CCD slop and the
+    /// velocity caps. rapier's default 1.0 is for metre-sized bodies; our links are 2–5 cm, so
+    /// a 20 mm prediction distance spans half a link.
+    pub length_unit: f32,
+    /// Natural frequency (Hz) of the contact constraints' softness, for every contact the arm
+    /// makes: rapier applies `contact_softness` (30 Hz default) to contacts with kinematic
+    /// bodies and `static_contact_softness` (60 Hz) to fixed ones; both are set to this. A
+    /// softer contact is a spring k = m_eff·ω², so the steady depth under a servo's push is
+    /// F / (m_eff·ω²): tens of mm at 30 Hz for the light distal links.
+    pub contact_hz: f32,
+    /// Damping ratio of the contact softness (rapier's default ζ = 10, for piles and stacks).
+    pub contact_damping: f32,
 }
 
 impl Default for SolverConfig {
@@ -60,6 +72,13 @@ impl Default for SolverConfig {
             substeps: 2,
             pgs_iterations: 2,
             fingers: FingerModel::Rigid,
+            // A 2 mm prediction distance (0.02 · 0.1 m) and 240 Hz contacts: on 300 static scenes
+            // (seed 0, analytic) the median penetration of colliding episodes fell from 5.4 to
+            // 0.34 mm; 480 and 1000 Hz changed the tail by < 1 mm, so the softness no longer
+            // limits it (see the closing note of issue 11 §2).
+            length_unit: 0.1,
+            contact_hz: 240.0,
+            contact_damping: 10.0,
         }
     }
 }
@@ -385,13 +404,20 @@ impl SimWorld {
             });
         }
 
+        let sc = &template.solver;
+        // One softness for kinematic and fixed counterparts alike: the obstacles are kinematic,
+        // and rapier's stiffer static softness would otherwise apply to the base link only.
+        let softness = SpringCoefficients::new(sc.contact_hz, sc.contact_damping);
         // Contact recycling would keep manifold distances stale by up to 5 cm while a pair drifts
         // slowly; the penetration depths reported here must be current, so every pair is updated.
         let params = IntegrationParameters {
             dt: dt as f32,
             contact_recycling: false,
-            num_solver_iterations: template.solver.substeps,
-            num_internal_pgs_iterations: template.solver.pgs_iterations,
+            num_solver_iterations: sc.substeps,
+            num_internal_pgs_iterations: sc.pgs_iterations,
+            length_unit: sc.length_unit,
+            contact_softness: softness,
+            static_contact_softness: softness,
             ..IntegrationParameters::default()
         };
 
