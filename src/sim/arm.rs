@@ -64,6 +64,11 @@ pub struct SolverConfig {
     pub contact_hz: f32,
     /// Damping ratio of the contact softness (rapier's default ζ = 10, for piles and stacks).
     pub contact_damping: f32,
+    /// Speculative-contact distance (m). It must exceed a link's travel in one step, or the
+    /// link is already inside the obstacle when its contact first exists: a link driven at full
+    /// torque reaches ~2 m/s, 9 mm per 1/240 s step, and the 2 mm that `length_unit` 0.1 implies
+    /// let it sink 4 mm at impact (tests/sim_contacts.rs).
+    pub prediction_distance: f32,
 }
 
 impl Default for SolverConfig {
@@ -72,13 +77,14 @@ impl Default for SolverConfig {
             substeps: 2,
             pgs_iterations: 2,
             fingers: FingerModel::Rigid,
-            // A 2 mm prediction distance (0.02 · 0.1 m) and 240 Hz contacts: on 300 static scenes
+            // Tolerances for cm-sized links and 240 Hz contacts: on 300 static scenes
             // (seed 0, analytic) the median penetration of colliding episodes fell from 5.4 to
             // 0.34 mm; 480 and 1000 Hz changed the tail by < 1 mm, so the softness no longer
             // limits it (see the closing note of issue 11 §2).
             length_unit: 0.1,
             contact_hz: 240.0,
             contact_damping: 10.0,
+            prediction_distance: 0.01,
         }
     }
 }
@@ -416,6 +422,7 @@ impl SimWorld {
             num_solver_iterations: sc.substeps,
             num_internal_pgs_iterations: sc.pgs_iterations,
             length_unit: sc.length_unit,
+            normalized_prediction_distance: sc.prediction_distance / sc.length_unit,
             contact_softness: softness,
             static_contact_softness: softness,
             ..IntegrationParameters::default()
