@@ -3,7 +3,7 @@
 //! report missing columns, non-numeric and non-finite fields with file, line and field name.
 use crate::error::{Error, Result};
 use crate::kinematics::{CanonicalPose, Joints, Pose, PoseWarning, JOINT_FIELDS, POSE_FIELDS};
-use crate::util::atomic_file::write_atomically;
+use crate::util::csv_rows::{debug, write_rows, CsvRow};
 use std::path::Path;
 
 /// The pose columns then the joint columns.
@@ -155,21 +155,56 @@ pub fn read_dataset(path: &Path) -> Result<Vec<DatasetRow>> {
 
 /// Writes rows atomically. Floats use Rust's shortest round-trip formatting, so a file read back
 /// gives the identical numbers and the same seed gives an identical file.
+/// One row of a dataset file: the pose, then the joints (Rust's shortest round-trip `Debug` form).
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+struct DatasetCsvRow {
+    #[serde(serialize_with = "debug")]
+    x: f64,
+    #[serde(serialize_with = "debug")]
+    y: f64,
+    #[serde(serialize_with = "debug")]
+    z: f64,
+    #[serde(serialize_with = "debug")]
+    qx: f64,
+    #[serde(serialize_with = "debug")]
+    qy: f64,
+    #[serde(serialize_with = "debug")]
+    qz: f64,
+    #[serde(serialize_with = "debug")]
+    qw: f64,
+    #[serde(serialize_with = "debug")]
+    joint1: f64,
+    #[serde(serialize_with = "debug")]
+    joint2: f64,
+    #[serde(serialize_with = "debug")]
+    joint3: f64,
+    #[serde(serialize_with = "debug")]
+    joint4: f64,
+}
+
+crate::flat_csv_row!(DatasetCsvRow);
+
 pub fn write_dataset(path: &Path, rows: &[DatasetRow]) -> Result<()> {
-    write_atomically(path, |w| {
-        let io = |e| Error::io(path, e);
-        writeln!(w, "{}", HEADER.join(",")).map_err(io)?;
-        for r in rows {
-            let mut line = String::with_capacity(200);
-            for (i, v) in r.pose.iter().chain(r.joints.iter()).enumerate() {
-                if i > 0 {
-                    line.push(',');
-                }
-                line.push_str(&format!("{v:?}"));
+    let rows: Vec<DatasetCsvRow> = rows
+        .iter()
+        .map(|r| {
+            let [x, y, z, qx, qy, qz, qw] = r.pose;
+            let [joint1, joint2, joint3, joint4] = r.joints;
+            DatasetCsvRow {
+                x,
+                y,
+                z,
+                qx,
+                qy,
+                qz,
+                qw,
+                joint1,
+                joint2,
+                joint3,
+                joint4,
             }
-            line.push('\n');
-            w.write_all(line.as_bytes()).map_err(io)?;
-        }
-        Ok(())
-    })
+        })
+        .collect();
+    debug_assert_eq!(DatasetCsvRow::columns(), HEADER);
+    write_rows(path, &rows)
 }
