@@ -1,10 +1,11 @@
 //! `fk` (joints → 11-column dataset) and `ik` (poses → joints + status).
+use crate::datasets::pose_csv::DatasetCsvRow;
 use crate::datasets::{read_joint_rows, read_pose_rows, write_dataset, DatasetRow};
 use crate::error::Result;
 use crate::kinematics::ArmChain;
 use crate::robot::load_urdf;
 use crate::solvers::IkSolver;
-use crate::util::csv_rows::{debug, write_rows};
+use crate::util::csv_rows::{write_rows, CsvRow};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -46,36 +47,21 @@ pub fn fk(urdf: &Path, input: &Path, out: &Path) -> Result<String> {
     Ok(format!("wrote {} poses to {}", rows.len(), out.display()))
 }
 
-/// One row of `ik`'s output: the (canonical) pose, the solver's joints and its status.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+/// One row of `ik`'s output: the (canonical) pose and the solver's joints as in a dataset file,
+/// then the solver's status (ok | unreachable | not_converged).
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct IkRow {
-    #[serde(serialize_with = "debug")]
-    pub x: f64,
-    #[serde(serialize_with = "debug")]
-    pub y: f64,
-    #[serde(serialize_with = "debug")]
-    pub z: f64,
-    #[serde(serialize_with = "debug")]
-    pub qx: f64,
-    #[serde(serialize_with = "debug")]
-    pub qy: f64,
-    #[serde(serialize_with = "debug")]
-    pub qz: f64,
-    #[serde(serialize_with = "debug")]
-    pub qw: f64,
-    #[serde(serialize_with = "debug")]
-    pub joint1: f64,
-    #[serde(serialize_with = "debug")]
-    pub joint2: f64,
-    #[serde(serialize_with = "debug")]
-    pub joint3: f64,
-    #[serde(serialize_with = "debug")]
-    pub joint4: f64,
-    /// ok | unreachable | not_converged
+    pub pose_and_joints: DatasetCsvRow,
     pub status: String,
 }
 
-crate::flat_csv_row!(IkRow);
+impl CsvRow for IkRow {
+    fn columns() -> Vec<String> {
+        let mut c = DatasetCsvRow::columns();
+        c.push("status".into());
+        c
+    }
+}
 
 pub fn ik(solver: &dyn IkSolver, input: &Path, out: &Path) -> Result<String> {
     let rows = read_pose_rows(input)?;
@@ -87,20 +73,8 @@ pub fn ik(solver: &dyn IkSolver, input: &Path, out: &Path) -> Result<String> {
         .zip(&sols)
         .map(|(p, s)| {
             counts[s.status as usize] += 1;
-            let [x, y, z, qx, qy, qz, qw] = p.to_array();
-            let [joint1, joint2, joint3, joint4] = s.joints;
             IkRow {
-                x,
-                y,
-                z,
-                qx,
-                qy,
-                qz,
-                qw,
-                joint1,
-                joint2,
-                joint3,
-                joint4,
+                pose_and_joints: DatasetCsvRow::new(&p.to_array(), &s.joints),
                 status: s.status.as_str().to_string(),
             }
         })

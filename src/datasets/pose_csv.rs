@@ -157,7 +157,7 @@ pub fn read_dataset(path: &Path) -> Result<Vec<DatasetRow>> {
 /// gives the identical numbers and the same seed gives an identical file.
 /// One row of a dataset file: the pose, then the joints (Rust's shortest round-trip `Debug` form).
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
-struct DatasetCsvRow {
+pub struct DatasetCsvRow {
     #[serde(serialize_with = "debug")]
     x: f64,
     #[serde(serialize_with = "debug")]
@@ -184,26 +184,30 @@ struct DatasetCsvRow {
 
 crate::flat_csv_row!(DatasetCsvRow);
 
+impl DatasetCsvRow {
+    pub fn new(pose: &[f64; 7], joints: &Joints) -> Self {
+        let [x, y, z, qx, qy, qz, qw] = *pose;
+        let [joint1, joint2, joint3, joint4] = *joints;
+        DatasetCsvRow {
+            x,
+            y,
+            z,
+            qx,
+            qy,
+            qz,
+            qw,
+            joint1,
+            joint2,
+            joint3,
+            joint4,
+        }
+    }
+}
+
 pub fn write_dataset(path: &Path, rows: &[DatasetRow]) -> Result<()> {
     let rows: Vec<DatasetCsvRow> = rows
         .iter()
-        .map(|r| {
-            let [x, y, z, qx, qy, qz, qw] = r.pose;
-            let [joint1, joint2, joint3, joint4] = r.joints;
-            DatasetCsvRow {
-                x,
-                y,
-                z,
-                qx,
-                qy,
-                qz,
-                qw,
-                joint1,
-                joint2,
-                joint3,
-                joint4,
-            }
-        })
+        .map(|r| DatasetCsvRow::new(&r.pose, &r.joints))
         .collect();
     debug_assert_eq!(DatasetCsvRow::columns(), HEADER);
     write_rows(path, &rows)
