@@ -152,7 +152,12 @@ impl SceneRow {
             max_contact_force_n: r.max_contact_force,
             self_contact_onsets: r.self_contact_onsets as u64,
             self_contact_time_s: r.self_contact_time,
-            min_clearance_mm: r.min_clearance_mm.max(0.0),
+            // NaN (no obstacle was ever present) stays NaN: f64::max would turn it into 0.
+            min_clearance_mm: if r.min_clearance_mm.is_nan() {
+                f64::NAN
+            } else {
+                r.min_clearance_mm.max(0.0)
+            },
             min_signed_distance_mm: r.min_clearance_mm,
             min_clearance_time_s: r.min_clearance_time,
             critical_link: r.critical_link.clone(),
