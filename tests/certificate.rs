@@ -1,12 +1,13 @@
 //! Feasibility certificates on hand-built scenes with known answers, and the certificates of the
 //! generated suites (every default-suite scene feasible, strata consistent with the rule).
+mod common;
 use iknet_bench::kinematics::Joints;
 use iknet_bench::sim::motion::Motion;
 use iknet_bench::sim::timed_clearance::ClearanceProbe;
 use iknet_bench::sim::waypoints::{exact_targets, executor_path, path_at, plan_waypoints_with};
 use iknet_bench::sim::{
-    scene_unreachable_waypoints, Certificate, Obstacle, ObstacleShape, ReferencePath, Scene,
-    SimContext, Stratum, Suite,
+    scene_unreachable_waypoints, Obstacle, ObstacleShape, ReferencePath, Scene, SimContext,
+    Stratum, Suite,
 };
 use nalgebra::Vector3;
 
@@ -14,15 +15,7 @@ const START: Joints = [-0.8, -0.3, 0.4, 0.3];
 const GOAL: Joints = [0.8, -0.3, 0.4, 0.3];
 
 fn scene(ctx: &SimContext, obstacles: Vec<Obstacle>) -> Scene {
-    Scene {
-        suite: Suite::Static,
-        seed: 0,
-        index: 0,
-        start: START,
-        target: ctx.chain.fk(&GOAL),
-        obstacles,
-        certificate: Certificate::uncertified(),
-    }
+    common::static_scene(&ctx.chain, START, GOAL, obstacles)
 }
 
 fn sphere(at: Vector3<f64>, radius: f64) -> Obstacle {

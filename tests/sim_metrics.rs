@@ -3,11 +3,12 @@
 //! and does not succeed; a solver whose goal is ~15 mm off has exactly that IK error (FK, no
 //! physics), ends there, and succeeds at 20 mm only; clearance is clipped at 0 while the signed
 //! minimum keeps the penetration, and a scene without obstacles has no clearance at all.
+mod common;
 use iknet_bench::kinematics::{Joints, Pose};
 use iknet_bench::sim::motion::Motion;
 use iknet_bench::sim::report::SceneRow;
 use iknet_bench::sim::{
-    run_episode, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult, SimContext, Suite,
+    run_episode, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult, SimContext,
 };
 use iknet_bench::solvers::{AnalyticIk, IkSolution, IkSolver};
 
@@ -21,15 +22,7 @@ fn ctx() -> SimContext {
 }
 
 fn scene(ctx: &SimContext, obstacles: Vec<Obstacle>) -> Scene {
-    Scene {
-        suite: Suite::Static,
-        seed: 0,
-        index: 0,
-        start: START,
-        target: ctx.chain.fk(&GOAL),
-        obstacles,
-        certificate: Default::default(),
-    }
+    common::static_scene(&ctx.chain, START, GOAL, obstacles)
 }
 
 fn episode(ctx: &SimContext, scene: &Scene, solver: &dyn IkSolver) -> (SceneResult, SceneRow) {

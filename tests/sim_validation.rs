@@ -1,4 +1,5 @@
 //! Validation of the physics stage against independent truths. Kept small: few scenes, short episodes.
+mod common;
 use iknet_bench::kinematics::Joints;
 use iknet_bench::sim::geometry::shape_distance;
 use iknet_bench::sim::motion::Motion;
@@ -17,15 +18,7 @@ fn ctx() -> SimContext {
 }
 
 fn scene_with(ctx: &SimContext, start: Joints, goal: Joints, obstacles: Vec<Obstacle>) -> Scene {
-    Scene {
-        suite: Suite::Static,
-        seed: 0,
-        index: 0,
-        start,
-        target: ctx.chain.fk(&goal),
-        obstacles,
-        certificate: Default::default(),
-    }
+    common::static_scene(&ctx.chain, start, goal, obstacles)
 }
 
 fn run(ctx: &SimContext, scene: &Scene) -> SceneResult {

@@ -28,3 +28,22 @@ pub fn obstacle_free_scene(q: [f64; 4]) -> iknet_bench::sim::Scene {
         certificate: Default::default(),
     }
 }
+
+/// A static, uncertified scene from `start` to the pose FK(`goal`) among `obstacles` (the
+/// hand-built scenes of the simulator, certificate and metric tests).
+pub fn static_scene(
+    chain: &iknet_bench::kinematics::ArmChain,
+    start: iknet_bench::kinematics::Joints,
+    goal: iknet_bench::kinematics::Joints,
+    obstacles: Vec<iknet_bench::sim::Obstacle>,
+) -> iknet_bench::sim::Scene {
+    iknet_bench::sim::Scene {
+        suite: iknet_bench::sim::Suite::Static,
+        seed: 0,
+        index: 0,
+        start,
+        target: chain.fk(&goal),
+        obstacles,
+        certificate: iknet_bench::sim::Certificate::uncertified(),
+    }
+}
