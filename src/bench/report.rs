@@ -143,7 +143,7 @@ pub fn report(
             latency,
         ),
     ];
-    write_html(out, &sections, &report_figures(out, &entries)?)?;
+    write_html(out, &sections, &report_figures(out, &entries))?;
     let summary = serde_json::json!({
         "crate_version": env!("CARGO_PKG_VERSION"),
         "git_commit": git_commit(),
@@ -173,7 +173,7 @@ pub fn report(
 }
 
 /// The figures of `report.html`, in order: bench charts, scene renders, per-solver heatmaps.
-fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Result<Vec<(String, PathBuf)>> {
+fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Vec<(String, PathBuf)> {
     let mut figures: Vec<(String, PathBuf)> = vec![
         ("Success rate".into(), out.join("success_rate.svg")),
         (
@@ -219,7 +219,7 @@ fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Result<Vec<(Str
                 .join("importance_heatmap.svg"),
         ));
     }
-    Ok(figures)
+    figures
 }
 
 const STYLE: &str = "body{font-family:sans-serif;margin:2em auto;max-width:1240px;padding:0 1em}\

@@ -232,17 +232,8 @@ pub fn merge_scene_rows(shard_dirs: &[PathBuf]) -> Result<Vec<BenchSceneRow>> {
     for d in shard_dirs {
         rows.extend(scene_rows::read(&d.join("scenes.csv"))?);
     }
-    let first_seen = |f: &dyn Fn(&BenchSceneRow) -> &str| {
-        let mut seen: Vec<String> = Vec::new();
-        for r in &rows {
-            if !seen.iter().any(|s| s == f(r)) {
-                seen.push(f(r).to_string());
-            }
-        }
-        seen
-    };
-    let suites = first_seen(&|r| &r.scene.suite);
-    let solvers = first_seen(&|r| &r.scene.solver);
+    let suites = scene_rows::first_appearance(&rows, |r| &r.scene.suite);
+    let solvers = scene_rows::solvers(&rows);
     let key = |r: &BenchSceneRow| {
         (
             suites.iter().position(|s| *s == r.scene.suite),

@@ -41,15 +41,20 @@ pub fn write(path: &Path, rows: &[BenchSceneRow]) -> Result<()> {
     csv_rows::write_rows(path, rows)
 }
 
-/// Solvers in order of first appearance.
-pub fn solvers(rows: &[BenchSceneRow]) -> Vec<String> {
+/// The distinct values of one column, in order of first appearance.
+pub fn first_appearance(rows: &[BenchSceneRow], column: fn(&BenchSceneRow) -> &str) -> Vec<String> {
     let mut seen: Vec<String> = Vec::new();
     for r in rows {
-        if !seen.contains(&r.scene.solver) {
-            seen.push(r.scene.solver.clone());
+        if !seen.iter().any(|s| s == column(r)) {
+            seen.push(column(r).to_string());
         }
     }
     seen
+}
+
+/// Solvers in order of first appearance.
+pub fn solvers(rows: &[BenchSceneRow]) -> Vec<String> {
+    first_appearance(rows, |r| &r.scene.solver)
 }
 
 /// The rows of one solver, in file order.
