@@ -299,6 +299,10 @@ pub struct ObstacleBody {
     pub body: RigidBodyHandle,
     pub collider: ColliderHandle,
     pub present: bool,
+    /// Script time this obstacle has spent stopped against the arm (s); see `sim/obstacles.rs`.
+    pub held: f64,
+    /// Steps at which its appearance was postponed because the arm occupied its spot.
+    pub blocked_appearances: usize,
 }
 
 /// One scene's physics world. Each scene owns its pipeline, so scenes run in parallel without
@@ -320,6 +324,8 @@ pub struct SimWorld {
     /// Every collider of the world with its owner, in insertion order.
     pub owners: Vec<(ColliderHandle, Owner)>,
     pub obstacles: Vec<ObstacleBody>,
+    /// The time of the last `place_obstacles` call (s).
+    pub obstacles_placed_at: f64,
 }
 
 impl SimWorld {
@@ -384,7 +390,7 @@ impl SimWorld {
         for (i, o) in scene.obstacles.iter().enumerate() {
             let (p, present) = match o.position(0.0) {
                 Some(p) => (p, true),
-                None => (parking(i), false),
+                None => (super::obstacles::parking(i), false),
             };
             let body = bodies.insert(
                 RigidBodyBuilder::kinematic_position_based().translation(vec_to_rapier(&p)),
@@ -407,6 +413,8 @@ impl SimWorld {
                 body,
                 collider,
                 present,
+                held: 0.0,
+                blocked_appearances: 0,
             });
         }
 
@@ -444,6 +452,7 @@ impl SimWorld {
             arm_joints,
             owners,
             obstacles,
+            obstacles_placed_at: 0.0,
         })
     }
 
@@ -480,34 +489,6 @@ impl SimWorld {
     }
 
     /// Moves obstacles to where their motion puts them at time `t` (the end of the coming step).
-    pub fn place_obstacles(&mut self, scene: &Scene, t: f64) {
-        for (i, (o, ob)) in scene
-            .obstacles
-            .iter()
-            .zip(self.obstacles.iter_mut())
-            .enumerate()
-        {
-            let p = o.position(t);
-            let Some(body) = self.bodies.get_mut(ob.body) else {
-                continue;
-            };
-            match p {
-                Some(p) if ob.present => body.set_next_kinematic_translation(vec_to_rapier(&p)),
-                Some(p) => {
-                    // Appearing: teleport (no sweep from the parking spot), then enable collisions.
-                    let pose = Pose::from_translation(vec_to_rapier(&p));
-                    body.set_position(pose, true);
-                    body.set_next_kinematic_position(pose);
-                    if let Some(c) = self.colliders.get_mut(ob.collider) {
-                        c.set_enabled(true);
-                    }
-                    ob.present = true;
-                }
-                None => body.set_next_kinematic_translation(vec_to_rapier(&parking(i))),
-            }
-        }
-    }
-
     pub fn step<E: EventHandler>(&mut self, events: &E) {
         self.pipeline.step(
             self.gravity,
@@ -525,8 +506,4 @@ impl SimWorld {
             events,
         );
     }
-}
-
-fn parking(i: usize) -> nalgebra::Vector3<f64> {
-    nalgebra::Vector3::new(i as f64, 0.0, PARKING_DEPTH)
 }

@@ -89,6 +89,8 @@ pub struct ContactMeter {
     pub self_onsets: usize,
     pub self_contact_time: f64,
     pub first_contact_time: Option<f64>,
+    /// Obstacles whose appearance the arm has blocked so far (each counts as one contact onset).
+    blocked: BTreeSet<usize>,
 }
 
 fn classify(a: Owner, b: Owner) -> Option<(Owner, Owner, bool)> {
@@ -179,6 +181,14 @@ impl ContactMeter {
                         self.distinct_pairs.insert((l, ob));
                     }
                 }
+            }
+        }
+        // An obstacle that could not appear because a link occupied its spot met the arm: one
+        // onset per obstacle, without a penetration (see `sim/obstacles.rs`).
+        for (i, ob) in world.obstacles.iter().enumerate() {
+            if ob.blocked_appearances > 0 && self.blocked.insert(i) {
+                self.onsets += 1;
+                self.first_contact_time.get_or_insert(t);
             }
         }
         self.per_pair = now.keys().map(|k| (*k, 1)).collect();

@@ -8,6 +8,7 @@ pub mod generate;
 pub mod geometry;
 pub mod measure;
 pub mod motion;
+pub mod obstacles;
 pub mod planner;
 pub mod report;
 pub mod runner;
