@@ -2,20 +2,20 @@
 //! the scene's local attribution balance. Every report of the bench is a function of this file.
 use crate::error::Result;
 use crate::sim::report::SceneRow;
-use crate::util::csv_rows::{self, finite, header_of, nan_if_empty, CsvRow};
+use crate::util::csv_rows::{self, header_of, CsvRow};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Local attribution balance of the scene's target pose (see `bench::local_balance`).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct LocalBalanceColumns {
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub local_entropy: f64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub local_gini: f64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub local_max_share: f64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub local_position_share: f64,
 }
 

@@ -3,7 +3,7 @@
 use super::runner::SceneResult;
 use super::scene::Scene;
 use crate::error::Result;
-use crate::util::csv_rows::{self, finite, finite_opt, fixed, nan_if_empty, none_if_empty};
+use crate::util::csv_rows::{self, fixed};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -19,17 +19,17 @@ pub struct SceneRow {
     pub status: String,
     /// `settled` | `timeout` | `diverged`
     pub end_reason: String,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub sim_time_s: f64,
     pub steps: u64,
     pub n_obstacles: u64,
     pub ik_failures: u64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub final_error_mm: f64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub final_orientation_deg: f64,
     /// FK of the solver's goal joints vs the target: pure IK accuracy, no physics.
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub ik_error_mm: f64,
     /// At least one arm–obstacle contact onset during the episode.
     pub collided: bool,
@@ -38,54 +38,42 @@ pub struct SceneRow {
     pub success_10mm: bool,
     pub success_20mm: bool,
     /// For a `success_5mm` episode: since when the end effector stayed within 5 mm.
-    #[serde(
-        serialize_with = "finite_opt::<6, _>",
-        deserialize_with = "none_if_empty"
-    )]
+    #[serde(with = "csv_rows::finite6_opt")]
     pub time_to_success_s: Option<f64>,
     /// The first time the end effector passed within 5 mm of the target (it may leave again).
-    #[serde(
-        serialize_with = "finite_opt::<6, _>",
-        deserialize_with = "none_if_empty"
-    )]
+    #[serde(with = "csv_rows::finite6_opt")]
     pub first_within_5mm_s: Option<f64>,
-    #[serde(
-        serialize_with = "finite_opt::<6, _>",
-        deserialize_with = "none_if_empty"
-    )]
+    #[serde(with = "csv_rows::finite6_opt")]
     pub settle_time_s: Option<f64>,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub ee_path_length_m: f64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub joint_jerk_rms: f64,
     pub joint_limit_hits: u64,
     pub contact_onsets: u64,
     pub contact_pairs: u64,
-    #[serde(
-        serialize_with = "finite_opt::<6, _>",
-        deserialize_with = "none_if_empty"
-    )]
+    #[serde(with = "csv_rows::finite6_opt")]
     pub first_contact_s: Option<f64>,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub contact_time_s: f64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub max_penetration_mm: f64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub max_contact_force_n: f64,
     pub self_contact_onsets: u64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub self_contact_time_s: f64,
     /// Minimum link–obstacle distance, clipped at 0 (contact).
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub min_clearance_mm: f64,
     /// The same minimum unclipped: negative = penetration depth found by parry (diagnostic).
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub min_signed_distance_mm: f64,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub min_clearance_time_s: f64,
     pub critical_link: String,
     pub critical_obstacle: Option<u64>,
-    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    #[serde(with = "csv_rows::finite6")]
     pub dt_s: f64,
     pub waypoints: u64,
     /// The obstacles' motion patterns, `;`-separated.

@@ -72,6 +72,33 @@ pub fn none_if_empty<'de, D: Deserializer<'de>>(
     Option::<f64>::deserialize(d)
 }
 
+/// `#[serde(with = "csv_rows::finite6")]`: a number cell with 6 decimals ([`finite`]) that reads
+/// back an empty cell as NaN ([`nan_if_empty`]), the pair the per-scene rows use for every metric.
+pub mod finite6 {
+    use serde::Serializer;
+
+    pub use super::nan_if_empty as deserialize;
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+        super::finite::<6, S>(x, s)
+    }
+}
+
+/// `#[serde(with = "csv_rows::finite6_opt")]`: an optional number cell with 6 decimals
+/// ([`finite_opt`]); empty = `None` ([`none_if_empty`]).
+pub mod finite6_opt {
+    use serde::Serializer;
+
+    pub use super::none_if_empty as deserialize;
+
+    pub fn serialize<S: Serializer>(
+        x: &Option<f64>,
+        s: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        super::finite_opt::<6, S>(x, s)
+    }
+}
+
 /// The column names of a flat row type, as the csv crate derives them from its fields.
 pub fn header_of<T: Serialize + Default>() -> Vec<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
