@@ -1,5 +1,26 @@
 use super::close;
-use crate::stats::{logistic_regression, LogisticConfig, StatsError};
+use crate::stats::{logistic_regression, LogisticConfig, LogisticFit, StatsError};
+
+/// The fit failed because an outcome class is perfectly separated.
+#[track_caller]
+fn assert_separation(r: &crate::Result<LogisticFit>) {
+    assert!(
+        matches!(
+            r,
+            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
+        ),
+        "{r:?}"
+    );
+}
+
+/// The fit failed because the model is not identifiable (constant outcome or inputs).
+#[track_caller]
+fn assert_undefined(r: &crate::Result<LogisticFit>) {
+    assert!(
+        matches!(r, Err(crate::Error::Stats(StatsError::Undefined(_)))),
+        "{r:?}"
+    );
+}
 
 /// The "hours studied vs passed" example of the Wikipedia article
 /// "Logistic regression", whose published fit is β₀ = -4.0777 (SE 1.7610),
@@ -39,25 +60,13 @@ fn complete_separation_single_predictor() {
         &[false, false, true, true],
         &LogisticConfig::default(),
     );
-    assert!(
-        matches!(
-            r,
-            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
-        ),
-        "{r:?}"
-    );
+    assert_separation(&r);
     let r = logistic_regression(
         &[&[1.0, 2.0, 2.0, 3.0]],
         &[false, false, true, true],
         &LogisticConfig::default(),
     );
-    assert!(
-        matches!(
-            r,
-            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
-        ),
-        "{r:?}"
-    );
+    assert_separation(&r);
 }
 
 #[test]
@@ -67,13 +76,7 @@ fn separation_with_two_predictors_is_detected_in_iteration() {
     let x2 = [-0.5, -1.0, 4.0, -1.0, 1.0, 1.0, -2.5, -1.0];
     let y: Vec<bool> = x1.iter().zip(&x2).map(|(a, b)| a + b > 0.0).collect();
     let r = logistic_regression(&[&x1, &x2], &y, &LogisticConfig::default());
-    assert!(
-        matches!(
-            r,
-            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
-        ),
-        "{r:?}"
-    );
+    assert_separation(&r);
 }
 
 #[test]
@@ -85,13 +88,7 @@ fn quasi_separation_with_two_predictors() {
         false, true, false, true, true, false, true, true, true, true,
     ];
     let r = logistic_regression(&[&x1, &x2], &y, &LogisticConfig::default());
-    assert!(
-        matches!(
-            r,
-            Err(crate::Error::Stats(StatsError::PerfectSeparation { .. }))
-        ),
-        "{r:?}"
-    );
+    assert_separation(&r);
 }
 
 #[test]
@@ -99,10 +96,7 @@ fn degenerate_outcomes_and_inputs() {
     let x = [1.0, 2.0, 3.0, 4.0];
     for y in [[false; 4], [true; 4]] {
         let r = logistic_regression(&[&x], &y, &LogisticConfig::default());
-        assert!(
-            matches!(r, Err(crate::Error::Stats(StatsError::Undefined(_)))),
-            "{r:?}"
-        );
+        assert_undefined(&r);
     }
     let mixed = [false, true, false, true];
     assert!(matches!(
@@ -123,8 +117,5 @@ fn degenerate_outcomes_and_inputs() {
         &[false, true, true, false],
         &LogisticConfig::default(),
     );
-    assert!(
-        matches!(r, Err(crate::Error::Stats(StatsError::Undefined(_)))),
-        "{r:?}"
-    );
+    assert_undefined(&r);
 }
