@@ -11,29 +11,23 @@ pub trait BatchModel: Sync {
     fn predict(&self, rows: &[f64]) -> crate::Result<Vec<f64>>;
 }
 
-impl<M: BatchModel + ?Sized> BatchModel for &M {
-    fn n_inputs(&self) -> usize {
-        (**self).n_inputs()
-    }
-    fn n_outputs(&self) -> usize {
-        (**self).n_outputs()
-    }
-    fn predict(&self, rows: &[f64]) -> Result<Vec<f64>> {
-        (**self).predict(rows)
-    }
+/// A reference or a box to a model is that model.
+macro_rules! forward_batch_model {
+    ($($wrapper:ty),+) => {$(
+        impl<M: BatchModel + ?Sized> BatchModel for $wrapper {
+            fn n_inputs(&self) -> usize {
+                (**self).n_inputs()
+            }
+            fn n_outputs(&self) -> usize {
+                (**self).n_outputs()
+            }
+            fn predict(&self, rows: &[f64]) -> Result<Vec<f64>> {
+                (**self).predict(rows)
+            }
+        }
+    )+};
 }
-
-impl<M: BatchModel + ?Sized> BatchModel for Box<M> {
-    fn n_inputs(&self) -> usize {
-        (**self).n_inputs()
-    }
-    fn n_outputs(&self) -> usize {
-        (**self).n_outputs()
-    }
-    fn predict(&self, rows: &[f64]) -> Result<Vec<f64>> {
-        (**self).predict(rows)
-    }
-}
+forward_batch_model!(&M, Box<M>);
 
 /// Closure adapter evaluating `f` on one input row at a time (`f(row) -> outputs`).
 /// Intended for tests and analytic functions.
