@@ -34,11 +34,21 @@ impl ServoConfig {
     /// (see `tests/sim_validation.rs`); limits taken from the chain (URDF).
     pub fn for_chain(chain: &ArmChain) -> Self {
         let min = |v: &Joints| v.iter().copied().fold(f64::INFINITY, f64::min);
+        Self::with_gains_and_limits(2000.0, 10.0, min(&chain.max_effort), min(&chain.max_velocity))
+    }
+
+    /// The given PD gains and motor limits with the tuned follower and settling thresholds.
+    pub fn with_gains_and_limits(
+        stiffness: f64,
+        damping: f64,
+        max_torque: f64,
+        max_velocity: f64,
+    ) -> Self {
         ServoConfig {
-            stiffness: 2000.0,
-            damping: 10.0,
-            max_torque: min(&chain.max_effort),
-            max_velocity: min(&chain.max_velocity),
+            stiffness,
+            damping,
+            max_torque,
+            max_velocity,
             waypoint_tolerance: 0.02,
             waypoint_budget: 0.25,
             settle_tolerance: 0.002,
@@ -143,19 +153,7 @@ mod tests {
     use super::*;
 
     fn test_config() -> ServoConfig {
-        ServoConfig {
-            stiffness: 1.0,
-            damping: 1.0,
-            max_torque: 1.0,
-            max_velocity: 4.8,
-            waypoint_tolerance: 0.02,
-            waypoint_budget: 0.25,
-            settle_tolerance: 0.002,
-            settle_velocity: 0.02,
-            settle_hold: 0.05,
-            hold_error: 0.1,
-            schedule_share: 0.5,
-        }
+        ServoConfig::with_gains_and_limits(1.0, 1.0, 1.0, 4.8)
     }
 
     #[test]
