@@ -5,38 +5,30 @@ use tch::Tensor;
 
 /// Poses [N][7] → f32 tensor [N,7]; rejects NaN/∞ naming the row and field.
 pub fn poses_to_tensor(poses: &[[f64; 7]]) -> Result<Tensor> {
-    let mut flat = Vec::with_capacity(poses.len() * 7);
-    for (i, p) in poses.iter().enumerate() {
-        for (k, &v) in p.iter().enumerate() {
-            if !v.is_finite() {
-                bail_as!(
-                    Model,
-                    "pose {i} field {} is not finite ({v})",
-                    POSE_FIELDS[k]
-                );
-            }
-            flat.push(v as f32);
-        }
-    }
-    Ok(Tensor::from_slice(&flat).view([poses.len() as i64, 7]))
+    rows_to_tensor(poses, |i, k| format!("pose {i} field {}", POSE_FIELDS[k]))
 }
 
 /// Joints [N][4] → f32 tensor [N,4]; rejects NaN/∞ naming the row and joint.
 pub fn joints_to_tensor(joints: &[[f64; 4]]) -> Result<Tensor> {
-    let mut flat = Vec::with_capacity(joints.len() * 4);
-    for (i, j) in joints.iter().enumerate() {
-        for (k, &v) in j.iter().enumerate() {
+    rows_to_tensor(joints, |i, k| format!("joint sample {i} {}", JOINT_FIELDS[k]))
+}
+
+/// Rows [N][W] → f32 tensor [N,W]; the first non-finite value is reported as
+/// "`name(row, column)` is not finite (value)".
+fn rows_to_tensor<const W: usize>(
+    rows: &[[f64; W]],
+    name: impl Fn(usize, usize) -> String,
+) -> Result<Tensor> {
+    let mut flat = Vec::with_capacity(rows.len() * W);
+    for (i, row) in rows.iter().enumerate() {
+        for (k, &v) in row.iter().enumerate() {
             if !v.is_finite() {
-                bail_as!(
-                    Model,
-                    "joint sample {i} {} is not finite ({v})",
-                    JOINT_FIELDS[k]
-                );
+                bail_as!(Model, "{} is not finite ({v})", name(i, k));
             }
             flat.push(v as f32);
         }
     }
-    Ok(Tensor::from_slice(&flat).view([joints.len() as i64, 4]))
+    Ok(Tensor::from_slice(&flat).view([rows.len() as i64, W as i64]))
 }
 
 /// f32/f64 tensor [N,4] → Vec<[f64;4]>, checking the shape.
