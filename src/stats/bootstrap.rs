@@ -101,21 +101,37 @@ where
 {
     validate::finite_nonempty(x)?;
     check_config(cfg)?;
-    let estimate = stat(x);
+    let mut buf = vec![0.0; x.len()];
+    resampled_ci(x.len(), stat(x), cfg, |idx| {
+        for (b, &i) in buf.iter_mut().zip(idx) {
+            *b = x[i];
+        }
+        stat(&buf)
+    })
+}
+
+/// The percentile CI around `estimate` (the statistic on the original sample, which must be
+/// finite) from `cfg.n_resamples` replicates: each draws n indices with replacement from one
+/// `ChaCha8Rng` seeded with `cfg.seed` and evaluates `stat_of` on them.
+fn resampled_ci(
+    n: usize,
+    estimate: f64,
+    cfg: &BootstrapConfig,
+    mut stat_of: impl FnMut(&[usize]) -> f64,
+) -> Result<BootstrapCi> {
     if !estimate.is_finite() {
         return err(StatsError::Undefined(
             "statistic is not finite on the sample".into(),
         ));
     }
-    let n = x.len();
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut buf = vec![0.0; n];
+    let mut idx = vec![0; n];
     let reps = (0..cfg.n_resamples)
         .map(|_| {
-            for b in buf.iter_mut() {
-                *b = x[rng.random_range(0..n)];
+            for i in idx.iter_mut() {
+                *i = rng.random_range(0..n);
             }
-            stat(&buf)
+            stat_of(&idx)
         })
         .collect();
     percentile_ci(estimate, reps, cfg)
@@ -140,27 +156,14 @@ where
 {
     validate::paired(x, y)?;
     check_config(cfg)?;
-    let estimate = stat(x, y);
-    if !estimate.is_finite() {
-        return err(StatsError::Undefined(
-            "statistic is not finite on the sample".into(),
-        ));
-    }
-    let n = x.len();
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut bx = vec![0.0; n];
-    let mut by = vec![0.0; n];
-    let reps = (0..cfg.n_resamples)
-        .map(|_| {
-            for (a, b) in bx.iter_mut().zip(by.iter_mut()) {
-                let i = rng.random_range(0..n);
-                *a = x[i];
-                *b = y[i];
-            }
-            stat(&bx, &by)
-        })
-        .collect();
-    percentile_ci(estimate, reps, cfg)
+    let (mut bx, mut by) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+    resampled_ci(x.len(), stat(x, y), cfg, |idx| {
+        for ((a, b), &i) in bx.iter_mut().zip(by.iter_mut()).zip(idx) {
+            *a = x[i];
+            *b = y[i];
+        }
+        stat(&bx, &by)
+    })
 }
 
 /// Percentile bootstrap CI for a Pearson or Spearman correlation, pairs
