@@ -36,23 +36,14 @@ fn correlation_ci_contains_truth() {
     let x = normals(2000, 21);
     let e = normals(2000, 22);
     let y: Vec<f64> = x.iter().zip(&e).map(|(a, b)| 0.6 * a + 0.8 * b).collect();
-    let ci = bootstrap_ci_correlation(
-        &x,
-        &y,
-        CorrelationMethod::Pearson,
-        &BootstrapConfig::with_seed(3),
-    )
-    .unwrap();
-    assert!(ci.lower < 0.6 && 0.6 < ci.upper, "{ci:?}");
     // Spearman of a bivariate normal: (6/π) asin(ρ/2) = 0.5821 (by hand).
-    let s = bootstrap_ci_correlation(
-        &x,
-        &y,
-        CorrelationMethod::Spearman,
-        &BootstrapConfig::with_seed(3),
-    )
-    .unwrap();
-    assert!(s.lower < 0.5821 && 0.5821 < s.upper, "{s:?}");
+    for (method, truth) in [
+        (CorrelationMethod::Pearson, 0.6),
+        (CorrelationMethod::Spearman, 0.5821),
+    ] {
+        let ci = bootstrap_ci_correlation(&x, &y, method, &BootstrapConfig::with_seed(3)).unwrap();
+        assert!(ci.lower < truth && truth < ci.upper, "{method:?}: {ci:?}");
+    }
 }
 
 #[test]
