@@ -2,59 +2,59 @@
 //! batches, input checks and the Jacobian.
 use super::{all_architectures, max_joint_diff, random_net};
 use crate::nets::arch::ArchSpec;
-use crate::nets::model::{PoseJacobian, PoseToJoints};
+use crate::nets::model::{IkNet, PoseJacobian, PoseToJoints};
 use crate::nets::torch_fk::open_manipulator_x;
 use crate::nets::train::synthetic_dataset;
 
+/// An untrained net (seed `net_seed`) of every architecture and `n` synthetic poses (seed
+/// `data_seed`), handed to `check` with the architecture's name for the failure message.
+fn for_every_architecture(
+    n: usize,
+    data_seed: u64,
+    net_seed: i64,
+    check: impl Fn(&IkNet, &[[f64; 7]], &str),
+) {
+    let fk = open_manipulator_x();
+    let (p, _) = synthetic_dataset(&fk, n, data_seed).unwrap();
+    for spec in all_architectures() {
+        let net = random_net(spec.clone(), net_seed);
+        check(&net, &p, &format!("{:?}", spec.architecture));
+    }
+}
+
 #[test]
 fn folded_path_matches_tch_for_all_architectures() {
-    let fk = open_manipulator_x();
-    let (p, _) = synthetic_dataset(&fk, 40, 7).unwrap();
-    for spec in all_architectures() {
-        let net = random_net(spec.clone(), 3);
-        let a = net.predict_folded(&p).unwrap();
-        let b = net.predict_tch(&p).unwrap();
+    for_every_architecture(40, 7, 3, |net, p, arch| {
+        let a = net.predict_folded(p).unwrap();
+        let b = net.predict_tch(p).unwrap();
         let md = max_joint_diff(&a, &b);
-        assert!(
-            md < 1e-4,
-            "{:?}: folded vs tch max diff {md}",
-            spec.architecture
-        );
-    }
+        assert!(md < 1e-4, "{arch}: folded vs tch max diff {md}");
+    });
 }
 
 /// Batch-1 (GEMV), register-tile remainders (12/8/4/2/1 poses) and chunk boundaries (96
 /// poses) all agree with libtorch and with each other.
 #[test]
 fn folded_batches_match_tch_at_every_size() {
-    let fk = open_manipulator_x();
-    let (p, _) = synthetic_dataset(&fk, 250, 8).unwrap();
-    for spec in all_architectures() {
-        let net = random_net(spec.clone(), 4);
-        let all = net.predict(&p).unwrap();
-        let tch = net.predict_tch(&p).unwrap();
-        assert!(
-            max_joint_diff(&all, &tch) < 1e-4,
-            "{:?}: batch vs tch",
-            spec.architecture
-        );
+    for_every_architecture(250, 8, 4, |net, p, arch| {
+        let all = net.predict(p).unwrap();
+        let tch = net.predict_tch(p).unwrap();
+        assert!(max_joint_diff(&all, &tch) < 1e-4, "{arch}: batch vs tch");
         for n in [1, 2, 5, 13, 97] {
             let part = net.predict(&p[..n]).unwrap();
             assert!(
                 max_joint_diff(&part, &all[..n]) < 1e-5,
-                "{:?}: batch {n} vs batch 250",
-                spec.architecture
+                "{arch}: batch {n} vs batch 250"
             );
         }
         for (i, pose) in p.iter().enumerate().step_by(17) {
             let one = net.predict(std::slice::from_ref(pose)).unwrap();
             assert!(
                 max_joint_diff(&one, &all[i..i + 1]) < 1e-5,
-                "{:?}: pose {i}",
-                spec.architecture
+                "{arch}: pose {i}"
             );
         }
-    }
+    });
 }
 
 /// Large batches run their chunks on rayon's pool: the joints are bit-identical for 1 and 2
