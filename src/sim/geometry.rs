@@ -171,13 +171,11 @@ pub fn signed_distance(
     p2: &Isometry3<f64>,
     s2: &SharedShape,
 ) -> f64 {
-    let (a, b) = (iso_to_rapier(p1), iso_to_rapier(p2));
-    let d = query::distance(&a, s1.as_ref(), &b, s2.as_ref())
-        .map(|d| d.distance as f64)
-        .unwrap_or(f64::INFINITY);
+    let d = shape_distance(p1, s1, p2, s2);
     if d > 0.0 {
         return d;
     }
+    let (a, b) = (iso_to_rapier(p1), iso_to_rapier(p2));
     match query::contact(&a, s1.as_ref(), &b, s2.as_ref(), 0.0) {
         Ok(Some(c)) => (c.dist as f64).min(0.0),
         _ => 0.0,

@@ -1,5 +1,5 @@
 //! The torch forward kinematics against the recorded poses, and its input checks.
-use super::shared;
+use super::{shared, torch_fk_poses};
 use crate::nets::recording::read_recording;
 use crate::nets::torch_fk::open_manipulator_x;
 use tch::Tensor;
@@ -11,13 +11,7 @@ fn fk_matches_recording() {
     };
     let (joints, poses) = read_recording(&dir).unwrap();
     assert_eq!(joints.len(), 8758);
-    let fk = open_manipulator_x();
-    let flat: Vec<f64> = joints.iter().flatten().copied().collect();
-    let (pos, quat) = fk
-        .forward(&Tensor::from_slice(&flat).view([-1, 4]))
-        .unwrap();
-    let pos = Vec::<f64>::try_from(pos.contiguous().view([-1])).unwrap();
-    let quat = Vec::<f64>::try_from(quat.contiguous().view([-1])).unwrap();
+    let (pos, quat) = torch_fk_poses(&joints);
     let (mut max_p, mut max_q) = (0.0f64, 0.0f64);
     for (i, p) in poses.iter().enumerate() {
         for k in 0..3 {
@@ -30,7 +24,8 @@ fn fk_matches_recording() {
     assert!(max_p <= 1e-6, "max position error {max_p}");
     assert!(max_q <= 1e-9, "orientation mismatch {max_q}");
     // float32 reaches 1e-5 m.
-    let (pos32, _) = fk
+    let flat: Vec<f64> = joints.iter().flatten().copied().collect();
+    let (pos32, _) = open_manipulator_x()
         .forward(
             &Tensor::from_slice(&flat)
                 .view([-1, 4])

@@ -21,6 +21,16 @@ pub(super) fn shared(test: &str) -> Option<PathBuf> {
         .map(|dir| dir.join("iknet_upstream"))
 }
 
+/// The torch FK of joint rows: flat positions `[3N]` and quaternions `[4N]`, as f64.
+fn torch_fk_poses(joints: &[[f64; 4]]) -> (Vec<f64>, Vec<f64>) {
+    let flat: Vec<f64> = joints.iter().flatten().copied().collect();
+    let (pos, quat) = open_manipulator_x()
+        .forward(&tch::Tensor::from_slice(&flat).view([-1, 4]))
+        .unwrap();
+    let flat_vec = |t: tch::Tensor| Vec::<f64>::try_from(t.contiguous().view([-1])).unwrap();
+    (flat_vec(pos), flat_vec(quat))
+}
+
 /// The three architectures every inference path must agree on.
 fn all_architectures() -> [ArchSpec; 3] {
     [

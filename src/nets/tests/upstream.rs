@@ -1,10 +1,8 @@
 //! The upstream IKNet checkpoint: reference errors reproduced, unreadable files rejected.
-use super::shared;
+use super::{shared, torch_fk_poses};
 use crate::nets::model::PoseToJoints;
 use crate::nets::recording::read_recording;
-use crate::nets::torch_fk::open_manipulator_x;
 use std::path::Path;
-use tch::Tensor;
 
 #[test]
 fn upstream_reproduces_reference_errors() {
@@ -14,12 +12,7 @@ fn upstream_reproduces_reference_errors() {
     let net = crate::nets::upstream::load_upstream(&dir.join("iknet.pth")).unwrap();
     let (_, poses) = read_recording(&dir).unwrap();
     let pred = net.predict(&poses).unwrap();
-    let fk = open_manipulator_x();
-    let flat: Vec<f64> = pred.iter().flatten().copied().collect();
-    let (pos, _) = fk
-        .forward(&Tensor::from_slice(&flat).view([-1, 4]))
-        .unwrap();
-    let pos = Vec::<f64>::try_from(pos.contiguous().view([-1])).unwrap();
+    let (pos, _) = torch_fk_poses(&pred);
     let mut err: Vec<f64> = poses
         .iter()
         .enumerate()
