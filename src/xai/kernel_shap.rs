@@ -362,6 +362,10 @@ mod tests {
     use crate::xai::shapley_exact::tests::{nonlinear, random_matrix};
     use crate::xai::shapley_exact::{exact_shapley, exact_shapley_many};
 
+    fn budget(nsamples: usize, seed: u64) -> KernelShapConfig {
+        KernelShapConfig { nsamples, seed }
+    }
+
     fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
         a.iter()
             .zip(b)
@@ -387,10 +391,7 @@ mod tests {
         let model = FnModel::new(7, 4, nonlinear);
         let bg = random_matrix(11, 50, 7, -1.0, 1.0);
         let xs = random_matrix(12, 20, 7, -1.0, 1.0);
-        let cfg = KernelShapConfig {
-            nsamples: 126,
-            seed: 1,
-        };
+        let cfg = budget(126, 1);
         let ks = kernel_shap_many(&model, &xs, &bg, &cfg).unwrap();
         let ex = exact_shapley_many(&model, &xs, &bg).unwrap();
         for (k, e) in ks.iter().zip(&ex) {
@@ -418,16 +419,7 @@ mod tests {
         let mean_err = |ns: usize| -> f64 {
             (0..12)
                 .map(|s| {
-                    let k = kernel_shap(
-                        &model,
-                        &x,
-                        &bg,
-                        &KernelShapConfig {
-                            nsamples: ns,
-                            seed: s,
-                        },
-                    )
-                    .unwrap();
+                    let k = kernel_shap(&model, &x, &bg, &budget(ns, s)).unwrap();
                     assert!(k.explanation.efficiency_gap() < 1e-9);
                     max_abs_diff(&k.explanation.phi, &exact.phi)
                 })
@@ -445,10 +437,7 @@ mod tests {
         let model = FnModel::new(8, 2, f);
         let bg = random_matrix(31, 15, 8, -1.0, 1.0);
         let xs = random_matrix(32, 5, 8, -1.0, 1.0);
-        let cfg = KernelShapConfig {
-            nsamples: 60,
-            seed: 99,
-        };
+        let cfg = budget(60, 99);
         let run = |threads| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
@@ -480,16 +469,7 @@ mod tests {
         });
         let bg = random_matrix(41, 10, 8, -1.0, 1.0);
         let x = random_matrix(42, 1, 8, -1.0, 1.0);
-        let k = kernel_shap(
-            &model,
-            &x,
-            &bg,
-            &KernelShapConfig {
-                nsamples: 40,
-                seed: 3,
-            },
-        )
-        .unwrap();
+        let k = kernel_shap(&model, &x, &bg, &budget(40, 3)).unwrap();
         let e = exact_shapley(&model, &x, &bg).unwrap();
         assert!(!k.enumerated);
         assert!(max_abs_diff(&k.explanation.phi, &e.phi) < 1e-9);

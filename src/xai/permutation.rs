@@ -125,19 +125,15 @@ mod tests {
     use crate::xai::model::{CountingModel, FnModel};
     use crate::xai::shapley_exact::tests::{nonlinear, random_matrix};
 
+    fn config(n_repeats: usize, seed: u64) -> PermutationConfig {
+        PermutationConfig { n_repeats, seed }
+    }
+
     #[test]
     fn unused_feature_is_exactly_zero() {
         let model = FnModel::new(4, 2, |x: &[f64]| vec![x[0].sin() * x[1], x[2] * x[2]]);
         let x = random_matrix(51, 200, 4, -1.0, 1.0);
-        let pi = permutation_importance(
-            &model,
-            &x,
-            &PermutationConfig {
-                n_repeats: 5,
-                seed: 7,
-            },
-        )
-        .unwrap();
+        let pi = permutation_importance(&model, &x, &config(5, 7)).unwrap();
         for j in 0..2 {
             assert_eq!(pi.mean(3, j), 0.0);
             assert_eq!(pi.std(3, j), 0.0);
@@ -153,15 +149,7 @@ mod tests {
         // distributions it orders by |w|.
         let model = FnModel::new(3, 1, |x: &[f64]| vec![3.0 * x[0] - 1.0 * x[1] + 0.2 * x[2]]);
         let x = random_matrix(52, 500, 3, -1.0, 1.0);
-        let pi = permutation_importance(
-            &model,
-            &x,
-            &PermutationConfig {
-                n_repeats: 3,
-                seed: 1,
-            },
-        )
-        .unwrap();
+        let pi = permutation_importance(&model, &x, &config(3, 1)).unwrap();
         assert!(pi.mean(0, 0) > pi.mean(1, 0) && pi.mean(1, 0) > pi.mean(2, 0));
         // E|U − U'| = 2/3 for U, U' ~ U(-1, 1).
         assert!(
@@ -175,10 +163,7 @@ mod tests {
     fn deterministic_single_call() {
         let model = CountingModel::new(FnModel::new(7, 4, nonlinear));
         let x = random_matrix(53, 100, 7, -1.0, 1.0);
-        let cfg = PermutationConfig {
-            n_repeats: 4,
-            seed: 42,
-        };
+        let cfg = config(4, 42);
         let a = permutation_importance(&model, &x, &cfg).unwrap();
         assert_eq!(model.calls(), 1);
         let b = permutation_importance(&model, &x, &cfg).unwrap();
@@ -198,10 +183,7 @@ mod tests {
             permutation_importance(&model, &[1.0, 2.0, 3.0], &PermutationConfig::default())
                 .is_err()
         );
-        let cfg = PermutationConfig {
-            n_repeats: 0,
-            seed: 0,
-        };
+        let cfg = config(0, 0);
         assert!(permutation_importance(&model, &[1.0, 2.0], &cfg).is_err());
     }
 }
