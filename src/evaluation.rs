@@ -2,8 +2,8 @@
 //! position error through FK, orientation error, joint-limit violations, failures, latency.
 use crate::datasets::DatasetRow;
 use crate::error::{Error, Result};
-use crate::kinematics::{ArmChain, CanonicalPose, Pose};
-use crate::solvers::{IkSolver, IkStatus};
+use crate::kinematics::ArmChain;
+use crate::solvers::{canonical_poses, IkSolver, IkStatus};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -51,26 +51,10 @@ pub fn evaluate(
     if rows.is_empty() {
         return Err(Error::Invalid("evaluation needs at least one row".into()));
     }
-    let poses: Vec<Pose> = rows
-        .iter()
-        .enumerate()
-        .map(|(i, r)| {
-            CanonicalPose::from_array(&r.pose)
-                .map(|c| c.pose)
-                .map_err(|m| Error::Pose(format!("row {i}: {m}")))
-        })
-        .collect::<Result<_>>()?;
+    let poses = canonical_poses(rows.iter().map(|r| &r.pose))?;
     let t0 = Instant::now();
-    let sols = solver.solve_batch(&poses)?;
+    let sols = solver.solve_all(&poses)?;
     let elapsed = t0.elapsed().as_secs_f64();
-    if sols.len() != rows.len() {
-        return Err(Error::Invalid(format!(
-            "{} returned {} solutions for {} poses",
-            solver.name(),
-            sols.len(),
-            rows.len()
-        )));
-    }
     let mut mae = [0.0; 4];
     let mut pos = Vec::with_capacity(rows.len());
     let mut ori = Vec::with_capacity(rows.len());

@@ -163,15 +163,7 @@ pub fn solve_scenes(
         .iter()
         .flat_map(|s| plan_waypoints(chain, s, k))
         .collect();
-    let sols = solver.solve_batch(&poses)?;
-    if sols.len() != poses.len() {
-        return Err(Error::Invalid(format!(
-            "solver `{}` returned {} solutions for {} poses",
-            solver.name(),
-            sols.len(),
-            poses.len()
-        )));
-    }
+    let sols = solver.solve_all(&poses)?;
     Ok(sols.chunks(k).map(|c| c.to_vec()).collect())
 }
 

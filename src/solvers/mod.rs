@@ -42,6 +42,20 @@ pub trait IkSolver: Send + Sync {
     fn name(&self) -> String;
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>>;
 
+    /// `solve_batch`, checked to answer every pose (one solution each, in order).
+    fn solve_all(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+        let sols = self.solve_batch(poses)?;
+        if sols.len() != poses.len() {
+            return Err(crate::error::Error::Invalid(format!(
+                "solver `{}` returned {} solutions for {} poses",
+                self.name(),
+                sols.len(),
+                poses.len()
+            )));
+        }
+        Ok(sols)
+    }
+
     /// Which code computes the solutions (reported with every timing, since latency depends
     /// on it): e.g. `f64 closed form`, `folded f32 (avx512)`, `libtorch eval mode`.
     fn inference_path(&self) -> String {
@@ -56,15 +70,19 @@ pub trait IkSolver: Send + Sync {
 
     /// Canonicalises raw 7-vectors first; a non-finite or degenerate pose is an error naming its row.
     fn solve_raw(&self, raw: &[[f64; 7]]) -> Result<Vec<IkSolution>> {
-        let poses = raw
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                CanonicalPose::from_array(r)
-                    .map(|c| c.pose)
-                    .map_err(|m| crate::error::Error::Pose(format!("row {i}: {m}")))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        self.solve_batch(&poses)
+        self.solve_batch(&canonical_poses(raw)?)
     }
+}
+
+/// Raw 7-vectors (position, quaternion) → canonical poses (unit quaternion, w ≥ 0); a non-finite
+/// or degenerate pose is an error naming its row.
+pub fn canonical_poses<'a>(raw: impl IntoIterator<Item = &'a [f64; 7]>) -> Result<Vec<Pose>> {
+    raw.into_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            CanonicalPose::from_array(r)
+                .map(|c| c.pose)
+                .map_err(|m| crate::error::Error::Pose(format!("row {i}: {m}")))
+        })
+        .collect()
 }
