@@ -10,7 +10,7 @@ use super::scene_rows::{self, BenchSceneRow, LocalBalanceColumns};
 use super::BenchConfig;
 use crate::error::{Error, Result};
 use crate::sim::report::SceneRow;
-use crate::sim::{run_scenes, solve_scenes, SimContext, Suite};
+use crate::sim::{solve_scenes, SimContext, Suite};
 use crate::solvers::IkSolver;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, fixed};
@@ -171,15 +171,7 @@ pub fn run(
             let ik = t.elapsed().as_secs_f64();
             let n_poses = scenes.len() * ctx.config.waypoints;
             let t = Instant::now();
-            let results = run_scenes(
-                &ctx.template,
-                &ctx.chain,
-                scenes,
-                &solutions,
-                &ctx.config,
-                &pool,
-                &|| bar.inc(1),
-            )?;
+            let results = ctx.run_scenes(scenes, &solutions, &pool, &|| bar.inc(1))?;
             let sim_seconds = t.elapsed().as_secs_f64();
             let t = Instant::now();
             let balances = pool.install(|| {

@@ -3,7 +3,7 @@
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::robot::load_urdf;
-use crate::sim::{report, run_scenes, solve_scenes, SimContext, Suite};
+use crate::sim::{report, solve_scenes, SimContext, Suite};
 use crate::solvers::IkSolver;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -80,15 +80,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<String> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let sim_started = std::time::Instant::now();
-    let results = run_scenes(
-        &ctx.template,
-        &ctx.chain,
-        &scenes,
-        &solutions,
-        &ctx.config,
-        &pool,
-        &|| bar.inc(1),
-    )?;
+    let results = ctx.run_scenes(&scenes, &solutions, &pool, &|| bar.inc(1))?;
     let sim_secs = sim_started.elapsed().as_secs_f64();
     bar.finish_and_clear();
     report::write_results(

@@ -46,6 +46,26 @@ impl SimContext {
         Ok((r, trace))
     }
 
+    /// Every scene with its solutions, simulated in parallel on `pool` (results in scene order);
+    /// `on_done` is called once per finished scene (progress bars).
+    pub fn run_scenes(
+        &self,
+        scenes: &[crate::sim::Scene],
+        solutions: &[Vec<crate::solvers::IkSolution>],
+        pool: &rayon::ThreadPool,
+        on_done: &(dyn Fn() + Sync),
+    ) -> Result<Vec<crate::sim::SceneResult>> {
+        crate::sim::run_scenes(
+            &self.template,
+            &self.chain,
+            scenes,
+            solutions,
+            &self.config,
+            pool,
+            on_done,
+        )
+    }
+
     /// The robot described by `robot_urdf` (the project's OpenManipulator-X when `None`),
     /// simulated as itself.
     pub fn load(robot_urdf: Option<&Path>) -> Result<Self> {
