@@ -21,6 +21,42 @@ struct Cli {
     command: Command,
 }
 
+/// The `bench` flags that override configuration fields (`BenchOverrides`).
+#[derive(clap::Args)]
+struct OverrideFlags {
+    /// Comma-separated suites (static, dynamic).
+    #[arg(long)]
+    suite: Option<String>,
+    #[arg(long)]
+    scenes: Option<u64>,
+    #[arg(long)]
+    seed: Option<u64>,
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
+    #[arg(long)]
+    solvers: Option<String>,
+    /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.
+    #[arg(long)]
+    upstream: Option<PathBuf>,
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+impl From<OverrideFlags> for BenchOverrides {
+    fn from(f: OverrideFlags) -> Self {
+        BenchOverrides {
+            suites: f.suite,
+            scenes: f.scenes,
+            seed: f.seed,
+            threads: f.threads,
+            solvers: f.solvers,
+            upstream: f.upstream,
+            out: f.out,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Create or convert pose–joint datasets.
@@ -90,23 +126,8 @@ enum Command {
         /// TOML file with any BenchConfig fields (flags override it).
         #[arg(long)]
         config: Option<PathBuf>,
-        /// Comma-separated suites (static, dynamic).
-        #[arg(long)]
-        suite: Option<String>,
-        #[arg(long)]
-        scenes: Option<u64>,
-        #[arg(long)]
-        seed: Option<u64>,
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
-        #[arg(long)]
-        solvers: Option<String>,
-        /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.
-        #[arg(long)]
-        upstream: Option<PathBuf>,
-        #[arg(long)]
-        out: Option<PathBuf>,
+        #[command(flatten)]
+        overrides: OverrideFlags,
         /// Run a deterministic slice of the scenes: i/N keeps scene indices ≡ i (mod N).
         #[arg(long)]
         shard: Option<String>,
@@ -336,13 +357,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
         Command::Bench {
             quick,
             config,
-            suite,
-            scenes,
-            seed,
-            threads,
-            solvers,
-            upstream,
-            out,
+            overrides,
             shard,
             resume,
         } => commands::bench::bench(
@@ -350,15 +365,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             &commands::bench::BenchArgs {
                 config,
                 quick,
-                overrides: BenchOverrides {
-                    suites: suite,
-                    scenes,
-                    seed,
-                    threads,
-                    solvers,
-                    upstream,
-                    out,
-                },
+                overrides: overrides.into(),
                 shard,
                 resume,
             },
