@@ -10,7 +10,9 @@ pub fn poses_to_tensor(poses: &[[f64; 7]]) -> Result<Tensor> {
 
 /// Joints [N][4] → f32 tensor [N,4]; rejects NaN/∞ naming the row and joint.
 pub fn joints_to_tensor(joints: &[[f64; 4]]) -> Result<Tensor> {
-    rows_to_tensor(joints, |i, k| format!("joint sample {i} {}", JOINT_FIELDS[k]))
+    rows_to_tensor(joints, |i, k| {
+        format!("joint sample {i} {}", JOINT_FIELDS[k])
+    })
 }
 
 /// Rows [N][W] → f32 tensor [N,W]; the first non-finite value is reported as

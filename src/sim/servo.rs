@@ -34,7 +34,12 @@ impl ServoConfig {
     /// (see `tests/sim_validation.rs`); limits taken from the chain (URDF).
     pub fn for_chain(chain: &ArmChain) -> Self {
         let min = |v: &Joints| v.iter().copied().fold(f64::INFINITY, f64::min);
-        Self::with_gains_and_limits(2000.0, 10.0, min(&chain.max_effort), min(&chain.max_velocity))
+        Self::with_gains_and_limits(
+            2000.0,
+            10.0,
+            min(&chain.max_effort),
+            min(&chain.max_velocity),
+        )
     }
 
     /// The given PD gains and motor limits with the tuned follower and settling thresholds.

@@ -91,10 +91,7 @@ pub mod finite6_opt {
 
     pub use super::none_if_empty as deserialize;
 
-    pub fn serialize<S: Serializer>(
-        x: &Option<f64>,
-        s: S,
-    ) -> std::result::Result<S::Ok, S::Error> {
+    pub fn serialize<S: Serializer>(x: &Option<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
         super::finite_opt::<6, S>(x, s)
     }
 }
