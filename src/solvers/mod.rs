@@ -86,3 +86,48 @@ pub fn canonical_poses<'a>(raw: impl IntoIterator<Item = &'a [f64; 7]>) -> Resul
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Answers every batch with one solution fewer than asked.
+    struct DropsOne;
+
+    impl IkSolver for DropsOne {
+        fn name(&self) -> String {
+            "drops-one".into()
+        }
+        fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+            let one = IkSolution {
+                joints: [0.0; 4],
+                status: IkStatus::Unreachable,
+            };
+            Ok(vec![one; poses.len().saturating_sub(1)])
+        }
+    }
+
+    #[test]
+    fn canonical_poses_normalise_and_name_the_bad_row() {
+        let raw = [
+            [0.1, 0.0, 0.2, 0.0, 0.0, 0.0, -2.0],
+            [0.1, f64::NAN, 0.2, 0.0, 0.0, 0.0, 1.0],
+        ];
+        let first = canonical_poses(&raw[..1]).unwrap();
+        // (0, 0, 0, -2) normalised to w ≥ 0 is the identity rotation.
+        assert_eq!(first[0].to_array(), [0.1, 0.0, 0.2, 0.0, 0.0, 0.0, 1.0]);
+        let e = canonical_poses(&raw).unwrap_err().to_string();
+        assert!(e.contains("row 1"), "{e}");
+    }
+
+    #[test]
+    fn solve_all_rejects_a_short_answer() {
+        let poses = canonical_poses(&[[0.1, 0.0, 0.2, 0.0, 0.0, 0.0, 1.0]; 3]).unwrap();
+        assert_eq!(DropsOne.solve_batch(&poses).unwrap().len(), 2);
+        let e = DropsOne.solve_all(&poses).unwrap_err().to_string();
+        assert!(
+            e.contains("drops-one") && e.contains("2 solutions for 3 poses"),
+            "{e}"
+        );
+    }
+}
