@@ -201,6 +201,12 @@ fn sim_args(
         sim_urdf: f.sim_urdf,
         out,
         progress,
+        executor: f.executor,
+        pitch_tolerance_deg: if f.tolerance_task {
+            f.pitch_tolerance_deg
+        } else {
+            0.0
+        },
     }
 }
 
@@ -231,6 +237,15 @@ struct SimFlags {
     /// Simulate this description instead (e.g. the reference STL URDF); scenes stay the same.
     #[arg(long)]
     sim_urdf: Option<PathBuf>,
+    /// How the solver's answers reach the servos: direct | nullspace | planned | filtered | planned+filtered.
+    #[arg(long, default_value = "direct")]
+    executor: String,
+    /// The tolerance task: the target's approach pitch may vary by ±--pitch-tolerance-deg (used by the `nullspace` executor). Without it (paper-compatible) the tolerance is 0 and `nullspace` equals `direct`.
+    #[arg(long)]
+    tolerance_task: bool,
+    /// Approach-pitch tolerance ±Δ of the tolerance task (degrees).
+    #[arg(long, default_value_t = 20.0)]
+    pitch_tolerance_deg: f64,
 }
 
 #[derive(Subcommand)]

@@ -3,7 +3,7 @@
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::robot::load_urdf;
-use crate::sim::{report, run_scenes, solve_scenes, SimContext, Suite};
+use crate::sim::{report, run_scenes, solve_scenes, Executor, SimContext, Suite};
 use crate::solvers::IkSolver;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -25,6 +25,10 @@ pub struct SimulateArgs {
     pub sim_urdf: Option<PathBuf>,
     pub out: PathBuf,
     pub progress: bool,
+    /// `--executor`: direct | nullspace | planned | filtered | planned+filtered.
+    pub executor: String,
+    /// `--pitch-tolerance-deg`: the `nullspace` executor's approach-pitch tolerance ±Δ.
+    pub pitch_tolerance_deg: f64,
 }
 
 /// The shared solver registry (classical, trained models, upstream, TorchScript).
@@ -50,6 +54,14 @@ pub fn configure(ctx: &mut SimContext, a: &SimulateArgs) -> Result<()> {
     if let Some(t) = a.timeout {
         ctx.config.timeout = t;
     }
+    ctx.config.executor.kind = Executor::parse(&a.executor)?;
+    if !(a.pitch_tolerance_deg.is_finite() && (0.0..=90.0).contains(&a.pitch_tolerance_deg)) {
+        return Err(Error::Invalid(format!(
+            "--pitch-tolerance-deg must be in [0, 90], got {}",
+            a.pitch_tolerance_deg
+        )));
+    }
+    ctx.config.executor.nullspace.pitch_tolerance = a.pitch_tolerance_deg.to_radians();
     ctx.config.validate()
 }
 
@@ -102,11 +114,12 @@ pub fn simulate(a: &SimulateArgs) -> Result<String> {
     let steps: usize = results.iter().map(|r| r.steps).sum();
     let diverged = results.iter().filter(|r| r.diverged).count();
     Ok(format!(
-        "{} {} scenes (seed {}, solver {}) → {} in {:.2} s ({:.1} scenes/s, {:.0} steps/s over {} threads; {} diverged; total {:.2} s)",
+        "{} {} scenes (seed {}, solver {}, executor {}) → {} in {:.2} s ({:.1} scenes/s, {:.0} steps/s over {} threads; {} diverged; total {:.2} s)",
         scenes.len(),
         suite.name(),
         a.seed,
         solver.name(),
+        ctx.config.executor.kind.name(),
         display(&a.out),
         sim_secs,
         scenes.len() as f64 / sim_secs,

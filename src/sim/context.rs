@@ -63,7 +63,10 @@ impl SimContext {
         let chain = ArmChain::from_model(&model, GRIPPER_OPEN)?;
         let geometry = ArmGeometry::new(&model, &chain);
         let generator = SceneGenerator::new(chain.clone(), geometry.clone(), GenConfig::default())?;
-        let config = SimConfig::new(&chain);
+        let mut config = SimConfig::new(&chain);
+        config.executor.geometry = Some(super::executor::SharedGeometry(std::sync::Arc::new(
+            geometry.clone(),
+        )));
         let template = ArmTemplate::load(
             simulated.as_ref().unwrap_or(&model),
             &config.servo,

@@ -4,6 +4,7 @@ pub mod arm;
 pub mod certificate;
 pub mod context;
 pub mod convert;
+pub mod executor;
 pub mod generate;
 pub mod geometry;
 pub mod measure;
@@ -20,6 +21,7 @@ pub mod waypoints;
 pub use arm::{ArmTemplate, FingerModel, SimWorld, SolverConfig};
 pub use certificate::{CertConfig, Certificate, Certifier, ReferencePath, Stratum};
 pub use context::SimContext;
+pub use executor::{Executor, ExecutorConfig};
 pub use generate::{GenConfig, SceneGenerator};
 pub use geometry::ArmGeometry;
 pub use runner::{

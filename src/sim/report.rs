@@ -106,6 +106,23 @@ pub struct SceneRow {
     pub stratum: String,
     /// Infeasible candidates drawn and rejected before this scene.
     pub redraws: u32,
+    /// `direct` | `nullspace` | `planned` | `filtered` | `planned+filtered`.
+    pub executor: String,
+    /// Wall-clock planning time (ms; 0 without planning): the one column that differs between
+    /// runs.
+    #[serde(serialize_with = "finite::<3, _>", deserialize_with = "nan_if_empty")]
+    pub plan_time_ms: f64,
+    /// `none` | `planned` | `failed` | `goal_in_collision`: how the first plan went.
+    pub plan_status: String,
+    pub replans: u64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub filter_active_s: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub nullspace_pitch_deg: f64,
+    #[serde(serialize_with = "finite::<6, _>", deserialize_with = "nan_if_empty")]
+    pub nullspace_gain_mm: f64,
+    /// The solver's goal configuration overlaps an obstacle as placed at t = 0.
+    pub goal_in_collision: bool,
 }
 
 crate::flat_csv_row!(SceneRow);
@@ -172,6 +189,14 @@ impl SceneRow {
             reference_clearance_mm: scene.certificate.reference_clearance_mm,
             stratum: scene.certificate.stratum.as_str().into(),
             redraws: scene.certificate.redraws,
+            executor: r.executor.name().into(),
+            plan_time_ms: r.execution.plan_time_ms,
+            plan_status: r.execution.plan_status.as_str().into(),
+            replans: r.execution.replans as u64,
+            filter_active_s: r.execution.filter_active_s,
+            nullspace_pitch_deg: r.execution.nullspace_pitch_deg,
+            nullspace_gain_mm: r.execution.nullspace_gain_mm,
+            goal_in_collision: r.execution.goal_in_collision,
         }
     }
 

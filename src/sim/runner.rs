@@ -2,11 +2,14 @@
 //! every scene in ONE `solve_batch` call (open loop), then simulate the scenes in parallel, one
 //! rapier pipeline per scene, results in scene order.
 use super::arm::{ArmTemplate, SimWorld, SolverConfig};
+use super::executor::{
+    Commander, EpisodeSetup, ExecutionStats, Executor, ExecutorConfig, Observation,
+};
 use super::measure::{
     body_positions_finite, ClearanceMeter, ContactMeter, EventCollector, TaskMeter,
 };
 use super::scene::Scene;
-use super::servo::{ServoConfig, WaypointFollower};
+use super::servo::ServoConfig;
 use super::waypoints::{plan_waypoints_with, unreachable_waypoints};
 use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Joints, Pose, N_JOINTS};
@@ -24,6 +27,8 @@ pub struct SimConfig {
     pub solver: SolverConfig,
     /// A joint speed above this (rad/s) means the simulation blew up.
     pub runaway_velocity: f64,
+    /// How the solver's answers become set-points (`direct` by default).
+    pub executor: ExecutorConfig,
 }
 
 impl SimConfig {
@@ -35,6 +40,7 @@ impl SimConfig {
             servo: ServoConfig::for_chain(chain),
             solver: SolverConfig::default(),
             runaway_velocity: 100.0,
+            executor: ExecutorConfig::default(),
         }
     }
 
@@ -113,6 +119,9 @@ pub struct SceneResult {
     pub min_clearance_time: f64,
     pub critical_link: String,
     pub critical_obstacle: Option<usize>,
+    /// The executor and what it reports (planning, filter, null-space refinement).
+    pub executor: Executor,
+    pub execution: ExecutionStats,
 }
 
 /// What a render needs from an episode: joints and obstacle positions over time.
@@ -207,6 +216,7 @@ pub fn run_episode(
             scene,
             solutions,
             scene_unreachable_waypoints(chain, scene, cfg.waypoints),
+            cfg.executor.kind,
         )),
     }
 }
@@ -223,6 +233,7 @@ fn diverged_result(
     scene: &Scene,
     solutions: &[IkSolution],
     unreachable_waypoints: usize,
+    executor: Executor,
 ) -> SceneResult {
     SceneResult {
         diverged: true,
@@ -256,6 +267,8 @@ fn diverged_result(
         min_clearance_time: f64::NAN,
         critical_link: String::new(),
         critical_obstacle: None,
+        executor,
+        execution: ExecutionStats::default(),
     }
 }
 
@@ -279,8 +292,22 @@ fn episode(
         .iter()
         .filter(|s| s.status != IkStatus::Ok)
         .count();
-    let mut follower = WaypointFollower::new(scene.start, targets, cfg.timeout, &cfg.servo);
     let dt = cfg.dt;
+    // The executor senses the obstacles where the world placed them, never ahead.
+    let senses = cfg.executor.kind != Executor::Direct;
+    let mut observation = Observation::new(scene);
+    observation.sense(scene, 0.0, dt);
+    let mut commander = Commander::new(
+        &cfg.executor,
+        EpisodeSetup {
+            chain,
+            scene,
+            targets,
+            timeout: cfg.timeout,
+            servo: &cfg.servo,
+            observation: &observation,
+        },
+    )?;
     let max_steps = (cfg.timeout / dt).ceil() as usize;
     let hold_steps = (cfg.servo.settle_hold / dt).ceil().max(1.0) as usize;
     let (mut q, _) = world.joint_state();
@@ -294,7 +321,10 @@ fn episode(
     }
     for step in 1..=max_steps {
         let t = step as f64 * dt;
-        let (sp, sv) = follower.update(&q, dt, &cfg.servo);
+        if senses {
+            observation.sense(scene, t - dt, dt);
+        }
+        let (sp, sv) = commander.update(&q, &observation, dt, &cfg.servo);
         world.command(&sp, &sv, &cfg.servo);
         world.place_obstacles(scene, t);
         world.step(&events);
@@ -318,8 +348,8 @@ fn episode(
             tr.times.push(t);
             tr.joints.push(q);
         }
-        if follower.on_last() && follower.setpoint_reached() {
-            let last = follower.last().copied().unwrap_or(q);
+        if commander.finished() {
+            let last = commander.goal();
             let near = (0..N_JOINTS).all(|k| (q[k] - last[k]).abs() <= cfg.servo.settle_tolerance);
             let slow = v.iter().all(|x| x.abs() <= cfg.servo.settle_velocity);
             if near && slow {
@@ -385,6 +415,8 @@ fn episode(
             .map(|l| template.link_names[l].clone())
             .unwrap_or_default(),
         critical_obstacle: clearance.critical_obstacle,
+        executor: cfg.executor.kind,
+        execution: commander.stats(),
     })
 }
 

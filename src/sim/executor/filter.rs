@@ -1,0 +1,233 @@
+//! `filtered`: a control-barrier-function safety filter on the commanded joint velocity.
+//!
+//! With h_i(q, t) = d_i(q, t) − margin for every (arm shape, obstacle) pair closer than
+//! `influence` (d_i the parry distance, negative when overlapping), the filter keeps
+//! ḣ_i + α h_i ≥ 0, i.e. a_i·q̇ + b_i ≥ 0 with a_i = ∇_q h_i = J_p(q)ᵀ n_i (J_p the positional
+//! Jacobian of the arm's witness point, n_i the unit normal from the obstacle to the arm) and
+//! b_i = −n_i·v_obs + α h_i (v_obs the obstacle's sensed velocity). One active constraint has the
+//! closed form q̇ = q̇_des + max(0, −(a·q̇_des + b)) a/|a|²; several are handled by cyclic
+//! projection onto each half-space (`sweeps` passes), which converges to the QP's solution for a
+//! feasible intersection. The constraint is evaluated at the set-point the servos are driven to
+//! (the PD servo tracks it within about a millimetre), the result rate-limited uniformly so
+//! its direction is kept.
+use super::Observation;
+use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::sim::convert::{iso_to_rapier, vec_from_rapier};
+use crate::sim::geometry::{signed_distance, ArmGeometry};
+use nalgebra::{Isometry3, Point3, Vector3};
+use rapier3d::parry::query;
+use std::sync::Arc;
+
+#[derive(Debug, Clone)]
+pub struct FilterConfig {
+    /// Clearance the filter keeps (m).
+    pub margin: f64,
+    /// Barrier rate α (1/s): h may decay at most like e^(−α t).
+    pub alpha: f64,
+    /// Pairs farther apart than this are left out (m).
+    pub influence: f64,
+    /// Cyclic projection passes over the active constraints.
+    pub sweeps: usize,
+}
+
+impl Default for FilterConfig {
+    fn default() -> Self {
+        FilterConfig {
+            margin: 0.005,
+            alpha: 20.0,
+            influence: 0.05,
+            sweeps: 3,
+        }
+    }
+}
+
+/// One barrier constraint a·q̇ + b ≥ 0 before α and the margin are applied.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Barrier {
+    /// Signed distance of the pair (m).
+    pub distance: f64,
+    /// ∇_q d (m/rad).
+    pub gradient: Joints,
+    /// −n·v_obs: how fast the obstacle's own motion changes d (m/s).
+    pub drift: f64,
+}
+
+/// World bounding spheres of the arm's shapes at `poses` (centre, radius).
+fn shape_spheres(geometry: &ArmGeometry, poses: &[Isometry3<f64>]) -> Vec<(Vector3<f64>, f64)> {
+    geometry
+        .shapes
+        .iter()
+        .zip(poses)
+        .map(|(s, p)| {
+            let b = s.shape.compute_local_bounding_sphere();
+            let c = Point3::new(b.center.x as f64, b.center.y as f64, b.center.z as f64);
+            ((p * c).coords, b.radius as f64)
+        })
+        .collect()
+}
+
+/// Minimum signed distance of the arm at `q` to every present obstacle (∞ without any).
+pub fn clearance(
+    chain: &ArmChain,
+    geometry: &ArmGeometry,
+    observation: &Observation,
+    q: &Joints,
+) -> f64 {
+    let poses = geometry.shape_poses(chain, q);
+    let mut best = f64::INFINITY;
+    for o in &observation.obstacles {
+        let Some(p) = o.position else { continue };
+        let at = Isometry3::translation(p.x, p.y, p.z);
+        for (s, pose) in geometry.shapes.iter().zip(&poses) {
+            best = best.min(signed_distance(pose, &s.shape, &at, &o.shape));
+        }
+    }
+    best
+}
+
+/// ∂p/∂q for a point `p` rigidly attached to chain link `link`: z_k × (p − o_k) for the joints
+/// that move the link, zero for the others.
+fn point_jacobian(
+    chain: &ArmChain,
+    frames: &[Isometry3<f64>],
+    link: usize,
+    p: &Vector3<f64>,
+) -> [Vector3<f64>; N_JOINTS] {
+    let after = chain.links[link].attached_after;
+    std::array::from_fn(|k| {
+        if after > k {
+            let f = &frames[k + 1];
+            let z = f.rotation * chain.joint_origin(k).1.into_inner();
+            z.cross(&(p - f.translation.vector))
+        } else {
+            Vector3::zeros()
+        }
+    })
+}
+
+/// Every (arm shape, obstacle) pair of the arm at `q` closer than `influence`, with the
+/// gradient of its distance from the parry witness point on the arm.
+pub fn barriers(
+    chain: &ArmChain,
+    geometry: &ArmGeometry,
+    observation: &Observation,
+    q: &Joints,
+    influence: f64,
+) -> Vec<Barrier> {
+    let poses = geometry.shape_poses(chain, q);
+    let spheres = shape_spheres(geometry, &poses);
+    let frames = chain.frames(q).0;
+    let mut out = Vec::new();
+    for o in &observation.obstacles {
+        let Some(p) = o.position else { continue };
+        let at = Isometry3::translation(p.x, p.y, p.z);
+        for ((s, pose), (c, r)) in geometry.shapes.iter().zip(&poses).zip(&spheres) {
+            if (c - p).norm() - r - o.bounding_radius > influence {
+                continue;
+            }
+            let Ok(Some(contact)) = query::contact(
+                &iso_to_rapier(pose),
+                s.shape.as_ref(),
+                &iso_to_rapier(&at),
+                o.shape.as_ref(),
+                influence as f32,
+            ) else {
+                continue;
+            };
+            let witness = vec_from_rapier(contact.point1);
+            // normal1 points from the arm to the obstacle; n from the obstacle to the arm.
+            let n = -vec_from_rapier(contact.normal1);
+            let jac = point_jacobian(chain, &frames, s.chain_link, &witness);
+            out.push(Barrier {
+                distance: contact.dist as f64,
+                gradient: jac.map(|column| n.dot(&column)),
+                drift: -n.dot(&o.velocity),
+            });
+        }
+    }
+    out
+}
+
+fn dot(a: &Joints, b: &Joints) -> f64 {
+    (0..N_JOINTS).map(|k| a[k] * b[k]).sum()
+}
+
+/// The closed-form CBF projection of `desired` onto every barrier's half-space, `sweeps` times.
+pub fn project(desired: &Joints, barriers: &[Barrier], cfg: &FilterConfig) -> Joints {
+    let mut v = *desired;
+    for _ in 0..cfg.sweeps {
+        for b in barriers {
+            let norm2 = dot(&b.gradient, &b.gradient);
+            if norm2 < 1e-12 {
+                // No joint moves this point (the base): nothing the command can change.
+                continue;
+            }
+            let residual = dot(&b.gradient, &v) + b.drift + cfg.alpha * (b.distance - cfg.margin);
+            if residual < 0.0 {
+                let s = -residual / norm2;
+                for k in 0..N_JOINTS {
+                    v[k] += s * b.gradient[k];
+                }
+            }
+        }
+    }
+    v
+}
+
+/// The filter's state over one episode: its own set-point, moved by the filtered velocity.
+pub struct SafetyFilter {
+    chain: ArmChain,
+    geometry: Arc<ArmGeometry>,
+    cfg: FilterConfig,
+    setpoint: Joints,
+    /// Time during which the command was modified (s).
+    pub active_time: f64,
+}
+
+impl SafetyFilter {
+    pub fn new(chain: &ArmChain, geometry: Arc<ArmGeometry>, start: Joints, cfg: &FilterConfig) -> Self {
+        SafetyFilter {
+            chain: chain.clone(),
+            geometry,
+            cfg: cfg.clone(),
+            setpoint: start,
+            active_time: 0.0,
+        }
+    }
+
+    pub fn setpoint(&self) -> Joints {
+        self.setpoint
+    }
+
+    /// One control step: the desired set-point `desired` becomes a desired velocity from the
+    /// filter's set-point (rate-limited), which the barriers then modify minimally.
+    pub fn filter(
+        &mut self,
+        observation: &Observation,
+        desired: &Joints,
+        dt: f64,
+        max_velocity: f64,
+    ) -> (Joints, Joints) {
+        let s = self.setpoint;
+        let wanted: Joints =
+            std::array::from_fn(|k| ((desired[k] - s[k]) / dt).clamp(-max_velocity, max_velocity));
+        let barriers = barriers(&self.chain, &self.geometry, observation, &s, self.cfg.influence);
+        let mut v = project(&wanted, &barriers, &self.cfg);
+        let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if fastest > max_velocity {
+            v = v.map(|x| x * max_velocity / fastest);
+        }
+        let modified = (0..N_JOINTS).any(|k| v[k] != wanted[k]);
+        let reachable = (0..N_JOINTS).all(|k| (desired[k] - s[k]).abs() <= max_velocity * dt);
+        self.setpoint = if !modified && reachable {
+            // Land exactly on the desired set-point, as the follower lands on its waypoints.
+            *desired
+        } else {
+            std::array::from_fn(|k| s[k] + v[k] * dt)
+        };
+        if modified {
+            self.active_time += dt;
+        }
+        (self.setpoint, v)
+    }
+}
