@@ -1,0 +1,306 @@
+//! The executors on hand-built scenes with known answers: the null-space step keeps the tool
+//! point fixed and finds the clearest approach pitch (checked against a brute-force sweep of the
+//! pitch family by the analytic IK); the planner gets around an obstacle that blocks the direct
+//! path (a `detour` scene); the safety filter keeps its margin against an obstacle driven into
+//! the held arm; the barrier gradient matches finite differences; results do not depend on the
+//! thread count.
+mod common;
+use iknet_bench::kinematics::{Joints, Pose};
+use iknet_bench::sim::executor::filter::{barriers, clearance};
+use iknet_bench::sim::executor::nullspace::{
+    nullspace_step, pitch, refine_goal, NullspaceConfig,
+};
+use iknet_bench::sim::executor::Observation;
+use iknet_bench::sim::motion::Motion;
+use iknet_bench::sim::report::SceneRow;
+use iknet_bench::sim::waypoints::{exact_targets, executor_path, path_at, plan_waypoints_with};
+use iknet_bench::sim::{
+    run_episode, run_scenes, solve_scenes, Executor, Obstacle, ObstacleShape, Scene, SceneResult,
+    SimContext, Suite,
+};
+use iknet_bench::solvers::AnalyticIk;
+use nalgebra::{UnitQuaternion, Vector3};
+
+const START: Joints = [-0.8, -0.3, 0.4, 0.3];
+const GOAL: Joints = [0.8, -0.3, 0.4, 0.3];
+
+fn sphere(at: Vector3<f64>, radius: f64, motion: Motion) -> Obstacle {
+    Obstacle {
+        shape: ObstacleShape::Sphere { radius },
+        base: at,
+        motion,
+    }
+}
+
+fn run(ctx: &SimContext, scene: &Scene, executor: Executor) -> (SceneResult, SceneRow) {
+    let mut cfg = ctx.config.clone();
+    cfg.executor.kind = executor;
+    let ik = AnalyticIk::new(ctx.chain.clone()).unwrap();
+    let sol = solve_scenes(&ik, &ctx.chain, std::slice::from_ref(scene), cfg.waypoints).unwrap();
+    let r = run_episode(&ctx.template, &ctx.chain, scene, &sol[0], &cfg, None).unwrap();
+    let row = SceneRow::new(scene, "analytic", &r, cfg.dt, cfg.waypoints);
+    (r, row)
+}
+
+fn observe(scene: &Scene) -> Observation {
+    let mut o = Observation::new(scene);
+    o.sense(scene, 0.0, 1.0 / 240.0);
+    o
+}
+
+/// A pose at `position` with the arm's yaw (its azimuth) and approach `pitch`.
+fn pose_with_pitch(position: Vector3<f64>, pitch: f64) -> Pose {
+    let yaw = position.y.atan2(position.x);
+    Pose {
+        position,
+        orientation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
+            * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), pitch),
+    }
+}
+
+/// A goal whose gripper has an obstacle just above it: tilting the approach pitch moves the
+/// fingers away from or towards it.
+fn pitch_scene(ctx: &SimContext) -> (Scene, Joints) {
+    let goal: Joints = [0.0, 0.2, 0.1, -0.3];
+    let frames = ctx.chain.frames(&goal);
+    let tool = frames.1.translation.vector;
+    let wrist = frames.0[4].translation.vector;
+    // Above the segment wrist → tool, off its middle towards the tool.
+    let at = wrist + (tool - wrist) * 0.7 + Vector3::new(0.0, 0.0, 0.045);
+    let s = common::static_scene(
+        &ctx.chain,
+        START,
+        goal,
+        vec![sphere(at, 0.015, Motion::Static)],
+    );
+    (s, goal)
+}
+
+#[test]
+fn nullspace_step_keeps_the_tool_point_and_raises_clearance() {
+    let ctx = SimContext::load(None).unwrap();
+    let (scene, goal) = pitch_scene(&ctx);
+    let obs = observe(&scene);
+    let geometry = &ctx.geometry;
+    let c0 = clearance(&ctx.chain, geometry, &obs, &goal);
+    assert!(c0 > 0.0 && c0 < 0.05, "scene as intended: clearance {c0}");
+    let target = ctx.chain.fk(&goal).position;
+    let mut q = goal;
+    for _ in 0..5 {
+        let b = barriers(&ctx.chain, geometry, &obs, &q, 0.1);
+        let closest = b
+            .iter()
+            .min_by(|a, b| a.distance.total_cmp(&b.distance))
+            .unwrap();
+        let next = nullspace_step(&ctx.chain, &q, &closest.gradient, 1.0, 0.02, &target).unwrap();
+        let moved = (ctx.chain.fk(&next).position - ctx.chain.fk(&q).position).norm();
+        assert!(moved <= 1e-6, "tool point moved {moved} m in one step");
+        let (cq, cn) = (
+            clearance(&ctx.chain, geometry, &obs, &q),
+            clearance(&ctx.chain, geometry, &obs, &next),
+        );
+        assert!(cn > cq, "clearance fell from {cq} to {cn}");
+        assert!((pitch(&next) - pitch(&q)).abs() > 1e-4, "the step did not turn the pitch");
+        q = next;
+    }
+}
+
+#[test]
+fn nullspace_refinement_finds_the_clearest_pitch_of_a_brute_force_sweep() {
+    let ctx = SimContext::load(None).unwrap();
+    let (scene, goal) = pitch_scene(&ctx);
+    let obs = observe(&scene);
+    let cfg = NullspaceConfig::tolerance_task();
+    let refined = refine_goal(&ctx.chain, &ctx.geometry, &obs, &goal, &cfg);
+    // Truth: the pitch family within ±20°, every 0.5°, solved by the analytic IK (the branch
+    // nearest the solver's goal).
+    let ik = AnalyticIk::new(ctx.chain.clone()).unwrap();
+    let target = ctx.chain.fk(&goal).position;
+    let p0 = ctx.chain.fk(&goal).orientation;
+    let base_pitch = {
+        let x = p0 * Vector3::x();
+        (-x.z).atan2((x.x * x.x + x.y * x.y).sqrt())
+    };
+    let mut best = (f64::NEG_INFINITY, 0.0);
+    for i in -40..=40 {
+        let dp = (i as f64 * 0.5).to_radians();
+        let pose = pose_with_pitch(target, base_pitch + dp);
+        let Some(q) = ik
+            .solve_all(&pose)
+            .into_iter()
+            .filter(|q| ctx.chain.within_limits(q, 0.0))
+            .min_by(|a, b| {
+                let d = |q: &Joints| (0..4).map(|k| (q[k] - goal[k]).abs()).sum::<f64>();
+                d(a).total_cmp(&d(b))
+            })
+        else {
+            continue;
+        };
+        let c = clearance(&ctx.chain, &ctx.geometry, &obs, &q);
+        if c > best.0 {
+            best = (c, dp);
+        }
+    }
+    let c0 = clearance(&ctx.chain, &ctx.geometry, &obs, &goal);
+    let c = clearance(&ctx.chain, &ctx.geometry, &obs, &refined.joints);
+    assert!(best.0 > c0 + 0.002, "the scene has no better pitch: {best:?} vs {c0}");
+    assert!(c >= best.0 - 0.001, "refined clearance {c}, brute-force best {best:?}");
+    assert!(
+        (refined.pitch_change - best.1).abs() <= 2f64.to_radians(),
+        "refined pitch change {} vs brute-force {}",
+        refined.pitch_change.to_degrees(),
+        best.1.to_degrees()
+    );
+    assert!((refined.clearance_gain - (c - c0)).abs() < 1e-12);
+    let moved = (ctx.chain.fk(&refined.joints).position - target).norm();
+    assert!(moved <= 1e-6, "refined goal moved the tool point by {moved} m");
+    // The paper-compatible default (no tolerance) leaves the goal alone.
+    let same = refine_goal(&ctx.chain, &ctx.geometry, &obs, &goal, &NullspaceConfig::default());
+    assert_eq!(same.joints, goal);
+}
+
+#[test]
+fn barrier_gradient_matches_finite_differences() {
+    let ctx = SimContext::load(None).unwrap();
+    let (scene, goal) = pitch_scene(&ctx);
+    let obs = observe(&scene);
+    let b = barriers(&ctx.chain, &ctx.geometry, &obs, &goal, 0.1);
+    let closest = b
+        .iter()
+        .min_by(|a, b| a.distance.total_cmp(&b.distance))
+        .unwrap();
+    let c = |q: &Joints| clearance(&ctx.chain, &ctx.geometry, &obs, q);
+    assert!((closest.distance - c(&goal)).abs() < 1e-5);
+    let h = 1e-4;
+    for k in 0..4 {
+        let (mut up, mut down) = (goal, goal);
+        up[k] += h;
+        down[k] -= h;
+        let fd = (c(&up) - c(&down)) / (2.0 * h);
+        assert!(
+            (fd - closest.gradient[k]).abs() <= 2e-3 + 0.02 * fd.abs(),
+            "joint {k}: finite difference {fd}, witness gradient {}",
+            closest.gradient[k]
+        );
+    }
+}
+
+/// The certificate tests' detour: an obstacle where the end effector passes halfway along the
+/// executor's path with an exact IK.
+fn detour_scene(ctx: &SimContext) -> Scene {
+    let empty = common::static_scene(&ctx.chain, START, GOAL, vec![]);
+    let c = &ctx.generator.certifier.config;
+    let ik = &ctx.generator.certifier.ik;
+    let (wps, _) = plan_waypoints_with(ik, &empty, c.waypoints);
+    let (path, _) = executor_path(empty.start, exact_targets(ik, &wps), &c.servo, c.dt, 3.0);
+    let mid = ctx.chain.fk(&path_at(&path, 0.5 * path.last().unwrap().0)).position;
+    common::static_scene(
+        &ctx.chain,
+        START,
+        GOAL,
+        vec![sphere(mid, 0.02, Motion::Static)],
+    )
+}
+
+#[test]
+fn planner_gets_around_an_obstacle_that_blocks_the_direct_path() {
+    let ctx = SimContext::load(None).unwrap();
+    let scene = detour_scene(&ctx);
+    let (_, direct) = run(&ctx, &scene, Executor::Direct);
+    assert!(direct.collided, "the scene is not a detour: {direct:?}");
+    let (_, planned) = run(&ctx, &scene, Executor::Planned);
+    assert_eq!(planned.plan_status, "planned");
+    assert!(!planned.collided, "{planned:?}");
+    assert!(planned.success_5mm, "{planned:?}");
+    assert_eq!(planned.replans, 0, "static scenes plan once");
+    assert!(!planned.goal_in_collision);
+    // `direct`'s columns are those of today's executor.
+    assert_eq!(direct.executor, "direct");
+    assert_eq!((direct.plan_status.as_str(), direct.replans), ("none", 0));
+    assert_eq!(direct.filter_active_s, 0.0);
+}
+
+#[test]
+fn a_goal_inside_an_obstacle_is_reported_and_not_replaced() {
+    let ctx = SimContext::load(None).unwrap();
+    let wrist = ctx.chain.frames(&GOAL).0[4].translation.vector;
+    let scene = common::static_scene(
+        &ctx.chain,
+        START,
+        GOAL,
+        vec![sphere(wrist, 0.03, Motion::Static)],
+    );
+    let (_, row) = run(&ctx, &scene, Executor::Planned);
+    assert!(row.goal_in_collision);
+    assert_eq!(row.plan_status, "goal_in_collision");
+    assert!(!row.success_5mm);
+}
+
+#[test]
+fn filter_keeps_its_margin_against_an_obstacle_driven_into_the_arm() {
+    let mut ctx = SimContext::load(None).unwrap();
+    ctx.config.timeout = 2.5;
+    let hold: Joints = [0.0, -0.3, 0.4, 0.3];
+    let wrist = ctx.chain.frames(&hold).0[4].translation.vector;
+    // From 15 cm to the side straight through the wrist, at 0.1 m/s.
+    let scene = common::static_scene(
+        &ctx.chain,
+        hold,
+        hold,
+        vec![sphere(
+            wrist + Vector3::new(0.0, 0.15, 0.0),
+            0.015,
+            Motion::Approach {
+                to: wrist,
+                start: 0.2,
+                duration: 1.5,
+            },
+        )],
+    );
+    let (_, direct) = run(&ctx, &scene, Executor::Direct);
+    assert!(direct.collided, "the obstacle must hit a held arm: {direct:?}");
+    let (r, filtered) = run(&ctx, &scene, Executor::Filtered);
+    let margin_mm = ctx.config.executor.filter.margin * 1000.0;
+    assert!(!filtered.collided, "{filtered:?}");
+    assert!(filtered.filter_active_s > 0.0);
+    // The physical arm lags the filtered set-point by the servo's tracking error (< 1 mm).
+    assert!(
+        r.min_clearance_mm >= margin_mm - 1.0,
+        "minimum clearance {} mm below the {margin_mm} mm margin",
+        r.min_clearance_mm
+    );
+}
+
+#[test]
+fn executors_are_identical_for_any_thread_count() {
+    let mut ctx = SimContext::load(None).unwrap();
+    ctx.config.timeout = 1.0;
+    ctx.config.executor.kind = Executor::PlannedFiltered;
+    let scenes: Vec<Scene> = (0..4)
+        .map(|i| ctx.generator.generate(Suite::Dynamic, 7, i).unwrap())
+        .collect();
+    let ik = AnalyticIk::new(ctx.chain.clone()).unwrap();
+    let sol = solve_scenes(&ik, &ctx.chain, &scenes, ctx.config.waypoints).unwrap();
+    let mut outputs = Vec::new();
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let res = run_scenes(&ctx.template, &ctx.chain, &scenes, &sol, &ctx.config, &pool, &|| {})
+            .unwrap();
+        let rows: Vec<SceneRow> = scenes
+            .iter()
+            .zip(&res)
+            .map(|(s, r)| {
+                let mut row = SceneRow::new(s, "analytic", r, ctx.config.dt, ctx.config.waypoints);
+                // Wall-clock, the one column that may differ.
+                row.plan_time_ms = 0.0;
+                row
+            })
+            .collect();
+        outputs.push(rows);
+    }
+    assert_eq!(outputs[0], outputs[1]);
+    assert!(outputs[0].iter().all(|r| r.executor == "planned+filtered"));
+}
