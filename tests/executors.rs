@@ -240,6 +240,8 @@ fn a_goal_inside_an_obstacle_is_reported_and_not_replaced() {
 fn filter_keeps_its_margin_against_an_obstacle_driven_into_the_arm() {
     let mut ctx = SimContext::load(None).unwrap();
     ctx.config.timeout = 2.5;
+    // The arm holds its goal for the whole episode (a settled episode would end at once).
+    ctx.config.servo.settle_hold = 10.0;
     let hold: Joints = [0.0, -0.3, 0.4, 0.3];
     let wrist = ctx.chain.frames(&hold).0[4].translation.vector;
     // From 15 cm to the side straight through the wrist, at 0.1 m/s.

@@ -28,7 +28,7 @@ impl Default for NullspaceConfig {
             pitch_tolerance: 0.0,
             gain: 1.0,
             max_step: 0.05,
-            steps: 20,
+            steps: 30,
         }
     }
 }
@@ -121,6 +121,31 @@ fn clearance_gradient(
         .map(|b| b.gradient)
 }
 
+/// A null-space step scaled by `scale`, shortened to end on the edge of the pitch tolerance;
+/// `None` if it leaves the joint limits or the tool point cannot be held.
+fn step_within_tolerance(
+    chain: &ArmChain,
+    q: &Joints,
+    grad: &Joints,
+    goal: &Joints,
+    cfg: &NullspaceConfig,
+    scale: f64,
+    target: &Vector3<f64>,
+) -> Option<Joints> {
+    let (gain, max_step) = (cfg.gain * scale, cfg.max_step * scale);
+    let mut next = nullspace_step(chain, q, grad, gain, max_step, target)?;
+    let (now, turn) = (pitch(q) - pitch(goal), pitch(&next) - pitch(q));
+    if (now + turn).abs() > cfg.pitch_tolerance && turn.abs() > 1e-12 {
+        // End on the tolerance's edge (the pitch is nearly linear along a short step).
+        let edge = cfg.pitch_tolerance.copysign(now + turn);
+        let r = ((edge - now) / turn).clamp(0.0, 1.0);
+        next = nullspace_step(chain, q, grad, gain * r, max_step * r, target)?;
+    }
+    let inside = chain.within_limits(&next, 0.0)
+        && (pitch(&next) - pitch(goal)).abs() <= cfg.pitch_tolerance + 1e-3;
+    inside.then_some(next)
+}
+
 /// The goal moved along the null space to the pitch within ±Δ that maximises clearance.
 pub fn refine_goal(
     chain: &ArmChain,
@@ -140,25 +165,19 @@ pub fn refine_goal(
     let target = chain.fk(goal).position;
     let start_clearance = clearance(chain, geometry, observation, goal);
     let (mut q, mut c) = (*goal, start_clearance);
-    let mut gain = cfg.gain;
     for _ in 0..cfg.steps {
         let Some(grad) = clearance_gradient(chain, geometry, observation, &q) else {
             break; // nothing within reach of the gradient: already clear
         };
-        let Some(next) = nullspace_step(chain, &q, &grad, gain, cfg.max_step, &target) else {
-            break;
-        };
-        let ok = chain.within_limits(&next, 0.0)
-            && (pitch(&next) - pitch(goal)).abs() <= cfg.pitch_tolerance;
-        let cn = if ok {
-            clearance(chain, geometry, observation, &next)
-        } else {
-            f64::NEG_INFINITY
-        };
-        if cn > c {
-            (q, c) = (next, cn);
-        } else {
-            gain *= 0.5;
+        // A backtracking line search along the null-space direction.
+        let improved = [1.0, 0.5, 0.25, 0.125].into_iter().find_map(|scale| {
+            let next = step_within_tolerance(chain, &q, &grad, goal, cfg, scale, &target)?;
+            let cn = clearance(chain, geometry, observation, &next);
+            (cn > c).then_some((next, cn))
+        });
+        match improved {
+            Some(better) => (q, c) = better,
+            None => break,
         }
     }
     if q == *goal {
