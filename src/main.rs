@@ -113,6 +113,9 @@ enum Command {
         /// Continue an interrupted run in the same --out folder from its last finished (suite, solver) unit.
         #[arg(long)]
         resume: bool,
+        /// Comma-separated executors (direct, nullspace, planned, filtered, planned+filtered); default direct, planned, filtered, planned+filtered for the config's `executor_solvers`.
+        #[arg(long)]
+        executor: Option<String>,
     },
     /// Combine shard folders (from `bench --shard i/N`) into exactly what one run produces; the settings come from the shards' summary.json.
     Merge {
@@ -360,6 +363,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             out,
             shard,
             resume,
+            executor,
         } => commands::bench::bench(
             &urdf,
             &commands::bench::BenchArgs {
@@ -373,6 +377,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
                     solvers,
                     upstream,
                     out,
+                    executors: executor,
                 },
                 shard,
                 resume,

@@ -32,6 +32,12 @@ pub struct BenchConfig {
     /// Folder holding the real-robot recording (`kinematics_pose.csv`, `joint_states.csv`);
     /// None = the upstream reference folder beside the checkout.
     pub recording_dir: Option<PathBuf>,
+    /// Executors every solver of `executor_solvers` runs under (`direct` runs for every solver
+    /// and is always included): direct | nullspace | planned | filtered | planned+filtered.
+    pub executors: Vec<String>,
+    /// Solvers that run the executors other than `direct` (empty = every solver). The default
+    /// trims the grid to analytic, DLS and the upstream IKNet to keep the bench's time budget.
+    pub executor_solvers: Vec<String>,
 }
 
 /// The `bench` flags that override configuration fields (None = keep the configured value).
@@ -46,6 +52,8 @@ pub struct BenchOverrides {
     pub solvers: Option<String>,
     pub upstream: Option<PathBuf>,
     pub out: Option<PathBuf>,
+    /// Comma-separated executors.
+    pub executors: Option<String>,
 }
 
 impl Default for BenchConfig {
@@ -69,6 +77,10 @@ impl Default for BenchConfig {
             permutations: 999,
             accuracy_test_rows: 5000,
             recording_dir: None,
+            executors: ["direct", "planned", "filtered", "planned+filtered"]
+                .map(String::from)
+                .to_vec(),
+            executor_solvers: ["analytic", "dls", "upstream"].map(String::from).to_vec(),
         }
     }
 }
@@ -112,12 +124,35 @@ impl BenchConfig {
         if let Some(s) = &o.solvers {
             self.solvers = list(s);
         }
+        if let Some(e) = &o.executors {
+            self.executors = list(e);
+        }
         self.scenes = o.scenes.unwrap_or(self.scenes);
         self.seed = o.seed.unwrap_or(self.seed);
         self.threads = o.threads.or(self.threads);
         self.upstream = o.upstream.clone().or(self.upstream);
         self.out = o.out.clone().unwrap_or(self.out);
         self
+    }
+
+    /// The configured executors, parsed, `direct` first and always present.
+    pub fn executor_kinds(&self) -> Result<Vec<crate::sim::Executor>> {
+        use crate::sim::Executor;
+        let mut kinds = vec![Executor::Direct];
+        for name in &self.executors {
+            let e = Executor::parse(name)?;
+            if !kinds.contains(&e) {
+                kinds.push(e);
+            }
+        }
+        Ok(kinds)
+    }
+
+    /// Whether `solver` runs `executor`.
+    pub fn runs_executor(&self, solver: &str, executor: crate::sim::Executor) -> bool {
+        executor == crate::sim::Executor::Direct
+            || self.executor_solvers.is_empty()
+            || self.executor_solvers.iter().any(|s| s == solver)
     }
 
     /// A stable hash of the configuration (for summary.json).

@@ -10,7 +10,8 @@ use super::scene_rows::{self, BenchSceneRow, LocalBalanceColumns};
 use super::BenchConfig;
 use crate::error::{Error, Result};
 use crate::sim::report::SceneRow;
-use crate::sim::{run_scenes, solve_scenes, SimContext, Suite};
+use crate::sim::executor::planned::PlanStatus;
+use crate::sim::{run_scenes, solve_scenes, Executor, SimContext, Suite};
 use crate::solvers::IkSolver;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, fixed};
@@ -53,6 +54,15 @@ impl Shard {
     }
 }
 
+/// The leaderboard row of `solver` under `executor`: the solver's own name for `direct` (so
+/// the paper-compatible rows keep their names), else `solver+executor`, e.g. `analytic+planned`.
+pub fn row_label(solver: &str, executor: Executor) -> String {
+    match executor {
+        Executor::Direct => solver.to_string(),
+        e => format!("{solver}+{}", e.name()),
+    }
+}
+
 /// One row of `timings.csv`: wall-clock cost of one (suite, solver) unit (machine dependent, so
 /// kept out of `scenes.csv`).
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
@@ -68,6 +78,10 @@ pub struct SolverTiming {
     pub attribution_seconds: f64,
     /// The code that computed the solutions (`IkSolver::inference_path`).
     pub inference_path: String,
+    /// Median wall-clock planning time per planned episode (ms; empty without planning): kept
+    /// here, `scenes.csv` leaves its `plan_time_ms` empty.
+    #[serde(serialize_with = "crate::util::csv_rows::finite::<3, _>")]
+    pub plan_ms_median: f64,
 }
 
 crate::flat_csv_row!(SolverTiming);
@@ -90,6 +104,7 @@ fn unit_path(dir: &Path, suite: &str, solver: &str) -> PathBuf {
 fn run_identity(cfg: &BenchConfig, solvers: &[String], shard: Shard) -> String {
     serde_json::json!({
         "suites": cfg.suites, "scenes": cfg.scenes, "seed": cfg.seed, "solvers": solvers,
+        "executors": cfg.executors, "executor_solvers": cfg.executor_solvers,
         "local_background": cfg.local_background, "shard": shard, "version": env!("CARGO_PKG_VERSION"),
     })
     .to_string()
@@ -105,6 +120,7 @@ pub fn run(
     progress: bool,
 ) -> Result<Vec<SolverTiming>> {
     let ctx = SimContext::new(robot.clone(), None)?;
+    let executors = cfg.executor_kinds()?;
     let pool = crate::util::pool::pool(cfg.threads)?;
     let partial = out.join("partial");
     let names: Vec<String> = solvers.iter().map(|s| s.name()).collect();
@@ -131,7 +147,16 @@ pub fn run(
     write_bytes_atomically(&id_path, identity.as_bytes())?;
 
     let indices = shard.indices(cfg.scenes);
-    let total = (cfg.suites.len() * solvers.len() * indices.len()) as u64;
+    let episodes_per_suite: usize = solvers
+        .iter()
+        .map(|s| {
+            executors
+                .iter()
+                .filter(|&&e| cfg.runs_executor(&s.name(), e))
+                .count()
+        })
+        .sum();
+    let total = (cfg.suites.len() * episodes_per_suite * indices.len()) as u64;
     let bar = if progress {
         ProgressBar::new(total)
     } else {
@@ -149,10 +174,24 @@ pub fn run(
         let suite = Suite::parse(suite_name)?;
         let mut scenes = None;
         for solver in solvers {
-            let path = unit_path(&partial, suite_name, &solver.name());
-            if resume && path.exists() {
-                all_rows.extend(scene_rows::read(&path)?);
-                bar.inc(indices.len() as u64);
+            let wanted: Vec<Executor> = executors
+                .iter()
+                .copied()
+                .filter(|&e| cfg.runs_executor(&solver.name(), e))
+                .collect();
+            let labels: Vec<String> = wanted
+                .iter()
+                .map(|&e| row_label(&solver.name(), e))
+                .collect();
+            let paths: Vec<PathBuf> = labels
+                .iter()
+                .map(|l| unit_path(&partial, suite_name, l))
+                .collect();
+            if resume && paths.iter().all(|p| p.exists()) {
+                for p in &paths {
+                    all_rows.extend(scene_rows::read(p)?);
+                }
+                bar.inc((paths.len() * indices.len()) as u64);
                 continue;
             }
             if scenes.is_none() {
@@ -164,23 +203,12 @@ pub fn run(
                 })?);
             }
             let scenes = scenes.as_ref().expect("generated above");
-            bar.set_message(format!("{suite_name}: {}", solver.name()));
             let t = Instant::now();
             let solutions =
                 solve_scenes(solver.as_ref(), &ctx.chain, scenes, ctx.config.waypoints)?;
             let ik = t.elapsed().as_secs_f64();
             let n_poses = scenes.len() * ctx.config.waypoints;
-            let t = Instant::now();
-            let results = run_scenes(
-                &ctx.template,
-                &ctx.chain,
-                scenes,
-                &solutions,
-                &ctx.config,
-                &pool,
-                &|| bar.inc(1),
-            )?;
-            let sim_seconds = t.elapsed().as_secs_f64();
+            // Local attributions depend on the solver only: computed once for all executors.
             let t = Instant::now();
             let balances = pool.install(|| {
                 local_balances(
@@ -192,31 +220,63 @@ pub fn run(
                 )
             })?;
             let attribution_seconds = t.elapsed().as_secs_f64();
-            let rows: Vec<BenchSceneRow> = scenes
-                .iter()
-                .zip(&results)
-                .zip(&balances)
-                .map(|((s, r), b)| BenchSceneRow {
-                    scene: SceneRow::new(s, &solver.name(), r, ctx.config.dt, ctx.config.waypoints),
-                    local: LocalBalanceColumns {
-                        local_entropy: b.entropy,
-                        local_gini: b.gini,
-                        local_max_share: b.max_share,
-                        local_position_share: b.position_share,
+            for ((&executor, label), path) in wanted.iter().zip(&labels).zip(&paths) {
+                bar.set_message(format!("{suite_name}: {label}"));
+                let mut sim = ctx.config.clone();
+                sim.executor.kind = executor;
+                let t = Instant::now();
+                let results = run_scenes(
+                    &ctx.template,
+                    &ctx.chain,
+                    scenes,
+                    &solutions,
+                    &sim,
+                    &pool,
+                    &|| bar.inc(1),
+                )?;
+                let sim_seconds = t.elapsed().as_secs_f64();
+                let mut plan_ms: Vec<f64> = results
+                    .iter()
+                    .filter(|r| r.execution.plan_status != PlanStatus::NotPlanned)
+                    .map(|r| r.execution.plan_time_ms)
+                    .collect();
+                plan_ms.sort_by(f64::total_cmp);
+                let plan_ms_median = plan_ms.get(plan_ms.len() / 2).copied().unwrap_or(f64::NAN);
+                let rows: Vec<BenchSceneRow> = scenes
+                    .iter()
+                    .zip(&results)
+                    .zip(&balances)
+                    .map(|((s, r), b)| BenchSceneRow {
+                        scene: SceneRow {
+                            // Wall-clock: in timings.csv, so scenes.csv stays byte-identical.
+                            plan_time_ms: f64::NAN,
+                            ..SceneRow::new(s, label, r, sim.dt, sim.waypoints)
+                        },
+                        local: LocalBalanceColumns {
+                            local_entropy: b.entropy,
+                            local_gini: b.gini,
+                            local_max_share: b.max_share,
+                            local_position_share: b.position_share,
+                        },
+                    })
+                    .collect();
+                scene_rows::write(path, &rows)?;
+                all_rows.extend(rows);
+                timings.push(SolverTiming {
+                    solver: label.clone(),
+                    suite: suite_name.clone(),
+                    ik_us_per_pose: ik * 1e6 / n_poses.max(1) as f64,
+                    sim_seconds,
+                    attribution_seconds: if executor == Executor::Direct {
+                        attribution_seconds
+                    } else {
+                        0.0
                     },
-                })
-                .collect();
-            scene_rows::write(&path, &rows)?;
-            all_rows.extend(rows);
-            timings.push(SolverTiming {
-                solver: solver.name(),
-                suite: suite_name.clone(),
-                ik_us_per_pose: ik * 1e6 / n_poses.max(1) as f64,
-                sim_seconds,
-                attribution_seconds,
-                scenes: scenes.len(),
-                inference_path: solver.inference_path(),
-            });
+                    scenes: scenes.len(),
+                    inference_path: solver.inference_path(),
+                    plan_ms_median,
+                });
+            }
         }
     }
     bar.finish_and_clear();
