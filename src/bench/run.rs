@@ -80,7 +80,10 @@ pub struct SolverTiming {
     pub inference_path: String,
     /// Median wall-clock planning time per planned episode (ms; empty without planning): kept
     /// here, `scenes.csv` leaves its `plan_time_ms` empty.
-    #[serde(serialize_with = "crate::util::csv_rows::finite::<3, _>")]
+    #[serde(
+        serialize_with = "crate::util::csv_rows::finite::<3, _>",
+        deserialize_with = "crate::util::csv_rows::nan_if_empty"
+    )]
     pub plan_ms_median: f64,
 }
 

@@ -44,7 +44,11 @@ impl PlanStatus {
 }
 
 /// Planning attempts (fresh seeds) per plan before giving up.
-const ATTEMPTS: u64 = 2;
+const ATTEMPTS: u64 = 3;
+
+/// Share of the planning margin the whole timed path must keep when checked continuously (the
+/// tree's own edges are checked only at their vertices).
+const CHECKED_SHARE: f64 = 0.6;
 
 /// `shape` grown by `by` in every direction (a box by its half extents).
 fn inflate(shape: &ObstacleShape, by: f64) -> ObstacleShape {
@@ -186,7 +190,8 @@ impl PlannedSource {
                 };
                 let timed = time_path(&path, self.max_velocity);
                 // The tree's own edges are checked only at its vertices: check the whole path.
-                if probe.path_min_clearance(&timed, 0.05, margin.min(0.0)) >= margin.min(0.0) {
+                let floor = if margin > 0.0 { CHECKED_SHARE * margin } else { margin };
+                if probe.path_min_clearance(&timed, 0.05, floor) >= floor {
                     found = Some(timed);
                     break;
                 }
