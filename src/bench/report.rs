@@ -212,12 +212,14 @@ fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Vec<(String, Pa
         }
     }
     for e in entries {
-        figures.push((
-            format!("{}: normalised SHAP importance", e.solver),
-            out.join("xai")
-                .join(&e.solver)
-                .join("importance_heatmap.svg"),
-        ));
+        // Executor rows (`solver+executor`) share their solver's attributions: no folder.
+        let heatmap = out
+            .join("xai")
+            .join(&e.solver)
+            .join("importance_heatmap.svg");
+        if heatmap.is_file() {
+            figures.push((format!("{}: normalised SHAP importance", e.solver), heatmap));
+        }
     }
     figures
 }
