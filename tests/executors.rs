@@ -7,9 +7,7 @@
 mod common;
 use iknet_bench::kinematics::{Joints, Pose};
 use iknet_bench::sim::executor::filter::{barriers, clearance};
-use iknet_bench::sim::executor::nullspace::{
-    nullspace_step, pitch, refine_goal, NullspaceConfig,
-};
+use iknet_bench::sim::executor::nullspace::{nullspace_step, pitch, refine_goal, NullspaceConfig};
 use iknet_bench::sim::executor::Observation;
 use iknet_bench::sim::motion::Motion;
 use iknet_bench::sim::report::SceneRow;
@@ -100,7 +98,10 @@ fn nullspace_step_keeps_the_tool_point_and_raises_clearance() {
             clearance(&ctx.chain, geometry, &obs, &next),
         );
         assert!(cn > cq, "clearance fell from {cq} to {cn}");
-        assert!((pitch(&next) - pitch(&q)).abs() > 1e-4, "the step did not turn the pitch");
+        assert!(
+            (pitch(&next) - pitch(&q)).abs() > 1e-4,
+            "the step did not turn the pitch"
+        );
         q = next;
     }
 }
@@ -143,8 +144,14 @@ fn nullspace_refinement_finds_the_clearest_pitch_of_a_brute_force_sweep() {
     }
     let c0 = clearance(&ctx.chain, &ctx.geometry, &obs, &goal);
     let c = clearance(&ctx.chain, &ctx.geometry, &obs, &refined.joints);
-    assert!(best.0 > c0 + 0.002, "the scene has no better pitch: {best:?} vs {c0}");
-    assert!(c >= best.0 - 0.001, "refined clearance {c}, brute-force best {best:?}");
+    assert!(
+        best.0 > c0 + 0.002,
+        "the scene has no better pitch: {best:?} vs {c0}"
+    );
+    assert!(
+        c >= best.0 - 0.001,
+        "refined clearance {c}, brute-force best {best:?}"
+    );
     assert!(
         (refined.pitch_change - best.1).abs() <= 2f64.to_radians(),
         "refined pitch change {} vs brute-force {}",
@@ -153,9 +160,18 @@ fn nullspace_refinement_finds_the_clearest_pitch_of_a_brute_force_sweep() {
     );
     assert!((refined.clearance_gain - (c - c0)).abs() < 1e-12);
     let moved = (ctx.chain.fk(&refined.joints).position - target).norm();
-    assert!(moved <= 1e-6, "refined goal moved the tool point by {moved} m");
+    assert!(
+        moved <= 1e-6,
+        "refined goal moved the tool point by {moved} m"
+    );
     // The paper-compatible default (no tolerance) leaves the goal alone.
-    let same = refine_goal(&ctx.chain, &ctx.geometry, &obs, &goal, &NullspaceConfig::default());
+    let same = refine_goal(
+        &ctx.chain,
+        &ctx.geometry,
+        &obs,
+        &goal,
+        &NullspaceConfig::default(),
+    );
     assert_eq!(same.joints, goal);
 }
 
@@ -193,7 +209,10 @@ fn detour_scene(ctx: &SimContext) -> Scene {
     let ik = &ctx.generator.certifier.ik;
     let (wps, _) = plan_waypoints_with(ik, &empty, c.waypoints);
     let (path, _) = executor_path(empty.start, exact_targets(ik, &wps), &c.servo, c.dt, 3.0);
-    let mid = ctx.chain.fk(&path_at(&path, 0.5 * path.last().unwrap().0)).position;
+    let mid = ctx
+        .chain
+        .fk(&path_at(&path, 0.5 * path.last().unwrap().0))
+        .position;
     common::static_scene(
         &ctx.chain,
         START,
@@ -260,7 +279,10 @@ fn filter_keeps_its_margin_against_an_obstacle_driven_into_the_arm() {
         )],
     );
     let (_, direct) = run(&ctx, &scene, Executor::Direct);
-    assert!(direct.collided, "the obstacle must hit a held arm: {direct:?}");
+    assert!(
+        direct.collided,
+        "the obstacle must hit a held arm: {direct:?}"
+    );
     let (r, filtered) = run(&ctx, &scene, Executor::Filtered);
     let margin_mm = ctx.config.executor.filter.margin * 1000.0;
     assert!(!filtered.collided, "{filtered:?}");
@@ -289,8 +311,16 @@ fn executors_are_identical_for_any_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap();
-        let res = run_scenes(&ctx.template, &ctx.chain, &scenes, &sol, &ctx.config, &pool, &|| {})
-            .unwrap();
+        let res = run_scenes(
+            &ctx.template,
+            &ctx.chain,
+            &scenes,
+            &sol,
+            &ctx.config,
+            &pool,
+            &|| {},
+        )
+        .unwrap();
         let rows: Vec<SceneRow> = scenes
             .iter()
             .zip(&res)

@@ -165,8 +165,8 @@ pub fn project(desired: &Joints, barriers: &[Barrier], cfg: &FilterConfig) -> Jo
             let residual = dot(&b.gradient, &v) + b.drift + cfg.alpha * (b.distance - cfg.margin);
             if residual < 0.0 {
                 let s = -residual / norm2;
-                for k in 0..N_JOINTS {
-                    v[k] += s * b.gradient[k];
+                for (x, g) in v.iter_mut().zip(&b.gradient) {
+                    *x += s * g;
                 }
             }
         }
@@ -185,7 +185,12 @@ pub struct SafetyFilter {
 }
 
 impl SafetyFilter {
-    pub fn new(chain: &ArmChain, geometry: Arc<ArmGeometry>, start: Joints, cfg: &FilterConfig) -> Self {
+    pub fn new(
+        chain: &ArmChain,
+        geometry: Arc<ArmGeometry>,
+        start: Joints,
+        cfg: &FilterConfig,
+    ) -> Self {
         SafetyFilter {
             chain: chain.clone(),
             geometry,
@@ -211,7 +216,13 @@ impl SafetyFilter {
         let s = self.setpoint;
         let wanted: Joints =
             std::array::from_fn(|k| ((desired[k] - s[k]) / dt).clamp(-max_velocity, max_velocity));
-        let barriers = barriers(&self.chain, &self.geometry, observation, &s, self.cfg.influence);
+        let barriers = barriers(
+            &self.chain,
+            &self.geometry,
+            observation,
+            &s,
+            self.cfg.influence,
+        );
         let mut v = project(&wanted, &barriers, &self.cfg);
         let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if fastest > max_velocity {

@@ -218,7 +218,7 @@ pub fn scene_is_dynamic(scene: &Scene) -> bool {
 
 enum Source {
     Direct(DirectSource),
-    Planned(PlannedSource),
+    Planned(Box<PlannedSource>),
 }
 
 /// One episode's executor: a set-point source (the waypoint follower or a planned path),
@@ -257,7 +257,9 @@ impl Commander {
         let mut stats = ExecutionStats::default();
         let mut targets = setup.targets;
         let Some(&solver_goal) = targets.last() else {
-            return Err(Error::Invalid("an episode needs at least one waypoint".into()));
+            return Err(Error::Invalid(
+                "an episode needs at least one waypoint".into(),
+            ));
         };
         if let Some(g) = &geometry {
             stats.goal_in_collision =
@@ -284,16 +286,26 @@ impl Commander {
             let status = planned.initial_plan(setup.observation, setup.servo);
             stats.plan_status = status;
             if status == PlanStatus::Planned {
-                Source::Planned(planned)
+                Source::Planned(Box::new(planned))
             } else {
                 stats.plan_time_ms = planned.plan_time_ms;
-                Source::Direct(DirectSource::new(start, targets, setup.timeout, setup.servo))
+                Source::Direct(DirectSource::new(
+                    start,
+                    targets,
+                    setup.timeout,
+                    setup.servo,
+                ))
             }
         } else {
             if kind.planned() {
                 stats.plan_status = PlanStatus::GoalInCollision;
             }
-            Source::Direct(DirectSource::new(start, targets, setup.timeout, setup.servo))
+            Source::Direct(DirectSource::new(
+                start,
+                targets,
+                setup.timeout,
+                setup.servo,
+            ))
         };
         let filter = if kind.filtered() {
             Some(SafetyFilter::new(setup.chain, need()?, start, &cfg.filter))
@@ -333,7 +345,11 @@ impl Commander {
             Source::Direct(d) => d.finished(),
             Source::Planned(p) => p.finished(),
         };
-        source && self.filter.as_ref().is_none_or(|f| f.setpoint() == self.goal)
+        source
+            && self
+                .filter
+                .as_ref()
+                .is_none_or(|f| f.setpoint() == self.goal)
     }
 
     pub fn goal(&self) -> Joints {
@@ -363,7 +379,10 @@ mod tests {
             assert_eq!(Executor::parse(e.name()).unwrap(), e);
         }
         let err = Executor::parse("teleport").unwrap_err().to_string();
-        assert!(err.contains("teleport") && err.contains("planned+filtered"), "{err}");
+        assert!(
+            err.contains("teleport") && err.contains("planned+filtered"),
+            "{err}"
+        );
         assert!(Executor::PlannedFiltered.planned() && Executor::PlannedFiltered.filtered());
         assert!(!Executor::Nullspace.planned() && !Executor::Direct.filtered());
     }

@@ -53,7 +53,9 @@ const CHECKED_SHARE: f64 = 0.6;
 /// `shape` grown by `by` in every direction (a box by its half extents).
 fn inflate(shape: &ObstacleShape, by: f64) -> ObstacleShape {
     match *shape {
-        ObstacleShape::Sphere { radius } => ObstacleShape::Sphere { radius: radius + by },
+        ObstacleShape::Sphere { radius } => ObstacleShape::Sphere {
+            radius: radius + by,
+        },
         ObstacleShape::Box { half_extents: h } => ObstacleShape::Box {
             half_extents: h.map(|x| x + by),
         },
@@ -190,7 +192,11 @@ impl PlannedSource {
                 };
                 let timed = time_path(&path, self.max_velocity);
                 // The tree's own edges are checked only at its vertices: check the whole path.
-                let floor = if margin > 0.0 { CHECKED_SHARE * margin } else { margin };
+                let floor = if margin > 0.0 {
+                    CHECKED_SHARE * margin
+                } else {
+                    margin
+                };
                 if probe.path_min_clearance(&timed, 0.05, floor) >= floor {
                     found = Some(timed);
                     break;
@@ -241,7 +247,7 @@ impl PlannedSource {
     ) -> (Joints, Joints) {
         self.steps += 1;
         let every = ((1.0 / (self.replan_hz * dt)).round() as usize).max(1);
-        let tick = self.dynamic && self.replan_hz > 0.0 && self.steps % every == 0;
+        let tick = self.dynamic && self.replan_hz > 0.0 && self.steps.is_multiple_of(every);
         if tick && (self.holding || self.blocked(observation)) {
             self.replans += 1;
             let from = self.setpoint;
