@@ -305,13 +305,9 @@ fn executors_are_identical_for_any_thread_count() {
         .collect();
     let ik = AnalyticIk::new(ctx.chain.clone()).unwrap();
     let sol = solve_scenes(&ik, &ctx.chain, &scenes, ctx.config.waypoints).unwrap();
-    let mut outputs = Vec::new();
-    for threads in [1, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        let res = run_scenes(
+    let run_with = |threads: usize| {
+        let pool = iknet_bench::util::pool::pool(Some(threads)).unwrap();
+        run_scenes(
             &ctx.template,
             &ctx.chain,
             &scenes,
@@ -320,7 +316,11 @@ fn executors_are_identical_for_any_thread_count() {
             &pool,
             &|| {},
         )
-        .unwrap();
+        .unwrap()
+    };
+    let mut outputs = Vec::new();
+    for threads in [1, 2] {
+        let res = run_with(threads);
         let rows: Vec<SceneRow> = scenes
             .iter()
             .zip(&res)
