@@ -72,7 +72,8 @@ fn merged_shards_equal_one_run() {
         .unwrap()
         .lines()
         .count();
-    assert_eq!(shard_rows, 1 + 6, "shard 0/2 holds half of the 12 rows");
+    // analytic under the four default executors (direct, planned, filtered, planned+filtered).
+    assert_eq!(shard_rows, 1 + 6 * 4, "shard 0/2 holds half of the 48 rows");
     for f in REPORT_FILES {
         assert_eq!(
             std::fs::read(whole.join(f)).unwrap(),
@@ -202,8 +203,8 @@ fn bench_is_deterministic_across_thread_counts() {
     let scenes = std::fs::read_to_string(a.join("scenes.csv")).unwrap();
     assert_eq!(
         scenes.lines().count(),
-        1 + 12,
-        "one row per solver × suite × scene"
+        1 + 12 * 4,
+        "one row per solver × executor × suite × scene"
     );
     for f in [
         "summary.json",

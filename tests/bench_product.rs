@@ -79,9 +79,22 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let mut solvers: Vec<&str> = board.iter().map(|r| &r[col("solver")]).collect();
     solvers.sort();
+    // analytic and DLS also run the default executors (config `executor_solvers`).
     assert_eq!(
         solvers,
-        ["analytic", "dls", "improved-s1", "improved-s2", "untrained"]
+        [
+            "analytic",
+            "analytic+filtered",
+            "analytic+planned",
+            "analytic+planned+filtered",
+            "dls",
+            "dls+filtered",
+            "dls+planned",
+            "dls+planned+filtered",
+            "improved-s1",
+            "improved-s2",
+            "untrained"
+        ]
     );
     // The ranking rule, checked on the file: success ascending in rank means success
     // descending, then collision rate ascending, then median final error ascending.
@@ -125,13 +138,14 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
 
     // Correlation across solvers: one point per solver, and the pooled scope holds all rows.
     let models = read_csv(&out.join("correlation_models.csv"));
-    assert_eq!(models.len(), 5);
+    // Every leaderboard row is a point, executor rows included (5 solvers + 6 executor rows).
+    assert_eq!(models.len(), 11);
     let corr = read_csv(&out.join("correlation.csv"));
     let pooled = corr
         .iter()
         .find(|r| &r[0] == "pooled" && &r[1] == "collided")
         .unwrap();
-    assert_eq!(&pooled[2], "40", "8 scenes × 5 solvers");
+    assert_eq!(&pooled[2], "88", "8 scenes × 11 rows");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("<h2>IK accuracy</h2>") && !html.contains("<p># "));
 }
