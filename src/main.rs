@@ -53,6 +53,7 @@ impl From<OverrideFlags> for BenchOverrides {
             solvers: f.solvers,
             upstream: f.upstream,
             out: f.out,
+            executors: None,
         }
     }
 }
@@ -134,6 +135,9 @@ enum Command {
         /// Continue an interrupted run in the same --out folder from its last finished (suite, solver) unit.
         #[arg(long)]
         resume: bool,
+        /// Comma-separated executors (direct, nullspace, planned, filtered, planned+filtered); default direct, planned, filtered, planned+filtered for the config's `executor_solvers`.
+        #[arg(long)]
+        executor: Option<String>,
     },
     /// Combine shard folders (from `bench --shard i/N`) into exactly what one run produces; the settings come from the shards' summary.json.
     Merge {
@@ -222,6 +226,12 @@ fn sim_args(
         sim_urdf: f.sim_urdf,
         out,
         progress,
+        executor: f.executor,
+        pitch_tolerance_deg: if f.tolerance_task {
+            f.pitch_tolerance_deg
+        } else {
+            0.0
+        },
     }
 }
 
@@ -252,6 +262,15 @@ struct SimFlags {
     /// Simulate this description instead (e.g. the reference STL URDF); scenes stay the same.
     #[arg(long)]
     sim_urdf: Option<PathBuf>,
+    /// How the solver's answers reach the servos: direct | nullspace | planned | filtered | planned+filtered.
+    #[arg(long, default_value = "direct")]
+    executor: String,
+    /// The tolerance task: the target's approach pitch may vary by ±--pitch-tolerance-deg (used by the `nullspace` executor). Without it (paper-compatible) the tolerance is 0 and `nullspace` equals `direct`.
+    #[arg(long)]
+    tolerance_task: bool,
+    /// Approach-pitch tolerance ±Δ of the tolerance task (degrees).
+    #[arg(long, default_value_t = 20.0)]
+    pitch_tolerance_deg: f64,
 }
 
 #[derive(Subcommand)]
@@ -360,12 +379,16 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             overrides,
             shard,
             resume,
+            executor,
         } => commands::bench::bench(
             &urdf,
             &commands::bench::BenchArgs {
                 config,
                 quick,
-                overrides: overrides.into(),
+                overrides: BenchOverrides {
+                    executors: executor,
+                    ..overrides.into()
+                },
                 shard,
                 resume,
             },
