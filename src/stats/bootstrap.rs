@@ -69,7 +69,11 @@ fn check_config(cfg: &BootstrapConfig) -> Result<()> {
 }
 
 /// Turn replicates into the percentile interval.
-fn percentile_ci(estimate: f64, mut reps: Vec<f64>, cfg: &BootstrapConfig) -> Result<BootstrapCi> {
+pub(crate) fn percentile_ci(
+    estimate: f64,
+    mut reps: Vec<f64>,
+    cfg: &BootstrapConfig,
+) -> Result<BootstrapCi> {
     reps.retain(|v| v.is_finite());
     if reps.is_empty() {
         return err(StatsError::Undefined(
