@@ -23,6 +23,12 @@ pub struct BenchConfig {
     pub zoo_epochs: usize,
     /// Background rows for the per-scene (local) exact Shapley values.
     pub local_background: usize,
+    /// Waypoints (evenly spaced, the target last) averaged for the path balance; 0 = target only.
+    pub local_path_points: usize,
+    /// Every `local_stride`-th scene (by index) of a network gets a local balance.
+    pub local_stride: u64,
+    /// The same for the baselines (analytic, DLS; target pose only); 0 = never.
+    pub baseline_local_stride: u64,
     pub paper2d_scenarios: Vec<usize>,
     pub upstream: Option<PathBuf>,
     pub bootstrap_resamples: usize,
@@ -62,7 +68,10 @@ impl Default for BenchConfig {
             zoo_seeds: vec![1, 2, 3],
             zoo_samples: 20_000,
             zoo_epochs: 30,
-            local_background: 8,
+            local_background: 16,
+            local_path_points: 4,
+            local_stride: 4,
+            baseline_local_stride: 40,
             paper2d_scenarios: vec![10, 1000],
             upstream: None,
             bootstrap_resamples: 2000,
@@ -118,6 +127,18 @@ impl BenchConfig {
         self.upstream = o.upstream.clone().or(self.upstream);
         self.out = o.out.clone().unwrap_or(self.out);
         self
+    }
+
+    /// The local-balance plan of this configuration for a simulator planning `sim_waypoints`.
+    pub fn local_plan(&self, sim_waypoints: usize) -> crate::bench::local_balance::LocalPlan {
+        crate::bench::local_balance::LocalPlan {
+            background: self.local_background,
+            path_points: self.local_path_points,
+            sim_waypoints,
+            stride: self.local_stride,
+            baseline_stride: self.baseline_local_stride,
+            seed: self.seed,
+        }
     }
 
     /// A stable hash of the configuration (for summary.json).

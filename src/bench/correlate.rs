@@ -1,67 +1,18 @@
-//! Balance versus physical safety, from `scenes.csv` alone: per solver and pooled, the local
-//! attribution entropy against minimum clearance, collision occurrence, contact time and target
-//! error (Spearman ρ and Pearson r with bootstrap CIs and permutation p-values; point-biserial and
-//! a logistic fit for collisions), and across models (one point per solver) the paper's headline
-//! claim: more balanced attributions ↔ larger clearance.
+//! Balance versus physical safety, from `scenes.csv` alone: the study of `balance_study` (every
+//! design, `correlation.csv`, `balance_study.md`, the forest plot), the failure attribution, and
+//! the descriptive one-point-per-solver scatter of the paper's headline claim.
+use super::document::{self, Block};
 use super::scene_rows::{self, BenchSceneRow};
+use super::{balance_study, failure_attribution};
+use crate::figures::failure_profile::failure_profile_svg;
+use crate::figures::forest::{forest_svg, ForestRow};
 use crate::error::{Error, Result};
 use crate::figures::scatter_fit::{scatter_fit_svg, Band, ScatterFit};
 use crate::stats;
 use crate::util::atomic_file::write_bytes_atomically;
-use crate::util::csv_rows::{self, finite_opt, fixed};
+use crate::util::csv_rows::{self, fixed};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-pub const OUTCOMES: [&str; 4] = [
-    "min_clearance_mm",
-    "collided",
-    "contact_time_s",
-    "final_error_mm",
-];
-
-fn outcome(row: &BenchSceneRow, name: &str) -> f64 {
-    match name {
-        "collided" => row.scene.collided as u8 as f64,
-        "min_clearance_mm" => row.scene.min_clearance_mm,
-        "contact_time_s" => row.scene.contact_time_s,
-        "final_error_mm" => row.scene.final_error_mm,
-        _ => f64::NAN,
-    }
-}
-
-/// One row of `correlation.csv`: local entropy against one outcome within one scope (a solver or
-/// all scenes pooled). Empty cells: undefined (see `note`).
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct CorrelationRow {
-    pub scope: String,
-    pub outcome: String,
-    pub n: usize,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub spearman_rho: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub spearman_ci_lo: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub spearman_ci_hi: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub p_perm_spearman: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub pearson_r: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub pearson_ci_lo: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub pearson_ci_hi: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub p_perm_pearson: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub point_biserial: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub logit_slope: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub logit_ci_lo: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
-    pub logit_ci_hi: Option<f64>,
-    pub note: String,
-}
 
 /// One row of `correlation_models.csv`: one point per solver of the across-model test.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -75,75 +26,63 @@ pub struct ModelPointRow {
     pub collision_rate: f64,
 }
 
-crate::flat_csv_row!(CorrelationRow, ModelPointRow);
+crate::flat_csv_row!(ModelPointRow);
 
-/// Writes `correlation.csv`, `correlation_models.csv` and `balance_vs_clearance.svg` into `out`;
-/// returns a short text summary of the across-model test.
+/// What the study wrote: the printed summary and the report section's blocks.
+#[derive(Debug, Clone)]
+pub struct StudyOutput {
+    pub summary: String,
+    pub blocks: Vec<Block>,
+}
+
+/// Writes `correlation.csv`, `balance_study.md`, `balance_forest.svg`,
+/// `failure_attribution.csv`, `failure_profile.svg`, `correlation_models.csv` and
+/// `balance_vs_clearance.svg` into `out`.
 pub fn correlate(
     table: &[BenchSceneRow],
     n_boot: usize,
     n_perm: usize,
     seed: u64,
     out: &Path,
-) -> Result<String> {
+) -> Result<StudyOutput> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let mut csv: Vec<CorrelationRow> = Vec::new();
+    let rows = balance_study::study(table, n_boot, n_perm, seed);
+    csv_rows::write_rows(&out.join("correlation.csv"), &rows)?;
+    let blocks = balance_study::blocks(&rows);
+    write_bytes_atomically(
+        &out.join("balance_study.md"),
+        document::to_markdown(&blocks).as_bytes(),
+    )?;
+    let forest: Vec<ForestRow> = rows
+        .iter()
+        .filter(|r| r.design != "marginal" && r.design != "marginal_reference")
+        .filter(|r| r.scope.starts_with("networks") || r.scope == "architectures")
+        .filter(|r| r.outcome == "min_clearance_mm" || r.outcome == "collided")
+        .map(|r| ForestRow {
+            label: format!("{} · {} · {}", r.design, r.scope, r.outcome),
+            estimate: r.effect.unwrap_or(f64::NAN),
+            lo: r.ci_lo.unwrap_or(f64::NAN),
+            hi: r.ci_hi.unwrap_or(f64::NAN),
+            highlight: r.verdict == "supported" || r.verdict == "contradicted",
+        })
+        .collect();
+    if let Ok(svg) = forest_svg(
+        "Balance ↔ safety: effects with 95% CIs (red: verdict supported/contradicted)",
+        "effect (correlation scale)",
+        &forest,
+    ) {
+        write_bytes_atomically(&out.join("balance_forest.svg"), svg.as_bytes())?;
+    }
+    let (failures, profiles) = failure_attribution::failure_attribution(table, n_boot, seed);
+    csv_rows::write_rows(&out.join("failure_attribution.csv"), &failures)?;
+    if let Ok(svg) = failure_profile_svg(&profiles) {
+        write_bytes_atomically(&out.join("failure_profile.svg"), svg.as_bytes())?;
+    }
     let mut scopes: Vec<(String, Vec<&BenchSceneRow>)> = scene_rows::solvers(table)
         .into_iter()
         .map(|s| (s.clone(), scene_rows::of_solver(table, &s)))
         .collect();
     scopes.push(("pooled".into(), table.iter().collect()));
-    for (scope, rows) in &scopes {
-        for name in OUTCOMES {
-            let pairs: Vec<(f64, f64)> = rows
-                .iter()
-                .map(|r| (r.local.local_entropy, outcome(r, name)))
-                .filter(|(a, b)| a.is_finite() && b.is_finite())
-                .collect();
-            let (x, y): (Vec<f64>, Vec<f64>) = pairs.iter().copied().unzip();
-            let summary = stats::correlate(&x, &y, n_boot, n_perm, seed);
-            let (pb, logit, note) = if name == "collided" {
-                let yb: Vec<bool> = y.iter().map(|v| *v > 0.5).collect();
-                let pb = stats::point_biserial(&yb, &x).ok();
-                match stats::logistic_regression(&[&x], &yb, &stats::LogisticConfig::default()) {
-                    Ok(f) => (
-                        pb,
-                        Some((f.coefficients[1], f.ci_lower[1], f.ci_upper[1])),
-                        String::new(),
-                    ),
-                    Err(e) => (pb, None, format!("logistic: {e}")),
-                }
-            } else {
-                (None, None, String::new())
-            };
-            let note = match &summary {
-                Err(e) => format!("{note} correlation undefined: {e}")
-                    .trim()
-                    .to_string(),
-                Ok(_) => note,
-            };
-            let s = summary.as_ref().ok();
-            csv.push(CorrelationRow {
-                scope: scope.clone(),
-                outcome: name.to_string(),
-                n: x.len(),
-                spearman_rho: s.map(|s| s.spearman_rho),
-                spearman_ci_lo: s.map(|s| s.spearman_ci[0]),
-                spearman_ci_hi: s.map(|s| s.spearman_ci[1]),
-                p_perm_spearman: s.map(|s| s.p_perm_spearman),
-                pearson_r: s.map(|s| s.pearson_r),
-                pearson_ci_lo: s.map(|s| s.pearson_ci[0]),
-                pearson_ci_hi: s.map(|s| s.pearson_ci[1]),
-                p_perm_pearson: s.map(|s| s.p_perm_pearson),
-                point_biserial: pb,
-                logit_slope: logit.map(|l| l.0),
-                logit_ci_lo: logit.map(|l| l.1),
-                logit_ci_hi: logit.map(|l| l.2),
-                note,
-            });
-        }
-    }
-    csv_rows::write_rows(&out.join("correlation.csv"), &csv)?;
 
     // Across models: one point per solver (mean local entropy, mean minimum clearance).
     let mut points = Vec::new();
@@ -189,6 +128,11 @@ pub fn correlate(
         }
         Err(e) => format!("across-model correlation undefined: {e}"),
     };
+    let text = format!(
+        "{}\n{}\nall solvers, {text}",
+        balance_study::design_sentence(&rows, "within_scene", "networks", "Within-scene, between-model"),
+        balance_study::design_sentence(&rows, "across_architectures", "architectures", "Across architectures"),
+    );
     if let Ok(f) = stats::fit_line(&x, &y) {
         let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
         let hi = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
@@ -211,5 +155,8 @@ pub fn correlate(
             write_bytes_atomically(&out.join("balance_vs_clearance.svg"), svg.as_bytes())?;
         }
     }
-    Ok(text)
+    Ok(StudyOutput {
+        summary: text,
+        blocks,
+    })
 }

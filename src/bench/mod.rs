@@ -2,9 +2,12 @@
 //! from files only (leaderboard, correlations, paper2d table, HTML report), so a report can be
 //! regenerated without re-simulating.
 pub mod accuracy;
+pub mod balance_designs;
+pub mod balance_study;
 pub mod config;
 pub mod correlate;
 pub mod document;
+pub mod failure_attribution;
 pub mod leaderboard;
 pub mod local_balance;
 pub mod merge;

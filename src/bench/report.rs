@@ -99,7 +99,7 @@ pub fn report(
     let board_md = document::to_markdown(&board);
     write_text(out, "leaderboard.md", &board_md)?;
     csv_rows::write_rows(&out.join("leaderboard.csv"), &leaderboard::rows(&entries))?;
-    let claim = correlate::correlate(
+    let study = correlate::correlate(
         &table,
         cfg.bootstrap_resamples,
         cfg.permutations,
@@ -132,10 +132,7 @@ pub fn report(
     )?;
     let sections = [
         ("Leaderboard", board),
-        (
-            "Balance versus safety",
-            vec![Block::Paragraph(claim.clone())],
-        ),
+        ("Balance versus safety", study.blocks.clone()),
         ("IK accuracy", accuracy_blocks),
         ("Paper protocol (paper2d)", paper2d_blocks),
         (
@@ -157,7 +154,7 @@ pub fn report(
             .collect::<serde_json::Map<_, _>>(),
         "timings_s": stages,
         "total_s": started.elapsed().as_secs_f64(),
-        "balance_vs_clearance": claim,
+        "balance_vs_clearance": study.summary,
     });
     write_text(
         out,
@@ -166,7 +163,8 @@ pub fn report(
     )?;
     write_text(out, "README.md", RESULTS_README)?;
     Ok(format!(
-        "{board_md}\n{accuracy_md}\n{claim}\n\n{latency_md}\nresults written to {} in {:.1} s",
+        "{board_md}\n{accuracy_md}\n{}\n\n{latency_md}\nresults written to {} in {:.1} s",
+        study.summary,
         out.display(),
         started.elapsed().as_secs_f64()
     ))
@@ -186,6 +184,14 @@ fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Vec<(String, Pa
             out.join("clearance_distribution.svg"),
         ),
     ];
+    for (caption, file) in [
+        ("Balance ↔ safety: effects of every design (forest plot)", "balance_forest.svg"),
+        ("Failure attribution: mean profile of failed vs succeeded scenes", "failure_profile.svg"),
+    ] {
+        if out.join(file).is_file() {
+            figures.push((caption.into(), out.join(file)));
+        }
+    }
     let balance = out.join("balance_vs_clearance.svg");
     if balance.is_file() {
         // Absent when fewer than two solvers give a line fit.

@@ -6,7 +6,7 @@
 //! measurements go to `timings.csv`, never into `scenes.csv`, so that file is byte-identical for
 //! any thread count. `--shard i/N` keeps the scenes whose index ≡ i (mod N).
 use super::local_balance::local_balances;
-use super::scene_rows::{self, BenchSceneRow, LocalBalanceColumns};
+use super::scene_rows::{self, BenchSceneRow};
 use super::BenchConfig;
 use crate::error::{Error, Result};
 use crate::sim::report::SceneRow;
@@ -90,7 +90,7 @@ fn unit_path(dir: &Path, suite: &str, solver: &str) -> PathBuf {
 fn run_identity(cfg: &BenchConfig, solvers: &[String], shard: Shard) -> String {
     serde_json::json!({
         "suites": cfg.suites, "scenes": cfg.scenes, "seed": cfg.seed, "solvers": solvers,
-        "local_background": cfg.local_background, "shard": shard, "version": env!("CARGO_PKG_VERSION"),
+        "local_background": cfg.local_background, "local_plan": format!("{:?}", cfg.local_plan(0)), "shard": shard, "version": env!("CARGO_PKG_VERSION"),
     })
     .to_string()
 }
@@ -187,8 +187,7 @@ pub fn run(
                     solver.as_ref(),
                     &ctx.chain,
                     scenes,
-                    cfg.local_background,
-                    cfg.seed,
+                    &cfg.local_plan(ctx.config.waypoints),
                 )
             })?;
             let attribution_seconds = t.elapsed().as_secs_f64();
@@ -198,12 +197,7 @@ pub fn run(
                 .zip(&balances)
                 .map(|((s, r), b)| BenchSceneRow {
                     scene: SceneRow::new(s, &solver.name(), r, ctx.config.dt, ctx.config.waypoints),
-                    local: LocalBalanceColumns {
-                        local_entropy: b.entropy,
-                        local_gini: b.gini,
-                        local_max_share: b.max_share,
-                        local_position_share: b.position_share,
-                    },
+                    local: b.clone(),
                 })
                 .collect();
             scene_rows::write(&path, &rows)?;

@@ -34,9 +34,10 @@ pub fn correlate(
     out: &Path,
 ) -> Result<String> {
     let rows = bench::scene_rows::read(scenes)?;
-    let claim = bench::correlate::correlate(&rows, bootstrap, permutations, seed, out)?;
+    let study = bench::correlate::correlate(&rows, bootstrap, permutations, seed, out)?;
     Ok(format!(
-        "{claim}\ncorrelation tables written to {}",
+        "{}\ncorrelation tables written to {}",
+        study.summary,
         out.display()
     ))
 }

@@ -3,6 +3,8 @@
 //! charts and the scatter fit of the correlation stage. `common` holds what they share.
 pub mod attribution;
 pub mod common;
+pub mod failure_profile;
+pub mod forest;
 pub mod leaderboard;
 pub mod scatter_fit;
 pub mod scene_render;

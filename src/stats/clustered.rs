@@ -6,6 +6,7 @@
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 use super::bootstrap::{percentile_ci, BootstrapCi, BootstrapConfig};
 use super::error::err;
@@ -37,7 +38,7 @@ pub fn cluster_bootstrap_ci<F>(
     cfg: &BootstrapConfig,
 ) -> Result<BootstrapCi>
 where
-    F: Fn(&[usize], &[u64]) -> f64,
+    F: Fn(&[usize], &[u64]) -> f64 + Sync,
 {
     if labels.is_empty() {
         return err(StatsError::Empty);
@@ -57,15 +58,23 @@ where
             "statistic is not finite on the sample".into(),
         ));
     }
+    // The draws come from one generator in order; the statistic is then evaluated in parallel,
+    // replicates kept in resample order, so the interval is the same for any thread count.
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut rows = Vec::with_capacity(labels.len());
-    let mut slots = Vec::with_capacity(labels.len());
-    let reps = (0..cfg.n_resamples)
+    let draws: Vec<Vec<u32>> = (0..cfg.n_resamples)
         .map(|_| {
-            rows.clear();
-            slots.clear();
-            for draw in 0..groups.len() {
-                let g = &groups[rng.random_range(0..groups.len())];
+            (0..groups.len())
+                .map(|_| rng.random_range(0..groups.len()) as u32)
+                .collect()
+        })
+        .collect();
+    let reps: Vec<f64> = draws
+        .par_iter()
+        .map(|d| {
+            let mut rows = Vec::with_capacity(labels.len());
+            let mut slots = Vec::with_capacity(labels.len());
+            for (draw, &g) in d.iter().enumerate() {
+                let g = &groups[g as usize];
                 rows.extend_from_slice(g);
                 slots.extend(std::iter::repeat_n(draw as u64, g.len()));
             }

@@ -9,17 +9,31 @@ use super::ranks::rank_average;
 use super::validate;
 use super::{Result, StatsError};
 
-/// Residuals of `y` after an ordinary least-squares fit on `covariates` plus an intercept;
-/// `None` when the design is rank deficient in a way the SVD cannot absorb (never for finite
-/// input: the SVD pseudo-inverse gives the minimum-norm fit).
-pub(crate) fn residualise(y: &[f64], covariates: &[&[f64]]) -> Option<Vec<f64>> {
+/// Residuals of `y` after an ordinary least-squares fit on `covariates` plus an intercept.
+/// Centring every variable absorbs the intercept; the slopes solve the k × k normal equations
+/// by the SVD pseudo-inverse (minimum-norm for collinear covariates). `None` for a failed solve.
+pub fn residualise(y: &[f64], covariates: &[&[f64]]) -> Option<Vec<f64>> {
     let n = y.len();
-    let k = covariates.len() + 1;
-    let x = DMatrix::from_fn(n, k, |i, j| if j == 0 { 1.0 } else { covariates[j - 1][i] });
-    let b = DVector::from_column_slice(y);
-    let beta = x.clone().svd(true, true).solve(&b, 1e-12).ok()?;
-    let fitted = x * beta;
-    Some(y.iter().zip(fitted.iter()).map(|(a, f)| a - f).collect())
+    let centred = |v: &[f64]| {
+        let m = v.iter().sum::<f64>() / n as f64;
+        v.iter().map(|a| a - m).collect::<Vec<f64>>()
+    };
+    let cy = centred(y);
+    if covariates.is_empty() {
+        return Some(cy);
+    }
+    let cx: Vec<Vec<f64>> = covariates.iter().map(|c| centred(c)).collect();
+    let k = cx.len();
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(p, q)| p * q).sum::<f64>();
+    let xtx = DMatrix::from_fn(k, k, |i, j| dot(&cx[i], &cx[j]));
+    let xty = DVector::from_fn(k, |i, _| dot(&cx[i], &cy));
+    let tol = 1e-12 * xtx.diagonal().max().max(f64::MIN_POSITIVE);
+    let beta = xtx.svd(true, true).solve(&xty, tol).ok()?;
+    Some(
+        (0..n)
+            .map(|i| cy[i] - (0..k).map(|j| beta[j] * cx[j][i]).sum::<f64>())
+            .collect(),
+    )
 }
 
 fn check(x: &[f64], y: &[f64], covariates: &[&[f64]]) -> Result<()> {
