@@ -1,0 +1,124 @@
+//! The balance ↔ safety study end to end on synthetic scene tables: a planted scene confounder
+//! and an accuracy confounder are removed by the within-scene design, a planted within-scene
+//! effect is detected, and planted failure attributions are found feature by feature.
+use iknet_bench::bench::balance_study::{architecture, study, StudyRow};
+use iknet_bench::bench::failure_attribution::failure_attribution;
+use iknet_bench::bench::local_balance::PoseBalance;
+use iknet_bench::bench::scene_rows::{BenchSceneRow, LocalBalanceColumns};
+use iknet_bench::sim::report::SceneRow;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+const NETS: [&str; 6] = ["alpha-s1", "alpha-s2", "alpha-s3", "beta-s1", "beta-s2", "beta-s3"];
+
+/// 300 scenes × 6 networks (+ analytic). The scene's difficulty `a` raises entropy and clearance
+/// alike (scene confounder); a model's IK error lowers clearance and, per scene, also moves its
+/// entropy (accuracy confounder). `beta` is the planted within-scene effect of entropy on
+/// clearance.
+fn table(beta: f64, seed: u64) -> Vec<BenchSceneRow> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut rows = Vec::new();
+    for index in 0..300u64 {
+        let a = normal(&mut rng);
+        let stratum = if index % 2 == 0 { "straight" } else { "detour" };
+        for solver in NETS.iter().copied().chain(["analytic"]) {
+            let log_ik = (0.5 * normal(&mut rng)).exp().ln_1p();
+            let own = normal(&mut rng);
+            let entropy = 0.6 + 0.08 * a + 0.03 * log_ik + 0.02 * own;
+            let clearance = 30.0 + 10.0 * a - 8.0 * log_ik + beta * 0.02 * own + 2.0 * normal(&mut rng);
+            let collided = clearance < 22.0;
+            let target = PoseBalance {
+                entropy,
+                shares: [1.0 / 7.0; 7],
+                ..PoseBalance::NAN
+            };
+            rows.push(BenchSceneRow {
+                scene: SceneRow {
+                    suite: "static".into(),
+                    index,
+                    solver: solver.into(),
+                    status: "ok".into(),
+                    ik_error_mm: log_ik.exp_m1(),
+                    final_error_mm: log_ik.exp_m1(),
+                    collided,
+                    success_5mm: !collided,
+                    min_clearance_mm: clearance.max(0.0),
+                    stratum: stratum.into(),
+                    ..SceneRow::default()
+                },
+                local: LocalBalanceColumns::new(&target, (solver != "analytic").then_some(&target)),
+            });
+        }
+    }
+    rows
+}
+
+fn row<'a>(rows: &'a [StudyRow], design: &str, scope: &str, outcome: &str) -> &'a StudyRow {
+    rows.iter()
+        .find(|r| r.design == design && r.scope == scope && r.outcome == outcome)
+        .unwrap_or_else(|| panic!("no row {design} {scope} {outcome}"))
+}
+
+#[test]
+fn confounders_fool_the_marginal_test_but_not_the_within_scene_design() {
+    let rows = study(&table(0.0, 1), 300, 199, 0);
+    // Marginally, every network's entropy "predicts" clearance (through the scene).
+    for net in NETS {
+        let m = row(&rows, "marginal", net, "min_clearance_mm");
+        assert!(m.ci_lo.unwrap() > 0.3, "{m:?}");
+    }
+    let w = row(&rows, "within_scene", "networks", "min_clearance_mm");
+    assert!(w.ci_lo.unwrap() < 0.0 && w.ci_hi.unwrap() > 0.0, "{w:?}");
+    assert!(w.verdict.starts_with("no evidence"), "{w:?}");
+    assert_eq!((w.n, w.n_units), (1800, 300));
+    // Baselines are references only: never part of the pooled networks scope.
+    assert_eq!(row(&rows, "marginal_reference", "analytic", "collided").p_bh, None);
+    let across = row(&rows, "across_architectures", "architectures", "min_clearance_mm");
+    assert_eq!(across.n, 2);
+}
+
+#[test]
+fn a_planted_within_scene_effect_is_supported() {
+    let rows = study(&table(200.0, 2), 300, 199, 0);
+    let w = row(&rows, "within_scene", "networks", "min_clearance_mm");
+    assert!(w.ci_lo.unwrap() > 0.2 && w.p_bh.unwrap() < 0.05, "{w:?}");
+    assert_eq!(w.verdict, "supported");
+    let s = row(&rows, "within_scene", "networks/straight", "min_clearance_mm");
+    assert_eq!((s.n_units, s.verdict.as_str()), (150, "supported"));
+    // The slope is in outcome units per unit of entropy: 200 · 0.02 / 0.02 = 200 per unit.
+    assert!((s.slope.unwrap() - 200.0).abs() < 40.0, "{s:?}");
+}
+
+#[test]
+fn failure_attribution_finds_the_planted_feature() {
+    let mut t = table(0.0, 3);
+    for r in t.iter_mut() {
+        // Failed scenes lean on x; successful ones spread evenly.
+        let x = if r.scene.collided { 0.4 } else { 0.1 } + 0.05 * (r.scene.index % 5) as f64 / 5.0;
+        let rest = (1.0 - x) / 6.0;
+        let mut shares = [rest; 7];
+        shares[0] = x;
+        let p = PoseBalance { shares, ..PoseBalance::NAN };
+        let keep = r.local.local_entropy;
+        r.local = LocalBalanceColumns::new(&PoseBalance { entropy: keep, ..p }, Some(&p));
+    }
+    let (rows, profiles) = failure_attribution(&t, 200, 0);
+    let x = rows.iter().find(|r| r.solver == "alpha-s1" && r.feature == "x").unwrap();
+    assert!(x.rank_biserial.unwrap() > 0.9 && x.p_bh.unwrap() < 1e-3, "{x:?}");
+    assert!(x.n_failed > 0 && x.n_succeeded > 0);
+    assert_eq!(profiles.len(), NETS.len(), "analytic is a baseline, not profiled");
+    assert!(rows.iter().all(|r| r.solver != "analytic"));
+}
+
+#[test]
+fn architectures_come_from_the_member_names() {
+    assert_eq!(architecture("improved-s12"), "improved");
+    assert_eq!(architecture("upstream"), "upstream");
+    assert_eq!(architecture("my-sweep"), "my-sweep");
+}
