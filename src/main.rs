@@ -49,6 +49,14 @@ enum Command {
         test: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Explain these poses (dataset CSV with x,y,z,qx,qy,qz,qw columns; every row) instead
+        /// of --test generated ones
+        #[arg(long)]
+        data: Option<PathBuf>,
+        /// Background poses (dataset CSV; every row) instead of --background generated ones
+        #[arg(long)]
+        background_data: Option<PathBuf>,
+        /// Output folder; points.csv and background.csv record the poses actually used
         #[arg(long)]
         out: PathBuf,
     },
@@ -297,6 +305,8 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             background,
             test,
             seed,
+            data,
+            background_data,
             out,
         } => commands::explain::explain(
             &urdf,
@@ -306,6 +316,8 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
                 background,
                 test,
                 seed,
+                data: data.as_deref(),
+                background_data: background_data.as_deref(),
                 out: &out,
             },
         ),

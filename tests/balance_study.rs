@@ -15,7 +15,9 @@ fn normal(rng: &mut ChaCha8Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-const NETS: [&str; 6] = ["alpha-s1", "alpha-s2", "alpha-s3", "beta-s1", "beta-s2", "beta-s3"];
+const NETS: [&str; 6] = [
+    "alpha-s1", "alpha-s2", "alpha-s3", "beta-s1", "beta-s2", "beta-s3",
+];
 
 /// 300 scenes × 6 networks (+ analytic). The scene's difficulty `a` raises entropy and clearance
 /// alike (scene confounder); a model's IK error lowers clearance and, per scene, also moves its
@@ -31,7 +33,8 @@ fn table(beta: f64, seed: u64) -> Vec<BenchSceneRow> {
             let log_ik = (0.5 * normal(&mut rng)).exp().ln_1p();
             let own = normal(&mut rng);
             let entropy = 0.6 + 0.08 * a + 0.03 * log_ik + 0.02 * own;
-            let clearance = 30.0 + 10.0 * a - 8.0 * log_ik + beta * 0.02 * own + 2.0 * normal(&mut rng);
+            let clearance =
+                30.0 + 10.0 * a - 8.0 * log_ik + beta * 0.02 * own + 2.0 * normal(&mut rng);
             let collided = clearance < 22.0;
             let target = PoseBalance {
                 entropy,
@@ -78,8 +81,16 @@ fn confounders_fool_the_marginal_test_but_not_the_within_scene_design() {
     assert!(w.verdict.starts_with("no evidence"), "{w:?}");
     assert_eq!((w.n, w.n_units), (1800, 300));
     // Baselines are references only: never part of the pooled networks scope.
-    assert_eq!(row(&rows, "marginal_reference", "analytic", "collided").p_bh, None);
-    let across = row(&rows, "across_architectures", "architectures", "min_clearance_mm");
+    assert_eq!(
+        row(&rows, "marginal_reference", "analytic", "collided").p_bh,
+        None
+    );
+    let across = row(
+        &rows,
+        "across_architectures",
+        "architectures",
+        "min_clearance_mm",
+    );
     assert_eq!(across.n, 2);
 }
 
@@ -89,7 +100,12 @@ fn a_planted_within_scene_effect_is_supported() {
     let w = row(&rows, "within_scene", "networks", "min_clearance_mm");
     assert!(w.ci_lo.unwrap() > 0.2 && w.p_bh.unwrap() < 0.05, "{w:?}");
     assert_eq!(w.verdict, "supported");
-    let s = row(&rows, "within_scene", "networks/straight", "min_clearance_mm");
+    let s = row(
+        &rows,
+        "within_scene",
+        "networks/straight",
+        "min_clearance_mm",
+    );
     assert_eq!((s.n_units, s.verdict.as_str()), (150, "supported"));
     // The slope is in outcome units per unit of entropy: 200 · 0.02 / 0.02 = 200 per unit.
     assert!((s.slope.unwrap() - 200.0).abs() < 40.0, "{s:?}");
@@ -104,15 +120,28 @@ fn failure_attribution_finds_the_planted_feature() {
         let rest = (1.0 - x) / 6.0;
         let mut shares = [rest; 7];
         shares[0] = x;
-        let p = PoseBalance { shares, ..PoseBalance::NAN };
+        let p = PoseBalance {
+            shares,
+            ..PoseBalance::NAN
+        };
         let keep = r.local.local_entropy;
         r.local = LocalBalanceColumns::new(&PoseBalance { entropy: keep, ..p }, Some(&p));
     }
     let (rows, profiles) = failure_attribution(&t, 200, 0);
-    let x = rows.iter().find(|r| r.solver == "alpha-s1" && r.feature == "x").unwrap();
-    assert!(x.rank_biserial.unwrap() > 0.9 && x.p_bh.unwrap() < 1e-3, "{x:?}");
+    let x = rows
+        .iter()
+        .find(|r| r.solver == "alpha-s1" && r.feature == "x")
+        .unwrap();
+    assert!(
+        x.rank_biserial.unwrap() > 0.9 && x.p_bh.unwrap() < 1e-3,
+        "{x:?}"
+    );
     assert!(x.n_failed > 0 && x.n_succeeded > 0);
-    assert_eq!(profiles.len(), NETS.len(), "analytic is a baseline, not profiled");
+    assert_eq!(
+        profiles.len(),
+        NETS.len(),
+        "analytic is a baseline, not profiled"
+    );
     assert!(rows.iter().all(|r| r.solver != "analytic"));
 }
 

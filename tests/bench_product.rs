@@ -49,7 +49,7 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
         "suites = [\"static\"]\nscenes = 8\nsolvers = [\"analytic\", \"dls\", \"zoo\", {:?}]\n\
          zoo_dir = {:?}\nzoo_architectures = [\"improved\"]\nzoo_seeds = [1, 2]\nzoo_samples = 300\n\
          zoo_epochs = 1\npaper2d_scenarios = [10]\nbootstrap_resamples = 100\npermutations = 49\n\
-         accuracy_test_rows = 200\n",
+         accuracy_test_rows = 200\nlocal_stride = 1\nbaseline_local_stride = 1\n",
         untrained.display().to_string(),
         zoo.display().to_string()
     );
@@ -127,11 +127,19 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
     let models = read_csv(&out.join("correlation_models.csv"));
     assert_eq!(models.len(), 5);
     let corr = read_csv(&out.join("correlation.csv"));
-    let pooled = corr
+    let marginal = corr
         .iter()
-        .find(|r| &r[0] == "pooled" && &r[1] == "collided")
+        .filter(|r| r[3].starts_with("marginal") && &r[1] == "collided")
+        .count();
+    assert_eq!(marginal, 5, "one marginal row per solver");
+    let within = corr
+        .iter()
+        .find(|r| &r[3] == "within_scene" && &r[0] == "networks" && &r[1] == "collided")
         .unwrap();
-    assert_eq!(&pooled[2], "40", "8 scenes × 5 solvers");
+    assert_eq!(
+        &within[2], "24",
+        "8 scenes × 3 networks (baselines excluded)"
+    );
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("<h2>IK accuracy</h2>") && !html.contains("<p># "));
 }

@@ -104,7 +104,8 @@ pub fn partial(obs: &[Obs], n_boot: usize, n_perm: usize, seed: u64) -> Effect {
     let (rx, ry, rz) = (ranks(&x), ranks(&y), ranks(&z));
     let resid = |v: &[f64]| stats::partial::residualise(v, &[&rz]).unwrap_or_default();
     let models: Vec<u64> = obs.iter().map(|o| o.model as u64).collect();
-    let p = stats::within_cluster_permutation_p(&models, &resid(&rx), &resid(&ry), n_perm, seed ^ 7);
+    let p =
+        stats::within_cluster_permutation_p(&models, &resid(&rx), &resid(&ry), n_perm, seed ^ 7);
     Effect {
         n,
         n_units: units,
@@ -168,9 +169,15 @@ pub fn model_means(obs: &[Obs], n_models: usize) -> Vec<(usize, f64, f64, f64)> 
     (0..n_models)
         .filter_map(|m| {
             let rows: Vec<&Obs> = obs.iter().filter(|o| o.model == m).collect();
-            let mean = |f: fn(&Obs) -> f64| rows.iter().map(|o| f(o)).sum::<f64>() / rows.len() as f64;
+            let mean =
+                |f: fn(&Obs) -> f64| rows.iter().map(|o| f(o)).sum::<f64>() / rows.len() as f64;
             (!rows.is_empty()).then(|| {
-                (rows[0].arch, mean(|o| o.balance), mean(|o| o.outcome), mean(|o| o.log_ik_error))
+                (
+                    rows[0].arch,
+                    mean(|o| o.balance),
+                    mean(|o| o.outcome),
+                    mean(|o| o.log_ik_error),
+                )
             })
         })
         .collect()
@@ -178,19 +185,31 @@ pub fn model_means(obs: &[Obs], n_models: usize) -> Vec<(usize, f64, f64, f64)> 
 
 /// Between seeds within architectures: the model means with one intercept per architecture
 /// (seeds nested in architectures), controlling for the model's mean IK error.
-pub fn between_seeds(points: &[(usize, f64, f64, f64)], n_boot: usize, n_perm: usize, seed: u64) -> Effect {
+pub fn between_seeds(
+    points: &[(usize, f64, f64, f64)],
+    n_boot: usize,
+    n_perm: usize,
+    seed: u64,
+) -> Effect {
     let labels: Vec<u64> = points.iter().map(|p| p.0 as u64).collect();
     let x: Vec<f64> = points.iter().map(|p| p.1).collect();
     let y: Vec<f64> = points.iter().map(|p| p.2).collect();
     let z: Vec<f64> = points.iter().map(|p| p.3).collect();
     let mut e = fe_effect(&y, &x, &[&z], &labels, n_boot, n_perm, seed);
     e.n_units = points.len();
-    e.min_detectable = mdr(points.len().saturating_sub(distinct(labels.iter().copied())));
+    e.min_detectable = mdr(points
+        .len()
+        .saturating_sub(distinct(labels.iter().copied())));
     e
 }
 
 /// Across architectures: Spearman ρ of the architecture means (each the mean of its seeds).
-pub fn across_architectures(points: &[(usize, f64, f64, f64)], n_boot: usize, n_perm: usize, seed: u64) -> Effect {
+pub fn across_architectures(
+    points: &[(usize, f64, f64, f64)],
+    n_boot: usize,
+    n_perm: usize,
+    seed: u64,
+) -> Effect {
     let mut archs: Vec<usize> = points.iter().map(|p| p.0).collect();
     archs.sort_unstable();
     archs.dedup();

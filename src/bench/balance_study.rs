@@ -146,14 +146,27 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
         // Marginal Spearman per solver: the references (baselines use the target-pose entropy,
         // the only one they have).
         for s in &solvers {
-            let f: fn(&BenchSceneRow) -> f64 = if is_baseline(s) { |r| r.local.local_entropy } else { balance };
+            let f: fn(&BenchSceneRow) -> f64 = if is_baseline(s) {
+                |r| r.local.local_entropy
+            } else {
+                balance
+            };
             let (x, y): (Vec<f64>, Vec<f64>) = scene_rows::of_solver(table, s)
                 .iter()
                 .map(|r| (f(r), outcome(r, name)))
                 .filter(|(a, b)| a.is_finite() && b.is_finite())
                 .unzip();
             let e = d::marginal(&x, &y, st.n_boot, st.n_perm, st.seed);
-            st.push(if is_baseline(s) { "marginal_reference" } else { "marginal" }, s, name, e);
+            st.push(
+                if is_baseline(s) {
+                    "marginal_reference"
+                } else {
+                    "marginal"
+                },
+                s,
+                name,
+                e,
+            );
         }
         let obs: Vec<Obs> = table
             .iter()
@@ -161,22 +174,34 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
                 let model = nets.iter().position(|s| **s == r.scene.solver)?;
                 let o = Obs {
                     model,
-                    arch: archs.iter().position(|a| *a == architecture(&r.scene.solver))?,
+                    arch: archs
+                        .iter()
+                        .position(|a| *a == architecture(&r.scene.solver))?,
                     scene: scene_key(&suites, r),
                     stratum: r.scene.stratum.clone(),
                     balance: balance(r),
                     log_ik_error: r.scene.ik_error_mm.ln_1p(),
                     outcome: outcome(r, name),
                 };
-                (o.balance.is_finite() && o.outcome.is_finite() && o.log_ik_error.is_finite()).then_some(o)
+                (o.balance.is_finite() && o.outcome.is_finite() && o.log_ik_error.is_finite())
+                    .then_some(o)
             })
             .collect();
         for (m, s) in nets.iter().enumerate() {
             let own: Vec<Obs> = obs.iter().filter(|o| o.model == m).cloned().collect();
-            st.push("partial", s, name, d::partial(&own, st.n_boot, st.n_perm, st.seed));
+            st.push(
+                "partial",
+                s,
+                name,
+                d::partial(&own, st.n_boot, st.n_perm, st.seed),
+            );
         }
-        let strata: [(&str, Option<&str>); 4] =
-            [("networks", None), ("networks/straight", Some("straight")), ("networks/detour", Some("detour")), ("networks/narrow", Some("narrow"))];
+        let strata: [(&str, Option<&str>); 4] = [
+            ("networks", None),
+            ("networks/straight", Some("straight")),
+            ("networks/detour", Some("detour")),
+            ("networks/narrow", Some("narrow")),
+        ];
         for (scope, stratum) in strata {
             let keep: Vec<Obs> = obs
                 .iter()
@@ -186,8 +211,18 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
             if keep.is_empty() {
                 continue;
             }
-            st.push("partial", scope, name, d::partial(&keep, st.n_boot, st.n_perm, st.seed));
-            st.push("within_scene", scope, name, d::within_scene(&keep, st.n_boot, st.n_perm, st.seed));
+            st.push(
+                "partial",
+                scope,
+                name,
+                d::partial(&keep, st.n_boot, st.n_perm, st.seed),
+            );
+            st.push(
+                "within_scene",
+                scope,
+                name,
+                d::within_scene(&keep, st.n_boot, st.n_perm, st.seed),
+            );
         }
         let points = d::model_means(&obs, nets.len());
         st.push("across_models", "networks", name, {
@@ -196,8 +231,18 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
             e.note = "one point per network (mean over its scenes)".into();
             e
         });
-        st.push("between_seeds", "architectures", name, d::between_seeds(&points, st.n_boot, st.n_perm, st.seed));
-        st.push("across_architectures", "architectures", name, d::across_architectures(&points, st.n_boot, st.n_perm, st.seed));
+        st.push(
+            "between_seeds",
+            "architectures",
+            name,
+            d::between_seeds(&points, st.n_boot, st.n_perm, st.seed),
+        );
+        st.push(
+            "across_architectures",
+            "architectures",
+            name,
+            d::across_architectures(&points, st.n_boot, st.n_perm, st.seed),
+        );
     }
     adjust_and_judge(&mut st.rows);
     st.rows
@@ -209,7 +254,10 @@ fn adjust_and_judge(rows: &mut [StudyRow]) {
     let family: Vec<usize> = (0..rows.len())
         .filter(|&i| rows[i].design != "marginal_reference" && rows[i].p_value.is_some())
         .collect();
-    let p: Vec<f64> = family.iter().map(|&i| rows[i].p_value.unwrap_or(1.0)).collect();
+    let p: Vec<f64> = family
+        .iter()
+        .map(|&i| rows[i].p_value.unwrap_or(1.0))
+        .collect();
     if let Ok(adj) = stats::bh_adjust(&p) {
         for (&i, a) in family.iter().zip(adj) {
             rows[i].p_bh = Some(a);
@@ -223,13 +271,21 @@ fn adjust_and_judge(rows: &mut [StudyRow]) {
 /// supported / contradicted (CI excludes 0 in the predicted / opposite direction and the BH
 /// p-value, where there is one, is below 0.05) or no evidence at this power.
 pub fn verdict(r: &StudyRow) -> String {
-    let sign = OUTCOMES.iter().find(|o| o.0 == r.outcome).map_or(1.0, |o| o.1);
+    let sign = OUTCOMES
+        .iter()
+        .find(|o| o.0 == r.outcome)
+        .map_or(1.0, |o| o.1);
     let (Some(lo), Some(hi)) = (r.ci_lo, r.ci_hi) else {
         return "undefined".into();
     };
     let significant = r.p_bh.or(r.p_value).is_none_or(|p| p < 0.05);
     if significant && lo * hi > 0.0 {
-        return if lo * sign > 0.0 { "supported" } else { "contradicted" }.into();
+        return if lo * sign > 0.0 {
+            "supported"
+        } else {
+            "contradicted"
+        }
+        .into();
     }
     match r.min_detectable_rho {
         Some(m) => format!("no evidence (detectable |ρ| ≥ {m:.2} at 80% power)"),
@@ -238,11 +294,31 @@ pub fn verdict(r: &StudyRow) -> String {
 }
 
 const DESIGNS: [(&str, &str, &str); 5] = [
-    ("within_scene", "networks", "Within-scene, between-model (scene fixed effects, controlling ln(1 + IK error))"),
-    ("partial", "networks", "Partial association given IK error (pooled networks)"),
-    ("within_scene", "networks/straight", "Per stratum: straight scenes (within-scene)"),
-    ("within_scene", "networks/detour", "Per stratum: detour scenes (within-scene)"),
-    ("across_architectures", "architectures", "Across architectures (architecture means of seeds)"),
+    (
+        "within_scene",
+        "networks",
+        "Within-scene, between-model (scene fixed effects, controlling ln(1 + IK error))",
+    ),
+    (
+        "partial",
+        "networks",
+        "Partial association given IK error (pooled networks)",
+    ),
+    (
+        "within_scene",
+        "networks/straight",
+        "Per stratum: straight scenes (within-scene)",
+    ),
+    (
+        "within_scene",
+        "networks/detour",
+        "Per stratum: detour scenes (within-scene)",
+    ),
+    (
+        "across_architectures",
+        "architectures",
+        "Across architectures (architecture means of seeds)",
+    ),
 ];
 
 fn fmt(v: Option<f64>, p: usize) -> String {
@@ -251,7 +327,10 @@ fn fmt(v: Option<f64>, p: usize) -> String {
 
 /// The verdict sentence of one design on the primary outcome (minimum clearance) and collisions.
 pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str, title: &str) -> String {
-    let pick = |o: &str| rows.iter().find(|r| r.design == design && r.scope == scope && r.outcome == o);
+    let pick = |o: &str| {
+        rows.iter()
+            .find(|r| r.design == design && r.scope == scope && r.outcome == o)
+    };
     let part = |o: &str| match pick(o) {
         Some(r) => format!(
             "{o}: effect {} [95% CI {}, {}], BH p = {}, n = {} ({} units) — {}",
@@ -265,7 +344,11 @@ pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str, title: &str
         ),
         None => format!("{o}: not computed"),
     };
-    format!("**{title}.** {}; {}.", part("min_clearance_mm"), part("collided"))
+    format!(
+        "**{title}.** {}; {}.",
+        part("min_clearance_mm"),
+        part("collided")
+    )
 }
 
 /// `balance_study.md` blocks: the verdict per design, the method, and the full table.
@@ -278,10 +361,16 @@ pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
         )),
     ];
     for (design, scope, title) in DESIGNS {
-        b.push(Block::Paragraph(design_sentence(rows, design, scope, title)));
+        b.push(Block::Paragraph(design_sentence(
+            rows, design, scope, title,
+        )));
     }
     let mut t = Table::with_columns("design | scope | outcome | n | units | effect | 95% CI | BH p | min detectable |ρ| | verdict");
-    for r in rows.iter().filter(|r| r.design != "marginal" && r.design != "marginal_reference" && !(r.design == "partial" && !r.scope.starts_with("networks"))) {
+    for r in rows.iter().filter(|r| {
+        r.design != "marginal"
+            && r.design != "marginal_reference"
+            && !(r.design == "partial" && !r.scope.starts_with("networks"))
+    }) {
         t.push(vec![
             r.design.clone(),
             r.scope.clone(),

@@ -163,6 +163,16 @@ mod tests {
         assert_eq!(cfg.zoo_seeds, [1, 2, 3]);
     }
 
+    /// The balance-study configuration: 3 architectures × 10 seeds, no upstream.
+    #[test]
+    fn balance_study_config_parses() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/balance_study.toml");
+        let cfg = BenchConfig::from_file(&path).unwrap();
+        assert_eq!(cfg.zoo_architectures.len() * cfg.zoo_seeds.len(), 30);
+        assert_eq!(cfg.solvers, ["analytic", "dls", "zoo"]);
+        assert_eq!((cfg.local_background, cfg.local_stride), (16, 2));
+    }
+
     #[test]
     fn unknown_fields_are_rejected_with_the_file_name() {
         let dir = tempfile::tempdir().unwrap();

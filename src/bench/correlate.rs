@@ -4,9 +4,9 @@
 use super::document::{self, Block};
 use super::scene_rows::{self, BenchSceneRow};
 use super::{balance_study, failure_attribution};
+use crate::error::{Error, Result};
 use crate::figures::failure_profile::failure_profile_svg;
 use crate::figures::forest::{forest_svg, ForestRow};
-use crate::error::{Error, Result};
 use crate::figures::scatter_fit::{scatter_fit_svg, Band, ScatterFit};
 use crate::stats;
 use crate::util::atomic_file::write_bytes_atomically;
@@ -130,8 +130,18 @@ pub fn correlate(
     };
     let text = format!(
         "{}\n{}\nall solvers, {text}",
-        balance_study::design_sentence(&rows, "within_scene", "networks", "Within-scene, between-model"),
-        balance_study::design_sentence(&rows, "across_architectures", "architectures", "Across architectures"),
+        balance_study::design_sentence(
+            &rows,
+            "within_scene",
+            "networks",
+            "Within-scene, between-model"
+        ),
+        balance_study::design_sentence(
+            &rows,
+            "across_architectures",
+            "architectures",
+            "Across architectures"
+        ),
     );
     if let Ok(f) = stats::fit_line(&x, &y) {
         let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);

@@ -45,15 +45,23 @@ fn mean(v: &[f64]) -> Option<f64> {
 }
 
 /// The rows (BH adjusted) and, per network with both groups, its mean profile.
-pub fn failure_attribution(table: &[BenchSceneRow], n_boot: usize, seed: u64) -> (Vec<FailureRow>, Vec<Profile>) {
+pub fn failure_attribution(
+    table: &[BenchSceneRow],
+    n_boot: usize,
+    seed: u64,
+) -> (Vec<FailureRow>, Vec<Profile>) {
     let mut rows = Vec::new();
     let mut profiles = Vec::new();
-    for solver in scene_rows::solvers(table).iter().filter(|s| !is_baseline(s)) {
+    for solver in scene_rows::solvers(table)
+        .iter()
+        .filter(|s| !is_baseline(s))
+    {
         let own: Vec<&BenchSceneRow> = scene_rows::of_solver(table, solver)
             .into_iter()
             .filter(|r| r.local.shares().iter().all(|v| v.is_finite()))
             .collect();
-        let (bad, good): (Vec<&BenchSceneRow>, Vec<&BenchSceneRow>) = own.iter().partition(|r| failed(r));
+        let (bad, good): (Vec<&BenchSceneRow>, Vec<&BenchSceneRow>) =
+            own.iter().partition(|r| failed(r));
         let mut profile = Profile {
             solver: solver.clone(),
             failed: [f64::NAN; 7],
@@ -66,7 +74,11 @@ pub fn failure_attribution(table: &[BenchSceneRow], n_boot: usize, seed: u64) ->
             let b: Vec<f64> = good.iter().map(|r| r.local.shares()[k]).collect();
             profile.failed[k] = mean(&a).unwrap_or(f64::NAN);
             profile.succeeded[k] = mean(&b).unwrap_or(f64::NAN);
-            let cfg = BootstrapConfig { n_resamples: n_boot, level: 0.95, seed: seed ^ k as u64 };
+            let cfg = BootstrapConfig {
+                n_resamples: n_boot,
+                level: 0.95,
+                seed: seed ^ k as u64,
+            };
             let test = stats::rank_biserial_test(&a, &b, &cfg);
             let t = test.as_ref().ok();
             rows.push(FailureRow {
@@ -88,7 +100,9 @@ pub fn failure_attribution(table: &[BenchSceneRow], n_boot: usize, seed: u64) ->
             profiles.push(profile);
         }
     }
-    let family: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].p_value.is_some()).collect();
+    let family: Vec<usize> = (0..rows.len())
+        .filter(|&i| rows[i].p_value.is_some())
+        .collect();
     let p: Vec<f64> = family.iter().filter_map(|&i| rows[i].p_value).collect();
     if let Ok(adj) = stats::bh_adjust(&p) {
         for (&i, a) in family.iter().zip(adj) {

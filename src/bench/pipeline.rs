@@ -157,6 +157,8 @@ fn global_attribution(
         background: 50,
         test: 20,
         seed: cfg.seed,
+        data: None,
+        background_data: None,
     };
     solvers
         .iter()

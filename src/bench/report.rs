@@ -185,8 +185,14 @@ fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Vec<(String, Pa
         ),
     ];
     for (caption, file) in [
-        ("Balance ↔ safety: effects of every design (forest plot)", "balance_forest.svg"),
-        ("Failure attribution: mean profile of failed vs succeeded scenes", "failure_profile.svg"),
+        (
+            "Balance ↔ safety: effects of every design (forest plot)",
+            "balance_forest.svg",
+        ),
+        (
+            "Failure attribution: mean profile of failed vs succeeded scenes",
+            "failure_profile.svg",
+        ),
     ] {
         if out.join(file).is_file() {
             figures.push((caption.into(), out.join(file)));

@@ -13,6 +13,10 @@ pub struct ExplainArgs<'a> {
     pub background: usize,
     pub test: usize,
     pub seed: u64,
+    /// Poses to explain (dataset CSV) instead of generated ones.
+    pub data: Option<&'a Path>,
+    /// Background poses (dataset CSV) instead of generated ones.
+    pub background_data: Option<&'a Path>,
     pub out: &'a Path,
 }
 
@@ -24,10 +28,12 @@ pub fn explain(urdf: &Path, a: &ExplainArgs) -> Result<String> {
         background: a.background,
         test: a.test,
         seed: a.seed,
+        data: a.data.map(Path::to_path_buf),
+        background_data: a.background_data.map(Path::to_path_buf),
     };
     let s = run_explain(solver.as_ref(), &chain, &cfg, a.out)?;
     Ok(format!(
-        "{}: attributions written to {} ({:?})",
+        "{}: attributions written to {} (points used: points.csv, background.csv) ({:?})",
         s.solver,
         a.out.display(),
         s.seconds

@@ -59,10 +59,16 @@ pub fn failure_profile_svg(profiles: &[Profile]) -> Result<String> {
             for (i, (f, s)) in p.failed.iter().zip(&p.succeeded).enumerate() {
                 let x = i as f64;
                 if f.is_finite() {
-                    chart.draw_series([Rectangle::new([(x - 0.38, 0.0), (x, *f)], TAB_RED.filled())])?;
+                    chart.draw_series([Rectangle::new(
+                        [(x - 0.38, 0.0), (x, *f)],
+                        TAB_RED.filled(),
+                    )])?;
                 }
                 if s.is_finite() {
-                    chart.draw_series([Rectangle::new([(x, 0.0), (x + 0.38, *s)], TAB_BLUE.filled())])?;
+                    chart.draw_series([Rectangle::new(
+                        [(x, 0.0), (x + 0.38, *s)],
+                        TAB_BLUE.filled(),
+                    )])?;
                 }
             }
         }
@@ -84,8 +90,18 @@ mod tests {
             n_failed: 3,
             n_succeeded: 9,
         };
-        let svg = failure_profile_svg(&[p.clone(), Profile { solver: "net-s2".into(), ..p }]).unwrap();
-        assert!(svg.contains("net-s1 (fail 3, ok 9)") && svg.contains("net-s2"), "{svg}");
+        let svg = failure_profile_svg(&[
+            p.clone(),
+            Profile {
+                solver: "net-s2".into(),
+                ..p
+            },
+        ])
+        .unwrap();
+        assert!(
+            svg.contains("net-s1 (fail 3, ok 9)") && svg.contains("net-s2"),
+            "{svg}"
+        );
         assert!(failure_profile_svg(&[]).is_err());
     }
 }

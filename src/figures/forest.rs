@@ -53,12 +53,18 @@ pub fn forest_svg(title: &str, x_label: &str, rows: &[ForestRow]) -> Result<Stri
             .x_label_formatter(&|v| tick(*v, 2))
             .x_desc(x_label)
             .draw()?;
-        chart.draw_series(LineSeries::new([(0.0, -0.5), (0.0, n as f64 - 0.5)], BLACK.stroke_width(1)))?;
+        chart.draw_series(LineSeries::new(
+            [(0.0, -0.5), (0.0, n as f64 - 0.5)],
+            BLACK.stroke_width(1),
+        ))?;
         for (i, r) in rows.iter().enumerate() {
             let y = (n - 1 - i) as f64;
             let c = if r.highlight { TAB_RED } else { TAB_BLUE };
             let clamp = |v: f64| v.clamp(-span, span);
-            chart.draw_series(LineSeries::new([(clamp(r.lo), y), (clamp(r.hi), y)], c.stroke_width(2)))?;
+            chart.draw_series(LineSeries::new(
+                [(clamp(r.lo), y), (clamp(r.hi), y)],
+                c.stroke_width(2),
+            ))?;
             chart.draw_series([Circle::new((clamp(r.estimate), y), 4, c.filled())])?;
         }
         Ok(())
@@ -73,12 +79,33 @@ mod tests {
     #[test]
     fn draws_every_finite_row_and_rejects_none() {
         let rows = vec![
-            ForestRow { label: "a".into(), estimate: 0.1, lo: -0.1, hi: 0.3, highlight: false },
-            ForestRow { label: "b".into(), estimate: f64::NAN, lo: 0.0, hi: 0.0, highlight: false },
-            ForestRow { label: "c".into(), estimate: -0.4, lo: -0.5, hi: -0.3, highlight: true },
+            ForestRow {
+                label: "a".into(),
+                estimate: 0.1,
+                lo: -0.1,
+                hi: 0.3,
+                highlight: false,
+            },
+            ForestRow {
+                label: "b".into(),
+                estimate: f64::NAN,
+                lo: 0.0,
+                hi: 0.0,
+                highlight: false,
+            },
+            ForestRow {
+                label: "c".into(),
+                estimate: -0.4,
+                lo: -0.5,
+                hi: -0.3,
+                highlight: true,
+            },
         ];
         let svg = forest_svg("t", "effect", &rows).unwrap();
-        assert!(svg.contains(">a<") && svg.contains(">c<") && !svg.contains(">b<"), "{svg}");
+        assert!(
+            svg.contains(">a<") && svg.contains(">c<") && !svg.contains(">b<"),
+            "{svg}"
+        );
         assert!(forest_svg("t", "x", &rows[1..2]).is_err());
     }
 }

@@ -8,16 +8,16 @@ use super::rows::{
 };
 use super::shapley_exact::ShapleyExplanation;
 use super::{solver_model::SolverModel, ImportanceMatrix};
-use crate::datasets::generate;
+use crate::datasets::{generate, read_pose_rows};
 use crate::error::{Error, Result};
 use crate::figures::attribution::{self as figures, FigureLabels};
 use crate::kinematics::ArmChain;
 use crate::solvers::IkSolver;
 use crate::util::atomic_file::write_bytes_atomically;
-use crate::util::csv_rows::{write_rows, CsvRow};
+use crate::util::csv_rows::{debug, write_rows, CsvRow};
 use crate::xai;
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 pub use crate::xai::{FEATURE_NAMES as FEATURES, OUTPUT_NAMES as JOINTS};
@@ -29,6 +29,10 @@ pub struct ExplainConfig {
     pub background: usize,
     pub test: usize,
     pub seed: u64,
+    /// Poses to explain from a dataset CSV (every row; `test` is then ignored).
+    pub data: Option<PathBuf>,
+    /// Background poses from a dataset CSV (every row; `background` is then ignored).
+    pub background_data: Option<PathBuf>,
 }
 
 impl ExplainConfig {
@@ -151,6 +155,73 @@ pub fn explain_points(
     (flat(&rows[..background]), flat(&rows[background..]))
 }
 
+/// One pose of `points.csv` / `background.csv`: the exact (canonicalised) poses an attribution
+/// used, in the dataset CSV's pose columns, so another toolkit can reproduce it.
+#[derive(Debug, Clone, Default, Serialize, serde::Deserialize)]
+pub struct PointRow {
+    pub point: usize,
+    #[serde(serialize_with = "debug")]
+    pub x: f64,
+    #[serde(serialize_with = "debug")]
+    pub y: f64,
+    #[serde(serialize_with = "debug")]
+    pub z: f64,
+    #[serde(serialize_with = "debug")]
+    pub qx: f64,
+    #[serde(serialize_with = "debug")]
+    pub qy: f64,
+    #[serde(serialize_with = "debug")]
+    pub qz: f64,
+    #[serde(serialize_with = "debug")]
+    pub qw: f64,
+}
+
+crate::flat_csv_row!(PointRow);
+
+fn write_points(path: &Path, flat: &[f64]) -> Result<()> {
+    let rows: Vec<PointRow> = flat
+        .chunks_exact(7)
+        .enumerate()
+        .map(|(point, p)| PointRow {
+            point,
+            x: p[0],
+            y: p[1],
+            z: p[2],
+            qx: p[3],
+            qy: p[4],
+            qz: p[5],
+            qw: p[6],
+        })
+        .collect();
+    write_rows(path, &rows)
+}
+
+/// Every pose of a dataset CSV (pose columns; canonicalised as the harness reads them).
+fn read_poses(path: &Path) -> Result<Vec<f64>> {
+    let rows = read_pose_rows(path)?;
+    if rows.poses.is_empty() {
+        return Err(Error::Csv {
+            path: path.to_path_buf(),
+            message: "no pose rows to explain".into(),
+        });
+    }
+    Ok(rows.poses.iter().flat_map(|p| p.to_array()).collect())
+}
+
+/// The background and test poses of a run: the files when given, else seeded generated poses.
+pub fn points_used(chain: &ArmChain, cfg: &ExplainConfig) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (generated_bg, generated_test) = explain_points(chain, cfg.background, cfg.test, cfg.seed);
+    let background = match &cfg.background_data {
+        Some(p) => read_poses(p)?,
+        None => generated_bg,
+    };
+    let test = match &cfg.data {
+        Some(p) => read_poses(p)?,
+        None => generated_test,
+    };
+    Ok((background, test))
+}
+
 pub fn explain(
     solver: &dyn IkSolver,
     chain: &ArmChain,
@@ -159,7 +230,9 @@ pub fn explain(
 ) -> Result<ExplainSummary> {
     cfg.validate()?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let (background, test) = explain_points(chain, cfg.background, cfg.test, cfg.seed);
+    let (background, test) = points_used(chain, cfg)?;
+    write_points(&out.join("points.csv"), &test)?;
+    write_points(&out.join("background.csv"), &background)?;
     let mut run = Run {
         solver,
         model: SolverModel { solver },
