@@ -125,16 +125,12 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
     let solvers = scene_rows::solvers(table);
     let suites = scene_rows::first_appearance(table, |r| &r.scene.suite);
     let nets: Vec<&String> = solvers.iter().filter(|s| !is_baseline(s)).collect();
-    let archs: Vec<&str> = {
-        let mut a: Vec<&str> = nets.iter().map(|s| architecture(s)).collect();
-        a.dedup();
-        a.iter().fold(Vec::new(), |mut v, x| {
-            if !v.contains(x) {
-                v.push(*x);
-            }
-            v
-        })
-    };
+    let archs: Vec<&str> = nets.iter().fold(Vec::new(), |mut v, s| {
+        if !v.contains(&architecture(s)) {
+            v.push(architecture(s));
+        }
+        v
+    });
     let mut st = Study {
         rows: Vec::new(),
         n_boot,
@@ -366,11 +362,9 @@ pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
         )));
     }
     let mut t = Table::with_columns("design | scope | outcome | n | units | effect | 95% CI | BH p | min detectable |ρ| | verdict");
-    for r in rows.iter().filter(|r| {
-        r.design != "marginal"
-            && r.design != "marginal_reference"
-            && !(r.design == "partial" && !r.scope.starts_with("networks"))
-    }) {
+    // Pooled and architecture-level designs; the per-solver rows stay in correlation.csv.
+    let pooled = |r: &&StudyRow| r.scope.starts_with("networks") || r.scope == "architectures";
+    for r in rows.iter().filter(pooled) {
         t.push(vec![
             r.design.clone(),
             r.scope.clone(),
