@@ -4,15 +4,22 @@
 use super::error::err;
 use super::{Result, StatsError};
 
-/// BH adjusted p-values (same order as the input; R `p.adjust(p, "BH")`): the i-th smallest p
-/// times m / i, made monotone from the largest down, capped at 1.
-pub fn bh_adjust(p: &[f64]) -> Result<Vec<f64>> {
+/// The indices of finite p-values from the smallest up (ties in input order); the step-wise
+/// adjustments (Holm, BH) walk this order.
+pub(crate) fn ascending_order(p: &[f64]) -> Result<Vec<usize>> {
     if let Some(index) = p.iter().position(|v| !v.is_finite()) {
         return err(StatsError::NonFinite { index });
     }
-    let m = p.len();
-    let mut order: Vec<usize> = (0..m).collect();
+    let mut order: Vec<usize> = (0..p.len()).collect();
     order.sort_by(|&a, &b| p[a].total_cmp(&p[b]).then(a.cmp(&b)));
+    Ok(order)
+}
+
+/// BH adjusted p-values (same order as the input; R `p.adjust(p, "BH")`): the i-th smallest p
+/// times m / i, made monotone from the largest down, capped at 1.
+pub fn bh_adjust(p: &[f64]) -> Result<Vec<f64>> {
+    let order = ascending_order(p)?;
+    let m = p.len();
     let mut adjusted = vec![0.0; m];
     let mut running: f64 = 1.0;
     for (rank, &i) in order.iter().enumerate().rev() {

@@ -50,12 +50,8 @@ pub fn mcnemar_exact(d: Discordant) -> f64 {
 /// Holm's step-down adjusted p-values (same order as the input): the i-th smallest p is
 /// multiplied by (m − i), made monotone, capped at 1. Controls the family-wise error rate.
 pub fn holm_adjust(p: &[f64]) -> Result<Vec<f64>> {
-    if let Some(index) = p.iter().position(|v| !v.is_finite()) {
-        return err(StatsError::NonFinite { index });
-    }
+    let order = super::multiplicity::ascending_order(p)?;
     let m = p.len();
-    let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]).then(a.cmp(&b)));
     let mut adjusted = vec![0.0; m];
     let mut running: f64 = 0.0;
     for (rank, &i) in order.iter().enumerate() {
