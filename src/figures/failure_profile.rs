@@ -45,6 +45,7 @@ pub fn failure_profile_svg(profiles: &[Profile]) -> Result<String> {
             chart
                 .configure_mesh()
                 .disable_x_mesh()
+                .label_style(("sans-serif", 11))
                 .x_labels(7)
                 .x_label_formatter(&|v: &f64| {
                     let k = v.round();

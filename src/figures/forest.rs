@@ -41,6 +41,7 @@ pub fn forest_svg(title: &str, x_label: &str, rows: &[ForestRow]) -> Result<Stri
         chart
             .configure_mesh()
             .disable_y_mesh()
+            .label_style(("sans-serif", 12))
             .y_labels(n)
             .y_label_formatter(&|v: &f64| {
                 let k = v.round();
@@ -102,10 +103,8 @@ mod tests {
             },
         ];
         let svg = forest_svg("t", "effect", &rows).unwrap();
-        assert!(
-            svg.contains(">a<") && svg.contains(">c<") && !svg.contains(">b<"),
-            "{svg}"
-        );
+        let has = |label: &str| svg.contains(&format!(">\n{label}\n<"));
+        assert!(has("a") && has("c") && !has("b"), "{svg}");
         assert!(forest_svg("t", "x", &rows[1..2]).is_err());
     }
 }
