@@ -151,3 +151,85 @@ fn architectures_come_from_the_member_names() {
     assert_eq!(architecture("upstream"), "upstream");
     assert_eq!(architecture("my-sweep"), "my-sweep");
 }
+
+/// `explain --data F --background-data G`: the file's poses are the ones explained, and
+/// points.csv / background.csv record exactly the poses used; a bad file is a clear error.
+#[test]
+fn explain_uses_and_exports_the_users_points() {
+    use iknet_bench::datasets::HEADER;
+    use iknet_bench::kinematics::ArmChain;
+    use iknet_bench::robot::default_robot;
+    use iknet_bench::solvers::AnalyticIk;
+    use iknet_bench::xai::run::{explain, ExplainConfig};
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, poses: &[[f64; 7]]| {
+        let mut text = HEADER.join(",") + "\n";
+        for p in poses {
+            let cells: Vec<String> = p
+                .iter()
+                .map(|v| format!("{v:?}"))
+                .chain(std::iter::repeat_n("0.0".to_string(), 4))
+                .collect();
+            text += &(cells.join(",") + "\n");
+        }
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let data = write(
+        "data.csv",
+        &[
+            [0.2, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0],
+            [0.15, 0.05, 0.12, 0.0, 0.0, 0.0, 1.0],
+        ],
+    );
+    let bg = write(
+        "bg.csv",
+        &[
+            [0.18, -0.02, 0.1, 0.0, 0.0, 0.0, 1.0],
+            [0.22, 0.03, 0.08, 0.0, 0.0, 0.0, 1.0],
+            [0.2, 0.01, 0.15, 0.0, 0.0, 0.0, 1.0],
+        ],
+    );
+    let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
+    let solver = AnalyticIk::new(chain.clone()).unwrap();
+    let cfg = ExplainConfig {
+        methods: vec!["exact".into()],
+        background: 50,
+        test: 20,
+        seed: 0,
+        data: Some(data.clone()),
+        background_data: Some(bg),
+    };
+    let out = dir.path().join("out");
+    explain(&solver, &chain, &cfg, &out).unwrap();
+    let rows = |f: &str| -> Vec<Vec<String>> {
+        let mut r = csv::Reader::from_path(out.join(f)).unwrap();
+        r.records()
+            .map(|r| r.unwrap().iter().map(String::from).collect())
+            .collect()
+    };
+    let points = rows("points.csv");
+    assert_eq!(points.len(), 2, "every row of --data, not --test 20");
+    assert_eq!(&points[1][1..4], ["0.15", "0.05", "0.12"]);
+    assert_eq!(
+        rows("background.csv").len(),
+        3,
+        "every row of --background-data"
+    );
+    // One Shapley row per (point, joint, feature) for the two given points.
+    assert_eq!(rows("shap_exact_points.csv").len(), 2 * 4 * 7);
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "x,y\n1,2\n").unwrap();
+    let e = explain(
+        &solver,
+        &chain,
+        &ExplainConfig {
+            data: Some(bad),
+            ..cfg
+        },
+        &out,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("bad.csv"), "{e}");
+}
