@@ -138,8 +138,9 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
 
     // Correlation across solvers: one point per solver, and the pooled scope holds all rows.
     let models = read_csv(&out.join("correlation_models.csv"));
-    // Every leaderboard row is a point, executor rows included (5 solvers + 6 executor rows).
-    assert_eq!(models.len(), 11);
+    // One point per solver: the study reads the `direct` rows only (executor rows reuse their
+    // solver's attributions), so the 6 executor rows of the 5 solvers are not points.
+    assert_eq!(models.len(), 5);
     let corr = read_csv(&out.join("correlation.csv"));
     let marginal = corr
         .iter()

@@ -6,7 +6,7 @@ use super::balance_designs::{self as d, Effect, Obs};
 use super::document::{Block, Table};
 use super::scene_rows::{self, is_baseline, BenchSceneRow};
 use crate::stats;
-use crate::util::csv_rows::finite_opt;
+use crate::util::csv_rows;
 use serde::{Deserialize, Serialize};
 
 /// Outcomes and the sign the paper's claim predicts for more balanced attributions.
@@ -37,23 +37,23 @@ pub struct StudyRow {
     /// The balance column used: local_entropy (target pose) or local_path_entropy.
     pub balance: String,
     pub n_units: usize,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub effect: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub ci_lo: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub ci_hi: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub p_value: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub p_bh: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<6, _>")]
+    #[serde(with = "csv_rows::finite6_opt")]
     pub slope: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<6, _>")]
+    #[serde(with = "csv_rows::finite6_opt")]
     pub slope_ci_lo: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<6, _>")]
+    #[serde(with = "csv_rows::finite6_opt")]
     pub slope_ci_hi: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<4, _>")]
+    #[serde(serialize_with = "csv_rows::finite_opt::<4, _>")]
     pub min_detectable_rho: Option<f64>,
     pub verdict: String,
     pub note: String,

@@ -5,7 +5,7 @@
 use super::scene_rows::{self, is_baseline, BenchSceneRow};
 use crate::figures::failure_profile::Profile;
 use crate::stats::{self, BootstrapConfig};
-use crate::util::csv_rows::finite_opt;
+use crate::util::csv_rows;
 use crate::xai::FEATURE_NAMES;
 use serde::{Deserialize, Serialize};
 
@@ -16,19 +16,19 @@ pub struct FailureRow {
     pub feature: String,
     pub n_failed: usize,
     pub n_succeeded: usize,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub mean_share_failed: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub mean_share_succeeded: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub rank_biserial: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub ci_lo: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub ci_hi: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub p_value: Option<f64>,
-    #[serde(serialize_with = "finite_opt::<5, _>")]
+    #[serde(with = "csv_rows::finite5_opt")]
     pub p_bh: Option<f64>,
     pub note: String,
 }

@@ -96,6 +96,18 @@ pub mod finite6_opt {
     }
 }
 
+/// `#[serde(with = "csv_rows::finite5_opt")]`: as [`finite6_opt`] with 5 decimals (effects,
+/// confidence bounds and p-values of the study tables).
+pub mod finite5_opt {
+    use serde::Serializer;
+
+    pub use super::none_if_empty as deserialize;
+
+    pub fn serialize<S: Serializer>(x: &Option<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
+        super::finite_opt::<5, S>(x, s)
+    }
+}
+
 /// The column names of a flat row type, as the csv crate derives them from its fields.
 pub fn header_of<T: Serialize + Default>() -> Vec<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
