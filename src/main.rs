@@ -74,7 +74,8 @@ enum Command {
     },
     /// Accuracy and latency of any solver on a dataset CSV (all rows and rows within the limits).
     Eval {
-        /// analytic | dls | upstream | model folder | .safetensors | .pth | TorchScript file
+        /// analytic | dls | upstream | model folder | .safetensors | .pth | TorchScript | .onnx,
+        /// optionally followed by +mc<N> (MC-dropout mean of N masks) and/or +refine (DLS polish)
         #[arg(long)]
         model: String,
         #[arg(long)]
@@ -135,9 +136,11 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Inverse kinematics: reads the pose columns of a CSV, writes joints and a status column.
+    /// Inverse kinematics: reads the pose columns of a CSV, writes joints, status and the FK error
+    /// of each answer (and the joint error when the input has joint columns).
     Ik {
-        /// analytic | dls
+        /// Any solver spec: analytic | dls (with the DLS flags below) | upstream | model folder |
+        /// .safetensors | .pth | TorchScript | .onnx, optionally +mc<N> and/or +refine
         #[arg(long, default_value = "analytic")]
         method: String,
         #[arg(long)]

@@ -1,7 +1,11 @@
 //! Accuracy stage of `bench`: every solver on a seeded synthetic test set and on the real
 //! recording (rows within the joint limits and all rows), with the gap to the analytic solver.
-//! Evaluation data only: nothing here is ever trained on. Wall-clock latency is left out so the
-//! files are byte-identical for any thread count (latency lives in `timings.csv`).
+//! Every network is evaluated beside its `+mc<N>` (MC-dropout) and `+refine` (DLS polish)
+//! variants. Evaluation data only: nothing here is ever trained on. Wall-clock latency is left
+//! out so the files are byte-identical for any thread count (it lives in
+//! `accuracy_latency.csv`, see [`latency`], and `timings.csv`).
+pub mod latency;
+
 use super::document::{self, Block, Table};
 use crate::datasets::{generate, ros2, rows_within_limits, DatasetRow};
 use crate::error::Result;
@@ -68,6 +72,39 @@ pub fn eval_sets(
         );
     }
     Ok(sets)
+}
+
+/// Dropout masks of the accuracy stage's MC-dropout variants.
+pub const ACCURACY_MC_MASKS: usize = 10;
+
+/// Whether a spec names a native network (upstream, a model folder, `.safetensors`, `.pth`),
+/// the kind that has dropout sites for MC-dropout.
+fn is_native_network(spec: &str) -> bool {
+    let path = Path::new(spec);
+    spec == "upstream"
+        || path.is_dir()
+        || matches!(
+            path.extension().and_then(|e| e.to_str()),
+            Some("safetensors") | Some("pth")
+        )
+}
+
+/// The accuracy stage's solver specs: each configured spec, and after every network its
+/// `+mc<N>` variant (native networks) and its `+refine` variant. Classical solvers and specs
+/// that already carry a variant suffix are kept as they are.
+pub fn specs_with_variants(specs: &[String]) -> Vec<String> {
+    let mut out = Vec::new();
+    for s in specs {
+        out.push(s.clone());
+        if s == "analytic" || s == "dls" || s.contains('+') {
+            continue;
+        }
+        if is_native_network(s) {
+            out.push(format!("{s}+mc{ACCURACY_MC_MASKS}"));
+        }
+        out.push(format!("{s}+refine"));
+    }
+    out
 }
 
 /// (set name, per-solver reports in solver order).
@@ -230,6 +267,29 @@ mod tests {
 
     fn chain() -> ArmChain {
         ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap()
+    }
+
+    #[test]
+    fn every_network_gets_its_variants_beside_it() {
+        let specs: Vec<String> = ["analytic", "dls", "upstream", "m.onnx", "x.pth", "y+refine"]
+            .map(String::from)
+            .to_vec();
+        assert_eq!(
+            specs_with_variants(&specs),
+            [
+                "analytic",
+                "dls",
+                "upstream",
+                "upstream+mc10",
+                "upstream+refine",
+                "m.onnx",
+                "m.onnx+refine",
+                "x.pth",
+                "x.pth+mc10",
+                "x.pth+refine",
+                "y+refine"
+            ]
+        );
     }
 
     #[test]

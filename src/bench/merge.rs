@@ -124,12 +124,15 @@ pub fn merge(shard_dirs: &[PathBuf], out: &Path) -> Result<String> {
         csv_rows::read_rows(&first.join("accuracy.csv"))?;
     let paper2d: Vec<super::paper2d_table::Paper2dRow> =
         csv_rows::read_rows(&first.join("paper2d.csv"))?;
+    let latency: Vec<super::accuracy::latency::LatencyRow> =
+        csv_rows::read_rows(&first.join("accuracy_latency.csv"))?;
 
     super::pipeline::check_writable(out)?;
     scene_rows::write(&out.join("scenes.csv"), &rows)?;
     csv_rows::write_rows(&out.join("timings.csv"), &timings)?;
     csv_rows::write_rows(&out.join("accuracy.csv"), &accuracy)?;
     csv_rows::write_rows(&out.join("paper2d.csv"), &paper2d)?;
+    csv_rows::write_rows(&out.join("accuracy_latency.csv"), &latency)?;
     copy_tree(&first.join("xai"), &out.join("xai"))?;
     copy_tree(&first.join("renders"), &out.join("renders"))?;
     write_bytes_atomically(&out.join("README.md"), RESULTS_README.as_bytes())?;

@@ -93,7 +93,7 @@ pub fn bench(
 
     // Accuracy first: it takes seconds, and a bad recording path fails before the simulation.
     let t = Instant::now();
-    accuracy_stage(cfg, &chain, &solvers, out)?;
+    accuracy_stage(cfg, &chain, &specs, out)?;
     times.accuracy = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
@@ -125,9 +125,13 @@ pub fn bench(
 fn accuracy_stage(
     cfg: &BenchConfig,
     chain: &ArmChain,
-    solvers: &[Box<dyn IkSolver>],
+    specs: &[String],
     out: &Path,
 ) -> Result<()> {
+    let solvers: Vec<Box<dyn IkSolver>> = accuracy::specs_with_variants(specs)
+        .iter()
+        .map(|s| resolve(s, chain))
+        .collect::<Result<_>>()?;
     let recording_dir = cfg.recording_dir.clone().unwrap_or_else(|| {
         default_upstream_path()
             .parent()
@@ -141,8 +145,11 @@ fn accuracy_stage(
         &recording_dir,
         cfg.recording_dir.is_some(),
     )?;
-    let table = accuracy::evaluate_all(solvers, chain, &sets)?;
-    csv_rows::write_rows(&out.join("accuracy.csv"), &accuracy::rows(&table))
+    let table = accuracy::evaluate_all(&solvers, chain, &sets)?;
+    csv_rows::write_rows(&out.join("accuracy.csv"), &accuracy::rows(&table))?;
+    let poses: Vec<[f64; 7]> = sets[0].rows.iter().map(|r| r.pose).collect();
+    let latency = accuracy::latency::measure(&solvers, &poses)?;
+    csv_rows::write_rows(&out.join("accuracy_latency.csv"), &latency)
 }
 
 /// Exact Shapley, permutation importance and PDP per solver into `out/xai/<solver>/`.

@@ -111,7 +111,10 @@ pub fn report(
     write_text(out, "accuracy.md", &accuracy_md)?;
     let paper2d_blocks = paper2d_table::blocks(&paper2d_rows);
     write_text(out, "paper2d.md", &document::to_markdown(&paper2d_blocks))?;
-    let latency = latency_blocks(&timings);
+    let mut latency = latency_blocks(&timings);
+    latency.extend(accuracy::latency::blocks(&read_required::<
+        accuracy::latency::LatencyRow,
+    >(out, "accuracy_latency.csv")?));
     let latency_md = document::to_markdown(&latency);
 
     write_text(

@@ -1,15 +1,16 @@
-//! `fk` (joints → 11-column dataset) and `ik` (poses → joints + status).
+//! `fk` (joints → 11-column dataset) and `ik` (poses → joints, status and errors).
 use crate::datasets::pose_csv::DatasetCsvRow;
 use crate::datasets::{read_joint_rows, read_pose_rows, write_dataset, DatasetRow};
-use crate::error::Result;
-use crate::kinematics::ArmChain;
+use crate::error::{Error, Result};
+use crate::kinematics::{ArmChain, JOINT_FIELDS};
 use crate::robot::load_urdf;
 use crate::solvers::IkSolver;
-use crate::util::csv_rows::{write_rows, CsvRow};
+use crate::util::csv_rows::{display, display_opt, write_rows, CsvRow};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// `ik --method analytic|dls` with the DLS settings from the flags.
+/// `ik --method SPEC`: `dls` with the DLS settings from the flags, any other solver spec through
+/// the registry (analytic, model folders, checkpoints, TorchScript, ONNX, `+refine`, ...).
 pub fn ik_with_method(
     urdf: &Path,
     method: &str,
@@ -17,20 +18,12 @@ pub fn ik_with_method(
     input: &Path,
     out: &Path,
 ) -> Result<String> {
-    use crate::solvers::{AnalyticIk, DlsIk};
     let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
     let solver: Box<dyn IkSolver> = match method {
-        "analytic" => Box::new(AnalyticIk::new(chain)?),
-        "dls" => Box::new(DlsIk::new(chain, dls)),
-        other => {
-            return Err(crate::error::Error::unknown_name(
-                "IK method",
-                other,
-                "analytic or dls",
-            ))
-        }
+        "dls" => Box::new(crate::solvers::DlsIk::new(chain.clone(), dls)),
+        spec => crate::solvers::registry::resolve(spec, &chain)?,
     };
-    ik(solver.as_ref(), input, out)
+    ik(solver.as_ref(), &chain, input, out)
 }
 
 pub fn fk(urdf: &Path, input: &Path, out: &Path) -> Result<String> {
@@ -48,40 +41,78 @@ pub fn fk(urdf: &Path, input: &Path, out: &Path) -> Result<String> {
 }
 
 /// One row of `ik`'s output: the (canonical) pose and the solver's joints as in a dataset file,
-/// then the solver's status (ok | unreachable | not_converged).
+/// the solver's status (ok | unreachable | not_converged), the error of FK(joints) to the input
+/// pose, and, when the input has joint columns, the largest joint difference to them.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct IkRow {
     pub pose_and_joints: DatasetCsvRow,
     pub status: String,
+    #[serde(serialize_with = "display")]
+    pub error_mm: f64,
+    #[serde(serialize_with = "display")]
+    pub orientation_error_deg: f64,
+    #[serde(serialize_with = "display_opt")]
+    pub joint_error_rad: Option<f64>,
 }
 
 impl CsvRow for IkRow {
     fn columns() -> Vec<String> {
         let mut c = DatasetCsvRow::columns();
-        c.push("status".into());
+        c.extend(
+            ["status", "error_mm", "orientation_error_deg", "joint_error_rad"].map(String::from),
+        );
         c
     }
 }
 
-pub fn ik(solver: &dyn IkSolver, input: &Path, out: &Path) -> Result<String> {
+/// Whether the CSV's header names every joint column (then `ik` reports joint errors).
+fn has_joint_columns(path: &Path) -> Result<bool> {
+    let mut reader = csv::Reader::from_path(path).map_err(|e| Error::Csv {
+        path: path.into(),
+        message: e.to_string(),
+    })?;
+    let header = reader.headers().map_err(|e| Error::Csv {
+        path: path.into(),
+        message: e.to_string(),
+    })?;
+    Ok(JOINT_FIELDS.iter().all(|f| header.iter().any(|h| h.trim() == *f)))
+}
+
+pub fn ik(solver: &dyn IkSolver, chain: &ArmChain, input: &Path, out: &Path) -> Result<String> {
     let rows = read_pose_rows(input)?;
+    let given = if has_joint_columns(input)? {
+        Some(read_joint_rows(input)?)
+    } else {
+        None
+    };
     let sols = solver.solve_batch(&rows.poses)?;
     let mut counts = [0usize; 3];
     let out_rows: Vec<IkRow> = rows
         .poses
         .iter()
         .zip(&sols)
-        .map(|(p, s)| {
+        .enumerate()
+        .map(|(i, (p, s))| {
             counts[s.status as usize] += 1;
+            let (dp, dr) = chain.fk(&s.joints).error_to(p);
             IkRow {
                 pose_and_joints: DatasetCsvRow::new(&p.to_array(), &s.joints),
                 status: s.status.as_str().to_string(),
+                error_mm: dp * 1e3,
+                orientation_error_deg: dr.to_degrees(),
+                joint_error_rad: given.as_ref().map(|g| {
+                    (0..4)
+                        .map(|k| (s.joints[k] - g[i][k]).abs())
+                        .fold(0.0, f64::max)
+                }),
             }
         })
         .collect();
     write_rows(out, &out_rows)?;
+    let errors: Vec<f64> = out_rows.iter().map(|r| r.error_mm).collect();
+    let median = crate::stats::descriptive::median(&errors).unwrap_or(f64::NAN);
     let mut msg = format!(
-        "{}: {} poses → {} ok, {} unreachable, {} not converged; wrote {}",
+        "{}: {} poses → {} ok, {} unreachable, {} not converged; median FK error {median:.4} mm; wrote {}",
         solver.name(),
         sols.len(),
         counts[0],

@@ -1,7 +1,7 @@
 //! Architecture descriptions (paper §3.1, Table 1) and construction of the tch modules.
 use crate::error::{bail_as, Result};
 use serde::{Deserialize, Serialize};
-use tch::nn;
+use tch::{nn, Tensor};
 
 /// Number of pose inputs (x, y, z, qx, qy, qz, qw) and joint outputs.
 pub const POSE_DIM: i64 = 7;
@@ -85,7 +85,7 @@ impl ArchSpec {
     }
 
     /// Builds the module with its variables under `p` (initialised per Table 1).
-    pub fn build(&self, p: &nn::Path) -> Result<Box<dyn nn::ModuleT>> {
+    pub fn build(&self, p: &nn::Path) -> Result<Box<dyn IkModule>> {
         self.validate()?;
         Ok(match self.architecture {
             Architecture::Original => Box::new(crate::nets::original::OriginalIkNet::new(
@@ -123,6 +123,35 @@ impl ArchSpec {
         Ok(v)
     }
 }
+
+/// What a network does at each dropout site: `t.dropout(p, train)` in training and eval mode,
+/// an explicit seeded mask for MC-dropout.
+pub type Dropout<'a> = dyn FnMut(Tensor) -> Tensor + 'a;
+
+/// An IKNet module: its forward pass with batch norm's mode and the dropout sites given
+/// separately, so that MC-dropout can draw masks while batch norm stays in eval mode.
+pub trait IkModule: nn::ModuleT {
+    /// The dropout probability at every site (0 for none).
+    fn dropout(&self) -> f64;
+    /// Forward pass: batch norm in training mode iff `bn_train`; `drop` applied at every
+    /// dropout site, in a fixed order.
+    fn forward_with(&self, xs: &Tensor, bn_train: bool, drop: &mut Dropout) -> Tensor;
+}
+
+/// `ModuleT` from `IkModule::forward_with`: batch norm and dropout both follow `train`.
+macro_rules! module_t_via_forward_with {
+    ($t:ty) => {
+        impl tch::nn::ModuleT for $t {
+            fn forward_t(&self, xs: &tch::Tensor, train: bool) -> tch::Tensor {
+                let p = crate::nets::arch::IkModule::dropout(self);
+                crate::nets::arch::IkModule::forward_with(self, xs, train, &mut |t: tch::Tensor| {
+                    t.dropout(p, train)
+                })
+            }
+        }
+    };
+}
+pub(crate) use module_t_via_forward_with;
 
 /// Kaiming-normal (fan-in, ReLU gain) weights and zero biases, as `nn.init.kaiming_normal_`
 /// followed by `zeros_` on the bias in the reference implementation of the variants.

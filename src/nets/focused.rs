@@ -1,6 +1,6 @@
 //! Focused IKNet (paper eq. 4): separate position (x,y,z) and orientation (quaternion)
 //! branches, concatenated, then two fully connected layers and a linear output.
-use crate::nets::arch::{kaiming_linear, JOINT_DIM};
+use crate::nets::arch::{kaiming_linear, Dropout, IkModule, JOINT_DIM};
 use tch::{nn, Tensor};
 
 #[derive(Debug)]
@@ -28,22 +28,20 @@ impl FocusedIkNet {
     }
 }
 
-impl nn::ModuleT for FocusedIkNet {
-    fn forward_t(&self, xs: &Tensor, train: bool) -> Tensor {
-        let hp = xs
-            .narrow(1, 0, 3)
-            .apply(&self.pos)
-            .relu()
-            .dropout(self.dropout, train);
-        let ho = xs
-            .narrow(1, 3, 4)
-            .apply(&self.orient)
-            .relu()
-            .dropout(self.dropout, train);
+impl IkModule for FocusedIkNet {
+    fn dropout(&self) -> f64 {
+        self.dropout
+    }
+
+    fn forward_with(&self, xs: &Tensor, _bn_train: bool, drop: &mut Dropout) -> Tensor {
+        let hp = drop(xs.narrow(1, 0, 3).apply(&self.pos).relu());
+        let ho = drop(xs.narrow(1, 3, 4).apply(&self.orient).relu());
         let h = Tensor::cat(&[hp, ho], 1);
-        let h1 = h.apply(&self.fc1).relu().dropout(self.dropout, train);
+        let h1 = drop(h.apply(&self.fc1).relu());
         // eq. 4 has no dropout after the second FC layer.
         let h2 = h1.apply(&self.fc2).relu();
         h2.apply(&self.output)
     }
 }
+
+crate::nets::arch::module_t_via_forward_with!(FocusedIkNet);

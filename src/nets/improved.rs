@@ -1,5 +1,5 @@
 //! Improved IKNet (paper eqs. 2–3): input block Linear+BN+ReLU, residual blocks, linear output.
-use crate::nets::arch::{batch_norm, kaiming_linear, JOINT_DIM, POSE_DIM};
+use crate::nets::arch::{batch_norm, kaiming_linear, Dropout, IkModule, JOINT_DIM, POSE_DIM};
 use tch::{nn, Tensor};
 
 #[derive(Debug)]
@@ -25,12 +25,8 @@ impl ResidualBlock {
         }
     }
 
-    fn forward_t(&self, x: &Tensor, train: bool) -> Tensor {
-        let z1 = x
-            .apply(&self.fc1)
-            .apply_t(&self.bn1, train)
-            .relu()
-            .dropout(self.dropout, train);
+    fn forward_with(&self, x: &Tensor, train: bool, drop: &mut Dropout) -> Tensor {
+        let z1 = drop(x.apply(&self.fc1).apply_t(&self.bn1, train).relu());
         let z2 = z1.apply(&self.fc2).apply_t(&self.bn2, train);
         let skip = match &self.skip {
             Some(s) => x.apply(s),
@@ -69,12 +65,18 @@ impl ImprovedIkNet {
     }
 }
 
-impl nn::ModuleT for ImprovedIkNet {
-    fn forward_t(&self, xs: &Tensor, train: bool) -> Tensor {
-        let mut h = xs.apply(&self.input).apply_t(&self.input_bn, train).relu();
+impl IkModule for ImprovedIkNet {
+    fn dropout(&self) -> f64 {
+        self.blocks.first().map_or(0.0, |b| b.dropout)
+    }
+
+    fn forward_with(&self, xs: &Tensor, bn_train: bool, drop: &mut Dropout) -> Tensor {
+        let mut h = xs.apply(&self.input).apply_t(&self.input_bn, bn_train).relu();
         for b in &self.blocks {
-            h = b.forward_t(&h, train);
+            h = b.forward_with(&h, bn_train, drop);
         }
         h.apply(&self.output)
     }
 }
+
+crate::nets::arch::module_t_via_forward_with!(ImprovedIkNet);

@@ -11,6 +11,7 @@ pub mod input;
 pub mod loss;
 pub mod model;
 pub mod normalization;
+pub mod onnx;
 pub mod original;
 pub mod pth;
 pub mod recording;

@@ -37,7 +37,7 @@ pub struct IkNet {
     norm: Normalization,
     name: String,
     vs: nn::VarStore,
-    module: Box<dyn nn::ModuleT>,
+    module: Box<dyn crate::nets::arch::IkModule>,
     in_mean: Tensor,
     in_std: Tensor,
     out_mean: Tensor,
@@ -159,6 +159,47 @@ impl IkNet {
     pub fn predict_tch(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
         let x = poses_to_tensor(poses)?;
         let y = tch::no_grad(|| self.forward_eval(&x));
+        tensor_to_joints(&y)
+    }
+
+    /// MC-dropout through libtorch: the mean of `masks` forward passes, each with its own
+    /// seeded dropout masks (stream `mc-dropout` of `seed`, pass k = item k) and batch norm in
+    /// eval mode. One mask per pass and site is shared by every pose of the batch, so a pose's
+    /// answer does not depend on the batch it arrives in. Error for a network without dropout.
+    pub fn predict_mc(&self, poses: &[[f64; 7]], masks: usize, seed: u64) -> Result<Vec<[f64; 4]>> {
+        use rand::Rng;
+        let p = self.module.dropout();
+        if p <= 0.0 {
+            bail_as!(Model, "{}: MC-dropout needs a network with dropout; this one has none", self.name);
+        }
+        if masks == 0 {
+            bail_as!(Model, "{}: MC-dropout needs at least one mask", self.name);
+        }
+        if poses.is_empty() {
+            return Ok(Vec::new());
+        }
+        let keep = 1.0 - p;
+        let z = (poses_to_tensor(poses)? - &self.in_mean) / &self.in_std;
+        let sum = tch::no_grad(|| {
+            let mut sum: Option<Tensor> = None;
+            for k in 0..masks {
+                let mut rng = crate::util::seed::rng_for(seed, "mc-dropout", k as u64);
+                let mut mask_site = |t: Tensor| {
+                    let width = t.size()[1];
+                    let mask: Vec<f32> = (0..width)
+                        .map(|_| if rng.random::<f64>() < keep { (1.0 / keep) as f32 } else { 0.0 })
+                        .collect();
+                    t * Tensor::from_slice(&mask).view([1, width])
+                };
+                let y = self.module.forward_with(&z, false, &mut mask_site);
+                sum = Some(match sum {
+                    None => y,
+                    Some(s) => s + y,
+                });
+            }
+            sum.expect("at least one mask")
+        });
+        let y = sum / masks as f64 * &self.out_std + &self.out_mean;
         tensor_to_joints(&y)
     }
 

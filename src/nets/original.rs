@@ -1,6 +1,7 @@
 //! Original IKNet (paper eq. 1): Linear → ReLU → Dropout per hidden layer, then a linear output.
 //! Variables are named like the upstream `nn.Sequential` (`layers.{3i}.weight`), so the
 //! upstream state_dict loads directly.
+use crate::nets::arch::{Dropout, IkModule};
 use tch::{nn, Tensor};
 
 #[derive(Debug)]
@@ -25,16 +26,22 @@ impl OriginalIkNet {
     }
 }
 
-impl nn::ModuleT for OriginalIkNet {
-    fn forward_t(&self, xs: &Tensor, train: bool) -> Tensor {
+impl IkModule for OriginalIkNet {
+    fn dropout(&self) -> f64 {
+        self.dropout
+    }
+
+    fn forward_with(&self, xs: &Tensor, _bn_train: bool, drop: &mut Dropout) -> Tensor {
         let last = self.layers.len() - 1;
         let mut h = xs.shallow_clone();
         for (i, l) in self.layers.iter().enumerate() {
             h = h.apply(l);
             if i < last {
-                h = h.relu().dropout(self.dropout, train);
+                h = drop(h.relu());
             }
         }
         h
     }
 }
+
+crate::nets::arch::module_t_via_forward_with!(OriginalIkNet);

@@ -62,7 +62,9 @@ impl DlsIk {
         DlsIk { chain, config }
     }
 
-    fn run_from(&self, target: &Pose, q0: Joints) -> DlsRun {
+    /// One DLS run from `q0` (no restarts): at most `max_iterations` steps, each joint clamped
+    /// to its limits. Also the polish step of `+refine` solvers, seeded by another solver.
+    pub fn run_from(&self, target: &Pose, q0: Joints) -> DlsRun {
         let c = &self.config;
         let mut q = q0;
         let w = c.orientation_weight;

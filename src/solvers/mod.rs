@@ -2,7 +2,9 @@
 //! Every later stage — evaluation, simulation, attribution, bench — takes a `dyn IkSolver`.
 pub mod analytic;
 pub mod dls;
+pub mod mc_dropout;
 pub mod neural;
+pub mod refine;
 pub mod registry;
 
 pub use analytic::AnalyticIk;

@@ -4,7 +4,7 @@
 use super::{IkSolution, IkSolver, IkStatus};
 use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Pose};
-use crate::nets::{PoseJacobian, TorchFk};
+use crate::nets::{PoseJacobian, PoseToJoints, TorchFk};
 
 pub struct NeuralSolver<'a> {
     pub net: Box<dyn PoseJacobian + 'a>,
@@ -42,26 +42,7 @@ impl IkSolver for NeuralSolver<'_> {
     }
 
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
-        let raw: Vec<[f64; 7]> = poses.iter().map(|p| p.to_array()).collect();
-        let joints = self.net.predict(&raw).map_err(|e| Error::Solver {
-            solver: self.label.clone(),
-            source: Box::new(e),
-        })?;
-        if joints.len() != poses.len() {
-            return Err(Error::Model(format!(
-                "{}: {} outputs for {} poses",
-                self.label,
-                joints.len(),
-                poses.len()
-            )));
-        }
-        Ok(joints
-            .into_iter()
-            .map(|q| IkSolution {
-                joints: q,
-                status: IkStatus::Ok,
-            })
-            .collect())
+        solve_with(self.net.as_ref(), &self.label, poses)
     }
 
     fn jacobian(&self, poses: &[[f64; 7]]) -> Option<Result<Vec<f64>>> {
@@ -70,6 +51,50 @@ impl IkSolver for NeuralSolver<'_> {
             source: Box::new(e),
         }))
     }
+}
+
+/// A network without input gradients (an ONNX model run by tract): no `jacobian`, so
+/// attribution reports it as not differentiable.
+pub struct ForwardOnlySolver {
+    pub net: Box<dyn PoseToJoints>,
+    pub label: String,
+}
+
+impl IkSolver for ForwardOnlySolver {
+    fn name(&self) -> String {
+        self.label.clone()
+    }
+
+    fn inference_path(&self) -> String {
+        self.net.inference_path()
+    }
+
+    fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+        solve_with(self.net.as_ref(), &self.label, poses)
+    }
+}
+
+/// Joints from a network for every pose, status `ok`; a wrong output count is an error.
+fn solve_with(net: &dyn PoseToJoints, label: &str, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+    let raw: Vec<[f64; 7]> = poses.iter().map(|p| p.to_array()).collect();
+    let joints = net.predict(&raw).map_err(|e| Error::Solver {
+        solver: label.to_string(),
+        source: Box::new(e),
+    })?;
+    if joints.len() != poses.len() {
+        return Err(Error::Model(format!(
+            "{label}: {} outputs for {} poses",
+            joints.len(),
+            poses.len()
+        )));
+    }
+    Ok(joints
+        .into_iter()
+        .map(|q| IkSolution {
+            joints: q,
+            status: IkStatus::Ok,
+        })
+        .collect())
 }
 
 /// The differentiable FK for training, built from the parsed chain (never hard-coded).

@@ -3,14 +3,21 @@
 //! - `upstream` (the original IKNet weights `iknet_upstream/iknet.pth` in the reference folder) or
 //!   any `.pth` state_dict of that architecture;
 //! - a model folder written by `train` (`…/model.safetensors` + `model.json`), or a `.safetensors` file;
-//! - a TorchScript file (`.pt`, `.ts`, `.jit`) mapping [N,7] → [N,4].
-use super::neural::NeuralSolver;
+//! - a TorchScript file (`.pt`, `.ts`, `.jit`) or an ONNX model (`.onnx`) mapping [N,7] → [N,4];
+//! - a native network followed by `+mc<N>`: MC-dropout, the mean of N seeded dropout masks;
+//! - any of these followed by `+refine`: its joints seed a few DLS steps on the exact FK.
+use super::mc_dropout::{McDropout, MC_DROPOUT_SEED};
+use super::neural::{ForwardOnlySolver, NeuralSolver};
+use super::refine::{Refined, REFINE_ITERATIONS};
 use super::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
+use crate::nets::IkNet;
 use std::path::{Path, PathBuf};
 
 pub const MODEL_FILE: &str = "model.safetensors";
+
+const SPECS: &str = "analytic, dls, upstream, a model folder, a .safetensors checkpoint, a .pth state_dict, a TorchScript or ONNX file, optionally followed by +mc<N> and/or +refine";
 
 /// The upstream IKNet weights in the reference folder (see [`crate::util::reference`]), if present.
 pub fn default_upstream_path() -> PathBuf {
@@ -19,11 +26,45 @@ pub fn default_upstream_path() -> PathBuf {
 
 /// Resolves a solver specification. `chain` is the arm the classical solvers work on.
 pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
+    if let Some(seed) = spec.strip_suffix("+refine") {
+        let seed = resolve(seed, chain)?;
+        return Ok(Box::new(Refined::new(seed, chain.clone(), REFINE_ITERATIONS)));
+    }
+    if let Some((net, masks)) = spec.rsplit_once("+mc") {
+        let masks: usize = masks
+            .parse()
+            .ok()
+            .filter(|&n| n > 0)
+            .ok_or_else(|| Error::unknown_name("solver", spec, "+mc<N> with N ≥ 1 masks"))?;
+        let (net, label) = load_native(net)?.ok_or_else(|| Error::ModelFile {
+            path: net.into(),
+            message: "MC-dropout needs a native network (upstream, a model folder, .safetensors or .pth)".into(),
+        })?;
+        if net.spec().dropout <= 0.0 {
+            return Err(Error::ModelFile {
+                path: PathBuf::from(spec),
+                message: format!("{} has no dropout, so +mc has nothing to sample", label),
+            });
+        }
+        return Ok(Box::new(McDropout {
+            net,
+            masks,
+            seed: MC_DROPOUT_SEED,
+            label,
+        }));
+    }
     match spec {
         "analytic" => Ok(Box::new(AnalyticIk::new(chain.clone())?)),
         "dls" => Ok(Box::new(DlsIk::new(chain.clone(), DlsConfig::default()))),
-        "upstream" => load_pth(&default_upstream_path(), "upstream"),
-        other => resolve_path(Path::new(other)),
+        other => {
+            if let Some((net, label)) = load_native(other)? {
+                return Ok(Box::new(NeuralSolver {
+                    net: Box::new(net),
+                    label,
+                }));
+            }
+            resolve_file(Path::new(other))
+        }
     }
 }
 
@@ -31,26 +72,32 @@ fn neural_err(path: &Path, e: impl Into<Error>) -> Error {
     e.into().context(path.display().to_string())
 }
 
-fn load_pth(path: &Path, label: &str) -> Result<Box<dyn IkSolver>> {
+fn load_pth(path: &Path) -> Result<IkNet> {
     if !path.exists() {
         return Err(Error::ModelFile {
             path: path.into(),
             message: "upstream IKNet weights not found".into(),
         });
     }
-    let net = crate::nets::upstream::load_upstream(path).map_err(|e| neural_err(path, e))?;
-    Ok(Box::new(NeuralSolver {
-        net: Box::new(net),
-        label: label.to_string(),
-    }))
+    crate::nets::upstream::load_upstream(path).map_err(|e| neural_err(path, e))
 }
 
-fn resolve_path(path: &Path) -> Result<Box<dyn IkSolver>> {
-    let label = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("model")
-        .to_string();
+fn load_safetensors(weights: &Path) -> Result<IkNet> {
+    let (net, _) =
+        crate::nets::checkpoint::load_checkpoint(weights).map_err(|e| neural_err(weights, e))?;
+    Ok(net)
+}
+
+/// A native network (upstream, `.pth`, model folder, `.safetensors`) with its label; `None`
+/// for a spec that names none of these (TorchScript, ONNX, a missing file).
+fn load_native(spec: &str) -> Result<Option<(IkNet, String)>> {
+    if spec == "upstream" {
+        return Ok(Some((load_pth(&default_upstream_path())?, "upstream".into())));
+    }
+    let path = Path::new(spec);
+    let name = |s: Option<&std::ffi::OsStr>| {
+        s.and_then(|s| s.to_str()).unwrap_or("model").to_string()
+    };
     if path.is_dir() {
         let weights = path.join(MODEL_FILE);
         if !weights.exists() {
@@ -59,36 +106,51 @@ fn resolve_path(path: &Path) -> Result<Box<dyn IkSolver>> {
                 message: format!("not a model folder (no {MODEL_FILE})"),
             });
         }
-        let (net, _) = crate::nets::checkpoint::load_checkpoint(&weights)
-            .map_err(|e| neural_err(&weights, e))?;
-        let label = path
-            .file_name()
-            .and_then(|s| s.to_str())
-            .unwrap_or("model")
-            .to_string();
-        return Ok(Box::new(NeuralSolver {
-            net: Box::new(net),
-            label,
-        }));
+        return Ok(Some((load_safetensors(&weights)?, name(path.file_name()))));
     }
+    if !path.exists() {
+        return Ok(None);
+    }
+    let label = name(path.file_stem());
+    Ok(match path.extension().and_then(|e| e.to_str()) {
+        Some("safetensors") => Some((load_safetensors(path)?, label)),
+        Some("pth") => Some((load_pth(path)?, label)),
+        _ => None,
+    })
+}
+
+/// The file formats without a native network: TorchScript and ONNX.
+fn resolve_file(path: &Path) -> Result<Box<dyn IkSolver>> {
+    let label = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("model")
+        .to_string();
     match path.extension().and_then(|e| e.to_str()) {
         _ if !path.exists() => Err(Error::unknown_name(
             "solver",
             path.display().to_string(),
-            "analytic, dls, upstream, a model folder, a .safetensors checkpoint, a .pth state_dict or a TorchScript file; no such file",
+            format!("{SPECS}; no such file"),
         )),
-        Some("safetensors") => {
-            let (net, _) = crate::nets::checkpoint::load_checkpoint(path).map_err(|e| neural_err(path, e))?;
-            Ok(Box::new(NeuralSolver { net: Box::new(net), label }))
-        }
-        Some("pth") => load_pth(path, &label),
         Some("pt") | Some("ts") | Some("jit") => {
-            let net = crate::nets::torchscript::TorchScriptSolver::load(path).map_err(|e| neural_err(path, e))?;
-            Ok(Box::new(NeuralSolver { net: Box::new(net), label }))
+            let net = crate::nets::torchscript::TorchScriptSolver::load(path)
+                .map_err(|e| neural_err(path, e))?;
+            Ok(Box::new(NeuralSolver {
+                net: Box::new(net),
+                label,
+            }))
+        }
+        Some("onnx") => {
+            let net = crate::nets::onnx::OnnxNet::load(path)?;
+            Ok(Box::new(ForwardOnlySolver {
+                net: Box::new(net),
+                label,
+            }))
         }
         _ => Err(Error::ModelFile {
             path: path.into(),
-            message: "unrecognised solver file (expected .safetensors, .pth, .pt/.ts)".into(),
+            message: "unrecognised solver file (expected .safetensors, .pth, .pt/.ts/.jit, .onnx)"
+                .into(),
         }),
     }
 }

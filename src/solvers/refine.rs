@@ -1,0 +1,73 @@
+//! `<solver>+refine`: another solver's joints seed a few damped-least-squares iterations on the
+//! exact FK (the common "learned seed + numerical polish" deployment). One DLS run per pose from
+//! the seed, no restarts: a good seed converges in a few steps, and a bad one is not rescued by
+//! the classical solver's restarts, so the wrapper measures the seed's quality too.
+use super::dls::{DlsConfig, DlsIk, DlsRun};
+use super::{IkSolution, IkSolver, IkStatus};
+use crate::error::Result;
+use crate::kinematics::{ArmChain, Pose};
+
+/// Largest number of DLS steps after the seed.
+pub const REFINE_ITERATIONS: usize = 10;
+
+pub struct Refined {
+    seed: Box<dyn IkSolver>,
+    dls: DlsIk,
+}
+
+impl Refined {
+    /// Wraps `seed` with the DLS step of [`DlsConfig::default`] (its tolerances and damping),
+    /// at most `iterations` steps per pose.
+    pub fn new(seed: Box<dyn IkSolver>, chain: ArmChain, iterations: usize) -> Self {
+        let config = DlsConfig {
+            max_iterations: iterations,
+            initial_guesses: Vec::new(),
+            ..DlsConfig::default()
+        };
+        Refined {
+            seed,
+            dls: DlsIk::new(chain, config),
+        }
+    }
+
+    /// The seed's solutions and the DLS run from each (for analysis of the iteration counts).
+    pub fn solve_detailed(&self, poses: &[Pose]) -> Result<Vec<DlsRun>> {
+        let seeds = self.seed.solve_batch(poses)?;
+        Ok(poses
+            .iter()
+            .zip(&seeds)
+            .map(|(p, s)| self.dls.run_from(p, s.joints))
+            .collect())
+    }
+}
+
+impl IkSolver for Refined {
+    fn name(&self) -> String {
+        format!("{}+refine", self.seed.name())
+    }
+
+    fn inference_path(&self) -> String {
+        format!(
+            "{} + f64 DLS refinement (≤ {} steps)",
+            self.seed.inference_path(),
+            self.dls.config.max_iterations
+        )
+    }
+
+    /// Status `ok` when the refinement reached the DLS tolerances, else `not_converged` (the
+    /// target is unreachable within the limits, or the seed was too far for the step budget).
+    fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+        Ok(self
+            .solve_detailed(poses)?
+            .into_iter()
+            .map(|r| IkSolution {
+                joints: r.joints,
+                status: if r.converged {
+                    IkStatus::Ok
+                } else {
+                    IkStatus::NotConverged
+                },
+            })
+            .collect())
+    }
+}

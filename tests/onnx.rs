@@ -1,0 +1,115 @@
+//! ONNX solvers (tract): the tiny fixtures of tests/fixtures/onnx (made by make_fixtures.py)
+//! against the hand-computed affine map, typed errors naming the file for bad models, and the
+//! upstream `iknet.onnx` against the same network's `.pth` weights.
+use iknet_bench::datasets::generate;
+use iknet_bench::error::Error;
+use iknet_bench::kinematics::ArmChain;
+use iknet_bench::nets::onnx::{Batching, OnnxNet};
+use iknet_bench::nets::PoseToJoints;
+use iknet_bench::robot::default_robot;
+use iknet_bench::solvers::registry::resolve;
+use std::path::{Path, PathBuf};
+
+fn chain() -> ArmChain {
+    ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap()
+}
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/onnx")
+        .join(name)
+}
+
+/// The fixtures' map: joints_j = Σ_i pose_i · (i+1)(j+1)/100 + j/10.
+fn affine_by_hand(p: &[f64; 7]) -> [f64; 4] {
+    let mut q = [0.0; 4];
+    for (j, qj) in q.iter_mut().enumerate() {
+        *qj = j as f64 / 10.0
+            + p.iter()
+                .enumerate()
+                .map(|(i, v)| v * ((i + 1) * (j + 1)) as f64 / 100.0)
+                .sum::<f64>();
+    }
+    q
+}
+
+fn poses() -> Vec<[f64; 7]> {
+    generate(&chain(), 37, 5).iter().map(|r| r.pose).collect()
+}
+
+#[test]
+fn affine_fixture_matches_the_hand_computed_map_batched_and_pose_by_pose() {
+    let poses = poses();
+    for (file, batching) in [
+        ("affine.onnx", Batching::Symbolic),
+        ("affine_single.onnx", Batching::Single),
+    ] {
+        let net = OnnxNet::load(&fixture(file)).unwrap();
+        assert_eq!(net.batching(), batching, "{file}");
+        let got = net.predict(&poses).unwrap();
+        assert_eq!(got.len(), poses.len());
+        for (p, q) in poses.iter().zip(&got) {
+            let want = affine_by_hand(p);
+            for j in 0..4 {
+                assert!((q[j] - want[j]).abs() < 1e-5, "{file}: {q:?} vs {want:?}");
+            }
+        }
+        assert!(net.predict(&[]).unwrap().is_empty());
+    }
+    // Through the registry, by extension, as every subcommand resolves it.
+    let solver = resolve(fixture("affine.onnx").to_str().unwrap(), &chain()).unwrap();
+    assert_eq!(solver.name(), "affine");
+    assert!(solver.inference_path().contains("tract"));
+    assert!(solver.jacobian(&poses[..1]).is_none());
+    let sols = solver.solve_raw(&poses[..3]).unwrap();
+    assert!((sols[2].joints[3] - affine_by_hand(&poses[2])[3]).abs() < 1e-5);
+}
+
+fn load_error(path: &Path) -> String {
+    let e = resolve(path.to_str().unwrap(), &chain())
+        .err()
+        .expect("a bad ONNX model must not load");
+    assert!(matches!(e, Error::ModelFile { .. }), "{e:?}");
+    let text = e.to_string();
+    assert!(text.contains(&path.display().to_string()), "{text}");
+    text
+}
+
+#[test]
+fn bad_onnx_models_give_a_typed_error_naming_the_file() {
+    let wrong = load_error(&fixture("wrong_shape.onnx"));
+    assert!(wrong.contains("expected poses [N,7] to joints [N,4]"), "{wrong}");
+    let unsupported = load_error(&fixture("unsupported_op.onnx"));
+    assert!(unsupported.contains("Frobnicate"), "{unsupported}");
+    let dir = tempfile::tempdir().unwrap();
+    let junk = dir.path().join("junk.onnx");
+    std::fs::write(&junk, b"\x00\x01 definitely not a protobuf \xff\xfe\x17").unwrap();
+    let text = load_error(&junk);
+    assert!(text.contains("not a readable ONNX model"), "{text}");
+    let missing = dir.path().join("missing.onnx");
+    assert!(resolve(missing.to_str().unwrap(), &chain()).is_err());
+}
+
+#[test]
+fn upstream_onnx_reproduces_the_pth_network() {
+    let Some(reference) = iknet_bench::util::reference::reference_for_test(
+        "upstream_onnx_reproduces_the_pth_network",
+        "iknet_upstream/iknet.onnx",
+    ) else {
+        return;
+    };
+    let dir = reference.join("iknet_upstream");
+    let chain = chain();
+    let onnx = resolve(dir.join("iknet.onnx").to_str().unwrap(), &chain).unwrap();
+    let pth = resolve(dir.join("iknet.pth").to_str().unwrap(), &chain).unwrap();
+    let poses: Vec<[f64; 7]> = generate(&chain, 2000, 11).iter().map(|r| r.pose).collect();
+    let (a, b) = (onnx.solve_raw(&poses).unwrap(), pth.solve_raw(&poses).unwrap());
+    let worst = a
+        .iter()
+        .zip(&b)
+        .flat_map(|(x, y)| (0..4).map(move |j| (x.joints[j] - y.joints[j]).abs()))
+        .fold(0.0f64, f64::max);
+    assert!(worst <= 1e-4, "largest joint difference {worst} rad");
+    // The nets differ from each other, not only from zero: a real comparison.
+    assert!(a[0].joints != a[1].joints);
+}
