@@ -35,28 +35,49 @@ fn max_diff(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
 #[test]
 fn a_vanishing_rate_reproduces_eval_mode_for_every_architecture() {
     let poses = poses();
-    for arch in [Architecture::Original, Architecture::Improved, Architecture::Focused] {
+    for arch in [
+        Architecture::Original,
+        Architecture::Improved,
+        Architecture::Focused,
+    ] {
         let n = net(arch, 1e-9);
         let eval = n.predict_tch(&poses).unwrap();
         let mc = n.predict_mc(&poses, 4, 0).unwrap();
-        assert!(max_diff(&eval, &mc) < 1e-4, "{arch:?}: {}", max_diff(&eval, &mc));
+        assert!(
+            max_diff(&eval, &mc) < 1e-4,
+            "{arch:?}: {}",
+            max_diff(&eval, &mc)
+        );
     }
 }
 
 #[test]
 fn masks_are_seeded_batch_independent_and_change_the_answer() {
     let poses = poses();
-    for arch in [Architecture::Original, Architecture::Improved, Architecture::Focused] {
+    for arch in [
+        Architecture::Original,
+        Architecture::Improved,
+        Architecture::Focused,
+    ] {
         let n = net(arch, 0.3);
         let eval = n.predict_tch(&poses).unwrap();
         let a = n.predict_mc(&poses, 5, 7).unwrap();
         let b = n.predict_mc(&poses, 5, 7).unwrap();
         let other = n.predict_mc(&poses, 5, 8).unwrap();
         assert_eq!(a, b, "{arch:?}: same seed, same bytes");
-        assert!(max_diff(&a, &other) > 1e-4, "{arch:?}: another seed, other masks");
-        assert!(max_diff(&a, &eval) > 1e-4, "{arch:?}: dropout changes the answer");
+        assert!(
+            max_diff(&a, &other) > 1e-4,
+            "{arch:?}: another seed, other masks"
+        );
+        assert!(
+            max_diff(&a, &eval) > 1e-4,
+            "{arch:?}: dropout changes the answer"
+        );
         let alone = n.predict_mc(&poses[7..8], 5, 7).unwrap();
-        assert!(max_diff(&alone, &a[7..8]) < 1e-5, "{arch:?}: batch independence");
+        assert!(
+            max_diff(&alone, &a[7..8]) < 1e-5,
+            "{arch:?}: batch independence"
+        );
         // One mask (item 0 of the seed's stream) is not the mean of five.
         let one = n.predict_mc(&poses, 1, 7).unwrap();
         assert!(max_diff(&one, &a) > 1e-6);

@@ -78,7 +78,10 @@ fn load_error(path: &Path) -> String {
 #[test]
 fn bad_onnx_models_give_a_typed_error_naming_the_file() {
     let wrong = load_error(&fixture("wrong_shape.onnx"));
-    assert!(wrong.contains("expected poses [N,7] to joints [N,4]"), "{wrong}");
+    assert!(
+        wrong.contains("expected poses [N,7] to joints [N,4]"),
+        "{wrong}"
+    );
     let unsupported = load_error(&fixture("unsupported_op.onnx"));
     assert!(unsupported.contains("Frobnicate"), "{unsupported}");
     let dir = tempfile::tempdir().unwrap();
@@ -103,7 +106,10 @@ fn upstream_onnx_reproduces_the_pth_network() {
     let onnx = resolve(dir.join("iknet.onnx").to_str().unwrap(), &chain).unwrap();
     let pth = resolve(dir.join("iknet.pth").to_str().unwrap(), &chain).unwrap();
     let poses: Vec<[f64; 7]> = generate(&chain, 2000, 11).iter().map(|r| r.pose).collect();
-    let (a, b) = (onnx.solve_raw(&poses).unwrap(), pth.solve_raw(&poses).unwrap());
+    let (a, b) = (
+        onnx.solve_raw(&poses).unwrap(),
+        pth.solve_raw(&poses).unwrap(),
+    );
     let worst = a
         .iter()
         .zip(&b)

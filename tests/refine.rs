@@ -44,7 +44,9 @@ fn position_errors_mm(chain: &ArmChain, poses: &[Pose], sols: &[IkSolution]) -> 
 fn interior_poses(chain: &ArmChain, n: usize) -> Vec<Pose> {
     generate(chain, 4 * n, 21)
         .into_iter()
-        .filter(|r| (0..4).all(|k| r.joints[k] > chain.lower[k] + 0.1 && r.joints[k] < chain.upper[k] - 0.1))
+        .filter(|r| {
+            (0..4).all(|k| r.joints[k] > chain.lower[k] + 0.1 && r.joints[k] < chain.upper[k] - 0.1)
+        })
         .take(n)
         .map(|r| chain.fk(&r.joints))
         .collect()
@@ -59,7 +61,10 @@ fn a_seed_tens_of_millimetres_off_is_polished_below_a_micrometre() {
     let seed = Offset(AnalyticIk::new(chain.clone()).unwrap(), offset);
     let raw = position_errors_mm(&chain, &poses, &seed.solve_batch(&poses).unwrap());
     let raw_median = iknet_bench::stats::descriptive::median(&raw).unwrap();
-    assert!(raw_median > 5.0, "the seed must be far off: {raw_median} mm");
+    assert!(
+        raw_median > 5.0,
+        "the seed must be far off: {raw_median} mm"
+    );
 
     let refined = Refined::new(Box::new(seed), chain.clone(), REFINE_ITERATIONS);
     let sols = refined.solve_batch(&poses).unwrap();
@@ -74,7 +79,10 @@ fn a_seed_tens_of_millimetres_off_is_polished_below_a_micrometre() {
     }
     let runs = refined.solve_detailed(&poses).unwrap();
     assert!(runs.iter().all(|r| r.iterations <= REFINE_ITERATIONS));
-    assert!(runs.iter().any(|r| r.iterations > 1), "a real polish takes steps");
+    assert!(
+        runs.iter().any(|r| r.iterations > 1),
+        "a real polish takes steps"
+    );
     assert_eq!(refined.name(), "offset+refine");
     assert!(refined.inference_path().contains("DLS refinement"));
 }
@@ -138,7 +146,9 @@ fn upstream_refine_reaches_micrometres_on_the_recording() {
             .iter()
             .zip(&sols)
             .map(|(p, q)| {
-                let target = iknet_bench::kinematics::CanonicalPose::from_array(p).unwrap().pose;
+                let target = iknet_bench::kinematics::CanonicalPose::from_array(p)
+                    .unwrap()
+                    .pose;
                 chain.fk(&q.joints).error_to(&target).0 * 1e3
             })
             .collect()

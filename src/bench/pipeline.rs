@@ -122,12 +122,7 @@ pub fn bench(
     report::report(cfg, out, &specs, shard, &times.to_json(), started)
 }
 
-fn accuracy_stage(
-    cfg: &BenchConfig,
-    chain: &ArmChain,
-    specs: &[String],
-    out: &Path,
-) -> Result<()> {
+fn accuracy_stage(cfg: &BenchConfig, chain: &ArmChain, specs: &[String], out: &Path) -> Result<()> {
     let solvers: Vec<Box<dyn IkSolver>> = accuracy::specs_with_variants(specs)
         .iter()
         .map(|s| resolve(s, chain))

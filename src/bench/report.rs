@@ -114,7 +114,9 @@ pub fn report(
     let mut latency = latency_blocks(&timings);
     latency.extend(accuracy::latency::blocks(&read_required::<
         accuracy::latency::LatencyRow,
-    >(out, "accuracy_latency.csv")?));
+    >(
+        out, "accuracy_latency.csv"
+    )?));
     let latency_md = document::to_markdown(&latency);
 
     write_text(

@@ -59,7 +59,13 @@ impl CsvRow for IkRow {
     fn columns() -> Vec<String> {
         let mut c = DatasetCsvRow::columns();
         c.extend(
-            ["status", "error_mm", "orientation_error_deg", "joint_error_rad"].map(String::from),
+            [
+                "status",
+                "error_mm",
+                "orientation_error_deg",
+                "joint_error_rad",
+            ]
+            .map(String::from),
         );
         c
     }
@@ -75,7 +81,9 @@ fn has_joint_columns(path: &Path) -> Result<bool> {
         path: path.into(),
         message: e.to_string(),
     })?;
-    Ok(JOINT_FIELDS.iter().all(|f| header.iter().any(|h| h.trim() == *f)))
+    Ok(JOINT_FIELDS
+        .iter()
+        .all(|f| header.iter().any(|h| h.trim() == *f)))
 }
 
 pub fn ik(solver: &dyn IkSolver, chain: &ArmChain, input: &Path, out: &Path) -> Result<String> {

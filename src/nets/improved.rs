@@ -71,7 +71,10 @@ impl IkModule for ImprovedIkNet {
     }
 
     fn forward_with(&self, xs: &Tensor, bn_train: bool, drop: &mut Dropout) -> Tensor {
-        let mut h = xs.apply(&self.input).apply_t(&self.input_bn, bn_train).relu();
+        let mut h = xs
+            .apply(&self.input)
+            .apply_t(&self.input_bn, bn_train)
+            .relu();
         for b in &self.blocks {
             h = b.forward_with(&h, bn_train, drop);
         }

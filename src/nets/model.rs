@@ -170,7 +170,11 @@ impl IkNet {
         use rand::Rng;
         let p = self.module.dropout();
         if p <= 0.0 {
-            bail_as!(Model, "{}: MC-dropout needs a network with dropout; this one has none", self.name);
+            bail_as!(
+                Model,
+                "{}: MC-dropout needs a network with dropout; this one has none",
+                self.name
+            );
         }
         if masks == 0 {
             bail_as!(Model, "{}: MC-dropout needs at least one mask", self.name);
@@ -187,7 +191,13 @@ impl IkNet {
                 let mut mask_site = |t: Tensor| {
                     let width = t.size()[1];
                     let mask: Vec<f32> = (0..width)
-                        .map(|_| if rng.random::<f64>() < keep { (1.0 / keep) as f32 } else { 0.0 })
+                        .map(|_| {
+                            if rng.random::<f64>() < keep {
+                                (1.0 / keep) as f32
+                            } else {
+                                0.0
+                            }
+                        })
                         .collect();
                     t * Tensor::from_slice(&mask).view([1, width])
                 };

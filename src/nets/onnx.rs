@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::nets::model::PoseToJoints;
 use std::path::{Path, PathBuf};
 use tract_onnx::prelude::*;
+use tract_onnx::tract_hir::internal::DimLike;
 
 type Plan = TypedSimplePlan<TypedModel>;
 
@@ -42,7 +43,10 @@ fn concrete_dims(fact: &TypedFact) -> Vec<Option<usize>> {
 }
 
 fn shape_text(fact: &TypedFact) -> String {
-    format!("{:?}", fact.shape.iter().map(|d| d.to_string()).collect::<Vec<_>>())
+    format!(
+        "{:?}",
+        fact.shape.iter().map(|d| d.to_string()).collect::<Vec<_>>()
+    )
 }
 
 /// The model typed with input f32 [N,7] for a symbolic N, if its graph then maps to [N,4].
@@ -81,7 +85,9 @@ impl OnnxNet {
                 let typed = model.into_optimized().map_err(|e| {
                     model_error(
                         path,
-                        format!("cannot be typed or optimised (unsupported operator or shape?): {e:#}"),
+                        format!(
+                            "cannot be typed or optimised (unsupported operator or shape?): {e:#}"
+                        ),
                     )
                 })?;
                 let fact = |f: TractResult<&TypedFact>| {
@@ -121,13 +127,18 @@ impl OnnxNet {
             batching,
             name: format!(
                 "onnx:{}",
-                path.file_stem().map(|s| s.to_string_lossy()).unwrap_or_default()
+                path.file_stem()
+                    .map(|s| s.to_string_lossy())
+                    .unwrap_or_default()
             ),
             path: path.to_path_buf(),
         };
         let probe = net.predict(&[[0.2, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]])?;
         if probe[0].iter().any(|v| !v.is_finite()) {
-            return Err(model_error(path, "gives non-finite joints for a probe pose"));
+            return Err(model_error(
+                path,
+                "gives non-finite joints for a probe pose",
+            ));
         }
         Ok(net)
     }
@@ -155,7 +166,11 @@ impl OnnxNet {
         if values.len() != rows * 4 {
             return Err(model_error(
                 &self.path,
-                format!("gave {} values for {rows} poses; expected {}", values.len(), rows * 4),
+                format!(
+                    "gave {} values for {rows} poses; expected {}",
+                    values.len(),
+                    rows * 4
+                ),
             ));
         }
         Ok(values)
@@ -173,7 +188,9 @@ impl PoseToJoints for OnnxNet {
             }
         }
         let flat = |ps: &[[f64; 7]]| -> Vec<f32> {
-            ps.iter().flat_map(|p| p.iter().map(|&v| v as f32)).collect()
+            ps.iter()
+                .flat_map(|p| p.iter().map(|&v| v as f32))
+                .collect()
         };
         let values = match self.batching {
             _ if poses.is_empty() => Vec::new(),

@@ -28,7 +28,11 @@ pub fn default_upstream_path() -> PathBuf {
 pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
     if let Some(seed) = spec.strip_suffix("+refine") {
         let seed = resolve(seed, chain)?;
-        return Ok(Box::new(Refined::new(seed, chain.clone(), REFINE_ITERATIONS)));
+        return Ok(Box::new(Refined::new(
+            seed,
+            chain.clone(),
+            REFINE_ITERATIONS,
+        )));
     }
     if let Some((net, masks)) = spec.rsplit_once("+mc") {
         let masks: usize = masks
@@ -38,7 +42,9 @@ pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
             .ok_or_else(|| Error::unknown_name("solver", spec, "+mc<N> with N ≥ 1 masks"))?;
         let (net, label) = load_native(net)?.ok_or_else(|| Error::ModelFile {
             path: net.into(),
-            message: "MC-dropout needs a native network (upstream, a model folder, .safetensors or .pth)".into(),
+            message:
+                "MC-dropout needs a native network (upstream, a model folder, .safetensors or .pth)"
+                    .into(),
         })?;
         if net.spec().dropout <= 0.0 {
             return Err(Error::ModelFile {
@@ -92,12 +98,14 @@ fn load_safetensors(weights: &Path) -> Result<IkNet> {
 /// for a spec that names none of these (TorchScript, ONNX, a missing file).
 fn load_native(spec: &str) -> Result<Option<(IkNet, String)>> {
     if spec == "upstream" {
-        return Ok(Some((load_pth(&default_upstream_path())?, "upstream".into())));
+        return Ok(Some((
+            load_pth(&default_upstream_path())?,
+            "upstream".into(),
+        )));
     }
     let path = Path::new(spec);
-    let name = |s: Option<&std::ffi::OsStr>| {
-        s.and_then(|s| s.to_str()).unwrap_or("model").to_string()
-    };
+    let name =
+        |s: Option<&std::ffi::OsStr>| s.and_then(|s| s.to_str()).unwrap_or("model").to_string();
     if path.is_dir() {
         let weights = path.join(MODEL_FILE);
         if !weights.exists() {
