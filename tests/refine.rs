@@ -78,9 +78,9 @@ fn a_seed_tens_of_millimetres_off_is_polished_below_a_micrometre() {
         }
     }
     let runs = refined.solve_detailed(&poses).unwrap();
-    assert!(runs.iter().all(|r| r.iterations <= REFINE_ITERATIONS));
+    assert!(runs.iter().all(|(_, r)| r.iterations <= REFINE_ITERATIONS));
     assert!(
-        runs.iter().any(|r| r.iterations > 1),
+        runs.iter().any(|(_, r)| r.iterations > 1),
         "a real polish takes steps"
     );
     assert_eq!(refined.name(), "offset+refine");
@@ -98,11 +98,15 @@ fn an_exact_seed_stays_exact_and_an_unreachable_target_is_not_converged() {
     let err = position_errors_mm(&chain, &poses, &sols);
     assert!(err.iter().all(|e| *e < 1e-6), "{err:?}");
 
-    // 2 m away: no joints reach it; the answer stays within the limits.
+    // 2 m away: no joints reach it; the answer is not converged, and no worse than the seed.
     let far = [[2.0, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]];
     let sol = refined.solve_raw(&far).unwrap()[0];
     assert_ne!(sol.status, IkStatus::Ok);
-    assert!(chain.within_limits(&sol.joints, 1e-12));
+    let target = iknet_bench::kinematics::CanonicalPose::from_array(&far[0]).unwrap().pose;
+    let seed = resolve("analytic", &chain).unwrap().solve_raw(&far).unwrap()[0];
+    assert!(
+        chain.fk(&sol.joints).error_to(&target).0 <= chain.fk(&seed.joints).error_to(&target).0
+    );
 }
 
 #[test]

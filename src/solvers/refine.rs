@@ -5,7 +5,7 @@
 use super::dls::{DlsConfig, DlsIk, DlsRun};
 use super::{IkSolution, IkSolver, IkStatus};
 use crate::error::Result;
-use crate::kinematics::{ArmChain, Pose};
+use crate::kinematics::{ArmChain, Joints, Pose};
 
 /// Largest number of DLS steps after the seed.
 pub const REFINE_ITERATIONS: usize = 10;
@@ -13,6 +13,7 @@ pub const REFINE_ITERATIONS: usize = 10;
 pub struct Refined {
     seed: Box<dyn IkSolver>,
     dls: DlsIk,
+    chain: ArmChain,
 }
 
 impl Refined {
@@ -26,17 +27,18 @@ impl Refined {
         };
         Refined {
             seed,
-            dls: DlsIk::new(chain, config),
+            dls: DlsIk::new(chain.clone(), config),
+            chain,
         }
     }
 
-    /// The seed's solutions and the DLS run from each (for analysis of the iteration counts).
-    pub fn solve_detailed(&self, poses: &[Pose]) -> Result<Vec<DlsRun>> {
+    /// Each pose's seed joints and the DLS run from them (also for analysis of the steps taken).
+    pub fn solve_detailed(&self, poses: &[Pose]) -> Result<Vec<(Joints, DlsRun)>> {
         let seeds = self.seed.solve_batch(poses)?;
         Ok(poses
             .iter()
             .zip(&seeds)
-            .map(|(p, s)| self.dls.run_from(p, s.joints))
+            .map(|(p, s)| (s.joints, self.dls.run_from(p, s.joints)))
             .collect())
     }
 }
@@ -55,18 +57,29 @@ impl IkSolver for Refined {
     }
 
     /// Status `ok` when the refinement reached the DLS tolerances, else `not_converged` (the
-    /// target is unreachable within the limits, or the seed was too far for the step budget).
+    /// target is unreachable within the limits, or the seed was too far for the step budget);
+    /// then the answer is whichever of the seed and the last iterate is closer in position, so
+    /// refining never makes an answer worse.
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
-        Ok(self
-            .solve_detailed(poses)?
-            .into_iter()
-            .map(|r| IkSolution {
-                joints: r.joints,
-                status: if r.converged {
-                    IkStatus::Ok
-                } else {
-                    IkStatus::NotConverged
-                },
+        Ok(poses
+            .iter()
+            .zip(self.solve_detailed(poses)?)
+            .map(|(p, (seed, r))| {
+                if r.converged {
+                    return IkSolution {
+                        joints: r.joints,
+                        status: IkStatus::Ok,
+                    };
+                }
+                let seed_error = self.chain.fk(&seed).error_to(p).0;
+                IkSolution {
+                    joints: if seed_error < r.position_error {
+                        seed
+                    } else {
+                        r.joints
+                    },
+                    status: IkStatus::NotConverged,
+                }
             })
             .collect())
     }
