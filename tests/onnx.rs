@@ -42,7 +42,8 @@ fn affine_fixture_matches_the_hand_computed_map_batched_and_pose_by_pose() {
     let poses = poses();
     for (file, batching) in [
         ("affine.onnx", Batching::Symbolic),
-        ("affine_single.onnx", Batching::Single),
+        // Exported for one pose ([7] → [4]), but its graph takes a batch: re-typed to [N,7].
+        ("affine_single.onnx", Batching::Symbolic),
     ] {
         let net = OnnxNet::load(&fixture(file)).unwrap();
         assert_eq!(net.batching(), batching, "{file}");

@@ -1,7 +1,7 @@
 //! `<net>+mc<N>`: MC-dropout, the mean of N seeded dropout masks (batch norm in eval mode), for
 //! the native architectures with dropout. Eval mode stays the default (what PyTorch users get);
 //! this variant shows what averaging sub-networks buys, beside it in the accuracy tables.
-use super::{IkSolution, IkSolver, IkStatus};
+use super::{IkSolution, IkSolver};
 use crate::error::{Error, Result};
 use crate::kinematics::Pose;
 use crate::nets::IkNet;
@@ -34,12 +34,6 @@ impl IkSolver for McDropout {
                 solver: self.name(),
                 source: Box::new(e),
             })?;
-        Ok(joints
-            .into_iter()
-            .map(|q| IkSolution {
-                joints: q,
-                status: IkStatus::Ok,
-            })
-            .collect())
+        Ok(super::neural::ok_solutions(joints))
     }
 }

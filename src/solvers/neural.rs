@@ -88,13 +88,18 @@ fn solve_with(net: &dyn PoseToJoints, label: &str, poses: &[Pose]) -> Result<Vec
             poses.len()
         )));
     }
-    Ok(joints
+    Ok(ok_solutions(joints))
+}
+
+/// A network's joints as solutions: networks output joints only, so every status is `ok`.
+pub(crate) fn ok_solutions(joints: Vec<[f64; 4]>) -> Vec<IkSolution> {
+    joints
         .into_iter()
         .map(|q| IkSolution {
             joints: q,
             status: IkStatus::Ok,
         })
-        .collect())
+        .collect()
 }
 
 /// The differentiable FK for training, built from the parsed chain (never hard-coded).
