@@ -102,8 +102,13 @@ fn an_exact_seed_stays_exact_and_an_unreachable_target_is_not_converged() {
     let far = [[2.0, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]];
     let sol = refined.solve_raw(&far).unwrap()[0];
     assert_ne!(sol.status, IkStatus::Ok);
-    let target = iknet_bench::kinematics::CanonicalPose::from_array(&far[0]).unwrap().pose;
-    let seed = resolve("analytic", &chain).unwrap().solve_raw(&far).unwrap()[0];
+    let target = iknet_bench::kinematics::CanonicalPose::from_array(&far[0])
+        .unwrap()
+        .pose;
+    let seed = resolve("analytic", &chain)
+        .unwrap()
+        .solve_raw(&far)
+        .unwrap()[0];
     assert!(
         chain.fk(&sol.joints).error_to(&target).0 <= chain.fk(&seed.joints).error_to(&target).0
     );
