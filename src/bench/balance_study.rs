@@ -321,8 +321,9 @@ fn fmt(v: Option<f64>, p: usize) -> String {
     v.map_or("–".into(), |v| format!("{v:.p$}"))
 }
 
-/// The verdict sentence of one design on the primary outcome (minimum clearance) and collisions.
-pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str, title: &str) -> String {
+/// The verdict sentence of one design on the primary outcome (minimum clearance) and collisions
+/// (plain text: the same blocks render as Markdown and HTML, so no inline markup).
+pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str) -> String {
     let pick = |o: &str| {
         rows.iter()
             .find(|r| r.design == design && r.scope == scope && r.outcome == o)
@@ -340,11 +341,7 @@ pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str, title: &str
         ),
         None => format!("{o}: not computed"),
     };
-    format!(
-        "**{title}.** {}; {}.",
-        part("min_clearance_mm"),
-        part("collided")
-    )
+    format!("{}; {}.", part("min_clearance_mm"), part("collided"))
 }
 
 /// `balance_study.md` blocks: the verdict per design, the method, and the full table.
@@ -353,13 +350,12 @@ pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
     let mut b = vec![
         Block::Heading(1, "Balance ↔ safety study".into()),
         Block::Paragraph(format!(
-            "Claim tested: networks whose attributions are more balanced (higher `{balance}`) keep larger clearances and collide less. Networks only; analytic and DLS appear as marginal references. Effects are on a correlation scale (Spearman ρ, partial Spearman, or within-cluster partial r); CIs are 95% percentile bootstraps resampling scenes (or models/architectures); p-values are permutation p-values (within scene for the fixed-effects design); multiple comparisons: Benjamini–Hochberg over all networks rows (every design, scope and outcome). Verdict: supported / contradicted when the CI excludes 0 in the predicted / opposite direction with BH p < 0.05, else no evidence, with the smallest |ρ| the design detects at 80% power."
+            "Claim tested: networks whose attributions are more balanced (higher {balance}) keep larger clearances and collide less. Networks only; analytic and DLS appear as marginal references. Effects are on a correlation scale (Spearman ρ, partial Spearman, or within-cluster partial r); CIs are 95% percentile bootstraps resampling scenes (or models/architectures); p-values are permutation p-values (within scene for the fixed-effects design); multiple comparisons: Benjamini–Hochberg over all networks rows (every design, scope and outcome). Verdict: supported / contradicted when the CI excludes 0 in the predicted / opposite direction with BH p < 0.05, else no evidence, with the smallest |ρ| the design detects at 80% power."
         )),
     ];
     for (design, scope, title) in DESIGNS {
-        b.push(Block::Paragraph(design_sentence(
-            rows, design, scope, title,
-        )));
+        b.push(Block::Heading(2, title.to_string()));
+        b.push(Block::Paragraph(design_sentence(rows, design, scope)));
     }
     let mut t = Table::with_columns("design | scope | outcome | n | units | effect | 95% CI | BH p | min detectable |ρ| | verdict");
     // Pooled and architecture-level designs; the per-solver rows stay in correlation.csv.

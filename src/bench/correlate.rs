@@ -138,19 +138,9 @@ pub fn correlate(
         Err(e) => format!("across-model correlation undefined: {e}"),
     };
     let text = format!(
-        "{}\n{}\nall solvers, {text}",
-        balance_study::design_sentence(
-            &rows,
-            "within_scene",
-            "networks",
-            "Within-scene, between-model"
-        ),
-        balance_study::design_sentence(
-            &rows,
-            "across_architectures",
-            "architectures",
-            "Across architectures"
-        ),
+        "Within-scene, between-model: {}\nAcross architectures: {}\nall solvers, {text}",
+        balance_study::design_sentence(&rows, "within_scene", "networks"),
+        balance_study::design_sentence(&rows, "across_architectures", "architectures"),
     );
     if let Ok(f) = stats::fit_line(&x, &y) {
         let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
