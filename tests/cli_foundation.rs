@@ -79,8 +79,12 @@ fn generate_is_deterministic_and_round_trips_through_fk_and_ik() {
         assert!(ok, "{err}");
         assert!(stdout.contains("500 poses"), "{stdout}");
         let out = std::fs::read_to_string(&ik).unwrap();
-        assert!(out.lines().next().unwrap().ends_with(",status"));
-        let ok_rows = out.lines().skip(1).filter(|l| l.ends_with(",ok")).count();
+        let status = status_column(&out);
+        let ok_rows = out
+            .lines()
+            .skip(1)
+            .filter(|l| l.split(',').nth(status) == Some("ok"))
+            .count();
         assert!(
             ok_rows >= if method == "analytic" { 500 } else { 450 },
             "{method}: {ok_rows} ok"
@@ -108,7 +112,23 @@ fn unreachable_poses_get_a_status() {
     assert!(ok, "{err}");
     assert!(stdout.contains("1 unreachable"), "{stdout}");
     let text = std::fs::read_to_string(&out).unwrap();
-    assert!(text.lines().nth(1).unwrap().ends_with(",unreachable"));
+    let status = status_column(&text);
+    assert_eq!(
+        text.lines().nth(1).unwrap().split(',').nth(status),
+        Some("unreachable")
+    );
+}
+
+/// The index of the `status` column of an `ik` output (followed by the per-row error columns).
+fn status_column(csv: &str) -> usize {
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert!(header.ends_with(&[
+        "status",
+        "error_mm",
+        "orientation_error_deg",
+        "joint_error_rad"
+    ]));
+    header.iter().position(|c| *c == "status").unwrap()
 }
 
 #[test]
@@ -172,7 +192,7 @@ fn bad_inputs_fail_cleanly() {
     assert_clean_failure(
         &["ik", "--method", "magic", "--input", &good, "--out", o],
         &out,
-        &["unknown IK method `magic`"],
+        &["unknown solver `magic`"],
     );
     // An unwritable destination fails without panicking.
     let (ok, _, err) = run(&[
