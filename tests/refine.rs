@@ -1,6 +1,7 @@
 //! `+refine` solvers against the exact FK: a deliberately wrong seed is polished to the DLS
 //! tolerance, an exact seed stays exact, an unreachable target is reported, and the registry
 //! resolves the suffix on any spec.
+mod common;
 use iknet_bench::datasets::generate;
 use iknet_bench::kinematics::{ArmChain, Pose};
 use iknet_bench::robot::default_robot;
@@ -10,26 +11,6 @@ use iknet_bench::solvers::{AnalyticIk, IkSolution, IkSolver, IkStatus};
 
 fn chain() -> ArmChain {
     ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap()
-}
-
-/// The exact solver with a fixed joint offset: a seed whose error is known to be large.
-struct Offset(AnalyticIk, [f64; 4]);
-
-impl IkSolver for Offset {
-    fn name(&self) -> String {
-        "offset".into()
-    }
-    fn solve_batch(&self, poses: &[Pose]) -> iknet_bench::Result<Vec<IkSolution>> {
-        Ok(self
-            .0
-            .solve_batch(poses)?
-            .into_iter()
-            .map(|s| IkSolution {
-                joints: [0, 1, 2, 3].map(|k| s.joints[k] + self.1[k]),
-                status: s.status,
-            })
-            .collect())
-    }
 }
 
 fn position_errors_mm(chain: &ArmChain, poses: &[Pose], sols: &[IkSolution]) -> Vec<f64> {
@@ -58,7 +39,7 @@ fn a_seed_tens_of_millimetres_off_is_polished_below_a_micrometre() {
     let poses = interior_poses(&chain, 400);
     assert_eq!(poses.len(), 400);
     let offset = [0.03, -0.04, 0.05, -0.03];
-    let seed = Offset(AnalyticIk::new(chain.clone()).unwrap(), offset);
+    let seed = common::OffsetIk(AnalyticIk::new(chain.clone()).unwrap(), offset);
     let raw = position_errors_mm(&chain, &poses, &seed.solve_batch(&poses).unwrap());
     let raw_median = iknet_bench::stats::descriptive::median(&raw).unwrap();
     assert!(

@@ -4,13 +4,13 @@
 //! physics), ends there, and succeeds at 20 mm only; clearance is clipped at 0 while the signed
 //! minimum keeps the penetration, and a scene without obstacles has no clearance at all.
 mod common;
-use iknet_bench::kinematics::{Joints, Pose};
+use iknet_bench::kinematics::Joints;
 use iknet_bench::sim::motion::Motion;
 use iknet_bench::sim::report::SceneRow;
 use iknet_bench::sim::{
     run_episode, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult, SimContext,
 };
-use iknet_bench::solvers::{AnalyticIk, IkSolution, IkSolver};
+use iknet_bench::solvers::{AnalyticIk, IkSolver};
 
 const START: Joints = [-0.8, 0.0, 0.0, 0.0];
 const GOAL: Joints = [0.8, 0.0, 0.0, 0.0];
@@ -42,26 +42,6 @@ fn episode(ctx: &SimContext, scene: &Scene, solver: &dyn IkSolver) -> (SceneResu
         ctx.config.waypoints,
     );
     (r, row)
-}
-
-/// The analytic solver with every answer's base yaw turned by `offset` rad (a scripted IK error).
-struct Offset(AnalyticIk, f64);
-
-impl IkSolver for Offset {
-    fn name(&self) -> String {
-        "offset".into()
-    }
-    fn solve_batch(&self, poses: &[Pose]) -> iknet_bench::Result<Vec<IkSolution>> {
-        Ok(self
-            .0
-            .solve_batch(poses)?
-            .into_iter()
-            .map(|mut s| {
-                s.joints[0] += self.1;
-                s
-            })
-            .collect())
-    }
 }
 
 #[test]
@@ -112,7 +92,7 @@ fn an_ik_error_is_reported_without_physics_and_sets_the_success_radii() {
     // About 15 mm of base-yaw error at the target; the expected IK error is the FK distance
     // between the turned and the exact goal joints (the analytic answer for this target is GOAL).
     let delta = 0.06;
-    let solver = Offset(exact, delta);
+    let solver = common::OffsetIk(exact, [delta, 0.0, 0.0, 0.0]);
     let (_, row) = episode(&ctx, &scene(&ctx, vec![]), &solver);
     let turned = [GOAL[0] + delta, GOAL[1], GOAL[2], GOAL[3]];
     let chord_mm = (ctx.chain.fk(&turned).position - ctx.chain.fk(&GOAL).position).norm() * 1000.0;

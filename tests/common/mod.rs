@@ -47,3 +47,30 @@ pub fn static_scene(
         certificate: iknet_bench::sim::Certificate::uncertified(),
     }
 }
+
+/// The exact analytic solver with a fixed joint offset added to every answer: a solver whose IK
+/// error is scripted (the refine and metric tests' inaccurate seed).
+pub struct OffsetIk(
+    pub iknet_bench::solvers::AnalyticIk,
+    pub iknet_bench::kinematics::Joints,
+);
+
+impl iknet_bench::solvers::IkSolver for OffsetIk {
+    fn name(&self) -> String {
+        "offset".into()
+    }
+    fn solve_batch(
+        &self,
+        poses: &[iknet_bench::kinematics::Pose],
+    ) -> iknet_bench::Result<Vec<iknet_bench::solvers::IkSolution>> {
+        Ok(self
+            .0
+            .solve_batch(poses)?
+            .into_iter()
+            .map(|s| iknet_bench::solvers::IkSolution {
+                joints: [0, 1, 2, 3].map(|k| s.joints[k] + self.1[k]),
+                status: s.status,
+            })
+            .collect())
+    }
+}
