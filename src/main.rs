@@ -1,7 +1,7 @@
 //! The `iknet-bench` command line: argument parsing and dispatch only.
 use clap::{Parser, Subcommand};
-use iknet_bench::bench::BenchOverrides;
 use iknet_bench::commands;
+use iknet_bench::commands::simulate::{SimFlags, SimulateArgs};
 use iknet_bench::nets::train_model::TrainArgs;
 use iknet_bench::robot::default_urdf_path;
 use iknet_bench::solvers::DlsConfig;
@@ -21,43 +21,6 @@ struct Cli {
     command: Command,
 }
 
-/// The `bench` flags that override configuration fields (`BenchOverrides`).
-#[derive(clap::Args)]
-struct OverrideFlags {
-    /// Comma-separated suites (static, dynamic).
-    #[arg(long)]
-    suite: Option<String>,
-    #[arg(long)]
-    scenes: Option<u64>,
-    #[arg(long)]
-    seed: Option<u64>,
-    #[arg(long)]
-    threads: Option<usize>,
-    /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
-    #[arg(long)]
-    solvers: Option<String>,
-    /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.
-    #[arg(long)]
-    upstream: Option<PathBuf>,
-    #[arg(long)]
-    out: Option<PathBuf>,
-}
-
-impl From<OverrideFlags> for BenchOverrides {
-    fn from(f: OverrideFlags) -> Self {
-        BenchOverrides {
-            suites: f.suite,
-            scenes: f.scenes,
-            seed: f.seed,
-            threads: f.threads,
-            solvers: f.solvers,
-            upstream: f.upstream,
-            out: f.out,
-            executors: None,
-        }
-    }
-}
-
 #[derive(Subcommand)]
 enum Command {
     /// Create or convert pose–joint datasets.
@@ -74,7 +37,8 @@ enum Command {
     },
     /// Attributions of one solver (exact Shapley, KernelSHAP, permutation, PDP, interactions, IG) as CSV + SVG.
     Explain {
-        /// analytic | dls | model folder | TorchScript file | upstream
+        /// Any solver spec: analytic | dls | upstream | model folder | .safetensors | .pth |
+        /// TorchScript | .onnx, optionally +mc<N> and/or +refine
         #[arg(long)]
         solver: String,
         /// exact | kernel | permutation | pdp | interaction | ig | all (comma-separated)
@@ -129,25 +93,7 @@ enum Command {
         json: Option<PathBuf>,
     },
     /// The benchmark: zoo, static + dynamic suites for every solver, leaderboard, correlations, attributions, paper2d table, results/.
-    Bench {
-        /// Small sizes that finish in about a minute.
-        #[arg(long)]
-        quick: bool,
-        /// TOML file with any BenchConfig fields (flags override it).
-        #[arg(long)]
-        config: Option<PathBuf>,
-        #[command(flatten)]
-        overrides: OverrideFlags,
-        /// Run a deterministic slice of the scenes: i/N keeps scene indices ≡ i (mod N).
-        #[arg(long)]
-        shard: Option<String>,
-        /// Continue an interrupted run in the same --out folder from its last finished (suite, solver) unit.
-        #[arg(long)]
-        resume: bool,
-        /// Comma-separated executors (direct, nullspace, planned, filtered, planned+filtered); default direct, planned, filtered, planned+filtered for the config's `executor_solvers`.
-        #[arg(long)]
-        executor: Option<String>,
-    },
+    Bench(commands::bench::BenchArgs),
     /// Combine shard folders (from `bench --shard i/N`) into exactly what one run produces; the settings come from the shards' summary.json.
     Merge {
         /// Shard result folders (all N shards of one run).
@@ -215,73 +161,6 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
-}
-
-fn sim_args(
-    f: SimFlags,
-    urdf: PathBuf,
-    scenes: u64,
-    out: PathBuf,
-    progress: bool,
-) -> commands::simulate::SimulateArgs {
-    commands::simulate::SimulateArgs {
-        suite: f.suite,
-        scenes,
-        seed: f.seed,
-        solver: f.solver,
-        threads: f.threads,
-        dt: f.dt,
-        waypoints: f.waypoints,
-        timeout: f.timeout,
-        urdf,
-        sim_urdf: f.sim_urdf,
-        out,
-        progress,
-        executor: f.executor,
-        pitch_tolerance_deg: if f.tolerance_task {
-            f.pitch_tolerance_deg
-        } else {
-            0.0
-        },
-    }
-}
-
-/// Flags shared by `simulate` and `scene`.
-#[derive(clap::Args)]
-struct SimFlags {
-    /// static | dynamic
-    #[arg(long, default_value = "static")]
-    suite: String,
-    /// Master seed: scene i is a pure function of (suite, seed, i).
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// analytic | dls
-    #[arg(long, default_value = "analytic")]
-    solver: String,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    threads: Option<usize>,
-    /// Physics step (s); default 1/240.
-    #[arg(long)]
-    dt: Option<f64>,
-    /// End-effector path waypoints K; default 20.
-    #[arg(long)]
-    waypoints: Option<usize>,
-    /// Episode timeout (s); default 3.
-    #[arg(long)]
-    timeout: Option<f64>,
-    /// Simulate this description instead (e.g. the reference STL URDF); scenes stay the same.
-    #[arg(long)]
-    sim_urdf: Option<PathBuf>,
-    /// How the solver's answers reach the servos: direct | nullspace | planned | filtered | planned+filtered.
-    #[arg(long, default_value = "direct")]
-    executor: String,
-    /// The tolerance task: the target's approach pitch may vary by ±--pitch-tolerance-deg (used by the `nullspace` executor). Without it (paper-compatible) the tolerance is 0 and `nullspace` equals `direct`.
-    #[arg(long)]
-    tolerance_task: bool,
-    /// Approach-pitch tolerance ±Δ of the tolerance task (degrees).
-    #[arg(long, default_value_t = 20.0)]
-    pitch_tolerance_deg: f64,
 }
 
 #[derive(Subcommand)]
@@ -388,26 +267,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             commands::eval::eval_spec(&urdf, &model, &data, json.as_deref())
         }
         Command::Merge { shards, out } => commands::bench::merge(&shards, &out),
-        Command::Bench {
-            quick,
-            config,
-            overrides,
-            shard,
-            resume,
-            executor,
-        } => commands::bench::bench(
-            &urdf,
-            &commands::bench::BenchArgs {
-                config,
-                quick,
-                overrides: BenchOverrides {
-                    executors: executor,
-                    ..overrides.into()
-                },
-                shard,
-                resume,
-            },
-        ),
+        Command::Bench(a) => commands::bench::bench(&urdf, &a),
         Command::Correlate {
             scenes,
             bootstrap,
@@ -440,17 +300,29 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             scenes,
             out,
             quiet,
-        } => commands::simulate::simulate(&sim_args(flags, urdf, scenes, out, !quiet)),
+        } => commands::simulate::simulate(&SimulateArgs {
+            flags,
+            scenes,
+            urdf,
+            out,
+            progress: !quiet,
+        }),
         Command::Scene {
             flags,
             index,
             render,
             json,
-        } => {
-            let threads = flags.threads;
-            let mut a = sim_args(flags, urdf, 1, PathBuf::new(), false);
-            a.threads = threads;
-            commands::scene::scene(&a, index, render.as_deref(), json.as_deref())
-        }
+        } => commands::scene::scene(
+            &SimulateArgs {
+                flags,
+                scenes: 1,
+                urdf,
+                out: PathBuf::new(),
+                progress: false,
+            },
+            index,
+            render.as_deref(),
+            json.as_deref(),
+        ),
     }
 }

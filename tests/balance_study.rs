@@ -74,15 +74,20 @@ fn confounders_fool_the_marginal_test_but_not_the_within_scene_design() {
     // Marginally, every network's entropy "predicts" clearance (through the scene).
     for net in NETS {
         let m = row(&rows, "marginal", net, "min_clearance_mm");
-        assert!(m.ci_lo.unwrap() > 0.3, "{m:?}");
+        assert!(m.inference.ci_lo.unwrap() > 0.3, "{m:?}");
     }
     let w = row(&rows, "within_scene", "networks", "min_clearance_mm");
-    assert!(w.ci_lo.unwrap() < 0.0 && w.ci_hi.unwrap() > 0.0, "{w:?}");
+    assert!(
+        w.inference.ci_lo.unwrap() < 0.0 && w.inference.ci_hi.unwrap() > 0.0,
+        "{w:?}"
+    );
     assert!(w.verdict.starts_with("no evidence"), "{w:?}");
     assert_eq!((w.n, w.n_units), (1800, 300));
     // Baselines are references only: never part of the pooled networks scope.
     assert_eq!(
-        row(&rows, "marginal_reference", "analytic", "collided").p_bh,
+        row(&rows, "marginal_reference", "analytic", "collided")
+            .inference
+            .p_bh,
         None
     );
     let across = row(
@@ -92,13 +97,22 @@ fn confounders_fool_the_marginal_test_but_not_the_within_scene_design() {
         "min_clearance_mm",
     );
     assert_eq!(across.n, 2);
+    // Two architectures: no bootstrap CI (it would collapse onto ±1) and no verdict of effect.
+    assert!(
+        across.inference.ci_lo.is_none() && across.inference.ci_hi.is_none(),
+        "{across:?}"
+    );
+    assert_eq!(across.verdict, "no power (too few units)");
 }
 
 #[test]
 fn a_planted_within_scene_effect_is_supported() {
     let rows = study(&table(200.0, 2), 300, 199, 0);
     let w = row(&rows, "within_scene", "networks", "min_clearance_mm");
-    assert!(w.ci_lo.unwrap() > 0.2 && w.p_bh.unwrap() < 0.05, "{w:?}");
+    assert!(
+        w.inference.ci_lo.unwrap() > 0.2 && w.inference.p_bh.unwrap() < 0.05,
+        "{w:?}"
+    );
     assert_eq!(w.verdict, "supported");
     let s = row(
         &rows,
@@ -127,22 +141,46 @@ fn failure_attribution_finds_the_planted_feature() {
         let keep = r.local.local_entropy;
         r.local = LocalBalanceColumns::new(&PoseBalance { entropy: keep, ..p }, Some(&p));
     }
+    // Here a scene fails exactly when it collides, so both contrasts see the same groups.
     let (rows, profiles) = failure_attribution(&t, 200, 0);
-    let x = rows
-        .iter()
-        .find(|r| r.solver == "alpha-s1" && r.feature == "x")
-        .unwrap();
-    assert!(
-        x.rank_biserial.unwrap() > 0.9 && x.p_bh.unwrap() < 1e-3,
-        "{x:?}"
-    );
-    assert!(x.n_failed > 0 && x.n_succeeded > 0);
+    for contrast in ["collision", "failure"] {
+        let x = rows
+            .iter()
+            .find(|r| r.solver == "alpha-s1" && r.contrast == contrast && r.feature == "x")
+            .unwrap();
+        assert!(
+            x.rank_biserial.unwrap() > 0.9 && x.inference.p_bh.unwrap() < 1e-3,
+            "{x:?}"
+        );
+        assert!(x.n_failed > 0 && x.n_succeeded > 0);
+    }
     assert_eq!(
         profiles.len(),
-        NETS.len(),
-        "analytic is a baseline, not profiled"
+        2 * NETS.len(),
+        "one profile per network and contrast; analytic is a baseline, not profiled"
     );
     assert!(rows.iter().all(|r| r.solver != "analytic"));
+
+    // A weak network that never reaches 5 mm: the failure contrast has no success group (its
+    // rows say so and it gets no profile), the collision contrast still finds the feature.
+    for r in t.iter_mut() {
+        r.scene.success_5mm = false;
+    }
+    let (rows, profiles) = failure_attribution(&t, 200, 0);
+    let find = |contrast: &str| {
+        rows.iter()
+            .find(|r| r.solver == "alpha-s1" && r.contrast == contrast && r.feature == "x")
+            .unwrap()
+    };
+    let (collision, failure) = (find("collision"), find("failure"));
+    assert!(collision.rank_biserial.unwrap() > 0.9, "{collision:?}");
+    assert_eq!(failure.n_succeeded, 0);
+    assert!(
+        failure.rank_biserial.is_none() && !failure.note.is_empty(),
+        "{failure:?}"
+    );
+    assert!(profiles.iter().all(|p| p.contrast == "collision"));
+    assert_eq!(profiles.len(), NETS.len());
 }
 
 #[test]

@@ -161,6 +161,15 @@ fn resume_after_kill_gives_identical_results() {
             "{f}: resumed run differs"
         );
     }
+    // Reused units keep their timing rows: the same (solver, suite) units as the whole run.
+    let units = |dir: &std::path::Path| -> Vec<String> {
+        std::fs::read_to_string(dir.join("timings.csv"))
+            .unwrap()
+            .lines()
+            .map(|l| l.split(',').take(2).collect::<Vec<_>>().join(","))
+            .collect()
+    };
+    assert_eq!(units(&whole), units(&out), "timings.csv lost reused units");
     // Resuming with another configuration is refused.
     let other = dir.path().join("other.toml");
     std::fs::write(&other, config.replace("scenes = 40", "scenes = 41")).unwrap();

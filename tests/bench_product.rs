@@ -3,7 +3,7 @@
 //! leaderboard, evaluated for accuracy and correlated across solvers.
 mod common;
 use common::bin;
-use iknet_bench::nets::checkpoint::{save_checkpoint, Provenance};
+use iknet_bench::nets::checkpoint::{save_checkpoint, Provenance, Training};
 use iknet_bench::nets::{ArchSpec, IkNet, Normalization};
 
 fn untrained_checkpoint(dir: &std::path::Path) -> std::path::PathBuf {
@@ -18,12 +18,10 @@ fn untrained_checkpoint(dir: &std::path::Path) -> std::path::PathBuf {
     let path = dir.join("untrained.safetensors");
     let prov = Provenance {
         crate_version: "test".into(),
-        seed: Some(7),
-        dataset_sha256: None,
-        objective: None,
-        loss: None,
-        metrics: Default::default(),
-        recipe: None,
+        training: Training {
+            seed: Some(7),
+            ..Default::default()
+        },
     };
     save_checkpoint(&net, &prov, &path).unwrap();
     path
@@ -79,7 +77,8 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let mut solvers: Vec<&str> = board.iter().map(|r| &r[col("solver")]).collect();
     solvers.sort();
-    // analytic and DLS also run the default executors (config `executor_solvers`).
+    // analytic, DLS and the first seed of each zoo architecture also run the default executors
+    // (config `executor_solvers`).
     assert_eq!(
         solvers,
         [
@@ -92,6 +91,9 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
             "dls+planned",
             "dls+planned+filtered",
             "improved-s1",
+            "improved-s1+filtered",
+            "improved-s1+planned",
+            "improved-s1+planned+filtered",
             "improved-s2",
             "untrained"
         ]

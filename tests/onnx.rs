@@ -96,13 +96,12 @@ fn bad_onnx_models_give_a_typed_error_naming_the_file() {
 
 #[test]
 fn upstream_onnx_reproduces_the_pth_network() {
-    let Some(reference) = iknet_bench::util::reference::reference_for_test(
+    let Some(dir) = iknet_bench::util::reference::upstream_for_test(
         "upstream_onnx_reproduces_the_pth_network",
-        "iknet_upstream/iknet.onnx",
+        "iknet.onnx",
     ) else {
         return;
     };
-    let dir = reference.join("iknet_upstream");
     let chain = chain();
     let onnx = resolve(dir.join("iknet.onnx").to_str().unwrap(), &chain).unwrap();
     let pth = resolve(dir.join("iknet.pth").to_str().unwrap(), &chain).unwrap();

@@ -111,13 +111,12 @@ fn registry_suffixes_compose_and_reject_bad_specs() {
 
 #[test]
 fn upstream_refine_reaches_micrometres_on_the_recording() {
-    let Some(reference) = iknet_bench::util::reference::reference_for_test(
+    let Some(dir) = iknet_bench::util::reference::upstream_for_test(
         "upstream_refine_reaches_micrometres_on_the_recording",
-        "iknet_upstream/kinematics_pose.csv",
+        "kinematics_pose.csv",
     ) else {
         return;
     };
-    let dir = reference.join("iknet_upstream");
     let chain = chain();
     let (rows, _) = iknet_bench::datasets::ros2::import(
         &dir.join("kinematics_pose.csv"),

@@ -1,14 +1,19 @@
 //! The unfiltered suites reproduce the scene draws of the generator before feasibility
-//! certificates existed: same start, target and obstacles for the same (seed, index). The digests
-//! below were computed with that generator (commit 6c64f15, suites `static`/`dynamic`) and must
-//! never change.
+//! certificates existed: same start, target and obstacles for the same (seed, index). The draws
+//! were pinned with that generator (commit 6c64f15, suites `static`/`dynamic`) and must never
+//! change. The digests hash the draw as the scene JSON writes it (an explicit format, unlike a
+//! type's `Debug` text). They replaced `Debug`-text digests when `Motion` was restructured; the
+//! draws did not change (`scene --json` byte-identical before and after for these 12 scenes, and
+//! the digests recomputed independently from the earlier build's JSON files).
+use iknet_bench::sim::scene_json::scene_json;
 use iknet_bench::sim::{Scene, SimContext, Suite};
 use sha2::{Digest, Sha256};
 
-/// SHA-256 (first 8 bytes) of the draw (start, target, obstacles) in round-trip float formatting.
+/// SHA-256 (first 8 bytes) of the draw (start joints, target, obstacles) as `scene_json` writes it.
 fn draw_digest(s: &Scene) -> String {
-    let text = format!("{:?}|{:?}|{:?}", s.start, s.target, s.obstacles);
-    Sha256::digest(text.as_bytes())
+    let v = scene_json(s);
+    let draw = serde_json::json!([v["start_joints"], v["target"], v["obstacles"]]);
+    Sha256::digest(draw.to_string().as_bytes())
         .iter()
         .take(8)
         .map(|b| format!("{b:02x}"))
@@ -16,18 +21,18 @@ fn draw_digest(s: &Scene) -> String {
 }
 
 const BEFORE_CERTIFICATES: [(Suite, u64, u64, &str); 12] = [
-    (Suite::StaticUnfiltered, 0, 0, "c8c1ec14de24fce6"),
-    (Suite::StaticUnfiltered, 0, 1, "522d0ca3178e9d92"),
-    (Suite::StaticUnfiltered, 0, 7, "1fc80ed78c9dbe47"),
-    (Suite::StaticUnfiltered, 5, 3, "2e6eb4e0df38459d"),
-    (Suite::StaticUnfiltered, 5, 42, "d773646b96f8a7db"),
-    (Suite::StaticUnfiltered, 123, 999, "32e514248f3348f3"),
-    (Suite::DynamicUnfiltered, 0, 0, "a000cfc201c6458e"),
-    (Suite::DynamicUnfiltered, 0, 1, "75a1072628342ed6"),
-    (Suite::DynamicUnfiltered, 0, 7, "b758eed567105e5f"),
-    (Suite::DynamicUnfiltered, 5, 3, "9b34d44f39e03213"),
-    (Suite::DynamicUnfiltered, 5, 42, "b876e2c9f86dbc36"),
-    (Suite::DynamicUnfiltered, 123, 999, "3d4df5998e2f034a"),
+    (Suite::StaticUnfiltered, 0, 0, "6e5da48af3cce08f"),
+    (Suite::StaticUnfiltered, 0, 1, "21e11b05ee5b330f"),
+    (Suite::StaticUnfiltered, 0, 7, "a36cac4fb6d66064"),
+    (Suite::StaticUnfiltered, 5, 3, "fd331a5456e90289"),
+    (Suite::StaticUnfiltered, 5, 42, "b7ddef5e01218605"),
+    (Suite::StaticUnfiltered, 123, 999, "b7ca2d30f7d8fe8e"),
+    (Suite::DynamicUnfiltered, 0, 0, "4ef5264dcf44a9ba"),
+    (Suite::DynamicUnfiltered, 0, 1, "35f7881e473fcf3a"),
+    (Suite::DynamicUnfiltered, 0, 7, "4bbcdb3e7c0f2dce"),
+    (Suite::DynamicUnfiltered, 5, 3, "ab160c70cfdc1252"),
+    (Suite::DynamicUnfiltered, 5, 42, "37364f627513d12b"),
+    (Suite::DynamicUnfiltered, 123, 999, "86518e621db9b3fd"),
 ];
 
 #[test]

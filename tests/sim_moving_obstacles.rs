@@ -4,7 +4,7 @@
 mod common;
 
 use iknet_bench::sim::measure::{ClearanceMeter, ContactMeter, EventCollector};
-use iknet_bench::sim::motion::Motion;
+use iknet_bench::sim::motion::{Glide, Motion};
 use iknet_bench::sim::scene::{Obstacle, ObstacleShape};
 use iknet_bench::sim::{SimContext, SimWorld};
 use nalgebra::Vector3;
@@ -67,11 +67,11 @@ fn an_obstacle_driven_through_the_forearm_stops_at_its_surface() {
     let r = run(
         box_at(
             Vector3::new(0.12, 0.08, 0.205),
-            Motion::Approach {
+            Motion::Approach(Glide {
                 to: Vector3::new(0.12, -0.08, 0.205),
                 start: 0.2,
                 duration: 0.5,
-            },
+            }),
         ),
         1.5,
     );

@@ -329,13 +329,12 @@ mod tests {
 
     #[test]
     fn recording_sets_split_rows_by_the_limits() {
-        let Some(reference) = crate::util::reference::reference_for_test(
+        let Some(dir) = crate::util::reference::upstream_for_test(
             "recording_sets_split_rows_by_the_limits",
-            "iknet_upstream/kinematics_pose.csv",
+            "kinematics_pose.csv",
         ) else {
             return;
         };
-        let dir = reference.join("iknet_upstream");
         let chain = chain();
         let sets = eval_sets(&chain, 0, 10, &dir, true).unwrap();
         assert_eq!(sets.len(), 3);

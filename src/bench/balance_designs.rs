@@ -225,5 +225,17 @@ pub fn across_architectures(
     let (x, y) = (means(|p| p.1), means(|p| p.2));
     let mut e = marginal(&x, &y, n_boot, n_perm, seed);
     e.n_units = archs.len();
+    if archs.len() < MIN_UNITS_FOR_CI {
+        // Resampling three architectures with replacement mostly redraws ties or one ordering,
+        // so the percentile "CI" collapses onto ±1: it would look decisive and mean nothing.
+        e.ci = None;
+        e.note = format!(
+            "{} architectures: too few for a bootstrap CI (needs ≥ {MIN_UNITS_FOR_CI})",
+            archs.len()
+        );
+    }
     e
 }
+
+/// Fewest resampling units for which a percentile bootstrap CI of a rank correlation is reported.
+pub const MIN_UNITS_FOR_CI: usize = 4;

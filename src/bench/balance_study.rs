@@ -4,8 +4,8 @@
 //! per design (`balance_study.md`) and a forest plot of every effect (`balance_forest.svg`).
 use super::balance_designs::{self as d, Effect, Obs};
 use super::document::{Block, Table};
+use super::inference::{adjust_bh, Inference};
 use super::scene_rows::{self, is_baseline, BenchSceneRow};
-use crate::stats;
 use crate::util::csv_rows;
 use serde::{Deserialize, Serialize};
 
@@ -39,14 +39,7 @@ pub struct StudyRow {
     pub n_units: usize,
     #[serde(with = "csv_rows::finite5_opt")]
     pub effect: Option<f64>,
-    #[serde(with = "csv_rows::finite5_opt")]
-    pub ci_lo: Option<f64>,
-    #[serde(with = "csv_rows::finite5_opt")]
-    pub ci_hi: Option<f64>,
-    #[serde(with = "csv_rows::finite5_opt")]
-    pub p_value: Option<f64>,
-    #[serde(with = "csv_rows::finite5_opt")]
-    pub p_bh: Option<f64>,
+    pub inference: Inference,
     #[serde(with = "csv_rows::finite6_opt")]
     pub slope: Option<f64>,
     #[serde(with = "csv_rows::finite6_opt")]
@@ -100,10 +93,12 @@ impl Study<'_> {
             balance: self.balance.into(),
             n_units: e.n_units,
             effect: e.effect,
-            ci_lo: some(ci[0]),
-            ci_hi: some(ci[1]),
-            p_value: e.p_value,
-            p_bh: None,
+            inference: Inference {
+                ci_lo: some(ci[0]),
+                ci_hi: some(ci[1]),
+                p_value: e.p_value,
+                p_bh: None,
+            },
             slope: some(slope.0),
             slope_ci_lo: some(slope.1[0]),
             slope_ci_hi: some(slope.1[1]),
@@ -247,18 +242,11 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
 /// BH over every networks row with a p-value (the baselines' reference rows are not part of the
 /// family), then the verdict of each row.
 fn adjust_and_judge(rows: &mut [StudyRow]) {
-    let family: Vec<usize> = (0..rows.len())
-        .filter(|&i| rows[i].design != "marginal_reference" && rows[i].p_value.is_some())
-        .collect();
-    let p: Vec<f64> = family
-        .iter()
-        .map(|&i| rows[i].p_value.unwrap_or(1.0))
-        .collect();
-    if let Ok(adj) = stats::bh_adjust(&p) {
-        for (&i, a) in family.iter().zip(adj) {
-            rows[i].p_bh = Some(a);
-        }
-    }
+    adjust_bh(
+        rows.iter_mut()
+            .filter(|r| r.design != "marginal_reference")
+            .map(|r| &mut r.inference),
+    );
     for r in rows.iter_mut() {
         r.verdict = verdict(r);
     }
@@ -271,10 +259,19 @@ pub fn verdict(r: &StudyRow) -> String {
         .iter()
         .find(|o| o.0 == r.outcome)
         .map_or(1.0, |o| o.1);
-    let (Some(lo), Some(hi)) = (r.ci_lo, r.ci_hi) else {
-        return "undefined".into();
+    let (Some(lo), Some(hi)) = (r.inference.ci_lo, r.inference.ci_hi) else {
+        return if r.n_units < super::balance_designs::MIN_UNITS_FOR_CI {
+            "no power (too few units)"
+        } else {
+            "undefined"
+        }
+        .into();
     };
-    let significant = r.p_bh.or(r.p_value).is_none_or(|p| p < 0.05);
+    let significant = r
+        .inference
+        .p_bh
+        .or(r.inference.p_value)
+        .is_none_or(|p| p < 0.05);
     if significant && lo * hi > 0.0 {
         return if lo * sign > 0.0 {
             "supported"
@@ -332,9 +329,9 @@ pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str) -> String {
         Some(r) => format!(
             "{o}: effect {} [95% CI {}, {}], BH p = {}, n = {} ({} units) — {}",
             fmt(r.effect, 3),
-            fmt(r.ci_lo, 3),
-            fmt(r.ci_hi, 3),
-            fmt(r.p_bh.or(r.p_value), 3),
+            fmt(r.inference.ci_lo, 3),
+            fmt(r.inference.ci_hi, 3),
+            fmt(r.inference.p_bh.or(r.inference.p_value), 3),
             r.n,
             r.n_units,
             r.verdict
@@ -368,8 +365,12 @@ pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
             r.n.to_string(),
             r.n_units.to_string(),
             fmt(r.effect, 3),
-            format!("[{}, {}]", fmt(r.ci_lo, 3), fmt(r.ci_hi, 3)),
-            fmt(r.p_bh, 3),
+            format!(
+                "[{}, {}]",
+                fmt(r.inference.ci_lo, 3),
+                fmt(r.inference.ci_hi, 3)
+            ),
+            fmt(r.inference.p_bh, 3),
             fmt(r.min_detectable_rho, 3),
             r.verdict.clone(),
         ]);

@@ -42,23 +42,33 @@ pub struct BenchConfig {
     /// and is always included): direct | nullspace | planned | filtered | planned+filtered.
     pub executors: Vec<String>,
     /// Solvers that run the executors other than `direct` (empty = every solver). The default
-    /// trims the grid to analytic, DLS and the upstream IKNet to keep the bench's time budget.
+    /// trims the grid to analytic, DLS, the upstream IKNet and one seed of each zoo architecture
+    /// (the gain per executor for every IKNet architecture) to keep the bench's time budget.
     pub executor_solvers: Vec<String>,
 }
 
 /// The `bench` flags that override configuration fields (None = keep the configured value).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, clap::Args)]
 pub struct BenchOverrides {
-    /// Comma-separated suites.
+    /// Comma-separated suites (static, dynamic).
+    #[arg(long = "suite", value_name = "SUITE")]
     pub suites: Option<String>,
+    #[arg(long)]
     pub scenes: Option<u64>,
+    #[arg(long)]
     pub seed: Option<u64>,
+    #[arg(long)]
     pub threads: Option<usize>,
-    /// Comma-separated solver specs.
+    /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
+    #[arg(long)]
     pub solvers: Option<String>,
+    /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.
+    #[arg(long)]
     pub upstream: Option<PathBuf>,
+    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Comma-separated executors.
+    /// Comma-separated executors (`bench --executor`, a flag listed after `--resume`).
+    #[arg(skip)]
     pub executors: Option<String>,
 }
 
@@ -89,7 +99,16 @@ impl Default for BenchConfig {
             executors: ["direct", "planned", "filtered", "planned+filtered"]
                 .map(String::from)
                 .to_vec(),
-            executor_solvers: ["analytic", "dls", "upstream"].map(String::from).to_vec(),
+            executor_solvers: [
+                "analytic",
+                "dls",
+                "upstream",
+                "improved-s1",
+                "focused-s1",
+                "original-s1",
+            ]
+            .map(String::from)
+            .to_vec(),
         }
     }
 }

@@ -70,8 +70,8 @@ pub fn correlate(
         .map(|r| ForestRow {
             label: format!("{} · {} · {}", r.design, r.scope, r.outcome),
             estimate: r.effect.unwrap_or(f64::NAN),
-            lo: r.ci_lo.unwrap_or(f64::NAN),
-            hi: r.ci_hi.unwrap_or(f64::NAN),
+            lo: r.inference.ci_lo.unwrap_or(f64::NAN),
+            hi: r.inference.ci_hi.unwrap_or(f64::NAN),
             highlight: r.verdict == "supported" || r.verdict == "contradicted",
         })
         .collect();

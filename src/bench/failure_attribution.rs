@@ -1,7 +1,13 @@
 //! Failure attribution: for each network and input feature, does the feature's share of the
-//! local attribution (path mean, `local_share_*`) differ between scenes that failed (collided or
-//! missed 5 mm) and scenes that succeeded? Rank-biserial effect (failed vs succeeded) with a
-//! bootstrap CI, Mann–Whitney p, BH-adjusted over every (network, feature) row.
+//! local attribution (path mean, `local_share_*`) differ between scenes that went wrong and
+//! scenes that did not? Two contrasts, because a weak network may succeed (≤ 5 mm, no contact)
+//! in almost no scene, which leaves the success group empty:
+//! - `collision`: collided vs collision-free scenes;
+//! - `failure`: failed (collided or missed 5 mm) vs succeeded scenes.
+//!
+//! Rank-biserial effect (bad vs good group) with a bootstrap CI, Mann–Whitney p, BH-adjusted
+//! over every (network, contrast, feature) row.
+use super::inference::{adjust_bh, Inference};
 use super::scene_rows::{self, is_baseline, BenchSceneRow};
 use crate::figures::failure_profile::Profile;
 use crate::stats::{self, BootstrapConfig};
@@ -13,6 +19,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct FailureRow {
     pub solver: String,
+    /// `collision` | `failure` (see the module comment).
+    pub contrast: String,
     pub feature: String,
     pub n_failed: usize,
     pub n_succeeded: usize,
@@ -22,14 +30,7 @@ pub struct FailureRow {
     pub mean_share_succeeded: Option<f64>,
     #[serde(with = "csv_rows::finite5_opt")]
     pub rank_biserial: Option<f64>,
-    #[serde(with = "csv_rows::finite5_opt")]
-    pub ci_lo: Option<f64>,
-    #[serde(with = "csv_rows::finite5_opt")]
-    pub ci_hi: Option<f64>,
-    #[serde(with = "csv_rows::finite5_opt")]
-    pub p_value: Option<f64>,
-    #[serde(with = "csv_rows::finite5_opt")]
-    pub p_bh: Option<f64>,
+    pub inference: Inference,
     pub note: String,
 }
 
@@ -39,6 +40,16 @@ crate::flat_csv_row!(FailureRow);
 pub fn failed(r: &BenchSceneRow) -> bool {
     r.scene.collided || !r.scene.success_5mm
 }
+
+fn collided(r: &BenchSceneRow) -> bool {
+    r.scene.collided
+}
+
+/// Whether a scene belongs to a contrast's "bad" group.
+pub type BadGroup = fn(&BenchSceneRow) -> bool;
+
+/// The contrasts, each a name and the predicate of its "bad" group.
+pub const CONTRASTS: [(&str, BadGroup); 2] = [("collision", collided), ("failure", failed)];
 
 fn mean(v: &[f64]) -> Option<f64> {
     stats::mean(v).ok()
@@ -60,54 +71,52 @@ pub fn failure_attribution(
             .into_iter()
             .filter(|r| r.local.shares().iter().all(|v| v.is_finite()))
             .collect();
-        let (bad, good): (Vec<&BenchSceneRow>, Vec<&BenchSceneRow>) =
-            own.iter().partition(|r| failed(r));
-        let mut profile = Profile {
-            solver: solver.clone(),
-            failed: [f64::NAN; 7],
-            succeeded: [f64::NAN; 7],
-            n_failed: bad.len(),
-            n_succeeded: good.len(),
-        };
-        for (k, feature) in FEATURE_NAMES.iter().enumerate() {
-            let a: Vec<f64> = bad.iter().map(|r| r.local.shares()[k]).collect();
-            let b: Vec<f64> = good.iter().map(|r| r.local.shares()[k]).collect();
-            profile.failed[k] = mean(&a).unwrap_or(f64::NAN);
-            profile.succeeded[k] = mean(&b).unwrap_or(f64::NAN);
-            let cfg = BootstrapConfig {
-                n_resamples: n_boot,
-                level: 0.95,
-                seed: seed ^ k as u64,
-            };
-            let test = stats::rank_biserial_test(&a, &b, &cfg);
-            let t = test.as_ref().ok();
-            rows.push(FailureRow {
+        for (contrast, is_bad) in CONTRASTS {
+            let (bad, good): (Vec<&BenchSceneRow>, Vec<&BenchSceneRow>) =
+                own.iter().partition(|r| is_bad(r));
+            let mut profile = Profile {
                 solver: solver.clone(),
-                feature: feature.to_string(),
-                n_failed: a.len(),
-                n_succeeded: b.len(),
-                mean_share_failed: mean(&a),
-                mean_share_succeeded: mean(&b),
-                rank_biserial: t.map(|t| t.rank_biserial.estimate),
-                ci_lo: t.map(|t| t.rank_biserial.lower),
-                ci_hi: t.map(|t| t.rank_biserial.upper),
-                p_value: t.map(|t| t.p_value),
-                p_bh: None,
-                note: test.err().map(|e| e.to_string()).unwrap_or_default(),
-            });
-        }
-        if !bad.is_empty() && !good.is_empty() {
-            profiles.push(profile);
+                contrast: contrast.to_string(),
+                failed: [f64::NAN; 7],
+                succeeded: [f64::NAN; 7],
+                n_failed: bad.len(),
+                n_succeeded: good.len(),
+            };
+            for (k, feature) in FEATURE_NAMES.iter().enumerate() {
+                let a: Vec<f64> = bad.iter().map(|r| r.local.shares()[k]).collect();
+                let b: Vec<f64> = good.iter().map(|r| r.local.shares()[k]).collect();
+                profile.failed[k] = mean(&a).unwrap_or(f64::NAN);
+                profile.succeeded[k] = mean(&b).unwrap_or(f64::NAN);
+                let cfg = BootstrapConfig {
+                    n_resamples: n_boot,
+                    level: 0.95,
+                    seed: seed ^ k as u64,
+                };
+                let test = stats::rank_biserial_test(&a, &b, &cfg);
+                let t = test.as_ref().ok();
+                rows.push(FailureRow {
+                    solver: solver.clone(),
+                    contrast: contrast.to_string(),
+                    feature: feature.to_string(),
+                    n_failed: a.len(),
+                    n_succeeded: b.len(),
+                    mean_share_failed: mean(&a),
+                    mean_share_succeeded: mean(&b),
+                    rank_biserial: t.map(|t| t.rank_biserial.estimate),
+                    inference: Inference {
+                        ci_lo: t.map(|t| t.rank_biserial.lower),
+                        ci_hi: t.map(|t| t.rank_biserial.upper),
+                        p_value: t.map(|t| t.p_value),
+                        p_bh: None,
+                    },
+                    note: test.err().map(|e| e.to_string()).unwrap_or_default(),
+                });
+            }
+            if !bad.is_empty() && !good.is_empty() {
+                profiles.push(profile);
+            }
         }
     }
-    let family: Vec<usize> = (0..rows.len())
-        .filter(|&i| rows[i].p_value.is_some())
-        .collect();
-    let p: Vec<f64> = family.iter().filter_map(|&i| rows[i].p_value).collect();
-    if let Ok(adj) = stats::bh_adjust(&p) {
-        for (&i, a) in family.iter().zip(adj) {
-            rows[i].p_bh = Some(a);
-        }
-    }
+    adjust_bh(rows.iter_mut().map(|r| &mut r.inference));
     (rows, profiles)
 }

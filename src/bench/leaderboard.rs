@@ -60,6 +60,14 @@ pub struct Entry {
     pub contact_force_n_p99: f64,
     pub strata: Vec<StratumStats>,
     pub local_entropy_mean: f64,
+    /// Planning executors: share of scenes whose goal (the solver's answer) overlapped an
+    /// obstacle, and whose plan failed (both then ran `direct`); NaN for executors that do not plan.
+    pub goal_in_collision_pct: f64,
+    pub plan_failed_pct: f64,
+    /// Of the scenes that did not succeed: the share whose goal was in collision (IK inaccuracy
+    /// put the goal into an obstacle) and whose plan failed; NaN without planning.
+    pub failures_goal_in_collision_pct: f64,
+    pub failures_plan_failed_pct: f64,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -149,11 +157,39 @@ fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<Entry> {
         contact_force_n_p99: q(&col(&|r| r.scene.max_contact_force_n), 0.99),
         strata: STRATA.iter().map(|s| stratum_stats(rows, s)).collect(),
         local_entropy_mean: mean(&col(&|r| r.local.local_entropy)),
+        goal_in_collision_pct: plan_share(rows, "goal_in_collision", false),
+        plan_failed_pct: plan_share(rows, "failed", false),
+        failures_goal_in_collision_pct: plan_share(rows, "goal_in_collision", true),
+        failures_plan_failed_pct: plan_share(rows, "failed", true),
         success_diff_vs_analytic_pp: f64::NAN,
         success_diff_ci_pp: [f64::NAN; 2],
         p_vs_analytic_holm: f64::NAN,
         ..Entry::default()
     })
+}
+
+/// Share (%) of the rows — or of the failed rows (`failures_only`: not `success_5mm`) — whose
+/// first plan ended with `status`; NaN when no row planned (the executor does not plan) or no row
+/// is in the base.
+fn plan_share(rows: &[&BenchSceneRow], status: &str, failures_only: bool) -> f64 {
+    if rows
+        .iter()
+        .all(|r| matches!(r.scene.plan_status.as_str(), "none" | ""))
+    {
+        return f64::NAN;
+    }
+    let base: Vec<&&BenchSceneRow> = rows
+        .iter()
+        .filter(|r| !failures_only || !r.scene.success_5mm)
+        .collect();
+    if base.is_empty() {
+        return f64::NAN;
+    }
+    let k = base
+        .iter()
+        .filter(|r| r.scene.plan_status == status)
+        .count();
+    pct(k, base.len())
 }
 
 /// Every solver's leaderboard entry, ranked, with rank groups and the comparison to analytic.
@@ -337,6 +373,7 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
         )),
         Block::Table(t),
     ];
+    blocks.extend(planning_blocks(entries));
     if !archs.is_empty() {
         blocks.push(Block::Paragraph(
             "Per architecture (mean ± 95% t half-width across seeds):".into(),
@@ -356,6 +393,58 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
         blocks.push(Block::Table(t));
     }
     blocks
+}
+
+/// Where the planning executors' failures come from: the solver (its goal is in an obstacle) or
+/// the planner (no path found), per row that plans.
+fn planning_blocks(entries: &[Entry]) -> Vec<Block> {
+    let planned: Vec<&Entry> = entries
+        .iter()
+        .filter(|e| e.goal_in_collision_pct.is_finite())
+        .collect();
+    if planned.is_empty() {
+        return Vec::new();
+    }
+    let mut t = Table::new(&[
+        "solver",
+        "scenes",
+        "success 5 mm %",
+        "collision %",
+        "goal in collision %",
+        "plan failed %",
+        "of failures: goal in collision % / plan failed %",
+    ]);
+    let cell = |v: f64| {
+        if v.is_finite() {
+            format!("{v:.1}")
+        } else {
+            "–".into()
+        }
+    };
+    for e in planned {
+        t.push(vec![
+            e.solver.clone(),
+            e.scenes.to_string(),
+            format!("{:.1}", e.success_5mm_pct),
+            format!("{:.1}", e.collision_pct),
+            cell(e.goal_in_collision_pct),
+            cell(e.plan_failed_pct),
+            format!(
+                "{} / {}",
+                cell(e.failures_goal_in_collision_pct),
+                cell(e.failures_plan_failed_pct)
+            ),
+        ]);
+    }
+    vec![
+        Block::Paragraph(
+            "Planning executors: a goal in collision is the solver's failure (its answer puts the \
+             arm into an obstacle), a failed plan the planner's; both episodes then run direct. \
+             The last column splits the scenes that did not succeed."
+                .into(),
+        ),
+        Block::Table(t),
+    ]
 }
 
 /// One row of `leaderboard.csv` (columns documented in `results/README.md`).
@@ -419,6 +508,14 @@ pub struct LeaderboardRow {
     pub narrow_collision_pct: f64,
     #[serde(serialize_with = "fixed::<5, _>")]
     pub local_entropy_mean: f64,
+    #[serde(with = "crate::util::csv_rows::finite4")]
+    pub goal_in_collision_pct: f64,
+    #[serde(with = "crate::util::csv_rows::finite4")]
+    pub plan_failed_pct: f64,
+    #[serde(with = "crate::util::csv_rows::finite4")]
+    pub failures_goal_in_collision_pct: f64,
+    #[serde(with = "crate::util::csv_rows::finite4")]
+    pub failures_plan_failed_pct: f64,
 }
 
 crate::flat_csv_row!(LeaderboardRow);
@@ -461,6 +558,10 @@ impl From<&Entry> for LeaderboardRow {
             narrow_success_5mm_pct: narrow.success_5mm_pct,
             narrow_collision_pct: narrow.collision_pct,
             local_entropy_mean: e.local_entropy_mean,
+            goal_in_collision_pct: e.goal_in_collision_pct,
+            plan_failed_pct: e.plan_failed_pct,
+            failures_goal_in_collision_pct: e.failures_goal_in_collision_pct,
+            failures_plan_failed_pct: e.failures_plan_failed_pct,
         }
     }
 }
@@ -543,6 +644,41 @@ mod tests {
         assert_eq!(e[0].strata[2].scenes, 0);
         // The clearance of the solver that stops short is larger: ranking by it would be wrong.
         assert!(e[2].clearance_mm_mean > e[0].clearance_mm_mean);
+    }
+
+    /// The planning split on hand-made rows: 10 planned episodes, 2 goals in collision and 1
+    /// failed plan (none of them succeeds), 7 planned of which 5 succeed.
+    #[test]
+    fn planning_failures_are_split_into_goal_in_collision_and_planner() {
+        let mut table = Vec::new();
+        for i in 0..10 {
+            let status = match i {
+                0 | 1 => "goal_in_collision",
+                2 => "failed",
+                _ => "planned",
+            };
+            let error = if i < 5 { 50.0 } else { 1.0 };
+            let mut r = row("net+planned", i, error, false, "straight");
+            r.scene.plan_status = status.into();
+            table.push(r);
+            let mut d = row("net", i, error, false, "straight");
+            d.scene.plan_status = "none".into();
+            table.push(d);
+        }
+        let e = compute(&table, 1, 100).unwrap();
+        let planned = e.iter().find(|e| e.solver == "net+planned").unwrap();
+        assert_eq!(planned.goal_in_collision_pct, 20.0);
+        assert_eq!(planned.plan_failed_pct, 10.0);
+        // 5 scenes failed: 2 of them had the goal in collision, 1 a failed plan.
+        assert_eq!(planned.failures_goal_in_collision_pct, 40.0);
+        assert_eq!(planned.failures_plan_failed_pct, 20.0);
+        let direct = e.iter().find(|e| e.solver == "net").unwrap();
+        assert!(direct.goal_in_collision_pct.is_nan() && direct.plan_failed_pct.is_nan());
+        let text = crate::bench::document::to_markdown(&blocks(&e, &[]));
+        assert!(
+            text.contains("| net+planned | 10 | 50.0 | 0.0 | 20.0 | 10.0 | 40.0 / 20.0 |"),
+            "{text}"
+        );
     }
 
     #[test]

@@ -8,6 +8,7 @@ pub mod config;
 pub mod correlate;
 pub mod document;
 pub mod failure_attribution;
+pub mod inference;
 pub mod leaderboard;
 pub mod local_balance;
 pub mod merge;

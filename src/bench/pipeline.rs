@@ -172,7 +172,9 @@ fn global_attribution(
 }
 
 /// Step-by-step renders (paper Figs. 10–15, in 3-D truth): the first scene of each suite for the
-/// analytic solver, the upstream IKNet and the first seed of each architecture.
+/// analytic solver, the upstream IKNet and the first seed of each architecture, executed
+/// `direct`; and for the analytic solver under `planned+filtered` (its planned path and the
+/// filter's interventions drawn), named by its leaderboard row.
 fn render_scenes(
     cfg: &BenchConfig,
     robot: &RobotModel,
@@ -180,23 +182,32 @@ fn render_scenes(
     out: &Path,
 ) -> Result<()> {
     use crate::figures::scene_render;
-    use crate::sim::{SimContext, Suite};
-    let ctx = SimContext::new(robot.clone(), None)?;
+    use crate::sim::{Executor, SimContext, Suite};
+    let direct = SimContext::new(robot.clone(), None)?;
+    let mut guarded = SimContext::new(robot.clone(), None)?;
+    guarded.config.executor.kind = Executor::PlannedFiltered;
     let dir = out.join("renders");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let wanted = |name: &str| name == "analytic" || name == "upstream" || name.ends_with("-s1");
     for suite_name in &cfg.suites {
         let suite = Suite::parse(suite_name)?;
-        let scene = ctx.generator.generate(suite, cfg.seed, 0)?;
+        let scene = direct.generator.generate(suite, cfg.seed, 0)?;
         for s in solvers.iter().filter(|s| wanted(&s.name())) {
-            let (r, trace) = ctx.run_traced(s.as_ref(), &scene)?;
-            scene_render::render_episode(
-                &dir.join(format!("{suite_name}-0-{}.svg", s.name())),
-                &ctx,
-                &scene,
-                &trace,
-                &r,
-            )?;
+            let mut runs = vec![(&direct, Executor::Direct)];
+            if s.name() == "analytic" {
+                runs.push((&guarded, Executor::PlannedFiltered));
+            }
+            for (ctx, executor) in runs {
+                let (r, trace) = ctx.run_traced(s.as_ref(), &scene)?;
+                let label = run::row_label(&s.name(), executor);
+                scene_render::render_episode(
+                    &dir.join(format!("{suite_name}-0-{label}.svg")),
+                    ctx,
+                    &scene,
+                    &trace,
+                    &r,
+                )?;
+            }
         }
     }
     Ok(())

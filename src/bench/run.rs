@@ -80,14 +80,16 @@ pub struct SolverTiming {
     pub inference_path: String,
     /// Median wall-clock planning time per planned episode (ms; empty without planning): kept
     /// here, `scenes.csv` leaves its `plan_time_ms` empty.
-    #[serde(
-        serialize_with = "crate::util::csv_rows::finite::<3, _>",
-        deserialize_with = "crate::util::csv_rows::nan_if_empty"
-    )]
+    #[serde(with = "crate::util::csv_rows::finite3")]
     pub plan_ms_median: f64,
 }
 
 crate::flat_csv_row!(SolverTiming);
+
+/// The one-row `timings.csv` of a finished unit, beside its scene rows in `partial/`.
+fn timing_path(unit: &Path) -> PathBuf {
+    unit.with_extension("timing.csv")
+}
 
 fn unit_path(dir: &Path, suite: &str, solver: &str) -> PathBuf {
     let safe: String = solver
@@ -190,9 +192,11 @@ pub fn run(
                 .iter()
                 .map(|l| unit_path(&partial, suite_name, l))
                 .collect();
-            if resume && paths.iter().all(|p| p.exists()) {
-                for p in &paths {
+            let timing_paths: Vec<PathBuf> = paths.iter().map(|p| timing_path(p)).collect();
+            if resume && paths.iter().chain(&timing_paths).all(|p| p.exists()) {
+                for (p, t) in paths.iter().zip(&timing_paths) {
                     all_rows.extend(scene_rows::read(p)?);
+                    timings.extend(csv_rows::read_rows::<SolverTiming>(t)?);
                 }
                 bar.inc((paths.len() * indices.len()) as u64);
                 continue;
@@ -259,7 +263,7 @@ pub fn run(
                     .collect();
                 scene_rows::write(path, &rows)?;
                 all_rows.extend(rows);
-                timings.push(SolverTiming {
+                let timing = SolverTiming {
                     solver: label.clone(),
                     suite: suite_name.clone(),
                     ik_us_per_pose: ik * 1e6 / n_poses.max(1) as f64,
@@ -272,7 +276,10 @@ pub fn run(
                     scenes: scenes.len(),
                     inference_path: solver.inference_path(),
                     plan_ms_median,
-                });
+                };
+                // Kept beside the unit's rows, so a resumed run reports the reused unit's cost.
+                csv_rows::write_rows(&timing_path(path), std::slice::from_ref(&timing))?;
+                timings.push(timing);
             }
         }
     }

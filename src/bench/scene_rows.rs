@@ -3,7 +3,7 @@
 use super::local_balance::PoseBalance;
 use crate::error::Result;
 use crate::sim::report::SceneRow;
-use crate::util::csv_rows::{self, header_of, CsvRow};
+use crate::util::csv_rows;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -90,19 +90,13 @@ pub fn is_baseline(solver: &str) -> bool {
     matches!(solver, "analytic" | "dls")
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct BenchSceneRow {
     pub scene: SceneRow,
     pub local: LocalBalanceColumns,
 }
 
-impl CsvRow for BenchSceneRow {
-    fn columns() -> Vec<String> {
-        let mut c = header_of::<SceneRow>();
-        c.extend(header_of::<LocalBalanceColumns>());
-        c
-    }
-}
+crate::flat_csv_row!(BenchSceneRow);
 
 pub fn read(path: &Path) -> Result<Vec<BenchSceneRow>> {
     csv_rows::read_rows(path)

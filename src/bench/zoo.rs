@@ -3,6 +3,7 @@
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::nets::checkpoint::load_metadata;
+use crate::nets::loss::LossConfig;
 use crate::nets::train::Objective;
 use crate::nets::train_model::{expected_recipe, train_model, TrainArgs};
 use crate::solvers::registry::MODEL_FILE;
@@ -248,20 +249,29 @@ fn check_member(
             message: format!("{what}; point zoo_dir elsewhere or delete the folder to retrain"),
         })
     };
-    if trained_arch != arch || meta.seed != Some(seed) {
+    if trained_arch != arch || meta.training.seed != Some(seed) {
         return mismatch(format!(
             "holds {trained_arch} seed {:?}, not {arch} seed {seed}",
-            meta.seed
+            meta.training.seed
         ));
     }
-    if meta.objective != Some(Objective::Pose) {
+    if meta.training.objective != Some(Objective::Pose) {
         return mismatch(format!(
             "trained with objective {:?}, the zoo uses the pose loss (eq. 5)",
-            meta.objective
+            meta.training.objective
+        ));
+    }
+    // Same recipe, other loss numerics (f32 autograd and libtorch's dropout before they were
+    // recorded): other weights, so it must not stand in for a member this build would train.
+    let loss_numerics = meta.training.loss.as_ref().and_then(|l| l.gradient);
+    if loss_numerics != LossConfig::default().gradient {
+        return mismatch(format!(
+            "trained with loss numerics {loss_numerics:?}, this build trains with {:?}",
+            LossConfig::default().gradient
         ));
     }
     let expected = expected_recipe(samples, epochs);
-    match meta.recipe {
+    match meta.training.recipe {
         None => {
             eprintln!(
                 "note: {} records no training recipe; using it as the configured zoo member",
@@ -312,6 +322,22 @@ mod tests {
             e.contains("trained with 200 samples") && e.contains("asks for 300"),
             "{e}"
         );
+        // A member trained before the loss numerics were recorded (no `loss.gradient`: f32
+        // autograd, other weights) does not stand in for this build's member.
+        let meta_path = first[1].join("model.json");
+        let original = std::fs::read_to_string(&meta_path).unwrap();
+        let mut meta: serde_json::Value = serde_json::from_str(&original).unwrap();
+        meta["loss"]
+            .as_object_mut()
+            .unwrap()
+            .remove("gradient")
+            .unwrap();
+        std::fs::write(&meta_path, meta.to_string()).unwrap();
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("loss numerics None"), "{e}");
+        std::fs::write(&meta_path, original).unwrap();
         // Weights without metadata (a save killed between its renames): retrained, not refused.
         std::fs::remove_file(first[0].join("model.json")).unwrap();
         ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2).unwrap();

@@ -4,16 +4,33 @@ use crate::error::Result;
 use crate::robot::load_urdf;
 use std::path::{Path, PathBuf};
 
+#[derive(Debug, Clone, clap::Args)]
 pub struct BenchArgs {
-    pub config: Option<PathBuf>,
+    /// Small sizes that finish in about a minute.
+    #[arg(long)]
     pub quick: bool,
+    /// TOML file with any BenchConfig fields (flags override it).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    #[command(flatten)]
     pub overrides: BenchOverrides,
+    /// Run a deterministic slice of the scenes: i/N keeps scene indices ≡ i (mod N).
+    #[arg(long)]
     pub shard: Option<String>,
+    /// Continue an interrupted run in the same --out folder from its last finished (suite, solver) unit.
+    #[arg(long)]
     pub resume: bool,
+    /// Comma-separated executors (direct, nullspace, planned, filtered, planned+filtered); default direct, planned, filtered, planned+filtered for the config's `executor_solvers`.
+    #[arg(long)]
+    pub executor: Option<String>,
 }
 
 pub fn bench(urdf: &Path, a: &BenchArgs) -> Result<String> {
-    let cfg = BenchConfig::load(a.config.as_deref(), a.quick)?.with_overrides(&a.overrides);
+    let overrides = BenchOverrides {
+        executors: a.executor.clone(),
+        ..a.overrides.clone()
+    };
+    let cfg = BenchConfig::load(a.config.as_deref(), a.quick)?.with_overrides(&overrides);
     let shard = match &a.shard {
         Some(s) => Shard::parse(s)?,
         None => Shard::ALL,

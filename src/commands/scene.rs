@@ -15,11 +15,11 @@ pub fn scene(
     render_to: Option<&Path>,
     json_to: Option<&Path>,
 ) -> Result<String> {
-    let suite = Suite::parse(&a.suite)?;
+    let suite = Suite::parse(&a.flags.suite)?;
     let mut ctx = load_context(a)?;
     configure(&mut ctx, a)?;
-    let solver = solver_by_name(&a.solver, &ctx.chain)?;
-    let scene = ctx.generator.generate(suite, a.seed, index)?;
+    let solver = solver_by_name(&a.flags.solver, &ctx.chain)?;
+    let scene = ctx.generator.generate(suite, a.flags.seed, index)?;
     if let Some(out) = json_to {
         let text = serde_json::to_string_pretty(&scene_json(&scene))
             .map_err(|e| Error::Invalid(format!("scene JSON: {e}")))?;

@@ -9,26 +9,66 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
+/// Flags shared by `simulate` and `scene`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SimFlags {
+    /// static | dynamic (feasible scenes) | static-unfiltered | dynamic-unfiltered (the raw draws)
+    #[arg(long, default_value = "static")]
+    pub suite: String,
+    /// Master seed: scene i is a pure function of (suite, seed, i).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Any solver spec: analytic | dls | upstream | model folder | .safetensors | .pth |
+    /// TorchScript | .onnx, optionally +mc<N> and/or +refine
+    #[arg(long, default_value = "analytic")]
+    pub solver: String,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Physics step (s); default 1/240.
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// End-effector path waypoints K; default 20.
+    #[arg(long)]
+    pub waypoints: Option<usize>,
+    /// Episode timeout (s); default 3.
+    #[arg(long)]
+    pub timeout: Option<f64>,
+    /// Simulate this description instead (e.g. the reference STL URDF); scenes stay the same.
+    #[arg(long)]
+    pub sim_urdf: Option<PathBuf>,
+    /// How the solver's answers reach the servos: direct | nullspace | planned | filtered | planned+filtered.
+    #[arg(long, default_value = "direct")]
+    pub executor: String,
+    /// The tolerance task: the target's approach pitch may vary by ±--pitch-tolerance-deg (used by the `nullspace` executor). Without it (paper-compatible) the tolerance is 0 and `nullspace` equals `direct`.
+    #[arg(long)]
+    pub tolerance_task: bool,
+    /// Approach-pitch tolerance ±Δ of the tolerance task (degrees).
+    #[arg(long, default_value_t = 20.0)]
+    pub pitch_tolerance_deg: f64,
+}
+
+impl SimFlags {
+    /// The approach-pitch tolerance (degrees) the `nullspace` executor gets: 0 without
+    /// `--tolerance-task`.
+    pub fn pitch_tolerance(&self) -> f64 {
+        if self.tolerance_task {
+            self.pitch_tolerance_deg
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Everything one `simulate` (or `scene`) run needs.
 #[derive(Debug, Clone)]
 pub struct SimulateArgs {
-    pub suite: String,
+    pub flags: SimFlags,
     pub scenes: u64,
-    pub seed: u64,
-    pub solver: String,
-    pub threads: Option<usize>,
-    pub dt: Option<f64>,
-    pub waypoints: Option<usize>,
-    pub timeout: Option<f64>,
     /// The robot (the global `--urdf`): scenes are generated, solved and measured with it.
     pub urdf: PathBuf,
-    /// Simulate this description instead (`--sim-urdf`).
-    pub sim_urdf: Option<PathBuf>,
     pub out: PathBuf,
     pub progress: bool,
-    /// `--executor`: direct | nullspace | planned | filtered | planned+filtered.
-    pub executor: String,
-    /// `--pitch-tolerance-deg`: the `nullspace` executor's approach-pitch tolerance ±Δ.
-    pub pitch_tolerance_deg: f64,
 }
 
 /// The shared solver registry (classical, trained models, upstream, TorchScript).
@@ -40,45 +80,45 @@ pub use crate::util::pool::pool;
 
 /// The simulation context of `a`'s robot and simulated description, each loaded once here.
 pub fn load_context(a: &SimulateArgs) -> Result<SimContext> {
-    let simulated = a.sim_urdf.as_deref().map(load_urdf).transpose()?;
+    let simulated = a.flags.sim_urdf.as_deref().map(load_urdf).transpose()?;
     SimContext::new(load_urdf(&a.urdf)?, simulated)
 }
 
 pub fn configure(ctx: &mut SimContext, a: &SimulateArgs) -> Result<()> {
-    if let Some(dt) = a.dt {
+    if let Some(dt) = a.flags.dt {
         ctx.config.dt = dt;
     }
-    if let Some(k) = a.waypoints {
+    if let Some(k) = a.flags.waypoints {
         ctx.config.waypoints = k;
     }
-    if let Some(t) = a.timeout {
+    if let Some(t) = a.flags.timeout {
         ctx.config.timeout = t;
     }
-    ctx.config.executor.kind = Executor::parse(&a.executor)?;
-    if !(a.pitch_tolerance_deg.is_finite() && (0.0..=90.0).contains(&a.pitch_tolerance_deg)) {
+    ctx.config.executor.kind = Executor::parse(&a.flags.executor)?;
+    let pitch_tolerance = a.flags.pitch_tolerance();
+    if !(pitch_tolerance.is_finite() && (0.0..=90.0).contains(&pitch_tolerance)) {
         return Err(Error::Invalid(format!(
-            "--pitch-tolerance-deg must be in [0, 90], got {}",
-            a.pitch_tolerance_deg
+            "--pitch-tolerance-deg must be in [0, 90], got {pitch_tolerance}"
         )));
     }
-    ctx.config.executor.nullspace.pitch_tolerance = a.pitch_tolerance_deg.to_radians();
+    ctx.config.executor.nullspace.pitch_tolerance = pitch_tolerance.to_radians();
     ctx.config.validate()
 }
 
 pub fn simulate(a: &SimulateArgs) -> Result<String> {
-    let suite = Suite::parse(&a.suite)?;
+    let suite = Suite::parse(&a.flags.suite)?;
     if a.scenes == 0 {
         return Err(Error::Invalid("--scenes must be at least 1".into()));
     }
     let mut ctx = load_context(a)?;
     configure(&mut ctx, a)?;
-    let solver = solver_by_name(&a.solver, &ctx.chain)?;
-    let pool = pool(a.threads)?;
+    let solver = solver_by_name(&a.flags.solver, &ctx.chain)?;
+    let pool = pool(a.flags.threads)?;
     let started = std::time::Instant::now();
     let scenes = pool.install(|| {
         (0..a.scenes)
             .into_par_iter()
-            .map(|i| ctx.generator.generate(suite, a.seed, i))
+            .map(|i| ctx.generator.generate(suite, a.flags.seed, i))
             .collect::<Result<Vec<_>>>()
     })?;
     let solutions = solve_scenes(solver.as_ref(), &ctx.chain, &scenes, ctx.config.waypoints)?;
@@ -109,7 +149,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<String> {
         "{} {} scenes (seed {}, solver {}, executor {}) → {} in {:.2} s ({:.1} scenes/s, {:.0} steps/s over {} threads; {} diverged; total {:.2} s)",
         scenes.len(),
         suite.name(),
-        a.seed,
+        a.flags.seed,
         solver.name(),
         ctx.config.executor.kind.name(),
         display(&a.out),

@@ -1,6 +1,7 @@
-//! Mean attribution profile of failed versus succeeded scenes: one panel per network, the mean
-//! share of each input feature's attribution in the two groups side by side.
-use super::common::{grid_shape, svg_document, tick, TAB_BLUE, TAB_RED};
+//! Mean attribution profile of bad versus good scenes (collided vs collision-free, or failed vs
+//! succeeded): one panel per network and contrast, the mean share of each input feature's
+//! attribution in the two groups side by side.
+use super::common::{category_label, grid_shape, svg_document, tick, TAB_BLUE, TAB_RED};
 use crate::error::Result;
 use crate::xai::{XaiError, FEATURE_NAMES};
 use plotters::prelude::*;
@@ -9,6 +10,8 @@ use plotters::prelude::*;
 #[derive(Debug, Clone)]
 pub struct Profile {
     pub solver: String,
+    /// `collision` (collided vs collision-free) | `failure` (failed vs succeeded).
+    pub contrast: String,
     pub failed: [f64; 7],
     pub succeeded: [f64; 7],
     pub n_failed: usize,
@@ -26,16 +29,20 @@ pub fn failure_profile_svg(profiles: &[Profile]) -> Result<String> {
         .filter(|v| v.is_finite())
         .fold(0.05_f64, |m, v| m.max(*v))
         * 1.15;
+    let features: Vec<String> = FEATURE_NAMES.iter().map(|f| f.to_string()).collect();
     let svg = svg_document((300 * cols as u32, 60 + 250 * rows as u32), |root| {
         let root = root.titled(
-            "Mean attribution share per feature: failed (red) vs succeeded (blue) scenes",
+            "Mean attribution share per feature: collided / failed (red) vs collision-free / succeeded (blue) scenes",
             ("sans-serif", 18),
         )?;
         let panels = root.split_evenly((rows, cols));
         for (p, area) in profiles.iter().zip(panels.iter()) {
             let mut chart = ChartBuilder::on(area)
                 .caption(
-                    format!("{} (fail {}, ok {})", p.solver, p.n_failed, p.n_succeeded),
+                    format!(
+                        "{} {} (bad {}, good {})",
+                        p.solver, p.contrast, p.n_failed, p.n_succeeded
+                    ),
                     ("sans-serif", 13),
                 )
                 .margin(8)
@@ -47,14 +54,7 @@ pub fn failure_profile_svg(profiles: &[Profile]) -> Result<String> {
                 .disable_x_mesh()
                 .label_style(("sans-serif", 11))
                 .x_labels(7)
-                .x_label_formatter(&|v: &f64| {
-                    let k = v.round();
-                    if (v - k).abs() < 1e-6 && (0.0..7.0).contains(&k) {
-                        FEATURE_NAMES[k as usize].to_string()
-                    } else {
-                        String::new()
-                    }
-                })
+                .x_label_formatter(&|v| category_label(&features, *v))
                 .y_label_formatter(&|v| tick(*v, 2))
                 .draw()?;
             for (i, (f, s)) in p.failed.iter().zip(&p.succeeded).enumerate() {
@@ -86,6 +86,7 @@ mod tests {
     fn one_panel_per_network() {
         let p = Profile {
             solver: "net-s1".into(),
+            contrast: "collision".into(),
             failed: [0.3, 0.2, 0.1, 0.1, 0.1, 0.1, 0.1],
             succeeded: [0.1, 0.2, 0.3, 0.1, 0.1, 0.1, f64::NAN],
             n_failed: 3,
@@ -100,7 +101,7 @@ mod tests {
         ])
         .unwrap();
         assert!(
-            svg.contains("net-s1 (fail 3, ok 9)") && svg.contains("net-s2"),
+            svg.contains("net-s1 collision (bad 3, good 9)") && svg.contains("net-s2"),
             "{svg}"
         );
         assert!(failure_profile_svg(&[]).is_err());

@@ -1,6 +1,6 @@
 //! Forest plot: one horizontal line per estimate (point and CI) against a zero line, labelled on
 //! the left — the balance study's effects of every design, scope and outcome on one scale.
-use super::common::{svg_document, tick, TAB_BLUE, TAB_RED};
+use super::common::{category_label, svg_document, tick, TAB_BLUE, TAB_RED};
 use crate::error::Result;
 use crate::xai::XaiError;
 use plotters::prelude::*;
@@ -37,20 +37,14 @@ pub fn forest_svg(title: &str, x_label: &str, rows: &[ForestRow]) -> Result<Stri
             .x_label_area_size(40)
             .y_label_area_size(420)
             .build_cartesian_2d(-span..span, -0.5..(n as f64 - 0.5))?;
-        let labels: Vec<String> = rows.iter().map(|r| r.label.clone()).collect();
+        // Bottom to top: the first row is drawn at the top (y = n - 1).
+        let labels: Vec<String> = rows.iter().rev().map(|r| r.label.clone()).collect();
         chart
             .configure_mesh()
             .disable_y_mesh()
             .label_style(("sans-serif", 12))
             .y_labels(n)
-            .y_label_formatter(&|v: &f64| {
-                let k = v.round();
-                if (v - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < n {
-                    labels[n - 1 - k as usize].clone()
-                } else {
-                    String::new()
-                }
-            })
+            .y_label_formatter(&|v| category_label(&labels, *v))
             .x_label_formatter(&|v| tick(*v, 2))
             .x_desc(x_label)
             .draw()?;

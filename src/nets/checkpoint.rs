@@ -77,15 +77,9 @@ pub struct CheckpointMeta {
     pub name: String,
     pub arch: ArchSpec,
     pub normalization: Normalization,
-    pub seed: Option<u64>,
-    /// sha256 of the training data (see `train::Dataset::sha256`).
-    pub dataset_sha256: Option<String>,
-    pub objective: Option<Objective>,
-    pub loss: Option<LossConfig>,
-    pub metrics: BTreeMap<String, f64>,
-    /// How the weights were trained (absent in imports and in checkpoints older than it).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub recipe: Option<TrainingRecipe>,
+    /// How the weights came about (the caller's `Provenance` but its crate version).
+    #[serde(flatten)]
+    pub training: Training,
     /// sha256 of the .safetensors file; filled in by `save_checkpoint`.
     #[serde(default)]
     pub weights_sha256: String,
@@ -108,16 +102,25 @@ pub struct TrainingRecipe {
     pub intra_op_threads: usize,
 }
 
-/// Training provenance the caller supplies when saving.
-#[derive(Clone, Debug, Default)]
-pub struct Provenance {
-    pub crate_version: String,
+/// What training produced the weights: recorded in the metadata (fields at its top level).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Training {
     pub seed: Option<u64>,
+    /// sha256 of the training data (see `train::Dataset::sha256`).
     pub dataset_sha256: Option<String>,
     pub objective: Option<Objective>,
     pub loss: Option<LossConfig>,
     pub metrics: BTreeMap<String, f64>,
+    /// How the weights were trained (absent in imports and in checkpoints older than it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub recipe: Option<TrainingRecipe>,
+}
+
+/// Training provenance the caller supplies when saving.
+#[derive(Clone, Debug, Default)]
+pub struct Provenance {
+    pub crate_version: String,
+    pub training: Training,
 }
 
 /// The metadata path belonging to a weights path (`x.safetensors` → `x.json`).
@@ -168,12 +171,7 @@ pub fn save_checkpoint(
         name: net.name_str().to_string(),
         arch: net.spec().clone(),
         normalization: net.normalization().clone(),
-        seed: prov.seed,
-        dataset_sha256: prov.dataset_sha256.clone(),
-        objective: prov.objective,
-        loss: prov.loss.clone(),
-        metrics: prov.metrics.clone(),
-        recipe: prov.recipe.clone(),
+        training: prov.training.clone(),
         weights_sha256: sha256_file(tmp_w.path())?,
     };
     let meta_path = metadata_path(weights);

@@ -27,18 +27,60 @@
 pub const PANEL: usize = 32;
 /// Output padding granularity (one AVX-512 vector).
 pub const PAD: usize = 16;
-/// The kernel family `apply` dispatches to on this CPU (for reports: timings depend on it).
-pub fn kernel_name() -> &'static str {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f") {
-            return "avx512";
+/// The kernel family of a layer: the best one this CPU runs (`Kernel::detect`), or a slower one
+/// a test asks for to check the kernels a fast machine would skip.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    Avx512,
+    Avx2Fma,
+    Portable,
+}
+
+impl Kernel {
+    /// The fastest family this CPU supports.
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f") {
+                return Kernel::Avx512;
+            }
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                return Kernel::Avx2Fma;
+            }
         }
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            return "avx2+fma";
+        Kernel::Portable
+    }
+
+    /// `self` if this CPU runs it, else the portable kernel.
+    pub fn if_supported(self) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let runs = match self {
+                Kernel::Avx512 => std::is_x86_feature_detected!("avx512f"),
+                Kernel::Avx2Fma => {
+                    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+                }
+                Kernel::Portable => true,
+            };
+            if runs {
+                return self;
+            }
+        }
+        Kernel::Portable
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernel::Avx512 => "avx512",
+            Kernel::Avx2Fma => "avx2+fma",
+            Kernel::Portable => "portable",
         }
     }
-    "portable"
+}
+
+/// The kernel family `apply` dispatches to on this CPU (for reports: timings depend on it).
+pub fn kernel_name() -> &'static str {
+    Kernel::detect().name()
 }
 
 /// Panels walked together by the batch-1 kernel (measured: 1 → 48 B/ns from L2, 2 → 55,
@@ -91,6 +133,8 @@ pub struct Packed {
     bias: Vec<f32>,
     /// Every weight is finite, so a zero input contributes exactly 0 and may be skipped.
     finite: bool,
+    /// The kernel family `apply` runs (the CPU's best unless a test chose another).
+    kernel: Kernel,
 }
 
 impl Packed {
@@ -123,7 +167,14 @@ impl Packed {
             w: packed,
             bias,
             finite,
+            kernel: Kernel::detect(),
         }
+    }
+
+    /// The same layer run by `kernel` where this CPU supports it (else the portable kernel).
+    pub fn with_kernel(mut self, kernel: Kernel) -> Self {
+        self.kernel = kernel.if_supported();
+        self
     }
 
     /// y[p] = act(W x[p] + b + r[p]) for n poses; row p of x starts at p·ldx, of y at p·ldy.
@@ -141,44 +192,7 @@ impl Packed {
         if n == 0 {
             return;
         }
-        let args = self.checked_args(x, ldx, n, y, ldy, res, relu);
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx512f") {
-                // SAFETY: feature checked; bounds asserted above.
-                unsafe {
-                    if n == 1 {
-                        self.gemv512(&args)
-                    } else {
-                        self.gemm512(&args)
-                    }
-                };
-                return;
-            }
-            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-                // SAFETY: features checked; bounds asserted above.
-                unsafe { self.gemv_avx2(&args) };
-                return;
-            }
-        }
-        // SAFETY: bounds asserted above.
-        unsafe { self.apply_scalar(&args) };
-    }
-
-    /// Raw kernel arguments for n ≥ 1 poses. The kernels index through raw pointers; the
-    /// checks here make every access in bounds.
-    #[allow(clippy::too_many_arguments)]
-    fn checked_args(
-        &self,
-        x: &[f32],
-        ldx: usize,
-        n: usize,
-        y: &mut [f32],
-        ldy: usize,
-        res: Residual,
-        relu: bool,
-    ) -> Args {
-        assert!(n >= 1);
+        // The kernels index through raw pointers; these checks make every access in bounds.
         assert!(ldx >= self.n_in && x.len() >= (n - 1) * ldx + self.n_in);
         assert!(ldy >= self.out_pad && y.len() >= (n - 1) * ldy + self.out_pad);
         let (r, ldr): (*const f32, usize) = match res {
@@ -189,7 +203,7 @@ impl Packed {
             }
             Residual::InPlace => (y.as_ptr(), ldy),
         };
-        Args {
+        let args = Args {
             x: x.as_ptr(),
             ldx,
             n,
@@ -198,38 +212,19 @@ impl Packed {
             r,
             ldr,
             relu,
-        }
-    }
-
-    /// `apply` through the portable kernel (`avx2` false) or the AVX2 kernel (`avx2` true, if
-    /// this CPU has it), so tests on an AVX-512 machine also check the kernels it skips.
-    #[cfg(test)]
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn apply_forced(
-        &self,
-        avx2: bool,
-        x: &[f32],
-        ldx: usize,
-        n: usize,
-        y: &mut [f32],
-        ldy: usize,
-        r: Option<(&[f32], usize)>,
-        relu: bool,
-    ) {
-        let res = r.map_or(Residual::None, |(r, ld)| Residual::Other(r, ld));
-        let a = self.checked_args(x, ldx, n, y, ldy, res, relu);
-        #[cfg(target_arch = "x86_64")]
-        {
-            if avx2 && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
-            {
-                // SAFETY: features checked; bounds asserted above.
-                unsafe { self.gemv_avx2(&a) };
-                return;
+        };
+        // SAFETY: bounds asserted above; `self.kernel` is one this CPU runs (`if_supported`).
+        unsafe {
+            match self.kernel {
+                #[cfg(target_arch = "x86_64")]
+                Kernel::Avx512 if n == 1 => self.gemv512(&args),
+                #[cfg(target_arch = "x86_64")]
+                Kernel::Avx512 => self.gemm512(&args),
+                #[cfg(target_arch = "x86_64")]
+                Kernel::Avx2Fma => self.gemv_avx2(&args),
+                _ => self.apply_scalar(&args),
             }
         }
-        let _ = avx2;
-        // SAFETY: bounds asserted above.
-        unsafe { self.apply_scalar(&a) }
     }
 
     /// Portable reference implementation.

@@ -24,6 +24,20 @@ pub struct LossConfig {
     pub w_pos: f64,
     pub w_orient: f64,
     pub w_limit: f64,
+    /// How training evaluated this loss and its gradient, recorded in `model.json`. Absent in
+    /// checkpoints trained before it was recorded: those used tch autograd in f32
+    /// ([`pose_loss`]) and libtorch's dropout.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gradient: Option<LossGradient>,
+}
+
+/// The training step's loss numerics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LossGradient {
+    /// Value and analytic gradient in f64 outside autograd (`nets::pose_loss_grad`), with
+    /// dropout masks from the seed's `train-dropout` ChaCha8 stream (`nets::train_step`).
+    AnalyticF64,
 }
 
 impl Default for LossConfig {
@@ -33,6 +47,7 @@ impl Default for LossConfig {
             w_pos: 1.0,
             w_orient: 0.5,
             w_limit: 0.2,
+            gradient: Some(LossGradient::AnalyticF64),
         }
     }
 }

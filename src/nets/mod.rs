@@ -13,6 +13,7 @@ pub mod model;
 pub mod normalization;
 pub mod onnx;
 pub mod original;
+pub mod pose_loss_grad;
 pub mod pth;
 pub mod recording;
 pub mod threads;
@@ -20,6 +21,7 @@ pub mod torch_fk;
 pub mod torchscript;
 pub mod train;
 pub mod train_model;
+pub mod train_step;
 pub mod upstream;
 
 #[cfg(test)]

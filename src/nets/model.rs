@@ -137,6 +137,23 @@ impl IkNet {
         self.forward_impl(poses, true)
     }
 
+    /// As `forward_train`, with `drop` applied at every dropout site instead of libtorch's
+    /// dropout (the trainer draws its own seeded masks, see `train_step`).
+    pub fn forward_train_with(
+        &mut self,
+        poses: &Tensor,
+        drop: &mut crate::nets::arch::Dropout,
+    ) -> Tensor {
+        self.folded = None;
+        let z = (poses - &self.in_mean) / &self.in_std;
+        self.module.forward_with(&z, true, drop) * &self.out_std + &self.out_mean
+    }
+
+    /// The dropout probability at every site of the architecture (0 for none).
+    pub fn dropout(&self) -> f64 {
+        self.module.dropout()
+    }
+
     /// Raw f32 poses [N,7] → f32 joints [N,4] in eval mode, autograd-capable.
     pub fn forward_eval(&self, poses: &Tensor) -> Tensor {
         self.forward_impl(poses, false)

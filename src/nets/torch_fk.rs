@@ -163,6 +163,11 @@ impl TorchFk {
         &self.joints
     }
 
+    /// The fixed tool transform after the last joint: (xyz, rpy).
+    pub fn tool(&self) -> ([f64; 3], [f64; 3]) {
+        (self.tool_xyz, self.tool_rpy)
+    }
+
     pub fn dof(&self) -> usize {
         self.joints.len()
     }

@@ -7,10 +7,11 @@
 use crate::error::{bail_as, err_as, Context, Result};
 use crate::nets::arch::ArchSpec;
 use crate::nets::input::{joints_to_tensor, poses_to_tensor};
-use crate::nets::loss::{joint_mse, pose_loss, LossConfig};
+use crate::nets::loss::LossConfig;
 use crate::nets::model::IkNet;
 use crate::nets::normalization::Normalization;
 use crate::nets::torch_fk::TorchFk;
+use crate::nets::train_step::Trainer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -18,7 +19,6 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
-use tch::nn::OptimizerConfig;
 use tch::{nn, Tensor};
 
 /// What the optimiser minimises; both are reported every epoch either way.
@@ -145,47 +145,6 @@ impl Plateau {
     }
 }
 
-fn objective_loss(
-    net: &IkNet,
-    pred: &Tensor,
-    poses: &Tensor,
-    joints: &Tensor,
-    fk: &TorchFk,
-    cfg: &TrainConfig,
-) -> Result<Tensor> {
-    let _ = net;
-    Ok(match cfg.objective {
-        Objective::Pose => pose_loss(fk, &cfg.loss, pred, poses)?.total,
-        Objective::JointMse => joint_mse(pred, joints),
-    })
-}
-
-/// (objective loss, joint MSE) over a whole split in eval mode, batched.
-fn evaluate(
-    net: &IkNet,
-    poses: &Tensor,
-    joints: &Tensor,
-    fk: &TorchFk,
-    cfg: &TrainConfig,
-) -> Result<(f64, f64)> {
-    tch::no_grad(|| {
-        let n = poses.size()[0];
-        let (mut loss, mut mse) = (0.0, 0.0);
-        let chunk = 4096;
-        let mut start = 0;
-        while start < n {
-            let len = chunk.min(n - start);
-            let (p, j) = (poses.narrow(0, start, len), joints.narrow(0, start, len));
-            let pred = net.forward_eval(&p);
-            let w = len as f64 / n as f64;
-            loss += w * objective_loss(net, &pred, &p, &j, fk, cfg)?.double_value(&[]);
-            mse += w * joint_mse(&pred, &j).double_value(&[]);
-            start += len;
-        }
-        Ok((loss, mse))
-    })
-}
-
 fn snapshot(vs: &nn::VarStore) -> Vec<(String, Tensor)> {
     let mut v: Vec<(String, Tensor)> = vs
         .variables()
@@ -244,14 +203,8 @@ pub fn train(
 
     let _rng_guard = crate::nets::model::torch_rng_lock();
     tch::manual_seed(cfg.seed as i64);
-    let name = spec.architecture_name();
-    let mut net = IkNet::new_rng_locked(spec, norm, name)?;
+    let mut trainer = Trainer::new_rng_locked(spec, norm, fk, cfg)?;
     let mut lr = cfg.lr;
-    let mut opt = nn::Adam {
-        wd: cfg.weight_decay,
-        ..Default::default()
-    }
-    .build(net.var_store(), lr)?;
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let mut plateau = Plateau {
         best: f64::INFINITY,
@@ -269,7 +222,7 @@ pub fn train(
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
-    bar.set_prefix(net.spec().architecture_name());
+    bar.set_prefix(spec.architecture_name());
 
     let mut curve = match &cfg.curve_csv {
         Some(p) => {
@@ -285,24 +238,18 @@ pub fn train(
     let mut order: Vec<i64> = (0..n as i64).collect();
     let mut history = Vec::new();
     let (mut best_val, mut best_epoch, mut since_best) = (f64::INFINITY, 0usize, 0usize);
-    let mut best = snapshot(net.var_store());
+    let mut best = snapshot(trainer.net().var_store());
     for epoch in 1..=cfg.max_epochs {
         order.shuffle(&mut rng);
-        let idx = Tensor::from_slice(&order);
         let (mut sum, mut count) = (0.0, 0usize);
-        for start in (0..n).step_by(cfg.batch_size) {
-            let len = cfg.batch_size.min(n - start);
+        for batch in order.chunks(cfg.batch_size) {
+            let len = batch.len();
             // BatchNorm cannot normalise a batch of one sample in training mode; drop such a
             // trailing batch (PyTorch would raise).
             if len < 2 && n >= 2 {
                 continue;
             }
-            let bi = idx.narrow(0, start as i64, len as i64);
-            let (p, j) = (tp.index_select(0, &bi), tj.index_select(0, &bi));
-            let pred = net.forward_train(&p);
-            let loss = objective_loss(&net, &pred, &p, &j, fk, cfg)?;
-            opt.backward_step(&loss);
-            let l = loss.double_value(&[]);
+            let l = trainer.step(&tp, &tj, train_set.poses, batch)?;
             if !l.is_finite() {
                 bail_as!(
                     Training,
@@ -313,7 +260,7 @@ pub fn train(
             count += len;
         }
         let train_loss = sum / count.max(1) as f64;
-        let (val_loss, val_mse) = evaluate(&net, &vp, &vj, fk, cfg)?;
+        let (val_loss, val_mse) = trainer.evaluate(&vp, &vj, val_set.poses)?;
         let rec = EpochRecord {
             epoch,
             train_loss,
@@ -342,7 +289,7 @@ pub fn train(
             best_val = val_loss;
             best_epoch = epoch;
             since_best = 0;
-            best = snapshot(net.var_store());
+            best = snapshot(trainer.net().var_store());
         } else {
             since_best += 1;
             if since_best >= cfg.early_stop_patience {
@@ -352,10 +299,11 @@ pub fn train(
         let new_lr = plateau.step(val_loss, lr);
         if new_lr != lr {
             lr = new_lr;
-            opt.set_lr(lr);
+            trainer.set_lr(lr);
         }
     }
     bar.finish_and_clear();
+    let mut net = trainer.into_net();
     restore(net.var_store(), &best)?;
     net.finalize()?;
     Ok(TrainOutcome {

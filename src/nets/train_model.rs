@@ -4,7 +4,7 @@ use crate::datasets::generate;
 use crate::error::{Context, Error, Result};
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
-use crate::nets::checkpoint::{save_checkpoint, Provenance, TrainingRecipe};
+use crate::nets::checkpoint::{save_checkpoint, Provenance, Training, TrainingRecipe};
 use crate::nets::train::{train, Dataset, Objective, TrainConfig};
 use crate::nets::ArchSpec;
 use crate::solvers::neural::{torch_fk, NetRef, NeuralSolver};
@@ -120,10 +120,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
     let outcome = train(&spec, &fk, train_set, val_set, &cfg).context("training failed")?;
     let test_rows = &rows[n_train + n_val..];
     let report = {
-        let solver = NeuralSolver {
-            net: Box::new(NetRef(&outcome.net)),
-            label: args.arch.clone(),
-        };
+        let solver = NeuralSolver::new(NetRef(&outcome.net), args.arch.as_str());
         evaluate(&solver, chain, test_rows)?
     };
     let mut metrics = std::collections::BTreeMap::new();
@@ -143,12 +140,14 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
     );
     let prov = Provenance {
         crate_version: env!("CARGO_PKG_VERSION").to_string(),
-        seed: Some(args.seed),
-        dataset_sha256: Some(outcome.dataset_sha256.clone()),
-        objective: Some(objective),
-        loss: Some(cfg.loss.clone()),
-        metrics,
-        recipe: Some(recipe(args.samples, &cfg)),
+        training: Training {
+            seed: Some(args.seed),
+            dataset_sha256: Some(outcome.dataset_sha256.clone()),
+            objective: Some(objective),
+            loss: Some(cfg.loss.clone()),
+            metrics,
+            recipe: Some(recipe(args.samples, &cfg)),
+        },
     };
     save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE))?;
     Ok(report)

@@ -10,7 +10,7 @@
 //! wide as the arm plus the path margin on both sides.
 use super::certificate::{CertConfig, Certificate, Certifier};
 use super::geometry::{obstacle_shape, signed_distance, ArmGeometry};
-use super::motion::Motion;
+use super::motion::{Glide, Motion};
 use super::scene::{Obstacle, ObstacleShape, Scene, Suite};
 use super::timed_clearance::{ClearanceProbe, TimedPath};
 use super::waypoints::{exact_targets, executor_path, path_at, waypoints_between};
@@ -184,11 +184,11 @@ impl SceneGenerator {
             base - h / n * rng.random_range(0.03..=0.08)
         };
         match rng.random_range(0..5) {
-            0 => Motion::Approach {
+            0 => Motion::Approach(Glide {
                 to: towards_axis,
                 start: rng.random_range(0.0..=0.8),
                 duration: rng.random_range(0.5..=1.5),
-            },
+            }),
             1 => Motion::Appear {
                 at: rng.random_range(0.2..=1.0),
             },
@@ -376,11 +376,11 @@ impl SceneGenerator {
                     let pair = [1.0, -1.0].map(|s: f64| Obstacle {
                         shape,
                         base: mid + side * (s * (gap + shape.bounding_radius())),
-                        motion: Motion::ClosePassage {
+                        motion: Motion::ClosePassage(Glide {
                             to: mid + side * (s * (closed + shape.bounding_radius())),
                             start: start_t,
                             duration: dur,
-                        },
+                        }),
                     });
                     if pair.iter().all(|o| {
                         self.admissible(o, &target.position, &start_poses, checks.as_ref())

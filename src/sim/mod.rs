@@ -27,7 +27,7 @@ pub use generate::{GenConfig, SceneGenerator};
 pub use geometry::ArmGeometry;
 pub use runner::{
     plan_waypoints, run_episode, run_scenes, scene_unreachable_waypoints, solve_scenes,
-    SceneResult, SimConfig, Trace,
+    PlannedPath, SceneResult, SimConfig, Trace,
 };
 pub use scene::{Obstacle, ObstacleShape, Scene, Suite};
 pub use servo::ServoConfig;

@@ -3,21 +3,43 @@
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
+/// A glide from the base position to `to` during [start, start + duration], then a hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Glide {
+    pub to: Vector3<f64>,
+    pub start: f64,
+    pub duration: f64,
+}
+
+impl Glide {
+    fn position(&self, base: &Vector3<f64>, t: f64) -> Vector3<f64> {
+        let u = if self.duration > 0.0 {
+            (t - self.start) / self.duration
+        } else if t >= self.start {
+            1.0
+        } else {
+            0.0
+        };
+        base.lerp(&self.to, smoothstep(u))
+    }
+
+    /// The smoothstep's slope peaks at 1.5.
+    fn max_speed(&self, base: &Vector3<f64>) -> f64 {
+        if self.duration > 0.0 {
+            1.5 * (self.to - base).norm() / self.duration
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum Motion {
     Static,
-    /// (a) Glides from the base position to `to` during [start, start + duration], then holds.
-    Approach {
-        to: Vector3<f64>,
-        start: f64,
-        duration: f64,
-    },
-    /// (b) Like `Approach`; generated in pairs that move towards each other across the path.
-    ClosePassage {
-        to: Vector3<f64>,
-        start: f64,
-        duration: f64,
-    },
+    /// (a) One obstacle glides towards the path.
+    Approach(Glide),
+    /// (b) Gliding obstacles generated in pairs that move towards each other across the path.
+    ClosePassage(Glide),
     /// (c) Absent (no body in the world's reach, no collisions) before `at`, then static.
     Appear {
         at: f64,
@@ -52,25 +74,7 @@ impl Motion {
     pub fn position(&self, base: &Vector3<f64>, t: f64) -> Option<Vector3<f64>> {
         Some(match self {
             Motion::Static => *base,
-            Motion::Approach {
-                to,
-                start,
-                duration,
-            }
-            | Motion::ClosePassage {
-                to,
-                start,
-                duration,
-            } => {
-                let u = if *duration > 0.0 {
-                    (t - start) / duration
-                } else if t >= *start {
-                    1.0
-                } else {
-                    0.0
-                };
-                base.lerp(to, smoothstep(u))
-            }
+            Motion::Approach(g) | Motion::ClosePassage(g) => g.position(base, t),
             Motion::Appear { at } => {
                 if t < *at {
                     return None;
@@ -108,13 +112,7 @@ impl Motion {
     pub fn max_speed(&self, base: &Vector3<f64>) -> f64 {
         match self {
             Motion::Static | Motion::Appear { .. } => 0.0,
-            Motion::Approach { to, duration, .. } | Motion::ClosePassage { to, duration, .. } => {
-                if *duration > 0.0 {
-                    1.5 * (to - base).norm() / duration
-                } else {
-                    f64::INFINITY
-                }
-            }
+            Motion::Approach(g) | Motion::ClosePassage(g) => g.max_speed(base),
             Motion::Perturb {
                 amplitude,
                 frequency,
@@ -137,8 +135,8 @@ impl Motion {
     pub fn name(&self) -> &'static str {
         match self {
             Motion::Static => "static",
-            Motion::Approach { .. } => "approach",
-            Motion::ClosePassage { .. } => "close_passage",
+            Motion::Approach(_) => "approach",
+            Motion::ClosePassage(_) => "close_passage",
             Motion::Appear { .. } => "appear",
             Motion::Perturb { .. } => "perturb",
             Motion::LinearPatrol { .. } => "linear_patrol",
@@ -155,11 +153,11 @@ mod tests {
     fn motions_are_pure_and_continuous() {
         let base = Vector3::new(0.2, 0.0, 0.1);
         let to = Vector3::new(0.1, 0.0, 0.1);
-        let m = Motion::Approach {
+        let m = Motion::Approach(Glide {
             to,
             start: 0.5,
             duration: 1.0,
-        };
+        });
         assert_eq!(m.position(&base, 0.0), Some(base));
         assert_eq!(m.position(&base, 2.0), Some(to));
         assert_eq!(m.position(&base, 1.0), m.position(&base, 1.0));
@@ -186,11 +184,11 @@ mod tests {
         let base = Vector3::new(0.2, 0.0, 0.1);
         let to = Vector3::new(0.1, 0.05, 0.1);
         let motions = [
-            Motion::Approach {
+            Motion::Approach(Glide {
                 to,
                 start: 0.3,
                 duration: 0.7,
-            },
+            }),
             Motion::Perturb {
                 amplitude: 0.01,
                 frequency: [0.3, 1.5, 0.9],

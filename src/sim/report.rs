@@ -98,10 +98,7 @@ pub struct SceneRow {
     pub executor: String,
     /// Wall-clock planning time (ms; 0 without planning): the one column that differs between
     /// runs.
-    #[serde(
-        serialize_with = "csv_rows::finite::<3, _>",
-        deserialize_with = "csv_rows::nan_if_empty"
-    )]
+    #[serde(with = "csv_rows::finite3")]
     pub plan_time_ms: f64,
     /// `none` | `planned` | `failed` | `goal_in_collision`: how the first plan went.
     pub plan_status: String,

@@ -124,11 +124,41 @@ pub struct SceneResult {
     pub execution: ExecutionStats,
 }
 
-/// What a render needs from an episode: joints and obstacle positions over time.
+/// What a render needs from an episode: joints over time, the executor's plans and where the
+/// safety filter acted. Recording reads the executor, never feeds back: a traced episode's
+/// result equals an untraced one's.
 #[derive(Debug, Clone, Default)]
 pub struct Trace {
     pub times: Vec<f64>,
     pub joints: Vec<Joints>,
+    /// The joint paths the executor committed to, with the time each was made: the first plan
+    /// and, when the episode replanned, the last one (empty for executors that do not plan).
+    pub plans: Vec<PlannedPath>,
+    /// Per recorded step: the safety filter modified the command that led to it.
+    pub filter_active: Vec<bool>,
+}
+
+/// One plan of a trace: the time it was made and its joint waypoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedPath {
+    pub time: f64,
+    pub joints: Vec<Joints>,
+}
+
+impl Trace {
+    /// Records the executor's current plan made at `t` when it is not the one recorded last:
+    /// the first plan stays, a later one replaces the previous later one.
+    fn record_plan(&mut self, t: f64, path: Option<&[(f64, Joints)]>) {
+        let Some(path) = path else { return };
+        let joints: Vec<Joints> = path.iter().map(|(_, q)| *q).collect();
+        if self.plans.last().is_some_and(|p| p.joints == joints) {
+            return;
+        }
+        if self.plans.len() >= 2 {
+            self.plans.pop();
+        }
+        self.plans.push(PlannedPath { time: t, joints });
+    }
 }
 
 /// The end effector's path from the start pose to the target: K poses a 4-joint arm can take
@@ -310,6 +340,8 @@ fn episode(
     if let Some(t) = trace.as_deref_mut() {
         t.times.push(0.0);
         t.joints.push(q);
+        t.filter_active.push(false);
+        t.record_plan(0.0, commander.current_path());
     }
     for step in 1..=max_steps {
         let t = step as f64 * dt;
@@ -339,6 +371,9 @@ fn episode(
         if let Some(tr) = trace.as_deref_mut() {
             tr.times.push(t);
             tr.joints.push(q);
+            tr.filter_active.push(commander.filter_active());
+            // A replan in this step's update was made seeing the obstacles at t − dt.
+            tr.record_plan(t - dt, commander.current_path());
         }
         if commander.finished() {
             let last = commander.goal();

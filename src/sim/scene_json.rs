@@ -35,17 +35,8 @@ fn shape(s: &ObstacleShape) -> Value {
 fn motion(m: &Motion) -> Value {
     let params = match m {
         Motion::Static => json!({}),
-        Motion::Approach {
-            to,
-            start,
-            duration,
-        }
-        | Motion::ClosePassage {
-            to,
-            start,
-            duration,
-        } => json!({
-            "to": vec3(to), "start": start, "duration": duration,
+        Motion::Approach(g) | Motion::ClosePassage(g) => json!({
+            "to": vec3(&g.to), "start": g.start, "duration": g.duration,
             "law": "base + (to - base) * smoothstep((t - start) / duration), smoothstep(u) = u²(3 - 2u) on [0, 1]"
         }),
         Motion::Appear { at } => json!({"at": at, "law": "absent for t < at, then at base"}),

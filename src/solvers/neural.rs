@@ -6,9 +6,40 @@ use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Pose};
 use crate::nets::{PoseJacobian, PoseToJoints, TorchFk};
 
+/// A network's forward pass, with input gradients where its runtime has them.
+pub enum Network<'a> {
+    Differentiable(Box<dyn PoseJacobian + 'a>),
+    /// A network without input gradients (an ONNX model run by tract): attribution reports it
+    /// as not differentiable.
+    ForwardOnly(Box<dyn PoseToJoints + 'a>),
+}
+
 pub struct NeuralSolver<'a> {
-    pub net: Box<dyn PoseJacobian + 'a>,
+    pub net: Network<'a>,
     pub label: String,
+}
+
+impl<'a> NeuralSolver<'a> {
+    pub fn new(net: impl PoseJacobian + 'a, label: impl Into<String>) -> Self {
+        NeuralSolver {
+            net: Network::Differentiable(Box::new(net)),
+            label: label.into(),
+        }
+    }
+
+    pub fn forward_only(net: impl PoseToJoints + 'a, label: impl Into<String>) -> Self {
+        NeuralSolver {
+            net: Network::ForwardOnly(Box::new(net)),
+            label: label.into(),
+        }
+    }
+
+    fn forward(&self) -> &dyn PoseToJoints {
+        match &self.net {
+            Network::Differentiable(n) => n.as_ref(),
+            Network::ForwardOnly(n) => n.as_ref(),
+        }
+    }
 }
 
 /// A borrowed network, so a freshly trained net can be evaluated before it is saved.
@@ -38,39 +69,21 @@ impl IkSolver for NeuralSolver<'_> {
     }
 
     fn inference_path(&self) -> String {
-        self.net.inference_path()
+        self.forward().inference_path()
     }
 
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
-        solve_with(self.net.as_ref(), &self.label, poses)
+        solve_with(self.forward(), &self.label, poses)
     }
 
     fn jacobian(&self, poses: &[[f64; 7]]) -> Option<Result<Vec<f64>>> {
-        Some(self.net.jacobian(poses).map_err(|e| Error::Solver {
+        let Network::Differentiable(net) = &self.net else {
+            return None;
+        };
+        Some(net.jacobian(poses).map_err(|e| Error::Solver {
             solver: self.label.clone(),
             source: Box::new(e),
         }))
-    }
-}
-
-/// A network without input gradients (an ONNX model run by tract): no `jacobian`, so
-/// attribution reports it as not differentiable.
-pub struct ForwardOnlySolver {
-    pub net: Box<dyn PoseToJoints>,
-    pub label: String,
-}
-
-impl IkSolver for ForwardOnlySolver {
-    fn name(&self) -> String {
-        self.label.clone()
-    }
-
-    fn inference_path(&self) -> String {
-        self.net.inference_path()
-    }
-
-    fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
-        solve_with(self.net.as_ref(), &self.label, poses)
     }
 }
 
@@ -124,8 +137,5 @@ pub fn seeded_untrained(
         solver: name.into(),
         source: Box::new(e),
     })?;
-    Ok(Box::new(NeuralSolver {
-        net: Box::new(n),
-        label: name.into(),
-    }))
+    Ok(Box::new(NeuralSolver::new(n, name)))
 }

@@ -7,7 +7,7 @@
 //! - a native network followed by `+mc<N>`: MC-dropout, the mean of N seeded dropout masks;
 //! - any of these followed by `+refine`: its joints seed a few DLS steps on the exact FK.
 use super::mc_dropout::{McDropout, MC_DROPOUT_SEED};
-use super::neural::{ForwardOnlySolver, NeuralSolver};
+use super::neural::NeuralSolver;
 use super::refine::{Refined, REFINE_ITERATIONS};
 use super::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
 use crate::error::{Error, Result};
@@ -64,10 +64,7 @@ pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
         "dls" => Ok(Box::new(DlsIk::new(chain.clone(), DlsConfig::default()))),
         other => {
             if let Some((net, label)) = load_native(other)? {
-                return Ok(Box::new(NeuralSolver {
-                    net: Box::new(net),
-                    label,
-                }));
+                return Ok(Box::new(NeuralSolver::new(net, label)));
             }
             resolve_file(Path::new(other))
         }
@@ -143,17 +140,11 @@ fn resolve_file(path: &Path) -> Result<Box<dyn IkSolver>> {
         Some("pt") | Some("ts") | Some("jit") => {
             let net = crate::nets::torchscript::TorchScriptSolver::load(path)
                 .map_err(|e| neural_err(path, e))?;
-            Ok(Box::new(NeuralSolver {
-                net: Box::new(net),
-                label,
-            }))
+            Ok(Box::new(NeuralSolver::new(net, label)))
         }
         Some("onnx") => {
             let net = crate::nets::onnx::OnnxNet::load(path)?;
-            Ok(Box::new(ForwardOnlySolver {
-                net: Box::new(net),
-                label,
-            }))
+            Ok(Box::new(NeuralSolver::forward_only(net, label)))
         }
         _ => Err(Error::ModelFile {
             path: path.into(),

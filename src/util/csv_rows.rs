@@ -1,8 +1,8 @@
 //! Typed result files: every result CSV is a list of one `#[derive(Serialize, Deserialize)]` row
 //! type, written and read with the csv crate, so a column is added in one place and every field is
-//! quoted as CSV requires. Row types may nest flat structs (e.g. a scene row plus the bench's
-//! attribution columns); the header is then taken from the parts (`header_of`), because the csv
-//! crate writes headers only for flat structs.
+//! quoted as CSV requires. Row types may nest structs (e.g. a scene row plus the bench's
+//! attribution columns); the csv crate writes headers only for flat structs, so the header comes
+//! from `header_of`, which walks the nesting.
 //!
 //! Numbers are written with a fixed number of decimals so that files are byte-identical across
 //! runs and thread counts: `fixed::<N>` always formats (NaN prints as `NaN`), `finite::<N>` writes an
@@ -72,54 +72,49 @@ pub fn none_if_empty<'de, D: Deserializer<'de>>(
     Option::<f64>::deserialize(d)
 }
 
-/// `#[serde(with = "csv_rows::finite6")]`: a number cell with 6 decimals ([`finite`]) that reads
-/// back an empty cell as NaN ([`nan_if_empty`]), the pair the per-scene rows use for every metric.
-pub mod finite6 {
-    use serde::Serializer;
+/// Defines `#[serde(with = "csv_rows::NAME")]` modules: a number cell with `$decimals` decimals
+/// written by `$write` ([`finite`] / [`finite_opt`]: empty when not finite / `None`) and read back
+/// by `$read` ([`nan_if_empty`] / [`none_if_empty`]).
+macro_rules! cell_format {
+    ($(#[$doc:meta])* $name:ident, $ty:ty, $write:ident, $read:ident, $decimals:literal) => {
+        $(#[$doc])*
+        pub mod $name {
+            use serde::Serializer;
 
-    pub use super::nan_if_empty as deserialize;
+            pub use super::$read as deserialize;
 
-    pub fn serialize<S: Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
-        super::finite::<6, S>(x, s)
-    }
+            pub fn serialize<S: Serializer>(x: &$ty, s: S) -> std::result::Result<S::Ok, S::Error> {
+                super::$write::<$decimals, S>(x, s)
+            }
+        }
+    };
 }
 
-/// `#[serde(with = "csv_rows::finite6_opt")]`: an optional number cell with 6 decimals
-/// ([`finite_opt`]); empty = `None` ([`none_if_empty`]).
-pub mod finite6_opt {
-    use serde::Serializer;
+cell_format!(
+    /// 6 decimals, empty = NaN: the pair the per-scene rows use for every metric.
+    finite6, f64, finite, nan_if_empty, 6
+);
+cell_format!(
+    /// 4 decimals, empty = NaN: percentages that may be undefined (leaderboard planning shares).
+    finite4, f64, finite, nan_if_empty, 4
+);
+cell_format!(
+    /// 3 decimals, empty = NaN: wall-clock times in ms.
+    finite3, f64, finite, nan_if_empty, 3
+);
+cell_format!(
+    /// An optional number with 6 decimals; empty = `None`.
+    finite6_opt, Option<f64>, finite_opt, none_if_empty, 6
+);
+cell_format!(
+    /// 5 decimals, empty = `None`: effects, confidence bounds and p-values of the study tables.
+    finite5_opt, Option<f64>, finite_opt, none_if_empty, 5
+);
 
-    pub use super::none_if_empty as deserialize;
-
-    pub fn serialize<S: Serializer>(x: &Option<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
-        super::finite_opt::<6, S>(x, s)
-    }
-}
-
-/// `#[serde(with = "csv_rows::finite5_opt")]`: as [`finite6_opt`] with 5 decimals (effects,
-/// confidence bounds and p-values of the study tables).
-pub mod finite5_opt {
-    use serde::Serializer;
-
-    pub use super::none_if_empty as deserialize;
-
-    pub fn serialize<S: Serializer>(x: &Option<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
-        super::finite_opt::<5, S>(x, s)
-    }
-}
-
-/// The column names of a flat row type, as the csv crate derives them from its fields.
+/// The column names of a row type: its field names, a struct-valued field contributing its own
+/// fields in its place (as the csv crate writes the values).
 pub fn header_of<T: Serialize + Default>() -> Vec<String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    // A flat struct always serialises; the first record is its header.
-    if w.serialize(T::default()).is_err() {
-        return Vec::new();
-    }
-    let bytes = w.into_inner().unwrap_or_default();
-    let mut r = csv::Reader::from_reader(bytes.as_slice());
-    r.headers()
-        .map(|h| h.iter().map(String::from).collect())
-        .unwrap_or_default()
+    super::csv_header::column_names(&T::default()).unwrap_or_default()
 }
 
 /// A row type of a result file: its columns in order.
@@ -240,7 +235,8 @@ pub fn read_rows<T: CsvRow>(path: &Path) -> Result<Vec<T>> {
     Ok(rows)
 }
 
-/// Implements `CsvRow` for a flat struct whose columns are its field names.
+/// Implements `CsvRow` for a struct whose columns are its field names (a nested struct's in its
+/// place).
 #[macro_export]
 macro_rules! flat_csv_row {
     ($($t:ty),+ $(,)?) => {
@@ -270,18 +266,39 @@ mod tests {
         )]
         when: Option<f64>,
     }
-    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    #[derive(Debug, Default, Clone, PartialEq, Serialize, Deserialize)]
     struct Nested {
         part: Part,
         extra: Extra,
     }
-    flat_csv_row!(Part);
-    impl CsvRow for Nested {
-        fn columns() -> Vec<String> {
-            let mut c = header_of::<Part>();
-            c.extend(header_of::<Extra>());
-            c
+    flat_csv_row!(Part, Nested);
+
+    /// A struct in the middle of a row: its columns stand in its place, renames respected.
+    #[test]
+    fn header_walks_nested_structs() {
+        #[derive(Default, Serialize)]
+        struct Middle {
+            #[serde(rename = "renamed")]
+            b: u64,
+            c: Option<String>,
         }
+        #[derive(Default, Serialize)]
+        struct Row {
+            a: bool,
+            middle: Middle,
+            nested: Nested,
+            d: f64,
+        }
+        assert_eq!(
+            header_of::<Row>(),
+            ["a", "renamed", "c", "name", "value", "when", "d"]
+        );
+        // A sequence is no cell: no header rather than a wrong one.
+        #[derive(Default, Serialize)]
+        struct WithList {
+            v: Vec<f64>,
+        }
+        assert!(header_of::<WithList>().is_empty());
     }
 
     #[test]

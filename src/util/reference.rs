@@ -30,6 +30,12 @@ pub fn reference_for_test(test: &str, needed: &str) -> Option<PathBuf> {
     found_or_skip(test, reference_dir(), needed, in_ci)
 }
 
+/// [`reference_for_test`] for a file of the upstream IKNet folder: that folder ([`upstream_dir`])
+/// when `file` is in it, else the same notice / CI failure.
+pub fn upstream_for_test(test: &str, file: &str) -> Option<PathBuf> {
+    reference_for_test(test, &format!("iknet_upstream/{file}")).map(|d| d.join("iknet_upstream"))
+}
+
 /// [`reference_for_test`] with the folder and the CI flag given (testable without touching the
 /// process environment, which other tests read concurrently).
 fn found_or_skip(test: &str, dir: PathBuf, needed: &str, in_ci: bool) -> Option<PathBuf> {

@@ -106,10 +106,6 @@ struct Run<'a> {
 }
 
 impl Run<'_> {
-    fn title(&self) -> String {
-        self.solver.name()
-    }
-
     fn timed(&mut self, name: &str, started: Instant) {
         self.summary
             .seconds
@@ -120,8 +116,15 @@ impl Run<'_> {
         write_rows(&self.out.join(name), rows)
     }
 
-    fn svg(&self, name: &str, svg: crate::Result<String>) -> Result<()> {
-        write_bytes_atomically(&self.out.join(name), svg.map_err(xerr)?.as_bytes())
+    /// Writes the figure `name`, drawn with the run's labels under the title "solver: `what`".
+    fn figure(
+        &self,
+        name: &str,
+        what: &str,
+        draw: impl FnOnce(&FigureLabels, &str) -> crate::Result<String>,
+    ) -> Result<()> {
+        let svg = draw(&self.labels, &format!("{}: {what}", self.solver.name())).map_err(xerr)?;
+        write_bytes_atomically(&self.out.join(name), svg.as_bytes())
     }
 }
 
@@ -309,18 +312,13 @@ fn exact_shapley(run: &mut Run) -> Result<(Vec<ShapleyExplanation>, ImportanceMa
         })
         .collect();
     run.csv("shap_importance.csv", &importance)?;
-    let title = run.title();
-    run.svg(
-        "shap_bars.svg",
-        figures::shap_bar_svg(&imp, &run.labels, &format!("{title}: mean |SHAP| (exact)")),
-    )?;
-    run.svg(
+    run.figure("shap_bars.svg", "mean |SHAP| (exact)", |l, t| {
+        figures::shap_bar_svg(&imp, l, t)
+    })?;
+    run.figure(
         "importance_heatmap.svg",
-        figures::importance_heatmap_svg(
-            &norm,
-            &run.labels,
-            &format!("{title}: normalised importance (eq. 13)"),
-        ),
+        "normalised importance (eq. 13)",
+        |l, t| figures::importance_heatmap_svg(&norm, l, t),
     )?;
     let bal = xai::balance_matrix(&imp).map_err(xerr)?;
     let balance: Vec<BalanceRow> = JOINTS
@@ -397,15 +395,9 @@ fn permutation(run: &mut Run) -> Result<()> {
         })
         .collect();
     run.csv("permutation_importance.csv", &rows)?;
-    let title = run.title();
-    run.svg(
-        "permutation.svg",
-        figures::permutation_bars_svg(
-            &pi,
-            &run.labels,
-            &format!("{title}: permutation importance"),
-        ),
-    )?;
+    run.figure("permutation.svg", "permutation importance", |l, t| {
+        figures::permutation_bars_svg(&pi, l, t)
+    })?;
     let m = ImportanceMatrix::new(4, 7, rows.iter().map(|r| r.mean).collect()).map_err(xerr)?;
     run.summary.top_permutation_features = Some(top_per_joint(&m));
     run.summary.permutation_importance = Some(m.values);
@@ -431,11 +423,9 @@ fn partial_dependence(run: &mut Run) -> Result<()> {
         }
     }
     run.csv("pdp.csv", &rows)?;
-    let title = run.title();
-    run.svg(
-        "pdp.svg",
-        figures::pdp_lines_svg(&pd, &run.labels, &format!("{title}: partial dependence")),
-    )
+    run.figure("pdp.svg", "partial dependence", |l, t| {
+        figures::pdp_lines_svg(&pd, l, t)
+    })
 }
 
 /// Pairwise interactions per joint, with a heatmap of each joint's strongest pair.
@@ -449,7 +439,6 @@ fn interactions(run: &mut Run, importance: &ImportanceMatrix) -> Result<()> {
     )
     .map_err(xerr)?;
     run.timed("interaction", t);
-    let title = run.title();
     let mut rows = Vec::new();
     for (j, pairs) in ia.pairs.iter().enumerate() {
         rows.extend(pairs.iter().map(|p| InteractionRow {
@@ -467,14 +456,9 @@ fn interactions(run: &mut Run, importance: &ImportanceMatrix) -> Result<()> {
                 "interaction_{}_{}_{}.svg",
                 JOINTS[j], FEATURES[strongest.feature_i], FEATURES[strongest.feature_j]
             );
-            run.svg(
-                &name,
-                figures::interaction_heatmap_svg(
-                    strongest,
-                    &run.labels,
-                    &format!("{title}: {}", JOINTS[j]),
-                ),
-            )?;
+            run.figure(&name, JOINTS[j], |l, t| {
+                figures::interaction_heatmap_svg(strongest, l, t)
+            })?;
         }
     }
     run.csv("interaction.csv", &rows)

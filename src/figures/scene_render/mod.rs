@@ -1,7 +1,10 @@
 //! SVG render of an episode, in 3-D truth: a top view (xy), a side view (the vertical plane through
 //! the target's azimuth) and a close-up of the critical point (the closest link–obstacle pair at the
 //! minimum-clearance time). The arm is drawn from FK link frames at several times, each collision
-//! primitive projected as a polygon and coloured by its link's clearance at that moment.
+//! primitive projected as a polygon and coloured by its link's clearance at that moment. The top
+//! and side views also show the executor's planned path(s) and the steps where the safety filter
+//! acted (`overlay.rs`).
+mod overlay;
 mod panel;
 mod projection;
 mod snapshot;
@@ -13,6 +16,7 @@ use crate::sim::runner::{ee_positions, SceneResult, Trace};
 use crate::sim::scene::Scene;
 use crate::util::atomic_file::write_bytes_atomically;
 use nalgebra::Vector3;
+use overlay::Overlay;
 use panel::{draw_panel, Panel};
 use plotters::prelude::*;
 use projection::{fit, plot_size, View};
@@ -125,6 +129,7 @@ fn draw_views(
         .collect();
     let times: Vec<f64> = snaps.iter().map(|s| s.t).collect();
     let ee = ee_positions(&ctx.chain, trace);
+    let overlay = Overlay::new(&ctx.chain, trace, &ee);
     let obstacles = obstacle_times(scene, &times);
     let tgt = scene.target.position;
     let az = tgt.y.atan2(tgt.x);
@@ -144,6 +149,7 @@ fn draw_views(
         path: true,
         window: None,
         critical: None,
+        overlay: Some(&overlay),
     };
     draw_panel(&panels[0], scene, &ee, &top, true)?;
     let sidep = Panel {
@@ -158,6 +164,7 @@ fn draw_views(
         path: true,
         window: None,
         critical: None,
+        overlay: Some(&overlay),
     };
     draw_panel(&panels[1], scene, &ee, &sidep, false)?;
     draw_close_up(&panels[2], ctx, scene, trace, r, &ee, side)
@@ -229,6 +236,7 @@ fn draw_close_up(
                 o.motion.name()
             ),
         )),
+        overlay: None,
     };
     draw_panel(area, scene, ee, &close, false)
 }

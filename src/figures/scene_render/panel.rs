@@ -1,11 +1,13 @@
 //! One panel of the episode render: obstacles, end-effector path and target, arm snapshots
 //! coloured by link clearance, and optionally the critical pair's label or the colour legend.
+use super::overlay::{Overlay, FILTER, PLAN};
 use super::projection::{fit, hull, obstacle_outline, plot_size, View, Window};
 use super::snapshot::Snapshot;
 use crate::figures::common::{Area, DrawError, TAB_BLUE, TAB_GREEN, TAB_ORANGE, TAB_RED};
 use crate::sim::scene::Scene;
 use nalgebra::Vector3;
 use plotters::coord::types::RangedCoordf64;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 /// A link closer than this to an obstacle (m) is drawn as close.
@@ -34,6 +36,8 @@ pub(super) struct Panel<'s> {
     pub(super) window: Option<Window>,
     /// The critical pair's closest points and its multi-line label.
     pub(super) critical: Option<(Vector3<f64>, Vector3<f64>, String)>,
+    /// The executor's planned paths and filter interventions (None: not drawn).
+    pub(super) overlay: Option<&'s Overlay>,
 }
 
 fn clearance_colour(d: f64) -> RGBColor {
@@ -73,11 +77,15 @@ pub(super) fn draw_panel(
     draw_obstacles(&mut chart, scene, p)?;
     draw_path_and_target(&mut chart, scene, ee, p)?;
     draw_arm(&mut chart, p)?;
+    if let Some(overlay) = p.overlay {
+        draw_overlay(&mut chart, overlay, p.view)?;
+    }
     if let Some(critical) = &p.critical {
         draw_critical(&mut chart, (xr, yr), p.view, critical)?;
     }
     if legend {
-        draw_legend(&mut chart, (xr, yr))?;
+        let extra = p.overlay.map(Overlay::legend_entries).unwrap_or_default();
+        draw_legend(&mut chart, (xr, yr), extra)?;
     }
     Ok(())
 }
@@ -96,6 +104,11 @@ fn fitted_window(area: &Area, scene: &Scene, p: &Panel) -> Window {
             if let Some(c) = scene.obstacles[*i].position(t) {
                 pts.extend(obstacle_outline(&scene.obstacles[*i].shape, &c, p.view));
             }
+        }
+    }
+    if let Some(overlay) = p.overlay {
+        for (_, curve) in &overlay.plans {
+            pts.extend(curve.iter().map(|v| p.view.project(v)));
         }
     }
     pts.push(p.view.project(&scene.target.position));
@@ -157,6 +170,26 @@ fn draw_path_and_target(
     }
     let tp = p.view.project(&scene.target.position);
     chart.draw_series(std::iter::once(Cross::new(tp, 7, BLACK.stroke_width(2))))?;
+    Ok(())
+}
+
+/// Filter-active steps as translucent dots, then the planned end-effector curves dashed over
+/// them (the first plan wider), so a plan the arm follows stays visible under the markers.
+fn draw_overlay(chart: &mut PanelChart, overlay: &Overlay, view: View) -> Result<(), DrawError> {
+    chart.draw_series(
+        overlay
+            .filter_marks
+            .iter()
+            .map(|v| Circle::new(view.project(v), 2, FILTER.mix(0.6).filled())),
+    )?;
+    for (curve, width) in overlay.projected_plans(view) {
+        chart.draw_series(std::iter::once(DashedPathElement::new(
+            curve,
+            6,
+            4,
+            PLAN.stroke_width(width),
+        )))?;
+    }
     Ok(())
 }
 
@@ -223,15 +256,21 @@ fn draw_critical(
     Ok(())
 }
 
-/// The colour legend (top left) and the marker note below it.
-fn draw_legend(chart: &mut PanelChart, (xr, yr): Window) -> Result<(), DrawError> {
-    let entries = [
+/// The colour legend (top left), `extra` entries after the fixed ones, and the marker note
+/// below them.
+fn draw_legend(
+    chart: &mut PanelChart,
+    (xr, yr): Window,
+    extra: Vec<(RGBColor, String)>,
+) -> Result<(), DrawError> {
+    let mut entries = vec![
         (CONTACT, "link in contact (clearance ≤ 0)".to_string()),
         (CLOSE, format!("link clearance < {:.0} mm", NEAR * 1e3)),
         (CLEAR, format!("link clearance ≥ {:.0} mm", NEAR * 1e3)),
         (OBSTACLE, "obstacle (moving: faded = earlier)".to_string()),
         (PATH, "end-effector path".to_string()),
     ];
+    entries.extend(extra);
     let (dx, dy) = (xr.1 - xr.0, yr.1 - yr.0);
     for (k, (c, label)) in entries.iter().enumerate() {
         let y = yr.1 - (0.05 + 0.055 * k as f64) * dy;

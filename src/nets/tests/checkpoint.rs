@@ -2,7 +2,9 @@
 //! TorchScript export.
 use super::{all_architectures, max_abs_diff, max_joint_diff, random_net, tiny_train};
 use crate::nets::arch::ArchSpec;
-use crate::nets::checkpoint::{load_checkpoint, metadata_path, save_checkpoint, Provenance};
+use crate::nets::checkpoint::{
+    load_checkpoint, metadata_path, save_checkpoint, Provenance, Training,
+};
 use crate::nets::model::{PoseJacobian, PoseToJoints};
 use crate::nets::torch_fk::open_manipulator_x;
 use crate::nets::train::synthetic_dataset;
@@ -16,17 +18,19 @@ fn checkpoint_roundtrip_and_corruption() {
     let w = dir.path().join("focused.safetensors");
     let prov = Provenance {
         crate_version: "nets-test 0.1.0".into(),
-        seed: Some(1),
-        dataset_sha256: Some(out.dataset_sha256.clone()),
-        metrics: [("best_val_loss".to_string(), out.best_val_loss)]
-            .into_iter()
-            .collect(),
-        ..Default::default()
+        training: Training {
+            seed: Some(1),
+            dataset_sha256: Some(out.dataset_sha256.clone()),
+            metrics: [("best_val_loss".to_string(), out.best_val_loss)]
+                .into_iter()
+                .collect(),
+            ..Default::default()
+        },
     };
     save_checkpoint(&out.net, &prov, &w).unwrap();
     let (net, meta) = load_checkpoint(&w).unwrap();
     assert_eq!(
-        meta.dataset_sha256.as_deref(),
+        meta.training.dataset_sha256.as_deref(),
         Some(out.dataset_sha256.as_str())
     );
     let fk = open_manipulator_x();

@@ -5,7 +5,7 @@
 /// mode, odd widths (16-wide tail panels) and batch sizes.
 #[test]
 fn gemm_kernels_match_portable_reference() {
-    use crate::nets::gemm::{Packed, Residual};
+    use crate::nets::gemm::{Kernel, Packed, Residual};
     let mut seed = 12345u64;
     let mut rnd = move || {
         seed = seed
@@ -24,6 +24,8 @@ fn gemm_kernels_match_portable_reference() {
         let w: Vec<f64> = (0..ni * no).map(|_| rnd()).collect();
         let b: Vec<f64> = (0..no).map(|_| rnd()).collect();
         let l = Packed::new(ni, no, &w, &b);
+        let portable = l.clone().with_kernel(Kernel::Portable);
+        let avx2_fma = l.clone().with_kernel(Kernel::Avx2Fma);
         let ld = 416;
         // Densities below 3/4 send batch 1 through the zero-skipping kernel; 0.0 leaves no
         // nonzero input at all.
@@ -44,11 +46,17 @@ fn gemm_kernels_match_portable_reference() {
             let r: Vec<f32> = (0..n * ld).map(|_| rnd() as f32).collect();
             for mode in 0..3 {
                 let relu = mode != 1;
-                let res = (mode > 0).then_some((r.as_slice(), ld));
+                // The in-place mode adds the output's previous contents, a copy of `r`: the
+                // reference runs add `r` as another buffer.
+                let res = if mode > 0 {
+                    Residual::Other(&r, ld)
+                } else {
+                    Residual::None
+                };
                 let mut want = r.clone();
-                l.apply_forced(false, &x, ld, n, &mut want, ld, res, relu);
+                portable.apply(&x, ld, n, &mut want, ld, res, relu);
                 let mut avx2 = r.clone();
-                l.apply_forced(true, &x, ld, n, &mut avx2, ld, res, relu);
+                avx2_fma.apply(&x, ld, n, &mut avx2, ld, res, relu);
                 let mut got = r.clone();
                 let mode_res = match mode {
                     0 => Residual::None,
@@ -80,7 +88,7 @@ fn gemm_kernels_match_portable_reference() {
 /// inputs and non-finite weights (0·inf = NaN), and wide layers (> 1024 inputs) stay dense.
 #[test]
 fn batch1_zero_skipping_keeps_dense_semantics_at_the_edges() {
-    use crate::nets::gemm::{Packed, Residual};
+    use crate::nets::gemm::{Kernel, Packed, Residual};
     let same =
         |a: f32, b: f32| (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-4 * (1.0 + a.abs());
     let run = |l: &Packed, x: &[f32]| {
@@ -89,7 +97,8 @@ fn batch1_zero_skipping_keeps_dense_semantics_at_the_edges() {
         x.resize(ld, 0.0);
         let (mut want, mut got) = (vec![0f32; ld], vec![0f32; ld]);
         // No ReLU here: max(NaN, 0) is 0 in both kernels, which would hide a dropped NaN.
-        l.apply_forced(false, &x, ld, 1, &mut want, ld, None, false);
+        let portable = l.clone().with_kernel(Kernel::Portable);
+        portable.apply(&x, ld, 1, &mut want, ld, Residual::None, false);
         l.apply(&x, ld, 1, &mut got, ld, Residual::None, false);
         (want, got)
     };

@@ -17,8 +17,7 @@ use std::path::PathBuf;
 /// The shared upstream recording's folder, or None (with a notice) where it is absent; fails
 /// the test instead when `CI` is set.
 pub(super) fn shared(test: &str) -> Option<PathBuf> {
-    crate::util::reference::reference_for_test(test, "iknet_upstream/joint_states.csv")
-        .map(|dir| dir.join("iknet_upstream"))
+    crate::util::reference::upstream_for_test(test, "joint_states.csv")
 }
 
 /// The torch FK of joint rows: flat positions `[3N]` and quaternions `[4N]`, as f64.

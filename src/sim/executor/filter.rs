@@ -10,12 +10,13 @@
 //! feasible intersection. The constraint is evaluated at the set-point the servos are driven to
 //! (the PD servo tracks it within about a millimetre), the result rate-limited uniformly so
 //! its direction is kept.
-use super::Observation;
+use super::{Observation, SensedObstacle};
 use crate::kinematics::{ArmChain, Joints, N_JOINTS};
 use crate::sim::convert::{iso_to_rapier, vec_from_rapier};
-use crate::sim::geometry::{signed_distance, ArmGeometry};
+use crate::sim::geometry::{signed_distance, ArmGeometry, ArmShape};
 use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d::parry::query;
+use rapier3d::parry::shape::SharedShape;
 use std::sync::Arc;
 
 #[derive(Debug, Clone)]
@@ -66,6 +67,65 @@ fn shape_spheres(geometry: &ArmGeometry, poses: &[Isometry3<f64>]) -> Vec<(Vecto
         .collect()
 }
 
+/// The nearest (arm shape, obstacle) pair at shape poses `poses`: (signed distance, shape index,
+/// obstacle index); `None` without a present obstacle.
+///
+/// The pairs are visited nearest first by the gap between their bounding spheres, a lower bound
+/// on their signed distance (also when overlapping: moving apart by that gap separates them), so
+/// the search stops at the first pair whose bound reaches the best distance found.
+fn nearest_pair(
+    geometry: &ArmGeometry,
+    observation: &Observation,
+    poses: &[Isometry3<f64>],
+) -> Option<(f64, usize, usize)> {
+    let spheres = shape_spheres(geometry, poses);
+    let mut pairs = Vec::with_capacity(spheres.len() * observation.obstacles.len());
+    for (oi, o) in observation.obstacles.iter().enumerate() {
+        let Some(p) = o.position else { continue };
+        for (si, (c, r)) in spheres.iter().enumerate() {
+            pairs.push(((c - p).norm() - r - o.bounding_radius, si, oi));
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut best: Option<(f64, usize, usize)> = None;
+    for (bound, si, oi) in pairs {
+        if best.is_some_and(|(d, _, _)| bound >= d) {
+            break;
+        }
+        let o = &observation.obstacles[oi];
+        let at = obstacle_pose(o).expect("only present obstacles are paired");
+        let d = pair_distance(&poses[si], &geometry.shapes[si].shape, &at, &o.shape);
+        if best.is_none_or(|(b, _, _)| d < b) {
+            best = Some((d, si, oi));
+        }
+    }
+    best
+}
+
+/// `geometry::signed_distance`, except between two boxes: parry's box–box distance (separating
+/// axis, then a double projection) can overestimate a separated pair by a millimetre when a box
+/// turns about its nearest edge, which would show as clearance gained by turning. GJK is exact
+/// there (checked against a dense surface sampling in the tests).
+fn pair_distance(
+    p1: &Isometry3<f64>,
+    s1: &SharedShape,
+    p2: &Isometry3<f64>,
+    s2: &SharedShape,
+) -> f64 {
+    if let (Some(a), Some(b)) = (s1.as_cuboid(), s2.as_cuboid()) {
+        let pos12 = iso_to_rapier(&(p1.inverse() * p2));
+        let d = query::details::distance_support_map_support_map(&pos12, a, b) as f64;
+        if d > 0.0 {
+            return d;
+        }
+    }
+    signed_distance(p1, s1, p2, s2)
+}
+
+fn obstacle_pose(o: &SensedObstacle) -> Option<Isometry3<f64>> {
+    o.position.map(|p| Isometry3::translation(p.x, p.y, p.z))
+}
+
 /// Minimum signed distance of the arm at `q` to every present obstacle (∞ without any).
 pub fn clearance(
     chain: &ArmChain,
@@ -74,15 +134,7 @@ pub fn clearance(
     q: &Joints,
 ) -> f64 {
     let poses = geometry.shape_poses(chain, q);
-    let mut best = f64::INFINITY;
-    for o in &observation.obstacles {
-        let Some(p) = o.position else { continue };
-        let at = Isometry3::translation(p.x, p.y, p.z);
-        for (s, pose) in geometry.shapes.iter().zip(&poses) {
-            best = best.min(signed_distance(pose, &s.shape, &at, &o.shape));
-        }
-    }
-    best
+    nearest_pair(geometry, observation, &poses).map_or(f64::INFINITY, |(d, _, _)| d)
 }
 
 /// ∂p/∂q for a point `p` rigidly attached to chain link `link`: z_k × (p − o_k) for the joints
@@ -105,6 +157,35 @@ fn point_jacobian(
     })
 }
 
+/// One (arm shape at `pose`, obstacle) pair as a barrier, if closer than `prediction` (m), with
+/// the gradient of its distance from the parry witness point on the arm.
+fn pair_barrier(
+    chain: &ArmChain,
+    frames: &[Isometry3<f64>],
+    shape: &ArmShape,
+    pose: &Isometry3<f64>,
+    o: &SensedObstacle,
+    prediction: f64,
+) -> Option<Barrier> {
+    let contact = query::contact(
+        &iso_to_rapier(pose),
+        shape.shape.as_ref(),
+        &iso_to_rapier(&obstacle_pose(o)?),
+        o.shape.as_ref(),
+        prediction as f32,
+    )
+    .ok()??;
+    let witness = vec_from_rapier(contact.point1);
+    // normal1 points from the arm to the obstacle; n from the obstacle to the arm.
+    let n = -vec_from_rapier(contact.normal1);
+    let jac = point_jacobian(chain, frames, shape.chain_link, &witness);
+    Some(Barrier {
+        distance: contact.dist as f64,
+        gradient: jac.map(|column| n.dot(&column)),
+        drift: -n.dot(&o.velocity),
+    })
+}
+
 /// Every (arm shape, obstacle) pair of the arm at `q` closer than `influence`, with the
 /// gradient of its distance from the parry witness point on the arm.
 pub fn barriers(
@@ -120,29 +201,11 @@ pub fn barriers(
     let mut out = Vec::new();
     for o in &observation.obstacles {
         let Some(p) = o.position else { continue };
-        let at = Isometry3::translation(p.x, p.y, p.z);
         for ((s, pose), (c, r)) in geometry.shapes.iter().zip(&poses).zip(&spheres) {
             if (c - p).norm() - r - o.bounding_radius > influence {
                 continue;
             }
-            let Ok(Some(contact)) = query::contact(
-                &iso_to_rapier(pose),
-                s.shape.as_ref(),
-                &iso_to_rapier(&at),
-                o.shape.as_ref(),
-                influence as f32,
-            ) else {
-                continue;
-            };
-            let witness = vec_from_rapier(contact.point1);
-            // normal1 points from the arm to the obstacle; n from the obstacle to the arm.
-            let n = -vec_from_rapier(contact.normal1);
-            let jac = point_jacobian(chain, &frames, s.chain_link, &witness);
-            out.push(Barrier {
-                distance: contact.dist as f64,
-                gradient: jac.map(|column| n.dot(&column)),
-                drift: -n.dot(&o.velocity),
-            });
+            out.extend(pair_barrier(chain, &frames, s, pose, o, influence));
         }
     }
     out
@@ -182,6 +245,8 @@ pub struct SafetyFilter {
     setpoint: Joints,
     /// Time during which the command was modified (s).
     pub active_time: f64,
+    /// The last step's command was modified (what renders mark).
+    last_modified: bool,
 }
 
 impl SafetyFilter {
@@ -197,11 +262,17 @@ impl SafetyFilter {
             cfg: cfg.clone(),
             setpoint: start,
             active_time: 0.0,
+            last_modified: false,
         }
     }
 
     pub fn setpoint(&self) -> Joints {
         self.setpoint
+    }
+
+    /// Whether the last step's command was modified.
+    pub fn last_modified(&self) -> bool {
+        self.last_modified
     }
 
     /// One control step: the desired set-point `desired` becomes a desired velocity from the
@@ -239,6 +310,7 @@ impl SafetyFilter {
         if modified {
             self.active_time += dt;
         }
+        self.last_modified = modified;
         (self.setpoint, v)
     }
 }

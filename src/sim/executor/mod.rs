@@ -356,6 +356,19 @@ impl Commander {
         self.goal
     }
 
+    /// The timed joint path the executor follows now (`None` unless it follows a plan).
+    pub fn current_path(&self) -> Option<&[(f64, Joints)]> {
+        match &self.source {
+            Source::Planned(p) => Some(p.path()),
+            Source::Direct(_) => None,
+        }
+    }
+
+    /// Whether the safety filter modified the last update's command (false without a filter).
+    pub fn filter_active(&self) -> bool {
+        self.filter.as_ref().is_some_and(|f| f.last_modified())
+    }
+
     pub fn stats(&self) -> ExecutionStats {
         let mut s = self.stats.clone();
         if let Source::Planned(p) = &self.source {

@@ -1,34 +1,40 @@
 //! `nullspace`: tolerance tasks. A 4-joint arm reaching a 3-D position has a 1-D family of
-//! solutions (the approach pitch). Starting from the solver's goal, the refinement moves along
-//! the position task's null space, q̇ = J⁺ẋ + (I − J⁺J) k ∇h(q), with h the minimum clearance
-//! (parry witness points, `filter::barriers`) and ẋ the correction back onto the target position,
-//! keeping the pitch within ±Δ of the solver's and every joint within its limits; each step is
-//! kept only if it raises the clearance.
-use super::filter::{barriers, clearance};
+//! solutions (the approach pitch): the position task's null space, q̇ = J⁺ẋ + (I − J⁺J) k ∇h(q),
+//! moves along it (`nullspace_step`). The refinement walks the same family in closed form: joint 1
+//! and the elbow branch stay the solver's, joints 2–4 come from the planar IK at each pitch
+//! (`PitchFamily`), so every candidate puts the tool point exactly where the solver's goal did.
+//! Over the pitches within ±Δ reachable from the solver's without leaving the joint limits, a
+//! grid finds the local maxima of the minimum clearance h and a golden-section search refines the
+//! highest (h is a minimum of smooth pair distances, so its maximum is often a kink where two pairs
+//! tie: a bracketing search needs no gradient there, where gradient steps only zig-zag).
+use super::filter::clearance;
 use super::Observation;
-use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints, Pose, N_JOINTS};
 use crate::sim::geometry::ArmGeometry;
-use nalgebra::{Matrix3x4, Matrix4, Vector3, Vector4};
+use crate::solvers::analytic::PlanarGeometry;
+use nalgebra::{Matrix3x4, Matrix4, UnitQuaternion, Vector3, Vector4};
+use std::f64::consts::TAU;
 
 #[derive(Debug, Clone)]
 pub struct NullspaceConfig {
     /// Approach-pitch tolerance ±Δ (rad): 0 leaves the goal as the solver gave it (then
     /// `nullspace` equals `direct`).
     pub pitch_tolerance: f64,
-    /// Null-space gain k (rad per metre of clearance gradient, per step).
-    pub gain: f64,
-    /// Largest null-space step (rad).
-    pub max_step: f64,
-    pub steps: usize,
+    /// Grid points on each side of the solver's pitch.
+    pub grid: usize,
+    /// Width (rad) at which a bracketed maximum is taken as found.
+    pub resolution: f64,
+    /// Local maxima of the grid refined (the highest first).
+    pub peaks: usize,
 }
 
 impl Default for NullspaceConfig {
     fn default() -> Self {
         NullspaceConfig {
             pitch_tolerance: 0.0,
-            gain: 1.0,
-            max_step: 0.05,
-            steps: 30,
+            grid: 6,
+            resolution: 0.1f64.to_radians(),
+            peaks: 2,
         }
     }
 }
@@ -108,45 +114,69 @@ pub fn nullspace_step(
     correct_position(chain, &mut next, target).then_some(next)
 }
 
-/// The gradient of the minimum clearance at `q` (the closest pair's), with that clearance.
-fn clearance_gradient(
-    chain: &ArmChain,
-    geometry: &ArmGeometry,
-    observation: &Observation,
-    q: &Joints,
-) -> Option<Joints> {
-    barriers(chain, geometry, observation, q, 0.1)
-        .into_iter()
-        .min_by(|a, b| a.distance.total_cmp(&b.distance))
-        .map(|b| b.gradient)
+/// The solutions that put the tool point where `goal` puts it, by approach pitch.
+pub struct PitchFamily<'a> {
+    chain: &'a ArmChain,
+    planar: PlanarGeometry,
+    goal: Joints,
+    position: Vector3<f64>,
+    /// The goal's elbow branch (index into `PlanarGeometry::consistent_candidates`).
+    branch: usize,
 }
 
-/// A null-space step scaled by `scale`, shortened to end on the edge of the pitch tolerance;
-/// `None` if it leaves the joint limits or the tool point cannot be held.
-fn step_within_tolerance(
-    chain: &ArmChain,
-    q: &Joints,
-    grad: &Joints,
-    goal: &Joints,
-    cfg: &NullspaceConfig,
-    scale: f64,
-    target: &Vector3<f64>,
-) -> Option<Joints> {
-    let (gain, max_step) = (cfg.gain * scale, cfg.max_step * scale);
-    let mut next = nullspace_step(chain, q, grad, gain, max_step, target)?;
-    let (now, turn) = (pitch(q) - pitch(goal), pitch(&next) - pitch(q));
-    if (now + turn).abs() > cfg.pitch_tolerance && turn.abs() > 1e-12 {
-        // End on the tolerance's edge (the pitch is nearly linear along a short step).
-        let edge = cfg.pitch_tolerance.copysign(now + turn);
-        let r = ((edge - now) / turn).clamp(0.0, 1.0);
-        next = nullspace_step(chain, q, grad, gain * r, max_step * r, target)?;
+impl<'a> PitchFamily<'a> {
+    /// The family through `goal`; `None` if the chain is not planar or neither elbow branch
+    /// reproduces the goal (a goal on the yaw axis).
+    pub fn through(chain: &'a ArmChain, goal: &Joints) -> Option<Self> {
+        let planar = PlanarGeometry::from_chain(chain).ok()?;
+        let mut family = PitchFamily {
+            chain,
+            planar,
+            goal: *goal,
+            position: chain.fk(goal).position,
+            branch: 0,
+        };
+        let error = |f: &PitchFamily| {
+            f.unlimited(pitch(goal)).map_or(f64::INFINITY, |q| {
+                (0..N_JOINTS).fold(0.0f64, |m, k| m.max((q[k] - goal[k]).abs()))
+            })
+        };
+        let e0 = error(&family);
+        family.branch = 1;
+        let e1 = error(&family);
+        family.branch = usize::from(e1 < e0);
+        (e0.min(e1) <= 1e-9).then_some(family)
     }
-    let inside = chain.within_limits(&next, 0.0)
-        && (pitch(&next) - pitch(goal)).abs() <= cfg.pitch_tolerance + 1e-3;
-    inside.then_some(next)
+
+    /// The planar IK's answer at `pitch` on this branch, each angle taken within half a turn of
+    /// the goal's (the family moves every joint by less than that within the tolerance), before
+    /// the joint limits.
+    fn unlimited(&self, pitch: f64) -> Option<Joints> {
+        let pose = Pose {
+            position: self.position,
+            orientation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.goal[0])
+                * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), pitch),
+        };
+        let open = ([f64::NEG_INFINITY; N_JOINTS], [f64::INFINITY; N_JOINTS]);
+        let (q, exact) = self.planar.consistent_candidates(&pose, &open.0, &open.1)[self.branch];
+        let g = &self.goal;
+        exact.then(|| std::array::from_fn(|k| q[k] + ((g[k] - q[k]) / TAU).round() * TAU))
+    }
+
+    /// The family's member at approach pitch `pitch`, if reachable and within the joint limits.
+    pub fn at(&self, pitch: f64) -> Option<Joints> {
+        self.unlimited(pitch)
+            .filter(|q| self.chain.within_limits(q, 0.0))
+    }
 }
 
 /// The goal moved along the null space to the pitch within ±Δ that maximises clearance.
+///
+/// A grid of `2 grid + 1` pitches, outwards from the solver's on each side until the family leaves
+/// the joint limits or the workspace (pitches beyond are not reachable along the null space),
+/// locates the local maxima of the minimum clearance h; the `peaks` highest are refined by a
+/// golden-section search between their grid neighbours (a neighbour outside the limits still
+/// bounds the bracket: the maximum may lie on the limit) down to `resolution`.
 pub fn refine_goal(
     chain: &ArmChain,
     geometry: &ArmGeometry,
@@ -159,33 +189,88 @@ pub fn refine_goal(
         pitch_change: 0.0,
         clearance_gain: 0.0,
     };
-    if cfg.pitch_tolerance <= 0.0 {
+    if cfg.pitch_tolerance <= 0.0 || cfg.grid == 0 {
         return unchanged;
     }
-    let target = chain.fk(goal).position;
-    let start_clearance = clearance(chain, geometry, observation, goal);
-    let (mut q, mut c) = (*goal, start_clearance);
-    for _ in 0..cfg.steps {
-        let Some(grad) = clearance_gradient(chain, geometry, observation, &q) else {
-            break; // nothing within reach of the gradient: already clear
-        };
-        // A backtracking line search along the null-space direction.
-        let improved = [1.0, 0.5, 0.25, 0.125].into_iter().find_map(|scale| {
-            let next = step_within_tolerance(chain, &q, &grad, goal, cfg, scale, &target)?;
-            let cn = clearance(chain, geometry, observation, &next);
-            (cn > c).then_some((next, cn))
-        });
-        match improved {
-            Some(better) => (q, c) = better,
-            None => break,
+    let start = clearance(chain, geometry, observation, goal);
+    let Some(family) = PitchFamily::through(chain, goal).filter(|_| start.is_finite()) else {
+        return unchanged; // a non-planar chain, or no obstacle present: nothing to clear
+    };
+    let p0 = pitch(goal);
+    let sample = |dp: f64| {
+        let q = family.at(p0 + dp)?;
+        Some((dp, q, clearance(chain, geometry, observation, &q)))
+    };
+    let step = cfg.pitch_tolerance / cfg.grid as f64;
+    let mut grid = vec![(0.0, *goal, start)];
+    let mut ends = [0.0, 0.0];
+    for (side, end) in [-1.0, 1.0].into_iter().zip(&mut ends) {
+        *end = side * cfg.pitch_tolerance;
+        for i in 1..=cfg.grid {
+            match sample(side * i as f64 * step) {
+                Some(s) => grid.push(s),
+                None => {
+                    *end = side * i as f64 * step;
+                    break;
+                }
+            }
         }
     }
-    if q == *goal {
+    grid.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let value = |i: usize| grid[i].2;
+    let mut peaks: Vec<usize> = (0..grid.len())
+        .filter(|&i| i == 0 || value(i) >= value(i - 1))
+        .filter(|&i| i + 1 == grid.len() || value(i) >= value(i + 1))
+        .collect();
+    peaks.sort_by(|&a, &b| value(b).total_cmp(&value(a)));
+    let mut best = grid
+        .iter()
+        .copied()
+        .max_by(|a, b| a.2.total_cmp(&b.2).then(b.0.abs().total_cmp(&a.0.abs())))
+        .expect("the goal is sampled");
+    let invphi = (5f64.sqrt() - 1.0) / 2.0;
+    let h = |dp: f64| sample(dp).map_or((f64::NEG_INFINITY, None), |(_, q, c)| (c, Some(q)));
+    for &i in peaks.iter().take(cfg.peaks) {
+        let (mut a, mut b) = (
+            if i == 0 { ends[0] } else { grid[i - 1].0 },
+            if i + 1 == grid.len() {
+                ends[1]
+            } else {
+                grid[i + 1].0
+            },
+        );
+        let (mut x1, mut x2) = (b - invphi * (b - a), a + invphi * (b - a));
+        let (mut f1, mut f2) = (h(x1), h(x2));
+        for (x, (c, q)) in [(x1, f1), (x2, f2)] {
+            if let Some(q) = q.filter(|_| c > best.2) {
+                best = (x, q, c);
+            }
+        }
+        while b - a > cfg.resolution {
+            if f1.0 >= f2.0 {
+                (b, x2, f2) = (x2, x1, f1);
+                x1 = b - invphi * (b - a);
+                f1 = h(x1);
+                if let Some(q) = f1.1.filter(|_| f1.0 > best.2) {
+                    best = (x1, q, f1.0);
+                }
+            } else {
+                (a, x1, f1) = (x1, x2, f2);
+                x2 = a + invphi * (b - a);
+                f2 = h(x2);
+                if let Some(q) = f2.1.filter(|_| f2.0 > best.2) {
+                    best = (x2, q, f2.0);
+                }
+            }
+        }
+    }
+    let (dp, q, c) = best;
+    if dp == 0.0 {
         return unchanged;
     }
     Refined {
         joints: q,
-        pitch_change: pitch(&q) - pitch(goal),
-        clearance_gain: c - start_clearance,
+        pitch_change: pitch(&q) - p0,
+        clearance_gain: c - start,
     }
 }

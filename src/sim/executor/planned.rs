@@ -271,6 +271,12 @@ impl PlannedSource {
         (self.setpoint, v)
     }
 
+    /// The timed joint path being followed now (the latest successful plan, times from when it
+    /// was made).
+    pub fn path(&self) -> &[(f64, Joints)] {
+        &self.path
+    }
+
     /// The set-point sits on the goal at the end of the path.
     pub fn finished(&self) -> bool {
         !self.holding
