@@ -6,7 +6,10 @@ with joint columns (the pose, the solver's joints as joint1..4, error_mm, ...) t
 dataset itself (for the true joints), and prints the error distribution per bin of
   - total pitch q2 + q3 + q4 (the orientation's only non-yaw freedom),
   - |w| of the canonical quaternion (w -> 0 is where canonicalisation w >= 0 flips x, y, z),
-  - distance of the true joints to the nearest joint limit.
+  - distance of the true joints to the nearest joint limit,
+and, for the rows whose true total pitch is beyond +-pi, where the solver's own total pitch lies:
+on the truth's side (within 0.5 rad), 2*pi away (the other pitch of the *same rotation*: every
+rotation encoding, quaternion or rot6d, gives both the same input), or elsewhere.
 Standard library only; no tests (an analysis aid, its numbers are reported, not asserted).
 
 usage: workspace_tail.py IK_OUT.csv DATASET.csv [--limits lo1,hi1,lo2,hi2,lo3,hi3,lo4,hi4]
@@ -79,6 +82,26 @@ def main(argv):
     table("total pitch q2+q3+q4 (units of pi)", by_pitch, pitch_edges, lambda v: f"{v / math.pi:+.2f}")
     table("|w| of the canonical quaternion", by_w, w_edges, lambda v: f"{v:.2f}")
     table("distance of the true joints to the nearest limit (rad)", by_limit, limit_edges, lambda v: f"{v:.2f}")
+    print("\nrows with |true total pitch| > pi: the solver's total pitch")
+    classes = {}
+    for a, t, e in zip(answers, truth, errs):
+        true_pitch = sum(float(t[f"joint{k}"]) for k in range(2, 5))
+        if abs(true_pitch) <= math.pi:
+            continue
+        got = sum(float(a[f"joint{k}"]) for k in range(2, 5))
+        alias = true_pitch - math.copysign(2.0 * math.pi, true_pitch)
+        if abs(got - true_pitch) < 0.5:
+            c = "near the truth's pitch"
+        elif abs(got - alias) < 0.5:
+            c = "near truth -+ 2pi (same rotation)"
+        else:
+            c = "elsewhere"
+        classes.setdefault(c, []).append((e, got, true_pitch))
+    n = sum(len(v) for v in classes.values())
+    for c, rows in sorted(classes.items()):
+        es = [r[0] for r in rows]
+        print(f"{c:>36} {len(rows):>6} {100.0 * len(rows) / max(n, 1):>5.1f}% median {quantile(es, 0.5):>8.2f} mm "
+              f"p95 {quantile(es, 0.95):>8.2f} mm")
 
 
 if __name__ == "__main__":

@@ -75,6 +75,10 @@ enum Command {
         /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE)
         #[arg(long, default_value = "fk")]
         loss: String,
+        /// How the first layer sees the orientation: quaternion (the paper's) | rot6d (the
+        /// rotation matrix's first two columns, continuous in the rotation)
+        #[arg(long, default_value = "quaternion")]
+        input_encoding: String,
         #[arg(long)]
         out: PathBuf,
         /// Hide the per-epoch progress bar (the training curve CSV is written either way)
@@ -249,6 +253,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             samples,
             epochs,
             loss,
+            input_encoding,
             out,
             no_progress,
         } => commands::train::train(
@@ -259,6 +264,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
                 samples,
                 epochs,
                 loss,
+                input_encoding,
                 show_progress: !no_progress,
             },
             &out,

@@ -21,6 +21,9 @@ pub struct BenchConfig {
     pub zoo_seeds: Vec<u64>,
     pub zoo_samples: usize,
     pub zoo_epochs: usize,
+    /// The zoo networks' orientation input: `quaternion` (the paper's) or `rot6d` (continuous in
+    /// the rotation; see README, IK networks).
+    pub zoo_input_encoding: String,
     /// Background rows for the per-scene (local) exact Shapley values.
     pub local_background: usize,
     /// Waypoints (evenly spaced, the target last) averaged for the path balance; 0 = target only.
@@ -86,6 +89,7 @@ impl Default for BenchConfig {
             zoo_seeds: vec![1, 2, 3],
             zoo_samples: 20_000,
             zoo_epochs: 30,
+            zoo_input_encoding: "quaternion".into(),
             local_background: 16,
             local_path_points: 4,
             local_stride: 4,

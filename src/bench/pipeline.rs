@@ -53,8 +53,12 @@ fn zoo_members(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> {
         &cfg.zoo_dir,
         &cfg.zoo_architectures,
         &cfg.zoo_seeds,
-        cfg.zoo_samples,
-        cfg.zoo_epochs,
+        &zoo::ZooRecipe {
+            samples: cfg.zoo_samples,
+            epochs: cfg.zoo_epochs,
+            input: crate::nets::InputEncoding::parse(&cfg.zoo_input_encoding)
+                .map_err(|e| e.context("zoo_input_encoding"))?,
+        },
         cfg.threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
     )?;

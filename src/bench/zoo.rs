@@ -6,11 +6,21 @@ use crate::nets::checkpoint::load_metadata;
 use crate::nets::loss::LossConfig;
 use crate::nets::train::Objective;
 use crate::nets::train_model::{expected_recipe, train_model, TrainArgs};
+use crate::nets::InputEncoding;
 use crate::solvers::registry::MODEL_FILE;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
 pub const ARCHITECTURES: [&str; 3] = ["original", "improved", "focused"];
+
+/// How every member of a zoo is trained (each architecture × seed gets the same recipe).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZooRecipe {
+    pub samples: usize,
+    pub epochs: usize,
+    /// The networks' input encoding (`quaternion`, the paper's, or `rot6d`).
+    pub input: InputEncoding,
+}
 
 pub fn member_name(arch: &str, seed: u64) -> String {
     format!("{arch}-s{seed}")
@@ -28,10 +38,12 @@ pub fn ensure_zoo(
     dir: &Path,
     architectures: &[String],
     seeds: &[u64],
-    samples: usize,
-    epochs: usize,
+    recipe: &ZooRecipe,
     jobs: usize,
 ) -> Result<Vec<PathBuf>> {
+    let ZooRecipe {
+        samples, epochs, ..
+    } = *recipe;
     let mut out = Vec::new();
     let mut missing = Vec::new();
     for name in architectures {
@@ -49,8 +61,8 @@ pub fn ensure_zoo(
             })?;
         for &seed in seeds {
             let folder = dir.join(member_name(arch, seed));
-            let complete = folder.join(MODEL_FILE).exists()
-                && check_member(&folder, arch, seed, samples, epochs)?;
+            let complete =
+                folder.join(MODEL_FILE).exists() && check_member(&folder, arch, seed, recipe)?;
             if !complete {
                 missing.push(Member {
                     arch,
@@ -71,7 +83,7 @@ pub fn ensure_zoo(
     );
     match trainer_executable() {
         Some(exe) if jobs > 1 && missing.len() > 1 => {
-            train_in_subprocesses(&exe, &missing, samples, epochs, jobs)?
+            train_in_subprocesses(&exe, &missing, recipe, jobs)?
         }
         _ => {
             for m in &missing {
@@ -83,6 +95,7 @@ pub fn ensure_zoo(
                     samples,
                     epochs,
                     loss: "fk".into(),
+                    input_encoding: recipe.input.name().into(),
                     show_progress: true,
                 };
                 train_model(chain, &args, &m.folder)?;
@@ -109,8 +122,7 @@ fn trainer_executable() -> Option<PathBuf> {
 fn train_in_subprocesses(
     exe: &Path,
     members: &[Member],
-    samples: usize,
-    epochs: usize,
+    recipe: &ZooRecipe,
     jobs: usize,
 ) -> Result<()> {
     use std::process::{Child, Command, Stdio};
@@ -130,8 +142,9 @@ fn train_in_subprocesses(
             .arg("train")
             .args(["--arch", m.arch])
             .args(["--seed", &m.seed.to_string()])
-            .args(["--samples", &samples.to_string()])
-            .args(["--epochs", &epochs.to_string()])
+            .args(["--samples", &recipe.samples.to_string()])
+            .args(["--epochs", &recipe.epochs.to_string()])
+            .args(["--input-encoding", recipe.input.name()])
             .args(["--loss", "fk", "--no-progress"])
             .arg("--out")
             .arg(&m.folder)
@@ -227,13 +240,10 @@ fn remove_stale_temporaries(folder: &Path) {
 /// complete checkpoint of another architecture, seed, objective or recipe, which would
 /// otherwise silently stand in for the configured one. Checkpoints written before recipes
 /// were recorded pass with a notice.
-fn check_member(
-    folder: &Path,
-    arch: &str,
-    seed: u64,
-    samples: usize,
-    epochs: usize,
-) -> Result<bool> {
+fn check_member(folder: &Path, arch: &str, seed: u64, recipe: &ZooRecipe) -> Result<bool> {
+    let ZooRecipe {
+        samples, epochs, ..
+    } = *recipe;
     let weights = folder.join(MODEL_FILE);
     let Ok(meta) = load_metadata(&weights) else {
         eprintln!(
@@ -253,6 +263,13 @@ fn check_member(
         return mismatch(format!(
             "holds {trained_arch} seed {:?}, not {arch} seed {seed}",
             meta.training.seed
+        ));
+    }
+    if meta.arch.input != recipe.input {
+        return mismatch(format!(
+            "has input encoding {}, the configuration asks for {}",
+            meta.arch.input.name(),
+            recipe.input.name()
         ));
     }
     if meta.training.objective != Some(Objective::Pose) {
@@ -303,19 +320,28 @@ mod tests {
     use super::*;
     use crate::robot::default_robot;
 
+    /// `samples` samples, 1 epoch, the paper's quaternion input.
+    fn tiny(samples: usize) -> ZooRecipe {
+        ZooRecipe {
+            samples,
+            epochs: 1,
+            input: InputEncoding::Quaternion,
+        }
+    }
+
     #[test]
     fn a_member_trained_with_another_recipe_is_refused() {
         let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let all: Vec<String> = ARCHITECTURES.iter().map(|a| a.to_string()).collect();
-        let first = ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2).unwrap();
+        let first = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2).unwrap();
         assert_eq!(first.len(), 3);
         // Same recipe: reused as is.
         let stamp = |p: &Path| std::fs::read(p.join(MODEL_FILE)).unwrap();
         let before = stamp(&first[1]);
-        ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2).unwrap();
+        ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2).unwrap();
         assert_eq!(stamp(&first[1]), before);
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], 300, 1, 2)
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(300), 2)
             .unwrap_err()
             .to_string();
         assert!(
@@ -333,14 +359,14 @@ mod tests {
             .remove("gradient")
             .unwrap();
         std::fs::write(&meta_path, meta.to_string()).unwrap();
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2)
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2)
             .unwrap_err()
             .to_string();
         assert!(e.contains("loss numerics None"), "{e}");
         std::fs::write(&meta_path, original).unwrap();
         // Weights without metadata (a save killed between its renames): retrained, not refused.
         std::fs::remove_file(first[0].join("model.json")).unwrap();
-        ensure_zoo(&chain, dir.path(), &all, &[1], 200, 1, 2).unwrap();
+        ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2).unwrap();
         assert!(first[0].join("model.json").is_file());
         // A folder holding another seed's checkpoint is refused.
         let s2 = dir.path().join("focused-s2");
@@ -348,13 +374,25 @@ mod tests {
         for f in ["model.json", "model.safetensors"] {
             std::fs::copy(first[2].join(f), s2.join(f)).unwrap();
         }
-        let e = ensure_zoo(&chain, dir.path(), &["focused".into()], &[2], 200, 1, 2)
+        let e = ensure_zoo(&chain, dir.path(), &["focused".into()], &[2], &tiny(200), 2)
             .unwrap_err()
             .to_string();
         assert!(e.contains("not focused seed 2"), "{e}");
-        let e = ensure_zoo(&chain, dir.path(), &["resnet".into()], &[1], 200, 1, 2)
+        let e = ensure_zoo(&chain, dir.path(), &["resnet".into()], &[1], &tiny(200), 2)
             .unwrap_err()
             .to_string();
         assert!(e.contains("unknown architecture `resnet`"), "{e}");
+        // A member of the same recipe with the other input encoding does not stand in.
+        let rot6d = ZooRecipe {
+            input: InputEncoding::Rot6d,
+            ..tiny(200)
+        };
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &rot6d, 2)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("input encoding quaternion") && e.contains("asks for rot6d"),
+            "{e}"
+        );
     }
 }

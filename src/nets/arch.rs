@@ -1,5 +1,6 @@
 //! Architecture descriptions (paper §3.1, Table 1) and construction of the tch modules.
 use crate::error::{bail_as, Result};
+pub use crate::nets::input_encoding::InputEncoding;
 use serde::{Deserialize, Serialize};
 use tch::{nn, Tensor};
 
@@ -26,6 +27,9 @@ pub struct ArchSpec {
     pub architecture: Architecture,
     pub hidden: Vec<i64>,
     pub dropout: f64,
+    /// How the first layer sees the orientation (absent in `model.json` = `quaternion`).
+    #[serde(default, skip_serializing_if = "InputEncoding::is_quaternion")]
+    pub input: InputEncoding,
 }
 
 impl ArchSpec {
@@ -34,6 +38,7 @@ impl ArchSpec {
             architecture: Architecture::Original,
             hidden: vec![400, 300, 200, 100, 50],
             dropout: 0.1,
+            input: InputEncoding::Quaternion,
         }
     }
     pub fn improved() -> Self {
@@ -41,6 +46,7 @@ impl ArchSpec {
             architecture: Architecture::Improved,
             hidden: vec![128, 64],
             dropout: 0.1,
+            input: InputEncoding::Quaternion,
         }
     }
     pub fn focused() -> Self {
@@ -48,7 +54,14 @@ impl ArchSpec {
             architecture: Architecture::Focused,
             hidden: vec![64, 128, 64],
             dropout: 0.05,
+            input: InputEncoding::Quaternion,
         }
+    }
+
+    /// The same network with another input encoding.
+    pub fn with_input(mut self, input: InputEncoding) -> Self {
+        self.input = input;
+        self
     }
     pub fn of(architecture: Architecture) -> Self {
         match architecture {
@@ -90,16 +103,19 @@ impl ArchSpec {
         Ok(match self.architecture {
             Architecture::Original => Box::new(crate::nets::original::OriginalIkNet::new(
                 p,
+                self.input,
                 &self.hidden,
                 self.dropout,
             )),
             Architecture::Improved => Box::new(crate::nets::improved::ImprovedIkNet::new(
                 p,
+                self.input,
                 &self.hidden,
                 self.dropout,
             )),
             Architecture::Focused => Box::new(crate::nets::focused::FocusedIkNet::new(
                 p,
+                self.input,
                 &self.hidden,
                 self.dropout,
             )),

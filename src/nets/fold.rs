@@ -7,7 +7,7 @@
 //! `gemm`, also beats libtorch's per-op GEMMs on large batches (no per-op tensor creation,
 //! bias/residual/ReLU fused into each layer's store, activations kept in L2 by chunking).
 use crate::error::{bail_as, err_as, Result};
-use crate::nets::arch::{ArchSpec, Architecture};
+use crate::nets::arch::{ArchSpec, Architecture, InputEncoding};
 use crate::nets::gemm::{Packed, Residual};
 use crate::nets::normalization::Normalization;
 use std::cell::RefCell;
@@ -155,6 +155,8 @@ enum Graph {
 #[derive(Clone, Debug)]
 pub struct FoldedNet {
     graph: Graph,
+    /// The encoding of the first layer's input (computed per pose before the first layer).
+    input: InputEncoding,
     /// Row stride of the activation buffers (widest layer, rounded up to 16).
     ld: usize,
 }
@@ -184,7 +186,10 @@ impl FoldedNet {
         vs: &nn::VarStore,
     ) -> Result<Self> {
         let vars = vs.variables();
-        let (im, is) = (&norm.input_mean[..], &norm.input_std[..]);
+        let (im, is) = spec
+            .input
+            .standardisation(&norm.input_mean, &norm.input_std);
+        let (im, is) = (&im[..], &is[..]);
         let (om, os) = (&norm.output_mean[..], &norm.output_std[..]);
         let graph = match spec.architecture {
             Architecture::Original => {
@@ -261,7 +266,11 @@ impl FoldedNet {
         // One row stride for every buffer; a multiple of 16 keeps rows 64-byte aligned
         // relative to each other.
         let ld = widths.into_iter().max().unwrap_or(16).div_ceil(16) * 16;
-        Ok(Self { graph, ld })
+        Ok(Self {
+            graph,
+            input: spec.input,
+            ld,
+        })
     }
 
     /// One pose (already checked finite) → joints.
@@ -302,8 +311,11 @@ impl FoldedNet {
             }
             for chunk in poses.chunks(CHUNK) {
                 let n = chunk.len();
+                let mut encoded = [0.0f64; 9];
+                let width = self.input.width();
                 for (p, pose) in chunk.iter().enumerate() {
-                    for (k, v) in pose.iter().enumerate() {
+                    self.input.encode_raw(pose, &mut encoded);
+                    for (k, v) in encoded[..width].iter().enumerate() {
                         s[0][p * ld + k] = *v as f32;
                     }
                 }

@@ -1,5 +1,5 @@
 //! Improved IKNet (paper eqs. 2–3): input block Linear+BN+ReLU, residual blocks, linear output.
-use crate::nets::arch::{batch_norm, kaiming_linear, Dropout, IkModule, JOINT_DIM, POSE_DIM};
+use crate::nets::arch::{batch_norm, kaiming_linear, Dropout, IkModule, InputEncoding, JOINT_DIM};
 use tch::{nn, Tensor};
 
 #[derive(Debug)]
@@ -45,7 +45,7 @@ pub struct ImprovedIkNet {
 }
 
 impl ImprovedIkNet {
-    pub fn new(p: &nn::Path, hidden: &[i64], dropout: f64) -> Self {
+    pub fn new(p: &nn::Path, input: InputEncoding, hidden: &[i64], dropout: f64) -> Self {
         let blocks = (0..hidden.len())
             .map(|i| {
                 let in_dim = hidden[i.saturating_sub(1)];
@@ -53,7 +53,7 @@ impl ImprovedIkNet {
             })
             .collect();
         Self {
-            input: kaiming_linear(p / "input", POSE_DIM, hidden[0]),
+            input: kaiming_linear(p / "input", input.width() as i64, hidden[0]),
             input_bn: batch_norm(p / "input_bn", hidden[0]),
             blocks,
             output: kaiming_linear(

@@ -8,6 +8,7 @@ pub mod fold;
 pub mod gemm;
 pub mod improved;
 pub mod input;
+pub mod input_encoding;
 pub mod loss;
 pub mod model;
 pub mod normalization;
@@ -28,6 +29,7 @@ pub mod upstream;
 mod tests;
 
 pub use arch::{ArchSpec, Architecture};
+pub use input_encoding::InputEncoding;
 pub use model::{IkNet, PoseJacobian, PoseToJoints};
 pub use normalization::Normalization;
 pub use threads::{configure_for_rayon_workers, set_inter_op_threads, set_intra_op_threads};

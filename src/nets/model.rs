@@ -145,7 +145,7 @@ impl IkNet {
         drop: &mut crate::nets::arch::Dropout,
     ) -> Tensor {
         self.folded = None;
-        let z = (poses - &self.in_mean) / &self.in_std;
+        let z = self.encode(poses);
         self.module.forward_with(&z, true, drop) * &self.out_std + &self.out_mean
     }
 
@@ -159,8 +159,13 @@ impl IkNet {
         self.forward_impl(poses, false)
     }
 
+    /// Raw poses [N,7] → the first layer's input (see `nets::input_encoding`).
+    fn encode(&self, poses: &Tensor) -> Tensor {
+        self.spec.input.encode(poses, &self.in_mean, &self.in_std)
+    }
+
     fn forward_impl(&self, poses: &Tensor, train: bool) -> Tensor {
-        let z = (poses - &self.in_mean) / &self.in_std;
+        let z = self.encode(poses);
         self.module.forward_t(&z, train) * &self.out_std + &self.out_mean
     }
 
@@ -200,7 +205,7 @@ impl IkNet {
             return Ok(Vec::new());
         }
         let keep = 1.0 - p;
-        let z = (poses_to_tensor(poses)? - &self.in_mean) / &self.in_std;
+        let z = self.encode(&poses_to_tensor(poses)?);
         let sum = tch::no_grad(|| {
             let mut sum: Option<Tensor> = None;
             for k in 0..masks {

@@ -1,7 +1,7 @@
 //! Original IKNet (paper eq. 1): Linear → ReLU → Dropout per hidden layer, then a linear output.
 //! Variables are named like the upstream `nn.Sequential` (`layers.{3i}.weight`), so the
 //! upstream state_dict loads directly.
-use crate::nets::arch::{Dropout, IkModule};
+use crate::nets::arch::{Dropout, IkModule, InputEncoding};
 use tch::{nn, Tensor};
 
 #[derive(Debug)]
@@ -11,9 +11,9 @@ pub struct OriginalIkNet {
 }
 
 impl OriginalIkNet {
-    pub fn new(p: &nn::Path, hidden: &[i64], dropout: f64) -> Self {
+    pub fn new(p: &nn::Path, input: InputEncoding, hidden: &[i64], dropout: f64) -> Self {
         let seq = p / "layers";
-        let mut dims = vec![crate::nets::arch::POSE_DIM];
+        let mut dims = vec![input.width() as i64];
         dims.extend_from_slice(hidden);
         dims.push(crate::nets::arch::JOINT_DIM);
         let layers = dims

@@ -6,7 +6,7 @@ use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
 use crate::nets::checkpoint::{save_checkpoint, Provenance, Training, TrainingRecipe};
 use crate::nets::train::{train, Dataset, Objective, TrainConfig};
-use crate::nets::ArchSpec;
+use crate::nets::{ArchSpec, InputEncoding};
 use crate::solvers::neural::{torch_fk, NetRef, NeuralSolver};
 use crate::solvers::registry::MODEL_FILE;
 use crate::util::seed::derive_seed;
@@ -20,6 +20,8 @@ pub struct TrainArgs {
     pub epochs: usize,
     /// "fk" (eq. 5 through differentiable FK) or "joint" (joint-space MSE).
     pub loss: String,
+    /// "quaternion" (the paper's input) or "rot6d" (see `nets::input_encoding`).
+    pub input_encoding: String,
     pub show_progress: bool,
 }
 
@@ -76,7 +78,7 @@ pub fn arch_spec(name: &str) -> Result<ArchSpec> {
 /// Trains one model and writes its folder. Split: 80% train, 10% validation, 10% test, from one
 /// dataset whose seed is derived from the training seed (so a seed names the whole run).
 pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<EvalReport> {
-    let spec = arch_spec(&args.arch)?;
+    let spec = arch_spec(&args.arch)?.with_input(InputEncoding::parse(&args.input_encoding)?);
     let objective = match args.loss.as_str() {
         "fk" => Objective::Pose,
         "joint" => Objective::JointMse,

@@ -89,7 +89,11 @@ fn torchscript_trace_matches_native() {
     let (p, _) = synthetic_dataset(&fk, 50, 5).unwrap();
     for spec in all_architectures() {
         let net = random_net(spec.clone(), 2);
-        let path = dir.path().join(format!("{}.pt", spec.architecture_name()));
+        let path = dir.path().join(format!(
+            "{}-{}.pt",
+            spec.architecture_name(),
+            spec.input.name()
+        ));
         crate::nets::torchscript::export_torchscript(&net, &path).unwrap();
         let ts = crate::nets::torchscript::TorchScriptSolver::load(&path).unwrap();
         let a = ts.predict(&p).unwrap();

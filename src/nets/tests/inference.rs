@@ -18,7 +18,11 @@ fn for_every_architecture(
     let (p, _) = synthetic_dataset(&fk, n, data_seed).unwrap();
     for spec in all_architectures() {
         let net = random_net(spec.clone(), net_seed);
-        check(&net, &p, &format!("{:?}", spec.architecture));
+        check(
+            &net,
+            &p,
+            &format!("{:?} {}", spec.architecture, spec.input.name()),
+        );
     }
 }
 

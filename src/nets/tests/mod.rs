@@ -4,6 +4,7 @@ mod checkpoint;
 mod forward_kinematics;
 mod gemm_kernels;
 mod inference;
+mod input_encoding;
 mod training;
 mod upstream;
 
@@ -30,13 +31,17 @@ fn torch_fk_poses(joints: &[[f64; 4]]) -> (Vec<f64>, Vec<f64>) {
     (flat_vec(pos), flat_vec(quat))
 }
 
-/// The three architectures every inference path must agree on.
-fn all_architectures() -> [ArchSpec; 3] {
+/// The three architectures, each with both input encodings: every inference path must agree
+/// on all six.
+fn all_architectures() -> Vec<ArchSpec> {
     [
         ArchSpec::original(),
         ArchSpec::improved(),
         ArchSpec::focused(),
     ]
+    .into_iter()
+    .flat_map(|s| [s.clone(), s.with_input(crate::nets::InputEncoding::Rot6d)])
+    .collect()
 }
 
 /// Largest absolute element-wise difference of two equally long slices.
