@@ -4,13 +4,18 @@
 //! weight rows of zero ReLU activations and its cost therefore depends on the input. The nets
 //! are the trained zoo members `models/zoo/<arch>-s1` when present (run `bench` once to train
 //! them), else seeded random initialisations (with a notice); the upstream IKNet is included
-//! when `../shared/reference/iknet_upstream/iknet.pth` exists.
+//! when `../shared/reference/iknet_upstream/iknet.pth` exists. Each network also runs as
+//! `<net>+refine` (its answers polished by ≤ 10 DLS steps on the exact FK; issue 14 target: at
+//! batch 1,024 at most 2× the raw net's time). The polish's cost depends on the seed's accuracy:
+//! with untrained nets every pose takes all ten steps, so measure it with a trained zoo.
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use iknet_bench::datasets::generate;
 use iknet_bench::kinematics::{ArmChain, Pose};
+use iknet_bench::nets::train_model::arch_spec;
 use iknet_bench::nets::ArchSpec;
 use iknet_bench::robot::default_robot;
 use iknet_bench::solvers::neural::seeded_untrained;
+use iknet_bench::solvers::refine::{Refined, REFINE_ITERATIONS};
 use iknet_bench::solvers::registry::{default_upstream_path, resolve};
 use iknet_bench::solvers::IkSolver;
 
@@ -42,6 +47,14 @@ fn solvers(c: &mut Criterion) {
     ];
     if default_upstream_path().exists() {
         all.push(resolve("upstream", &chain).unwrap());
+    }
+    for name in ["original", "improved", "focused"] {
+        let seed = net(arch_spec(name).unwrap(), name, &chain);
+        all.push(Box::new(Refined::new(
+            seed,
+            chain.clone(),
+            REFINE_ITERATIONS,
+        )));
     }
     let mut g = c.benchmark_group("ik_inference");
     for s in &all {

@@ -147,3 +147,37 @@ fn upstream_refine_reaches_micrometres_on_the_recording() {
     assert!(raw_mm > 5.0, "upstream raw median {raw_mm} mm");
     assert!(refined_mm < 0.01, "upstream+refine median {refined_mm} mm");
 }
+
+/// Large batches are polished on rayon's pool: the answers are the same bits with 1 and 2
+/// threads, and the same as polishing the poses one call at a time.
+#[test]
+fn parallel_polish_is_bit_identical_to_serial() {
+    let chain = chain();
+    let poses = interior_poses(&chain, 300);
+    let offset = [0.03, -0.04, 0.05, -0.03];
+    let refined = Refined::new(
+        Box::new(common::OffsetIk(
+            AnalyticIk::new(chain.clone()).unwrap(),
+            offset,
+        )),
+        chain.clone(),
+        REFINE_ITERATIONS,
+    );
+    let with = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| refined.solve_batch(&poses).unwrap())
+    };
+    let bits = |s: &[IkSolution]| -> Vec<u64> {
+        s.iter().flat_map(|x| x.joints.map(f64::to_bits)).collect()
+    };
+    let one = with(1);
+    assert_eq!(bits(&one), bits(&with(2)));
+    let single: Vec<IkSolution> = poses
+        .iter()
+        .flat_map(|p| refined.solve_batch(std::slice::from_ref(p)).unwrap())
+        .collect();
+    assert_eq!(bits(&one), bits(&single));
+}

@@ -10,6 +10,10 @@ use crate::kinematics::{ArmChain, Joints, Pose};
 /// Largest number of DLS steps after the seed.
 pub const REFINE_ITERATIONS: usize = 10;
 
+/// Batches from this size on are polished in parallel (below it the hand-off costs about as
+/// much as a few DLS runs).
+const PARALLEL_MIN_POSES: usize = 64;
+
 pub struct Refined {
     seed: Box<dyn IkSolver>,
     dls: DlsIk,
@@ -33,13 +37,20 @@ impl Refined {
     }
 
     /// Each pose's seed joints and the DLS run from them (also for analysis of the steps taken).
+    /// Large batches polish on rayon's pool, as the folded networks infer them: each pose's run
+    /// is independent and the results keep the poses' order, so the answers are the same bits
+    /// for any thread count.
     pub fn solve_detailed(&self, poses: &[Pose]) -> Result<Vec<(Joints, DlsRun)>> {
+        use rayon::prelude::*;
         let seeds = self.seed.solve_batch(poses)?;
-        Ok(poses
-            .iter()
-            .zip(&seeds)
-            .map(|(p, s)| (s.joints, self.dls.run_from(p, s.joints)))
-            .collect())
+        let polish = |(p, s): (&Pose, &IkSolution)| (s.joints, self.dls.run_from(p, s.joints));
+        Ok(
+            if poses.len() >= PARALLEL_MIN_POSES && rayon::current_num_threads() > 1 {
+                poses.par_iter().zip(&seeds).map(polish).collect()
+            } else {
+                poses.iter().zip(&seeds).map(polish).collect()
+            },
+        )
     }
 }
 
