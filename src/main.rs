@@ -63,27 +63,11 @@ enum Command {
     },
     /// Train an IKNet (paper §3.1.4) on a seeded synthetic dataset; writes a model folder.
     Train {
-        /// original | improved | focused
-        #[arg(long)]
-        arch: String,
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        #[arg(long, default_value_t = 50_000)]
-        samples: usize,
-        #[arg(long, default_value_t = 200)]
-        epochs: usize,
-        /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE)
-        #[arg(long, default_value = "fk")]
-        loss: String,
-        /// How the first layer sees the orientation: quaternion (the paper's) | rot6d (the
-        /// rotation matrix's first two columns, continuous in the rotation)
-        #[arg(long, default_value = "quaternion")]
-        input_encoding: String,
+        #[command(flatten)]
+        args: TrainArgs,
+        /// Model folder to write (model.safetensors, model.json, training_curve.csv)
         #[arg(long)]
         out: PathBuf,
-        /// Hide the per-epoch progress bar (the training curve CSV is written either way)
-        #[arg(long)]
-        no_progress: bool,
     },
     /// Accuracy and latency of any solver on a dataset CSV (all rows and rows within the limits).
     Eval {
@@ -247,28 +231,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
                 out: &out,
             },
         ),
-        Command::Train {
-            arch,
-            seed,
-            samples,
-            epochs,
-            loss,
-            input_encoding,
-            out,
-            no_progress,
-        } => commands::train::train(
-            &urdf,
-            &TrainArgs {
-                arch,
-                seed,
-                samples,
-                epochs,
-                loss,
-                input_encoding,
-                show_progress: !no_progress,
-            },
-            &out,
-        ),
+        Command::Train { args, out } => commands::train::train(&urdf, &args, &out),
         Command::Eval { model, data, json } => {
             commands::eval::eval_spec(&urdf, &model, &data, json.as_deref())
         }

@@ -12,16 +12,31 @@ use crate::solvers::registry::MODEL_FILE;
 use crate::util::seed::derive_seed;
 use std::path::Path;
 
-#[derive(Debug, Clone)]
+/// One training run's settings; also the `train` subcommand's flags (clap derive, as
+/// `bench::BenchOverrides`: one definition for the CLI and the zoo's in-process trainer).
+#[derive(Debug, Clone, clap::Args)]
 pub struct TrainArgs {
+    /// original | improved | focused
+    #[arg(long)]
     pub arch: String,
+    /// Training seed: names the dataset, the initial weights, the shuffling and the dropout masks
+    #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Generated samples (80% training, 10% validation, 10% test)
+    #[arg(long, default_value_t = 50_000)]
     pub samples: usize,
+    /// Largest number of epochs (early stopping usually ends sooner)
+    #[arg(long, default_value_t = 200)]
     pub epochs: usize,
-    /// "fk" (eq. 5 through differentiable FK) or "joint" (joint-space MSE).
+    /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE)
+    #[arg(long, default_value = "fk")]
     pub loss: String,
-    /// "quaternion" (the paper's input) or "rot6d" (see `nets::input_encoding`).
+    /// How the first layer sees the orientation: quaternion (the paper's) | rot6d (the
+    /// rotation matrix's first two columns, continuous in the rotation; `nets::input_encoding`)
+    #[arg(long, default_value = "quaternion")]
     pub input_encoding: String,
+    /// Hide the per-epoch progress bar (the training curve CSV is written either way)
+    #[arg(long = "no-progress", action = clap::ArgAction::SetFalse)]
     pub show_progress: bool,
 }
 
