@@ -8,9 +8,9 @@
 //! broadcast input value feeds every vector of the panel.
 //!
 //! - GEMV (batch 1) is bound by streaming the weights from L2 (the Original net has ~830 KB
-//!   of f32 weights; the 2 MB L2 of this machine holds them): it walks four panels at once
-//!   and keeps two accumulator sets (even/odd inputs) so that 16 independent FMA chains hide
-//!   the 4-cycle FMA latency, and the 4 streams keep the L2 prefetcher busy. Inputs that are
+//!   of f32 weights; the 2 MB L2 of this machine holds them): it walks four panels at once,
+//!   so that 8 independent FMA chains cover the 4-cycle FMA latency and the 4 streams keep
+//!   the L2 prefetcher busy. Inputs that are
 //!   exactly zero (ReLU outputs; 45–65% of them in the trained Original nets) need no weights:
 //!   when at most 3/4 of the inputs are nonzero, the kernel streams only the rows of the
 //!   nonzero ones (AVX-512 compare + compress builds the index list). This cut the trained
@@ -20,8 +20,17 @@
 //!   loads, limit it. A panel (n_in × 32 × 4 B ≤ 16 KB for the Improved/Focused widths)
 //!   stays in L1 while all pose blocks of a chunk pass over it.
 //!
-//! Accumulation order differs from libtorch's, so results agree with it to f32 rounding
-//! (tests compare within 1e-4 rad), not bit for bit.
+//! Every kernel computes each output the same way: a chain of fused multiply-adds from 0 over
+//! the inputs in increasing order, then + bias, + residual, ReLU. All three families (and both
+//! AVX-512 batch paths) therefore give the same bits on every CPU, so a committed network's
+//! answers, and the benchmark rows built from them, reproduce on any machine (tested bit for
+//! bit against the portable kernel). Skipping an input that is exactly ±0 (batch 1) drops a
+//! term that adds exactly ±0, which leaves a nonzero sum unchanged. This order differs from
+//! libtorch's, so results agree with libtorch to f32 rounding (tests compare within 1e-4 rad),
+//! not bit for bit.
+//!
+//! Fixing the order cost the batch-1 kernel its second accumulator set (even/odd inputs),
+//! which split each output's sum in two; its chains per group halved from 4·G to 2·G.
 
 /// Outputs per full panel (two AVX-512 vectors, four AVX2 vectors).
 pub const PANEL: usize = 32;
@@ -227,7 +236,8 @@ impl Packed {
         }
     }
 
-    /// Portable reference implementation.
+    /// Portable kernel, with the SIMD kernels' arithmetic (see the module docs): a fused
+    /// multiply-add chain from 0 in input order, then bias, residual and ReLU.
     unsafe fn apply_scalar(&self, a: &Args) {
         let mut acc = [0f32; PANEL];
         for p in 0..a.n {
@@ -235,19 +245,20 @@ impl Packed {
             for (o0, pw) in panels(self.out_pad) {
                 let tile = &self.w[o0 * self.n_in..(o0 + pw) * self.n_in];
                 let acc = &mut acc[..pw];
-                acc.copy_from_slice(&self.bias[o0..o0 + pw]);
+                acc.fill(0.0);
                 for (i, &xi) in x.iter().enumerate() {
                     for (s, w) in acc.iter_mut().zip(&tile[i * pw..(i + 1) * pw]) {
-                        *s += w * xi;
+                        *s = w.mul_add(xi, *s);
                     }
                 }
                 for (k, s) in acc.iter().enumerate() {
-                    let mut v = *s;
+                    let mut v = *s + self.bias[o0 + k];
                     if !a.r.is_null() {
                         v += *a.r.add(p * a.ldr + o0 + k);
                     }
-                    if a.relu {
-                        v = v.max(0.0);
+                    // As `max_ps(v, 0)`: NaN and -0 become +0.
+                    if a.relu && !(v > 0.0) {
+                        v = 0.0;
                     }
                     *a.y.add(p * a.ldy + o0 + k) = v;
                 }
@@ -392,8 +403,8 @@ mod x86 {
             }
         }
 
-        /// G full panels at o0 over the input rows `rows`: two accumulator sets (even / odd
-        /// position in `rows`), i.e. 4·G independent FMA chains.
+        /// G full panels at o0 over the input rows `rows`: one FMA chain per output vector
+        /// (2·G independent chains), summed in input order like every other kernel.
         #[inline]
         #[target_feature(enable = "avx512f")]
         unsafe fn gemv512_group<const G: usize, R: InputRows>(
@@ -406,68 +417,37 @@ mod x86 {
             let x = a.x;
             let w = self.w.as_ptr().add(o0 * k);
             let zero = _mm512_setzero_ps();
-            let mut e = [[zero; 2]; G];
-            let mut o = [[zero; 2]; G];
-            let n = rows.count();
-            let mut j = 0;
-            while j + 1 < n {
-                let (i0, i1) = (rows.row(j), rows.row(j + 1));
-                let x0 = _mm512_set1_ps(*x.add(i0));
-                let x1 = _mm512_set1_ps(*x.add(i1));
+            let mut acc = [[zero; 2]; G];
+            for j in 0..rows.count() {
+                let i = rows.row(j);
+                let xb = _mm512_set1_ps(*x.add(i));
                 for g in 0..G {
-                    let r0 = w.add(g * PANEL * k + i0 * PANEL);
-                    let r1 = w.add(g * PANEL * k + i1 * PANEL);
+                    let r = w.add(g * PANEL * k + i * PANEL);
                     for v in 0..2 {
-                        e[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r0.add(16 * v)), x0, e[g][v]);
-                        o[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r1.add(16 * v)), x1, o[g][v]);
-                    }
-                }
-                j += 2;
-            }
-            if j < n {
-                let i0 = rows.row(j);
-                let x0 = _mm512_set1_ps(*x.add(i0));
-                for g in 0..G {
-                    let r0 = w.add(g * PANEL * k + i0 * PANEL);
-                    for v in 0..2 {
-                        e[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r0.add(16 * v)), x0, e[g][v]);
+                        acc[g][v] = _mm512_fmadd_ps(_mm512_loadu_ps(r.add(16 * v)), xb, acc[g][v]);
                     }
                 }
             }
             for g in 0..G {
                 for v in 0..2 {
-                    let off = o0 + g * PANEL + 16 * v;
-                    self.finish512(a, 0, off, _mm512_add_ps(e[g][v], o[g][v]));
+                    self.finish512(a, 0, o0 + g * PANEL + 16 * v, acc[g][v]);
                 }
             }
         }
 
-        /// The 16-wide last panel at batch 1: four chains over the position in `rows` mod 4.
+        /// The 16-wide last panel at batch 1: one chain in input order.
         #[inline]
         #[target_feature(enable = "avx512f")]
         unsafe fn gemv512_tail<R: InputRows>(&self, a: &Args, o0: usize, rows: &R) {
             let k = self.n_in;
             let w = self.w.as_ptr().add(o0 * k);
-            let zero = _mm512_setzero_ps();
-            let mut acc = [zero; 4];
-            let n = rows.count();
-            let mut j = 0;
-            while j + 3 < n {
-                for (t, s) in acc.iter_mut().enumerate() {
-                    let i = rows.row(j + t);
-                    let xv = _mm512_set1_ps(*a.x.add(i));
-                    *s = _mm512_fmadd_ps(_mm512_loadu_ps(w.add(i * PAD)), xv, *s);
-                }
-                j += 4;
-            }
-            while j < n {
+            let mut acc = _mm512_setzero_ps();
+            for j in 0..rows.count() {
                 let i = rows.row(j);
                 let xv = _mm512_set1_ps(*a.x.add(i));
-                acc[0] = _mm512_fmadd_ps(_mm512_loadu_ps(w.add(i * PAD)), xv, acc[0]);
-                j += 1;
+                acc = _mm512_fmadd_ps(_mm512_loadu_ps(w.add(i * PAD)), xv, acc);
             }
-            let s = _mm512_add_ps(_mm512_add_ps(acc[0], acc[1]), _mm512_add_ps(acc[2], acc[3]));
-            self.finish512(a, 0, o0, s);
+            self.finish512(a, 0, o0, acc);
         }
 
         /// Adds bias and residual, applies ReLU and stores 16 outputs of pose p.

@@ -1,8 +1,9 @@
 //! The packed GEMM kernels: SIMD against the portable reference, and the batch-1 zero-skipping
 //! path at its edges.
 
-/// The SIMD kernels (whichever this CPU runs) match the portable kernel for every residual
-/// mode, odd widths (16-wide tail panels) and batch sizes.
+/// The SIMD kernels (whichever this CPU runs) match the portable kernel bit for bit for every
+/// residual mode, odd widths (16-wide tail panels), batch sizes and zero densities: results
+/// do not depend on the CPU. On an AVX-512 machine this also checks both AVX-512 paths.
 #[test]
 fn gemm_kernels_match_portable_reference() {
     use crate::nets::gemm::{Kernel, Packed, Residual};
@@ -69,10 +70,24 @@ fn gemm_kernels_match_portable_reference() {
                         let a = want[p * ld + o];
                         for (what, b) in [("dispatch", got[p * ld + o]), ("avx2", avx2[p * ld + o])]
                         {
-                            assert!(
-                                (a - b).abs() <= 1e-4 * (1.0 + a.abs()),
+                            assert_eq!(
+                                a.to_bits(),
+                                b.to_bits(),
                                 "{what} {ni}x{no} n={n} density={density} mode={mode} pose {p} out {o}: {a} vs {b}"
                             );
+                        }
+                        // A pose's answer does not depend on the batch it arrives in.
+                        if mode != 2 {
+                            let mut alone = r[p * ld..(p + 1) * ld].to_vec();
+                            let x1 = &x[p * ld..(p + 1) * ld];
+                            let r1 = &r[p * ld..(p + 1) * ld];
+                            let res1 = if mode > 0 {
+                                Residual::Other(r1, ld)
+                            } else {
+                                Residual::None
+                            };
+                            l.apply(x1, ld, 1, &mut alone, ld, res1, relu);
+                            assert_eq!(alone[o].to_bits(), a.to_bits(), "batch {n} vs 1");
                         }
                         if o >= no && mode == 0 {
                             assert_eq!(got[p * ld + o], 0.0, "padded output must be 0");
@@ -89,8 +104,7 @@ fn gemm_kernels_match_portable_reference() {
 #[test]
 fn batch1_zero_skipping_keeps_dense_semantics_at_the_edges() {
     use crate::nets::gemm::{Kernel, Packed, Residual};
-    let same =
-        |a: f32, b: f32| (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-4 * (1.0 + a.abs());
+    let same = |a: f32, b: f32| (a.is_nan() && b.is_nan()) || a.to_bits() == b.to_bits();
     let run = |l: &Packed, x: &[f32]| {
         let ld = x.len().max(l.out_pad);
         let mut x = x.to_vec();
