@@ -242,8 +242,15 @@ impl ArmChain {
 
     /// Geometric Jacobian of the tool frame (rows: linear x, y, z, angular x, y, z) in world axes.
     pub fn jacobian(&self, q: &Joints) -> Matrix6x4<f64> {
+        self.tool_and_jacobian(q).1
+    }
+
+    /// The tool frame (as `fk`, but the rotation not made canonical) and its Jacobian from one
+    /// pass over the joints: a DLS step needs both, and the joint frames are most of the cost.
+    pub fn tool_and_jacobian(&self, q: &Joints) -> (Isometry3<f64>, Matrix6x4<f64>) {
         let jf = self.f64c.joint_frames(q);
-        let tip = (jf[3] * self.f64c.tool).translation.vector;
+        let tool = jf[3] * self.f64c.tool;
+        let tip = tool.translation.vector;
         let mut j = Matrix6x4::zeros();
         for (k, (frame, axis)) in jf.iter().zip(&self.f64c.axis).enumerate() {
             let z = frame.rotation * axis.into_inner();
@@ -251,6 +258,6 @@ impl ArmChain {
             j.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
             j.fixed_view_mut::<3, 1>(3, k).copy_from(&z);
         }
-        j
+        (tool, j)
     }
 }

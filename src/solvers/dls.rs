@@ -1,11 +1,12 @@
-//! Damped-least-squares numerical IK: Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ W e, with e the 6-D pose error
-//! (position; orientation as the rotation vector of R* Rᵀ) weighted by W = diag(1,1,1,w,w,w).
+//! Damped-least-squares numerical IK: Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ W e (solved as the equal
+//! (JᵀJ + λ² I)⁻¹ Jᵀ W e), with e the 6-D pose error (position; orientation as the rotation
+//! vector of R* Rᵀ) weighted by W = diag(1,1,1,w,w,w).
 //! A 4-DoF arm cannot realise arbitrary orientations, so orientation is weighted below position and
 //! convergence asks for the position tolerance and an orientation tolerance.
 use super::{IkSolution, IkSolver, IkStatus};
 use crate::error::Result;
 use crate::kinematics::{ArmChain, Joints, Pose};
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix4, Vector6};
 
 #[derive(Debug, Clone)]
 pub struct DlsConfig {
@@ -75,9 +76,10 @@ impl DlsIk {
         const STALL: usize = 20;
         let (mut best, mut since_best) = (f64::INFINITY, 0);
         loop {
-            let current = self.chain.fk(&q);
-            let dp = target.position - current.position;
-            let dr = (target.orientation * current.orientation.inverse()).scaled_axis();
+            let (tool, mut j) = self.chain.tool_and_jacobian(&q);
+            let dp = target.position - tool.translation.vector;
+            // The rotation vector does not depend on the quaternion's sign (nalgebra takes |w|).
+            let dr = (target.orientation * tool.rotation.inverse()).scaled_axis();
             let (pe, oe) = (dp.norm(), dr.norm());
             let converged = pe <= c.position_tolerance && oe <= c.orientation_tolerance;
             let err = pe + w * oe;
@@ -97,12 +99,13 @@ impl DlsIk {
                 };
             }
             let e = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z).component_mul(&weights);
-            let mut j = self.chain.jacobian(&q);
             for r in 0..6 {
                 j.row_mut(r).scale_mut(weights[r]);
             }
-            let jjt = j * j.transpose() + Matrix6::identity() * (c.damping * c.damping);
-            let Some(chol) = jjt.cholesky() else {
+            // Jᵀ (J Jᵀ + λ² I)⁻¹ e = (Jᵀ J + λ² I)⁻¹ Jᵀ e: the same step from a 4×4 system
+            // instead of a 6×6 one.
+            let jtj = j.transpose() * j + Matrix4::identity() * (c.damping * c.damping);
+            let Some(chol) = jtj.cholesky() else {
                 return DlsRun {
                     joints: q,
                     position_error: pe,
@@ -111,7 +114,7 @@ impl DlsIk {
                     converged: false,
                 };
             };
-            let dq = j.transpose() * chol.solve(&e);
+            let dq = chol.solve(&(j.transpose() * e));
             let scale = (c.max_step / dq.amax()).min(1.0);
             for k in 0..4 {
                 q[k] = (q[k] + dq[k] * scale).clamp(self.chain.lower[k], self.chain.upper[k]);
