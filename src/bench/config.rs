@@ -87,9 +87,11 @@ impl Default for BenchConfig {
             zoo_dir: PathBuf::from("models/zoo"),
             zoo_architectures: ARCHITECTURES.iter().map(|a| a.to_string()).collect(),
             zoo_seeds: vec![1, 2, 3],
-            zoo_samples: 20_000,
-            zoo_epochs: 30,
-            zoo_input_encoding: "quaternion".into(),
+            // The paper's recipe with the continuous rot6d input: the committed zoo in
+            // models/zoo (benchmarks/budget_zoo.toml keeps the old budget recipe).
+            zoo_samples: 250_000,
+            zoo_epochs: 200,
+            zoo_input_encoding: "rot6d".into(),
             local_background: 16,
             local_path_points: 4,
             local_stride: 4,
@@ -229,6 +231,19 @@ mod tests {
         assert_eq!(cfg.zoo_architectures.len() * cfg.zoo_seeds.len(), 30);
         assert_eq!(cfg.solvers, ["analytic", "dls", "zoo"]);
         assert_eq!((cfg.local_background, cfg.local_stride), (16, 2));
+    }
+
+    /// The budget recipe stays available as a config; the default is the committed zoo's recipe.
+    #[test]
+    fn budget_zoo_config_parses_and_differs_from_the_default_recipe() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/budget_zoo.toml");
+        let cfg = BenchConfig::from_file(&path).unwrap();
+        assert_eq!((cfg.zoo_samples, cfg.zoo_epochs), (20_000, 30));
+        assert_eq!(cfg.zoo_input_encoding, "quaternion");
+        assert_ne!(cfg.zoo_dir, BenchConfig::default().zoo_dir);
+        let d = BenchConfig::default();
+        assert_eq!((d.zoo_samples, d.zoo_epochs), (250_000, 200));
+        assert_eq!(d.zoo_input_encoding, "rot6d");
     }
 
     #[test]

@@ -133,6 +133,8 @@ pub fn merge(shard_dirs: &[PathBuf], out: &Path) -> Result<String> {
     csv_rows::write_rows(&out.join("accuracy.csv"), &accuracy)?;
     csv_rows::write_rows(&out.join("paper2d.csv"), &paper2d)?;
     csv_rows::write_rows(&out.join("accuracy_latency.csv"), &latency)?;
+    let zoo: Vec<super::zoo_table::ZooRow> = csv_rows::read_rows(&first.join("zoo.csv"))?;
+    csv_rows::write_rows(&out.join("zoo.csv"), &zoo)?;
     copy_tree(&first.join("xai"), &out.join("xai"))?;
     copy_tree(&first.join("renders"), &out.join("renders"))?;
     write_bytes_atomically(&out.join("README.md"), RESULTS_README.as_bytes())?;

@@ -18,5 +18,7 @@ pub mod report;
 pub mod run;
 pub mod scene_rows;
 pub mod zoo;
+pub mod zoo_manifest;
+pub mod zoo_table;
 
 pub use config::{BenchConfig, BenchOverrides};

@@ -3,7 +3,7 @@
 //! the files written here (so `merge` of shard folders reports exactly like one run).
 use super::report::{self, StageTimes};
 use super::run::{self, Shard};
-use super::{accuracy, paper2d_table, zoo, BenchConfig};
+use super::{accuracy, paper2d_table, zoo, zoo_table, BenchConfig};
 use crate::error::{Context, Error, Result};
 use crate::kinematics::ArmChain;
 use crate::robot::RobotModel;
@@ -16,14 +16,14 @@ use std::path::Path;
 use std::time::Instant;
 
 /// The solver specs of a run: the configured list (where the entry `zoo` stands for every zoo
-/// member, trained on demand), else analytic, DLS, the upstream IKNet (when its weights are
-/// there) and the zoo.
-pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> {
+/// member, trained on demand, or anew when `retrain`), else analytic, DLS, the upstream IKNet
+/// (when its weights are there) and the zoo.
+pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain, retrain: bool) -> Result<Vec<String>> {
     if !cfg.solvers.is_empty() {
         let mut specs = Vec::new();
         for s in &cfg.solvers {
             if s == "zoo" {
-                specs.extend(zoo_members(cfg, chain)?);
+                specs.extend(zoo_members(cfg, chain, retrain)?);
             } else {
                 specs.push(s.clone());
             }
@@ -42,12 +42,12 @@ pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> 
             upstream.display()
         );
     }
-    specs.extend(zoo_members(cfg, chain)?);
+    specs.extend(zoo_members(cfg, chain, retrain)?);
     Ok(specs)
 }
 
-/// The zoo's member folders (trained when missing).
-fn zoo_members(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> {
+/// The zoo's member folders (trained when missing, or all of them when `retrain`).
+fn zoo_members(cfg: &BenchConfig, chain: &ArmChain, retrain: bool) -> Result<Vec<String>> {
     let folders = zoo::ensure_zoo(
         chain,
         &cfg.zoo_dir,
@@ -61,6 +61,7 @@ fn zoo_members(cfg: &BenchConfig, chain: &ArmChain) -> Result<Vec<String>> {
         },
         cfg.threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        retrain,
     )?;
     Ok(folders.iter().map(|f| f.display().to_string()).collect())
 }
@@ -72,12 +73,14 @@ pub(crate) fn check_writable(out: &Path) -> Result<()> {
 }
 
 /// Runs the whole benchmark into `cfg.out` for the robot `robot`; returns the printed summary.
+/// `retrain` trains the configured zoo members anew (`bench --retrain`).
 pub fn bench(
     cfg: &BenchConfig,
     robot: &RobotModel,
     shard: Shard,
     resume: bool,
     progress: bool,
+    retrain: bool,
 ) -> Result<String> {
     let started = Instant::now();
     let out: &Path = &cfg.out;
@@ -85,7 +88,11 @@ pub fn bench(
     // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
     crate::nets::configure_for_rayon_workers().context("libtorch threads")?;
     let chain = ArmChain::from_model(robot, 0.0)?;
-    let specs = solver_specs(cfg, &chain)?;
+    let specs = solver_specs(cfg, &chain, retrain)?;
+    csv_rows::write_rows(
+        &out.join("zoo.csv"),
+        &zoo_table::rows(&cfg.zoo_dir, &specs)?,
+    )?;
     let solvers: Vec<Box<dyn IkSolver>> = specs
         .iter()
         .map(|s| resolve(s, &chain))

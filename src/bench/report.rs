@@ -4,7 +4,7 @@
 //! and HTML are both rendered from the same blocks. A missing input is an error naming the file.
 use super::document::{self, Block, Table};
 use super::run::{Shard, SolverTiming};
-use super::{accuracy, correlate, leaderboard, paper2d_table, scene_rows, BenchConfig};
+use super::{accuracy, correlate, leaderboard, paper2d_table, scene_rows, zoo_table, BenchConfig};
 use crate::error::{Error, Result};
 use crate::figures::leaderboard as figures;
 use crate::util::atomic_file::write_bytes_atomically;
@@ -92,6 +92,7 @@ pub fn report(
     let accuracy_rows: Vec<accuracy::AccuracyRow> = read_required(out, "accuracy.csv")?;
     let paper2d_rows: Vec<paper2d_table::Paper2dRow> = read_required(out, "paper2d.csv")?;
     let timings: Vec<SolverTiming> = read_required(out, "timings.csv")?;
+    let zoo_rows: Vec<zoo_table::ZooRow> = read_required(out, "zoo.csv")?;
 
     let entries = leaderboard::compute(&table, cfg.seed, cfg.bootstrap_resamples)?;
     let archs = leaderboard::per_architecture(&entries);
@@ -109,6 +110,8 @@ pub fn report(
     let accuracy_blocks = accuracy::blocks(&accuracy_rows);
     let accuracy_md = document::to_markdown(&accuracy_blocks);
     write_text(out, "accuracy.md", &accuracy_md)?;
+    let zoo_blocks = zoo_table::blocks(&zoo_rows);
+    write_text(out, "zoo.md", &document::to_markdown(&zoo_blocks))?;
     let paper2d_blocks = paper2d_table::blocks(&paper2d_rows);
     write_text(out, "paper2d.md", &document::to_markdown(&paper2d_blocks))?;
     let mut latency = latency_blocks(&timings);
@@ -139,6 +142,7 @@ pub fn report(
         ("Leaderboard", board),
         ("Balance versus safety", study.blocks.clone()),
         ("IK accuracy", accuracy_blocks),
+        ("Zoo networks (training)", zoo_blocks),
         ("Paper protocol (paper2d)", paper2d_blocks),
         (
             "Latency and timings (wall clock, machine dependent)",

@@ -1,5 +1,7 @@
-//! The default model zoo: every architecture × seed, trained on demand with the project's own
-//! `train` procedure when a member is missing.
+//! The model zoo: every architecture × seed. The default zoo is committed (`models/zoo/`, pinned
+//! by its `manifest.json`); other zoos, and members missing from one, are trained on demand with
+//! the project's own `train` procedure, and `bench --retrain` trains the configured members anew.
+use super::zoo_manifest::{self, ManifestMember, ZooManifest, MEMBER_FILES};
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::nets::checkpoint::load_metadata;
@@ -33,6 +35,10 @@ pub fn member_name(arch: &str, seed: u64) -> String {
 /// would interleave their dropout draws); elsewhere (library users, unit tests) one after
 /// another in this process. Both give the same weights: `train` uses one intra-op thread.
 /// Child processes use the default URDF, which is the arm `bench` simulates.
+///
+/// A member the zoo's manifest pins must match it byte for byte (else an error naming the file);
+/// a complete member the manifest lacks is pinned as it is; every member trained here is pinned
+/// with its training time. `retrain` trains every configured member anew.
 pub fn ensure_zoo(
     chain: &ArmChain,
     dir: &Path,
@@ -40,10 +46,13 @@ pub fn ensure_zoo(
     seeds: &[u64],
     recipe: &ZooRecipe,
     jobs: usize,
+    retrain: bool,
 ) -> Result<Vec<PathBuf>> {
     let ZooRecipe {
         samples, epochs, ..
     } = *recipe;
+    let mut manifest = ZooManifest::read(dir)?;
+    let mut pinned_now = false;
     let mut out = Vec::new();
     let mut missing = Vec::new();
     for name in architectures {
@@ -60,10 +69,29 @@ pub fn ensure_zoo(
                 .context("zoo_architectures")
             })?;
         for &seed in seeds {
-            let folder = dir.join(member_name(arch, seed));
+            let name = member_name(arch, seed);
+            let folder = dir.join(&name);
+            if retrain {
+                remove_member_files(&folder)?;
+            }
             let complete =
                 folder.join(MODEL_FILE).exists() && check_member(&folder, arch, seed, recipe)?;
-            if !complete {
+            if complete {
+                match manifest.as_ref().and_then(|m| m.member(&name)) {
+                    Some(entry) => zoo_manifest::verify(&folder, entry)?,
+                    None => {
+                        eprintln!(
+                            "note: pinning {} in {}",
+                            folder.display(),
+                            dir.join(zoo_manifest::MANIFEST_FILE).display()
+                        );
+                        manifest
+                            .get_or_insert_with(ZooManifest::default)
+                            .upsert(manifest_entry(&folder, arch, seed, recipe, None)?);
+                        pinned_now = true;
+                    }
+                }
+            } else {
                 missing.push(Member {
                     arch,
                     seed,
@@ -74,6 +102,9 @@ pub fn ensure_zoo(
         }
     }
     if missing.is_empty() {
+        if let (true, Some(m)) = (pinned_now, &manifest) {
+            m.write(dir)?;
+        }
         return Ok(out);
     }
     eprintln!(
@@ -81,13 +112,15 @@ pub fn ensure_zoo(
         missing.len(),
         dir.display()
     );
-    match trainer_executable() {
+    let seconds = match trainer_executable() {
         Some(exe) if jobs > 1 && missing.len() > 1 => {
             train_in_subprocesses(&exe, &missing, recipe, jobs)?
         }
         _ => {
+            let mut seconds = Vec::new();
             for m in &missing {
                 eprintln!("training zoo member {}", member_name(m.arch, m.seed));
+                let started = std::time::Instant::now();
                 remove_stale_temporaries(&m.folder);
                 let args = TrainArgs {
                     arch: m.arch.into(),
@@ -99,10 +132,56 @@ pub fn ensure_zoo(
                     show_progress: true,
                 };
                 train_model(chain, &args, &m.folder)?;
+                seconds.push(started.elapsed().as_secs_f64());
             }
+            seconds
+        }
+    };
+    let manifest = manifest.get_or_insert_with(ZooManifest::default);
+    for (m, secs) in missing.iter().zip(seconds) {
+        manifest.upsert(manifest_entry(
+            &m.folder,
+            m.arch,
+            m.seed,
+            recipe,
+            Some(secs),
+        )?);
+    }
+    manifest.write(dir)?;
+    Ok(out)
+}
+
+/// The manifest entry of a complete member folder.
+fn manifest_entry(
+    folder: &Path,
+    arch: &str,
+    seed: u64,
+    recipe: &ZooRecipe,
+    training_seconds: Option<f64>,
+) -> Result<ManifestMember> {
+    Ok(ManifestMember {
+        name: member_name(arch, seed),
+        architecture: arch.to_string(),
+        seed,
+        samples: recipe.samples,
+        max_epochs: recipe.epochs,
+        input_encoding: recipe.input.name().to_string(),
+        training_seconds,
+        sha256: zoo_manifest::file_digests(folder)?,
+    })
+}
+
+/// Deletes a member's checkpoint files and training log (for `--retrain`).
+fn remove_member_files(folder: &Path) -> Result<()> {
+    for name in MEMBER_FILES.iter().chain(&["train.log"]) {
+        let path = folder.join(name);
+        match std::fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(Error::io(&path, e)),
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 struct Member {
@@ -118,13 +197,14 @@ fn trainer_executable() -> Option<PathBuf> {
 }
 
 /// Runs `train` for each member in child processes, `jobs` at a time; each child's output
-/// goes to `<member>/train.log`. The first failure stops the others and names its log.
+/// goes to `<member>/train.log`. The first failure stops the others and names its log. Returns
+/// each member's wall-clock training seconds, in the order of `members`.
 fn train_in_subprocesses(
     exe: &Path,
     members: &[Member],
     recipe: &ZooRecipe,
     jobs: usize,
-) -> Result<()> {
+) -> Result<Vec<f64>> {
     use std::process::{Child, Command, Stdio};
     let bar = ProgressBar::new(members.len() as u64);
     bar.set_style(
@@ -155,7 +235,8 @@ fn train_in_subprocesses(
             .map_err(|e| Error::io(exe, e))?;
         Ok((child, log_path))
     };
-    let mut queue = members.iter();
+    let mut seconds = vec![0.0; members.len()];
+    let mut queue = members.iter().enumerate();
     // Every way out of this function (error, panic) kills and reaps the children still running,
     // so none keeps writing into the zoo after bench has given up.
     let mut running = Running {
@@ -164,23 +245,36 @@ fn train_in_subprocesses(
     };
     loop {
         while running.children.len() < jobs {
-            let Some(m) = queue.next() else { break };
+            let Some((index, m)) = queue.next() else {
+                break;
+            };
             let (child, log) = spawn(m)?;
-            running
-                .children
-                .push((child, log, member_name(m.arch, m.seed)));
+            running.children.push(Trainee {
+                child,
+                log,
+                name: member_name(m.arch, m.seed),
+                index,
+                started: std::time::Instant::now(),
+            });
         }
         if running.children.is_empty() {
             break;
         }
-        let names: Vec<&str> = running.children.iter().map(|r| r.2.as_str()).collect();
+        let names: Vec<&str> = running.children.iter().map(|r| r.name.as_str()).collect();
         running.bar.set_message(names.join(", "));
         let mut i = 0;
         while i < running.children.len() {
-            match running.children[i].0.try_wait() {
+            match running.children[i].child.try_wait() {
                 Ok(None) => i += 1,
                 Ok(Some(status)) => {
-                    let (_, log, name) = running.children.swap_remove(i);
+                    let Trainee {
+                        log,
+                        name,
+                        index,
+                        started,
+                        ..
+                    } = running.children.swap_remove(i);
+                    seconds[index] = started.elapsed().as_secs_f64();
                     if !status.success() {
                         let text = std::fs::read_to_string(&log).unwrap_or_default();
                         let tail: Vec<&str> = text.lines().rev().take(5).collect();
@@ -196,28 +290,37 @@ fn train_in_subprocesses(
                 Err(e) => {
                     return Err(Error::from(e).context(format!(
                         "waiting for the training of zoo member {}",
-                        running.children[i].2
+                        running.children[i].name
                     )))
                 }
             }
         }
         std::thread::sleep(std::time::Duration::from_millis(200));
     }
-    Ok(())
+    Ok(seconds)
+}
+
+/// A running training child.
+struct Trainee {
+    child: std::process::Child,
+    log: PathBuf,
+    name: String,
+    /// Its position in the members list.
+    index: usize,
+    started: std::time::Instant,
 }
 
 /// Running training children and the progress bar.
 struct Running {
-    /// (child, its log, member name)
-    children: Vec<(std::process::Child, PathBuf, String)>,
+    children: Vec<Trainee>,
     bar: ProgressBar,
 }
 
 impl Drop for Running {
     fn drop(&mut self) {
-        for (child, _, _) in &mut self.children {
-            let _ = child.kill();
-            let _ = child.wait();
+        for t in &mut self.children {
+            let _ = t.child.kill();
+            let _ = t.child.wait();
         }
         self.bar.finish_and_clear();
     }
@@ -334,14 +437,14 @@ mod tests {
         let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let all: Vec<String> = ARCHITECTURES.iter().map(|a| a.to_string()).collect();
-        let first = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2).unwrap();
+        let first = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
         assert_eq!(first.len(), 3);
         // Same recipe: reused as is.
         let stamp = |p: &Path| std::fs::read(p.join(MODEL_FILE)).unwrap();
         let before = stamp(&first[1]);
-        ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2).unwrap();
+        ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
         assert_eq!(stamp(&first[1]), before);
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(300), 2)
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(300), 2, false)
             .unwrap_err()
             .to_string();
         assert!(
@@ -359,14 +462,14 @@ mod tests {
             .remove("gradient")
             .unwrap();
         std::fs::write(&meta_path, meta.to_string()).unwrap();
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2)
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false)
             .unwrap_err()
             .to_string();
         assert!(e.contains("loss numerics None"), "{e}");
         std::fs::write(&meta_path, original).unwrap();
         // Weights without metadata (a save killed between its renames): retrained, not refused.
         std::fs::remove_file(first[0].join("model.json")).unwrap();
-        ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2).unwrap();
+        ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
         assert!(first[0].join("model.json").is_file());
         // A folder holding another seed's checkpoint is refused.
         let s2 = dir.path().join("focused-s2");
@@ -374,25 +477,62 @@ mod tests {
         for f in ["model.json", "model.safetensors"] {
             std::fs::copy(first[2].join(f), s2.join(f)).unwrap();
         }
-        let e = ensure_zoo(&chain, dir.path(), &["focused".into()], &[2], &tiny(200), 2)
-            .unwrap_err()
-            .to_string();
+        let e = ensure_zoo(
+            &chain,
+            dir.path(),
+            &["focused".into()],
+            &[2],
+            &tiny(200),
+            2,
+            false,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("not focused seed 2"), "{e}");
-        let e = ensure_zoo(&chain, dir.path(), &["resnet".into()], &[1], &tiny(200), 2)
-            .unwrap_err()
-            .to_string();
+        let e = ensure_zoo(
+            &chain,
+            dir.path(),
+            &["resnet".into()],
+            &[1],
+            &tiny(200),
+            2,
+            false,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("unknown architecture `resnet`"), "{e}");
         // A member of the same recipe with the other input encoding does not stand in.
         let rot6d = ZooRecipe {
             input: InputEncoding::Rot6d,
             ..tiny(200)
         };
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &rot6d, 2)
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &rot6d, 2, false)
             .unwrap_err()
             .to_string();
         assert!(
             e.contains("input encoding quaternion") && e.contains("asks for rot6d"),
             "{e}"
         );
+        // A pinned member whose weights changed is refused, naming the file; `retrain` trains
+        // it anew, to the same bytes (training is deterministic), and records its time.
+        let weights = first[1].join(MODEL_FILE);
+        let good = std::fs::read(&weights).unwrap();
+        let mut bad = good.clone();
+        *bad.last_mut().unwrap() ^= 1;
+        std::fs::write(&weights, &bad).unwrap();
+        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("model.safetensors") && e.contains("does not match"),
+            "{e}"
+        );
+        let improved = ["improved".to_string()];
+        ensure_zoo(&chain, dir.path(), &improved, &[1], &tiny(200), 2, true).unwrap();
+        assert_eq!(std::fs::read(&weights).unwrap(), good);
+        let manifest = ZooManifest::read(dir.path()).unwrap().unwrap();
+        let entry = manifest.member("improved-s1").unwrap();
+        assert!(entry.training_seconds.is_some_and(|t| t > 0.0));
+        assert_eq!(manifest.members.len(), 3);
     }
 }

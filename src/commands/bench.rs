@@ -23,6 +23,10 @@ pub struct BenchArgs {
     /// Comma-separated executors (direct, nullspace, planned, filtered, planned+filtered); default direct, planned, filtered, planned+filtered for the config's `executor_solvers`.
     #[arg(long)]
     pub executor: Option<String>,
+    /// Train the configured zoo members anew (overwriting them and their manifest entries)
+    /// instead of using the committed or cached checkpoints.
+    #[arg(long)]
+    pub retrain: bool,
 }
 
 pub fn bench(urdf: &Path, a: &BenchArgs) -> Result<String> {
@@ -35,7 +39,7 @@ pub fn bench(urdf: &Path, a: &BenchArgs) -> Result<String> {
         Some(s) => Shard::parse(s)?,
         None => Shard::ALL,
     };
-    bench::pipeline::bench(&cfg, &load_urdf(urdf)?, shard, a.resume, true)
+    bench::pipeline::bench(&cfg, &load_urdf(urdf)?, shard, a.resume, true, a.retrain)
 }
 
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<String> {

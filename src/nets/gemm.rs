@@ -257,7 +257,7 @@ impl Packed {
                         v += *a.r.add(p * a.ldr + o0 + k);
                     }
                     // As `max_ps(v, 0)`: NaN and -0 become +0.
-                    if a.relu && !(v > 0.0) {
+                    if a.relu && (v.is_nan() || v <= 0.0) {
                         v = 0.0;
                     }
                     *a.y.add(p * a.ldy + o0 + k) = v;
