@@ -27,47 +27,12 @@ pub const STRATA: [&str; 3] = ["straight", "detour", "narrow"];
 /// The reference every solver is compared with (the sanity rule: the exact solver).
 pub const REFERENCE_SOLVER: &str = "analytic";
 
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct StratumStats {
-    pub scenes: usize,
-    pub success_5mm_pct: f64,
-    pub collision_pct: f64,
-}
-
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct Entry {
-    pub rank: usize,
-    pub rank_group: usize,
-    pub solver: String,
-    pub scenes: usize,
-    pub diverged: usize,
-    pub success_5mm_pct: f64,
-    pub success_5mm_ci_pct: [f64; 2],
-    pub success_10mm_pct: f64,
-    pub success_20mm_pct: f64,
-    /// Paired difference in success_5mm to the analytic solver (percentage points) with its CI,
-    /// and the Holm-adjusted McNemar p-value of that pair.
-    pub success_diff_vs_analytic_pp: f64,
-    pub success_diff_ci_pp: [f64; 2],
-    pub p_vs_analytic_holm: f64,
-    pub collision_pct: f64,
-    pub collision_ci_pct: [f64; 2],
-    pub final_error_mm_median: f64,
-    pub final_error_mm_p95: f64,
-    pub ik_error_mm_median: f64,
-    pub clearance_mm_mean: f64,
-    pub penetration_mm_p99: f64,
-    pub contact_force_n_p99: f64,
-    pub strata: Vec<StratumStats>,
-    pub local_entropy_mean: f64,
-    /// Planning executors: share of scenes whose goal (the solver's answer) overlapped an
-    /// obstacle, and whose plan failed (both then ran `direct`); NaN for executors that do not plan.
-    pub goal_in_collision_pct: f64,
-    pub plan_failed_pct: f64,
-    /// Of the scenes that did not succeed: the share whose goal was in collision (IK inaccuracy
-    /// put the goal into an obstacle) and whose plan failed; NaN without planning.
-    pub failures_goal_in_collision_pct: f64,
-    pub failures_plan_failed_pct: f64,
+/// Success and collision of one solver on the scenes of one stratum.
+#[derive(Debug, Clone, Copy)]
+struct StratumStats {
+    scenes: usize,
+    success_5mm_pct: f64,
+    collision_pct: f64,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -128,7 +93,7 @@ fn stratum_stats(rows: &[&BenchSceneRow], stratum: &str) -> StratumStats {
     }
 }
 
-fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<Entry> {
+fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<LeaderboardRow> {
     let n = rows.len();
     let col = |f: &dyn Fn(&BenchSceneRow) -> f64| finite(rows.iter().map(|r| f(r)));
     let count = |f: &dyn Fn(&BenchSceneRow) -> bool| rows.iter().filter(|r| f(r)).count();
@@ -139,32 +104,46 @@ fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<Entry> {
     let success = count(&|r| r.scene.success_5mm);
     let collided = count(&|r| r.scene.collided);
     let err = col(&|r| r.scene.final_error_mm);
-    Ok(Entry {
+    let [success_5mm_ci_lo, success_5mm_ci_hi] = wilson(success)?;
+    let [collision_ci_lo, collision_ci_hi] = wilson(collided)?;
+    let [straight, detour, narrow] = STRATA.map(|s| stratum_stats(rows, s));
+    Ok(LeaderboardRow {
         solver: solver.to_string(),
         scenes: n,
         diverged: count(&|r| r.scene.diverged()),
         success_5mm_pct: pct(success, n),
-        success_5mm_ci_pct: wilson(success)?,
+        success_5mm_ci_lo,
+        success_5mm_ci_hi,
         success_10mm_pct: pct(count(&|r| r.scene.success_10mm), n),
         success_20mm_pct: pct(count(&|r| r.scene.success_20mm), n),
         collision_pct: pct(collided, n),
-        collision_ci_pct: wilson(collided)?,
+        collision_ci_lo,
+        collision_ci_hi,
         final_error_mm_median: q(&err, 0.5),
         final_error_mm_p95: q(&err, 0.95),
         ik_error_mm_median: q(&col(&|r| r.scene.ik_error_mm), 0.5),
         clearance_mm_mean: mean(&col(&|r| r.scene.min_clearance_mm)),
         penetration_mm_p99: q(&col(&|r| r.scene.max_penetration_mm), 0.99),
         contact_force_n_p99: q(&col(&|r| r.scene.max_contact_force_n), 0.99),
-        strata: STRATA.iter().map(|s| stratum_stats(rows, s)).collect(),
+        straight_scenes: straight.scenes,
+        straight_success_5mm_pct: straight.success_5mm_pct,
+        straight_collision_pct: straight.collision_pct,
+        detour_scenes: detour.scenes,
+        detour_success_5mm_pct: detour.success_5mm_pct,
+        detour_collision_pct: detour.collision_pct,
+        narrow_scenes: narrow.scenes,
+        narrow_success_5mm_pct: narrow.success_5mm_pct,
+        narrow_collision_pct: narrow.collision_pct,
         local_entropy_mean: mean(&col(&|r| r.local.local_entropy)),
         goal_in_collision_pct: plan_share(rows, "goal_in_collision", false),
         plan_failed_pct: plan_share(rows, "failed", false),
         failures_goal_in_collision_pct: plan_share(rows, "goal_in_collision", true),
         failures_plan_failed_pct: plan_share(rows, "failed", true),
         success_diff_vs_analytic_pp: f64::NAN,
-        success_diff_ci_pp: [f64::NAN; 2],
+        success_diff_ci_lo: f64::NAN,
+        success_diff_ci_hi: f64::NAN,
         p_vs_analytic_holm: f64::NAN,
-        ..Entry::default()
+        ..LeaderboardRow::default()
     })
 }
 
@@ -192,14 +171,18 @@ fn plan_share(rows: &[&BenchSceneRow], status: &str, failures_only: bool) -> f64
     pct(k, base.len())
 }
 
-/// Every solver's leaderboard entry, ranked, with rank groups and the comparison to analytic.
-pub fn compute(table: &[BenchSceneRow], seed: u64, resamples: usize) -> Result<Vec<Entry>> {
+/// Every solver's leaderboard row, ranked, with rank groups and the comparison to analytic.
+pub fn compute(
+    table: &[BenchSceneRow],
+    seed: u64,
+    resamples: usize,
+) -> Result<Vec<LeaderboardRow>> {
     let solvers = scene_rows::solvers(table);
     let rows: Vec<Vec<&BenchSceneRow>> = solvers
         .iter()
         .map(|s| scene_rows::of_solver(table, s))
         .collect();
-    let mut entries: Vec<Entry> = solvers
+    let mut entries: Vec<LeaderboardRow> = solvers
         .iter()
         .zip(&rows)
         .map(|(s, r)| entry(r, s))
@@ -241,7 +224,7 @@ pub fn compute(table: &[BenchSceneRow], seed: u64, resamples: usize) -> Result<V
                 level: 0.95,
                 seed,
             };
-            e.success_diff_ci_pp = stats::bootstrap_ci_mean(&diffs, &cfg)
+            [e.success_diff_ci_lo, e.success_diff_ci_hi] = stats::bootstrap_ci_mean(&diffs, &cfg)
                 .map(|c| [c.lower, c.upper])
                 .unwrap_or([f64::NAN; 2]);
             e.p_vs_analytic_holm = if i == r { 1.0 } else { p_of(i, r) };
@@ -277,17 +260,17 @@ pub fn compute(table: &[BenchSceneRow], seed: u64, resamples: usize) -> Result<V
 }
 
 /// Mean ± 95% t half-width across the seeds of each architecture (zoo members only).
-pub fn per_architecture(entries: &[Entry]) -> Vec<ArchitectureSummary> {
+pub fn per_architecture(entries: &[LeaderboardRow]) -> Vec<ArchitectureSummary> {
     let mut out = Vec::new();
     for arch in super::zoo::ARCHITECTURES {
-        let members: Vec<&Entry> = entries
+        let members: Vec<&LeaderboardRow> = entries
             .iter()
             .filter(|e| parse_member(&e.solver).is_some_and(|(a, _)| a == arch))
             .collect();
         if members.is_empty() {
             continue;
         }
-        let ci = |f: &dyn Fn(&Entry) -> f64| {
+        let ci = |f: &dyn Fn(&LeaderboardRow) -> f64| {
             let v: Vec<f64> = members.iter().map(|e| f(e)).collect();
             match stats::mean_ci_t(&v, 0.95) {
                 Ok(m) => (m.mean, m.half_width),
@@ -306,12 +289,12 @@ pub fn per_architecture(entries: &[Entry]) -> Vec<ArchitectureSummary> {
     out
 }
 
-fn ci_cell(v: f64, ci: [f64; 2]) -> String {
-    format!("{v:.1} [{:.1}, {:.1}]", ci[0], ci[1])
+fn ci_cell(v: f64, lo: f64, hi: f64) -> String {
+    format!("{v:.1} [{lo:.1}, {hi:.1}]")
 }
 
 /// The leaderboard and the per-architecture summary as report blocks (`leaderboard.md`).
-pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
+pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<Block> {
     let mut header = vec![
         "rank (group)",
         "solver",
@@ -338,11 +321,15 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
             format!("{} ({})", e.rank, e.rank_group),
             e.solver.clone(),
             e.scenes.to_string(),
-            ci_cell(e.success_5mm_pct, e.success_5mm_ci_pct),
+            ci_cell(e.success_5mm_pct, e.success_5mm_ci_lo, e.success_5mm_ci_hi),
             format!("{:.1}", e.success_10mm_pct),
             format!("{:.1}", e.success_20mm_pct),
-            ci_cell(e.success_diff_vs_analytic_pp, e.success_diff_ci_pp),
-            ci_cell(e.collision_pct, e.collision_ci_pct),
+            ci_cell(
+                e.success_diff_vs_analytic_pp,
+                e.success_diff_ci_lo,
+                e.success_diff_ci_hi,
+            ),
+            ci_cell(e.collision_pct, e.collision_ci_lo, e.collision_ci_hi),
             format!(
                 "{:.2} / {:.1}",
                 e.final_error_mm_median, e.final_error_mm_p95
@@ -351,14 +338,28 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
             format!("{:.1}", e.clearance_mm_mean),
             format!("{:.2}", e.penetration_mm_p99),
         ];
-        row.extend(e.strata.iter().map(|s| {
-            if s.scenes == 0 {
+        let strata = [
+            (
+                e.straight_scenes,
+                e.straight_success_5mm_pct,
+                e.straight_collision_pct,
+            ),
+            (
+                e.detour_scenes,
+                e.detour_success_5mm_pct,
+                e.detour_collision_pct,
+            ),
+            (
+                e.narrow_scenes,
+                e.narrow_success_5mm_pct,
+                e.narrow_collision_pct,
+            ),
+        ];
+        row.extend(strata.map(|(scenes, success, collision)| {
+            if scenes == 0 {
                 "–".to_string()
             } else {
-                format!(
-                    "{:.1} / {:.1} (n={})",
-                    s.success_5mm_pct, s.collision_pct, s.scenes
-                )
+                format!("{success:.1} / {collision:.1} (n={scenes})")
             }
         }));
         row.push(format!("{:.3}", e.local_entropy_mean));
@@ -397,8 +398,8 @@ pub fn blocks(entries: &[Entry], archs: &[ArchitectureSummary]) -> Vec<Block> {
 
 /// Where the planning executors' failures come from: the solver (its goal is in an obstacle) or
 /// the planner (no path found), per row that plans.
-fn planning_blocks(entries: &[Entry]) -> Vec<Block> {
-    let planned: Vec<&Entry> = entries
+fn planning_blocks(entries: &[LeaderboardRow]) -> Vec<Block> {
+    let planned: Vec<&LeaderboardRow> = entries
         .iter()
         .filter(|e| e.goal_in_collision_pct.is_finite())
         .collect();
@@ -447,7 +448,9 @@ fn planning_blocks(entries: &[Entry]) -> Vec<Block> {
     ]
 }
 
-/// One row of `leaderboard.csv` (columns documented in `results/README.md`).
+/// One solver's leaderboard entry, a row of `leaderboard.csv` (columns documented in
+/// `results/README.md`): the success and collision CIs as `_ci_lo` / `_ci_hi`, the strata of
+/// [`STRATA`] as `straight_` / `detour_` / `narrow_` columns.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct LeaderboardRow {
     pub rank: usize,
@@ -520,56 +523,6 @@ pub struct LeaderboardRow {
 
 crate::flat_csv_row!(LeaderboardRow);
 
-impl From<&Entry> for LeaderboardRow {
-    fn from(e: &Entry) -> Self {
-        let s = |i: usize| e.strata.get(i).cloned().unwrap_or_default();
-        let (straight, detour, narrow) = (s(0), s(1), s(2));
-        LeaderboardRow {
-            rank: e.rank,
-            rank_group: e.rank_group,
-            solver: e.solver.clone(),
-            scenes: e.scenes,
-            diverged: e.diverged,
-            success_5mm_pct: e.success_5mm_pct,
-            success_5mm_ci_lo: e.success_5mm_ci_pct[0],
-            success_5mm_ci_hi: e.success_5mm_ci_pct[1],
-            success_10mm_pct: e.success_10mm_pct,
-            success_20mm_pct: e.success_20mm_pct,
-            success_diff_vs_analytic_pp: e.success_diff_vs_analytic_pp,
-            success_diff_ci_lo: e.success_diff_ci_pp[0],
-            success_diff_ci_hi: e.success_diff_ci_pp[1],
-            p_vs_analytic_holm: e.p_vs_analytic_holm,
-            collision_pct: e.collision_pct,
-            collision_ci_lo: e.collision_ci_pct[0],
-            collision_ci_hi: e.collision_ci_pct[1],
-            final_error_mm_median: e.final_error_mm_median,
-            final_error_mm_p95: e.final_error_mm_p95,
-            ik_error_mm_median: e.ik_error_mm_median,
-            clearance_mm_mean: e.clearance_mm_mean,
-            penetration_mm_p99: e.penetration_mm_p99,
-            contact_force_n_p99: e.contact_force_n_p99,
-            straight_scenes: straight.scenes,
-            straight_success_5mm_pct: straight.success_5mm_pct,
-            straight_collision_pct: straight.collision_pct,
-            detour_scenes: detour.scenes,
-            detour_success_5mm_pct: detour.success_5mm_pct,
-            detour_collision_pct: detour.collision_pct,
-            narrow_scenes: narrow.scenes,
-            narrow_success_5mm_pct: narrow.success_5mm_pct,
-            narrow_collision_pct: narrow.collision_pct,
-            local_entropy_mean: e.local_entropy_mean,
-            goal_in_collision_pct: e.goal_in_collision_pct,
-            plan_failed_pct: e.plan_failed_pct,
-            failures_goal_in_collision_pct: e.failures_goal_in_collision_pct,
-            failures_plan_failed_pct: e.failures_plan_failed_pct,
-        }
-    }
-}
-
-pub fn rows(entries: &[Entry]) -> Vec<LeaderboardRow> {
-    entries.iter().map(LeaderboardRow::from).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -634,14 +587,14 @@ mod tests {
         assert!(e[2].p_vs_analytic_holm < 0.05);
         assert!(e[1].p_vs_analytic_holm >= 0.05);
         assert_eq!(e[2].success_diff_vs_analytic_pp, -95.0);
-        assert!(e[2].success_diff_ci_pp[1] < 0.0);
+        assert!(e[2].success_diff_ci_hi < 0.0);
         assert_eq!(e[0].success_diff_vs_analytic_pp, 0.0);
         // Per stratum: analytic collides on 2 of its 4 detour scenes, on no straight one.
-        assert_eq!(e[0].strata[0].scenes, 36);
-        assert_eq!(e[0].strata[0].collision_pct, 0.0);
-        assert_eq!(e[0].strata[1].scenes, 4);
-        assert_eq!(e[0].strata[1].collision_pct, 50.0);
-        assert_eq!(e[0].strata[2].scenes, 0);
+        assert_eq!(e[0].straight_scenes, 36);
+        assert_eq!(e[0].straight_collision_pct, 0.0);
+        assert_eq!(e[0].detour_scenes, 4);
+        assert_eq!(e[0].detour_collision_pct, 50.0);
+        assert_eq!(e[0].narrow_scenes, 0);
         // The clearance of the solver that stops short is larger: ranking by it would be wrong.
         assert!(e[2].clearance_mm_mean > e[0].clearance_mm_mean);
     }

@@ -98,7 +98,7 @@ pub fn report(
     let board = leaderboard::blocks(&entries, &archs);
     let board_md = document::to_markdown(&board);
     write_text(out, "leaderboard.md", &board_md)?;
-    csv_rows::write_rows(&out.join("leaderboard.csv"), &leaderboard::rows(&entries))?;
+    csv_rows::write_rows(&out.join("leaderboard.csv"), &entries)?;
     let study = correlate::correlate(
         &table,
         cfg.bootstrap_resamples,
@@ -176,7 +176,7 @@ pub fn report(
 }
 
 /// The figures of `report.html`, in order: bench charts, scene renders, per-solver heatmaps.
-fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Vec<(String, PathBuf)> {
+fn report_figures(out: &Path, entries: &[leaderboard::LeaderboardRow]) -> Vec<(String, PathBuf)> {
     let mut figures: Vec<(String, PathBuf)> = vec![
         ("Success rate".into(), out.join("success_rate.svg")),
         (

@@ -2,7 +2,7 @@
 //! final-error vs collision Pareto chart, and the distribution of per-scene minimum clearance per
 //! solver (box: p25–p75, whiskers p5–p95, median).
 use super::common::{category_label, svg_document, Area, DrawError};
-use crate::bench::leaderboard::Entry;
+use crate::bench::leaderboard::LeaderboardRow;
 use crate::bench::scene_rows::BenchSceneRow;
 use crate::error::{Error, Result};
 use plotters::coord::types::RangedCoordf64;
@@ -16,7 +16,7 @@ fn figure_error(e: DrawError) -> Error {
 }
 
 /// Document size of a chart with one row per solver.
-fn rows_size(entries: &[Entry]) -> (u32, u32) {
+fn rows_size(entries: &[LeaderboardRow]) -> (u32, u32) {
     (900, 60 + 28 * entries.len().max(1) as u32)
 }
 
@@ -24,7 +24,7 @@ fn rows_size(entries: &[Entry]) -> (u32, u32) {
 /// x range `x`, with its axes drawn.
 fn solver_rows_chart<'a, 'b>(
     root: &'a Area<'b>,
-    entries: &[Entry],
+    entries: &[LeaderboardRow],
     caption: &str,
     x: std::ops::Range<f64>,
     x_desc: &str,
@@ -49,10 +49,10 @@ fn solver_rows_chart<'a, 'b>(
 
 /// A percentage per solver with its CI as horizontal bars.
 fn rate_bars_svg(
-    entries: &[Entry],
+    entries: &[LeaderboardRow],
     caption: &str,
     x_desc: &str,
-    rate: &dyn Fn(&Entry) -> (f64, [f64; 2]),
+    rate: &dyn Fn(&LeaderboardRow) -> (f64, [f64; 2]),
 ) -> Result<String> {
     svg_document(rows_size(entries), |root| {
         let mut chart = solver_rows_chart(root, entries, caption, 0.0..100.0, x_desc)?;
@@ -74,27 +74,32 @@ fn rate_bars_svg(
     .map_err(figure_error)
 }
 
-pub fn collision_bars_svg(entries: &[Entry]) -> Result<String> {
+pub fn collision_bars_svg(entries: &[LeaderboardRow]) -> Result<String> {
     rate_bars_svg(
         entries,
         "Collision rate per solver (95% Wilson CI)",
         "scenes with an arm–obstacle contact (%)",
-        &|e| (e.collision_pct, e.collision_ci_pct),
+        &|e| (e.collision_pct, [e.collision_ci_lo, e.collision_ci_hi]),
     )
 }
 
-pub fn success_bars_svg(entries: &[Entry]) -> Result<String> {
+pub fn success_bars_svg(entries: &[LeaderboardRow]) -> Result<String> {
     rate_bars_svg(
         entries,
         "Success per solver: final error ≤ 5 mm and no contact (95% Wilson CI)",
         "successful scenes (%)",
-        &|e| (e.success_5mm_pct, e.success_5mm_ci_pct),
+        &|e| {
+            (
+                e.success_5mm_pct,
+                [e.success_5mm_ci_lo, e.success_5mm_ci_hi],
+            )
+        },
     )
 }
 
 /// Final error (median, log scale) against collision rate, one labelled point per solver; the
 /// solvers no other solver beats on both axes (the Pareto front) are joined by a line.
-pub fn pareto_svg(entries: &[Entry]) -> Result<String> {
+pub fn pareto_svg(entries: &[LeaderboardRow]) -> Result<String> {
     let pts: Vec<(f64, f64, &str)> = entries
         .iter()
         .filter(|e| e.final_error_mm_median.is_finite() && e.collision_pct.is_finite())
@@ -162,7 +167,7 @@ fn pareto_front(pts: &[(f64, f64, &str)]) -> Vec<usize> {
 }
 
 /// p5, p25, p50, p75, p95 of each solver's finite per-scene minimum clearances (NaN without any).
-fn clearance_quantiles(table: &[BenchSceneRow], entries: &[Entry]) -> Vec<[f64; 5]> {
+fn clearance_quantiles(table: &[BenchSceneRow], entries: &[LeaderboardRow]) -> Vec<[f64; 5]> {
     entries
         .iter()
         .map(|e| {
@@ -178,7 +183,10 @@ fn clearance_quantiles(table: &[BenchSceneRow], entries: &[Entry]) -> Vec<[f64; 
         .collect()
 }
 
-pub fn clearance_distribution_svg(table: &[BenchSceneRow], entries: &[Entry]) -> Result<String> {
+pub fn clearance_distribution_svg(
+    table: &[BenchSceneRow],
+    entries: &[LeaderboardRow],
+) -> Result<String> {
     let stats = clearance_quantiles(table, entries);
     let lo = stats
         .iter()
