@@ -1,6 +1,7 @@
 //! Permutation feature importance (paper Algorithm 2 / eq. 7).
 
 use crate::error::Result;
+use crate::xai::importance::ImportanceMatrix;
 use crate::xai::model::{model_dims, predict_checked, BatchModel};
 use crate::xai::util::{check_rows, rng};
 use crate::xai::XaiError;
@@ -27,23 +28,23 @@ impl Default for PermutationConfig {
 /// Permutation importance per (feature, output).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PermutationImportance {
-    pub n_inputs: usize,
-    pub n_outputs: usize,
     pub n_repeats: usize,
-    /// `[d × m]`: mean over repeats of `mean_rows |f(X)_j − f(X^i)_j|`.
-    pub mean: Vec<f64>,
-    /// `[d × m]`: population standard deviation (ddof = 0, as scikit-learn) over repeats.
-    pub std: Vec<f64>,
+    /// Outputs × features: mean over repeats of `mean_rows |f(X)_j − f(X^i)_j|`.
+    pub mean: ImportanceMatrix,
+    /// Outputs × features: population standard deviation (ddof = 0, as scikit-learn) over
+    /// repeats.
+    pub std: ImportanceMatrix,
     /// `[n_repeats × d × m]`: every repeat's value.
     pub raw: Vec<f64>,
 }
 
 impl PermutationImportance {
+    /// Mean importance of feature `i` for output `j`.
     pub fn mean(&self, i: usize, j: usize) -> f64 {
-        self.mean[i * self.n_outputs + j]
+        self.mean.get(j, i)
     }
     pub fn std(&self, i: usize, j: usize) -> f64 {
-        self.std[i * self.n_outputs + j]
+        self.std.get(j, i)
     }
 }
 
@@ -110,11 +111,9 @@ pub fn permutation_importance<M: BatchModel + ?Sized>(
         std[c] = var.sqrt();
     }
     Ok(PermutationImportance {
-        n_inputs: d,
-        n_outputs: m,
         n_repeats: reps,
-        mean,
-        std,
+        mean: ImportanceMatrix::from_feature_major(d, m, &mean)?,
+        std: ImportanceMatrix::from_feature_major(d, m, &std)?,
         raw,
     })
 }
@@ -172,7 +171,7 @@ mod tests {
         assert_eq!(bits(&a), bits(&b));
         let c = permutation_importance(&model, &x, &PermutationConfig { seed: 43, ..cfg }).unwrap();
         assert_ne!(bits(&a), bits(&c));
-        assert!(a.std.iter().any(|s| *s > 0.0));
+        assert!(a.std.values.iter().any(|s| *s > 0.0));
     }
 
     #[test]

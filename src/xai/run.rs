@@ -398,9 +398,8 @@ fn permutation(run: &mut Run) -> Result<()> {
     run.figure("permutation.svg", "permutation importance", |l, t| {
         figures::permutation_bars_svg(&pi, l, t)
     })?;
-    let m = ImportanceMatrix::new(4, 7, rows.iter().map(|r| r.mean).collect()).map_err(xerr)?;
-    run.summary.top_permutation_features = Some(top_per_joint(&m));
-    run.summary.permutation_importance = Some(m.values);
+    run.summary.top_permutation_features = Some(top_per_joint(&pi.mean));
+    run.summary.permutation_importance = Some(pi.mean.values);
     Ok(())
 }
 

@@ -73,6 +73,11 @@ fn bar_panels(
     Ok(svg)
 }
 
+/// A joints × features matrix as one row of bars per joint.
+fn panel_rows(m: &ImportanceMatrix) -> Vec<Vec<f64>> {
+    (0..m.n_outputs).map(|j| m.row(j).to_vec()).collect()
+}
+
 /// SHAP bar chart: mean |phi| per feature, one panel per joint (2 columns, so 2×2 for
 /// four joints). `importance` is joints × features (e.g. from
 /// [`crate::xai::importance::mean_abs_shap`]).
@@ -82,10 +87,7 @@ pub fn shap_bar_svg(
     title: &str,
 ) -> Result<String> {
     check_finite("importance", &importance.values)?;
-    let values: Vec<Vec<f64>> = (0..importance.n_outputs)
-        .map(|j| importance.row(j).to_vec())
-        .collect();
-    bar_panels(&values, None, labels, title, "mean |SHAP|")
+    bar_panels(&panel_rows(importance), None, labels, title, "mean |SHAP|")
 }
 
 /// Permutation-importance bars per joint with ±1 std error bars.
@@ -94,14 +96,8 @@ pub fn permutation_bars_svg(
     labels: &FigureLabels,
     title: &str,
 ) -> Result<String> {
-    check_finite("permutation importance", &pi.mean)?;
-    check_finite("permutation importance std", &pi.std)?;
-    let (d, m) = (pi.n_inputs, pi.n_outputs);
-    let values: Vec<Vec<f64>> = (0..m)
-        .map(|j| (0..d).map(|i| pi.mean(i, j)).collect())
-        .collect();
-    let errs: Vec<Vec<f64>> = (0..m)
-        .map(|j| (0..d).map(|i| pi.std(i, j)).collect())
-        .collect();
+    check_finite("permutation importance", &pi.mean.values)?;
+    check_finite("permutation importance std", &pi.std.values)?;
+    let (values, errs) = (panel_rows(&pi.mean), panel_rows(&pi.std));
     bar_panels(&values, Some(&errs), labels, title, "mean |Δ prediction|")
 }
