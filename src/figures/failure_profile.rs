@@ -30,52 +30,54 @@ pub fn failure_profile_svg(profiles: &[Profile]) -> Result<String> {
         .fold(0.05_f64, |m, v| m.max(*v))
         * 1.15;
     let features: Vec<String> = FEATURE_NAMES.iter().map(|f| f.to_string()).collect();
-    let svg = svg_document((300 * cols as u32, 60 + 250 * rows as u32), |root| {
-        let root = root.titled(
+    Ok(svg_document(
+        (300 * cols as u32, 60 + 250 * rows as u32),
+        |root| {
+            let root = root.titled(
             "Mean attribution share per feature: collided / failed (red) vs collision-free / succeeded (blue) scenes",
             ("sans-serif", 18),
         )?;
-        let panels = root.split_evenly((rows, cols));
-        for (p, area) in profiles.iter().zip(panels.iter()) {
-            let mut chart = ChartBuilder::on(area)
-                .caption(
-                    format!(
-                        "{} {} (bad {}, good {})",
-                        p.solver, p.contrast, p.n_failed, p.n_succeeded
-                    ),
-                    ("sans-serif", 13),
-                )
-                .margin(8)
-                .x_label_area_size(24)
-                .y_label_area_size(40)
-                .build_cartesian_2d(-0.5..6.5, 0.0..top)?;
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .label_style(("sans-serif", 11))
-                .x_labels(7)
-                .x_label_formatter(&|v| category_label(&features, *v))
-                .y_label_formatter(&|v| tick(*v, 2))
-                .draw()?;
-            for (i, (f, s)) in p.failed.iter().zip(&p.succeeded).enumerate() {
-                let x = i as f64;
-                if f.is_finite() {
-                    chart.draw_series([Rectangle::new(
-                        [(x - 0.38, 0.0), (x, *f)],
-                        TAB_RED.filled(),
-                    )])?;
-                }
-                if s.is_finite() {
-                    chart.draw_series([Rectangle::new(
-                        [(x, 0.0), (x + 0.38, *s)],
-                        TAB_BLUE.filled(),
-                    )])?;
+            let panels = root.split_evenly((rows, cols));
+            for (p, area) in profiles.iter().zip(panels.iter()) {
+                let mut chart = ChartBuilder::on(area)
+                    .caption(
+                        format!(
+                            "{} {} (bad {}, good {})",
+                            p.solver, p.contrast, p.n_failed, p.n_succeeded
+                        ),
+                        ("sans-serif", 13),
+                    )
+                    .margin(8)
+                    .x_label_area_size(24)
+                    .y_label_area_size(40)
+                    .build_cartesian_2d(-0.5..6.5, 0.0..top)?;
+                chart
+                    .configure_mesh()
+                    .disable_x_mesh()
+                    .label_style(("sans-serif", 11))
+                    .x_labels(7)
+                    .x_label_formatter(&|v| category_label(&features, *v))
+                    .y_label_formatter(&|v| tick(*v, 2))
+                    .draw()?;
+                for (i, (f, s)) in p.failed.iter().zip(&p.succeeded).enumerate() {
+                    let x = i as f64;
+                    if f.is_finite() {
+                        chart.draw_series([Rectangle::new(
+                            [(x - 0.38, 0.0), (x, *f)],
+                            TAB_RED.filled(),
+                        )])?;
+                    }
+                    if s.is_finite() {
+                        chart.draw_series([Rectangle::new(
+                            [(x, 0.0), (x + 0.38, *s)],
+                            TAB_BLUE.filled(),
+                        )])?;
+                    }
                 }
             }
-        }
-        Ok(())
-    })?;
-    Ok(svg)
+            Ok(())
+        },
+    )?)
 }
 
 #[cfg(test)]

@@ -30,7 +30,7 @@ pub fn forest_svg(title: &str, x_label: &str, rows: &[ForestRow]) -> Result<Stri
         * 1.1;
     let n = rows.len();
     let height = 90 + 22 * n as u32;
-    let svg = svg_document((1000, height), |root| {
+    Ok(svg_document((1000, height), |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 18))
             .margin(12)
@@ -63,8 +63,7 @@ pub fn forest_svg(title: &str, x_label: &str, rows: &[ForestRow]) -> Result<Stri
             chart.draw_series([Circle::new((clamp(r.estimate), y), 4, c.filled())])?;
         }
         Ok(())
-    })?;
-    Ok(svg)
+    })?)
 }
 
 #[cfg(test)]

@@ -55,7 +55,7 @@ pub fn scatter_fit_svg(s: &ScatterFit) -> Result<String> {
         .map(|b| b.lower.iter().chain(&b.upper).copied().collect())
         .unwrap_or_default();
     let (y0, y1) = finite_range(s.points.iter().map(|p| p.1).chain(line_y).chain(band_y));
-    let svg = svg_document((800, 560), |root| {
+    Ok(svg_document((800, 560), |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(s.title, ("sans-serif", 20))
             .margin(14)
@@ -103,6 +103,5 @@ pub fn scatter_fit_svg(s: &ScatterFit) -> Result<String> {
             .border_style(BLACK)
             .draw()?;
         Ok(())
-    })?;
-    Ok(svg)
+    })?)
 }

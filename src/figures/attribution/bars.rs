@@ -23,7 +23,7 @@ fn bar_panels(
     }
     let (rows, cols) = grid_shape(m, 2);
     let names: Vec<String> = (0..d).map(|i| labels.feature(i)).collect();
-    let svg = svg_document((900, 340 * rows as u32 + 50), |root| {
+    Ok(svg_document((900, 340 * rows as u32 + 50), |root| {
         let root = root.titled(title, ("sans-serif", 22))?;
         for (j, area) in root.split_evenly((rows, cols)).iter().enumerate().take(m) {
             let err = |i: usize| errors.map_or(0.0, |e| e[j][i]);
@@ -69,8 +69,7 @@ fn bar_panels(
             }
         }
         Ok(())
-    })?;
-    Ok(svg)
+    })?)
 }
 
 /// A joints × features matrix as one row of bars per joint.

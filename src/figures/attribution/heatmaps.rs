@@ -23,43 +23,45 @@ pub fn importance_heatmap_svg(
     let fnames: Vec<String> = (0..d).map(|i| labels.feature(i)).collect();
     // Row j is drawn at y = m-1-j so the first joint is on top.
     let onames: Vec<String> = (0..m).rev().map(|j| labels.output(j)).collect();
-    let svg = svg_document((110 * d as u32 + 160, 70 * m as u32 + 140), |root| {
-        let mut chart = ChartBuilder::on(root)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(30)
-            .y_label_area_size(80)
-            .build_cartesian_2d(-0.5..d as f64 - 0.5, -0.5..m as f64 - 0.5)?;
-        let fx = |v: &f64| category_label(&fnames, *v);
-        let fy = |v: &f64| category_label(&onames, *v);
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_labels(d + 1)
-            .y_labels(m + 1)
-            .x_label_formatter(&fx)
-            .y_label_formatter(&fy)
-            .draw()?;
-        for j in 0..m {
-            for i in 0..d {
-                let v = importance.get(j, i);
-                let t = (v - lo) / span;
-                let (x, y) = (i as f64, (m - 1 - j) as f64);
-                chart.draw_series([Rectangle::new(
-                    [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
-                    colormap(t).filled(),
-                )])?;
-                let tc = if t < 0.6 { WHITE } else { BLACK };
-                let style = ("sans-serif", 14)
-                    .into_font()
-                    .color(&tc)
-                    .pos(Pos::new(HPos::Center, VPos::Center));
-                chart.draw_series([Text::new(format!("{v:.2}"), (x, y), style)])?;
+    Ok(svg_document(
+        (110 * d as u32 + 160, 70 * m as u32 + 140),
+        |root| {
+            let mut chart = ChartBuilder::on(root)
+                .caption(title, ("sans-serif", 20))
+                .margin(12)
+                .x_label_area_size(30)
+                .y_label_area_size(80)
+                .build_cartesian_2d(-0.5..d as f64 - 0.5, -0.5..m as f64 - 0.5)?;
+            let fx = |v: &f64| category_label(&fnames, *v);
+            let fy = |v: &f64| category_label(&onames, *v);
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_labels(d + 1)
+                .y_labels(m + 1)
+                .x_label_formatter(&fx)
+                .y_label_formatter(&fy)
+                .draw()?;
+            for j in 0..m {
+                for i in 0..d {
+                    let v = importance.get(j, i);
+                    let t = (v - lo) / span;
+                    let (x, y) = (i as f64, (m - 1 - j) as f64);
+                    chart.draw_series([Rectangle::new(
+                        [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
+                        colormap(t).filled(),
+                    )])?;
+                    let tc = if t < 0.6 { WHITE } else { BLACK };
+                    let style = ("sans-serif", 14)
+                        .into_font()
+                        .color(&tc)
+                        .pos(Pos::new(HPos::Center, VPos::Center));
+                    chart.draw_series([Text::new(format!("{v:.2}"), (x, y), style)])?;
+                }
             }
-        }
-        Ok(())
-    })?;
-    Ok(svg)
+            Ok(())
+        },
+    )?)
 }
 
 /// Cell edges halfway between grid values (uniform grids: equal cells).
@@ -89,7 +91,7 @@ pub fn interaction_heatmap_svg(
     }
     let (lo, span) = colour_scale(&pair.surface);
     let (ei, ej) = (cell_edges(&pair.grid_i), cell_edges(&pair.grid_j));
-    let svg = svg_document((760, 600), |root| {
+    Ok(svg_document((760, 600), |root| {
         let (main, bar) = root.split_horizontally(660);
         let caption = format!(
             "{title} — {}: I = {:.3}, H² = {:.3}",
@@ -144,6 +146,5 @@ pub fn interaction_heatmap_svg(
             )
         }))?;
         Ok(())
-    })?;
-    Ok(svg)
+    })?)
 }
