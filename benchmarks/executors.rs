@@ -42,8 +42,9 @@ fn plan_time_distribution(ctx: &SimContext, scenes: &[(Scene, [f64; 4], Observat
         let mut times: Vec<f64> = (0..5)
             .map(|_| {
                 let t = Instant::now();
-                let mut p = PlannedSource::new(cfg, &ctx.chain, geometry.clone(), s, *goal);
-                p.initial_plan(o, &ctx.config.servo);
+                let servo = &ctx.config.servo;
+                let mut p = PlannedSource::new(cfg, &ctx.chain, geometry.clone(), s, *goal, servo);
+                p.initial_plan(o);
                 t.elapsed().as_secs_f64() * 1e3
             })
             .collect();
@@ -76,8 +77,9 @@ fn executors(c: &mut Criterion) {
         b.iter(|| {
             let (s, goal, o) = &scenes[i % scenes.len()];
             i += 1;
-            let mut p = PlannedSource::new(cfg, &ctx.chain, geometry.clone(), s, *goal);
-            p.initial_plan(o, &ctx.config.servo)
+            let servo = &ctx.config.servo;
+            let mut p = PlannedSource::new(cfg, &ctx.chain, geometry.clone(), s, *goal, servo);
+            p.initial_plan(o)
         })
     });
     let mut i = 0;

@@ -282,8 +282,9 @@ impl Commander {
         let start = setup.scene.start;
         let source = if kind.planned() && !stats.goal_in_collision {
             let g = need()?;
-            let mut planned = PlannedSource::new(cfg, setup.chain, g, setup.scene, goal);
-            let status = planned.initial_plan(setup.observation, setup.servo);
+            let mut planned =
+                PlannedSource::new(cfg, setup.chain, g, setup.scene, goal, setup.servo);
+            let status = planned.initial_plan(setup.observation);
             stats.plan_status = status;
             if status == PlanStatus::Planned {
                 Source::Planned(Box::new(planned))
@@ -331,7 +332,7 @@ impl Commander {
     ) -> (Joints, Joints) {
         let (sp, sv) = match &mut self.source {
             Source::Direct(d) => d.update(q, dt, servo),
-            Source::Planned(p) => p.update(q, observation, dt, servo),
+            Source::Planned(p) => p.update(q, observation, dt),
         };
         match &mut self.filter {
             Some(f) => f.filter(observation, &sp, dt, servo.max_velocity),

@@ -109,7 +109,9 @@ pub struct PlannedSource {
     setpoint: Joints,
     /// The last replan failed: hold the set-point until one succeeds.
     holding: bool,
-    max_velocity: f64,
+    /// The episode's servo: paths are timed at its speed limit, and the set-point holds while
+    /// the arm lags it by more than its hold error.
+    servo: ServoConfig,
     pub plan_time_ms: f64,
     pub replans: usize,
 }
@@ -131,6 +133,7 @@ impl PlannedSource {
         geometry: Arc<ArmGeometry>,
         scene: &Scene,
         goal: Joints,
+        servo: &ServoConfig,
     ) -> Self {
         PlannedSource {
             chain: chain.clone(),
@@ -155,7 +158,7 @@ impl PlannedSource {
             progress: 0.0,
             setpoint: scene.start,
             holding: false,
-            max_velocity: 0.0,
+            servo: servo.clone(),
             plan_time_ms: 0.0,
             replans: 0,
         }
@@ -190,7 +193,7 @@ impl PlannedSource {
                 ) else {
                     continue;
                 };
-                let timed = time_path(&path, self.max_velocity);
+                let timed = time_path(&path, self.servo.max_velocity);
                 // The tree's own edges are checked only at its vertices: check the whole path.
                 let floor = if margin > 0.0 {
                     CHECKED_SHARE * margin
@@ -208,8 +211,7 @@ impl PlannedSource {
     }
 
     /// Plans from the start with the obstacles at t = 0.
-    pub fn initial_plan(&mut self, observation: &Observation, servo: &ServoConfig) -> PlanStatus {
-        self.max_velocity = servo.max_velocity;
+    pub fn initial_plan(&mut self, observation: &Observation) -> PlanStatus {
         let start = self.setpoint;
         match self.plan(&start, observation) {
             Some(path) => {
@@ -238,13 +240,7 @@ impl PlannedSource {
         probe.path_min_clearance(&self.remaining(), 0.05, 0.0) < 0.0
     }
 
-    pub fn update(
-        &mut self,
-        q: &Joints,
-        observation: &Observation,
-        dt: f64,
-        servo: &ServoConfig,
-    ) -> (Joints, Joints) {
+    pub fn update(&mut self, q: &Joints, observation: &Observation, dt: f64) -> (Joints, Joints) {
         self.steps += 1;
         let every = ((1.0 / (self.replan_hz * dt)).round() as usize).max(1);
         let tick = self.dynamic && self.replan_hz > 0.0 && self.steps.is_multiple_of(every);
@@ -260,7 +256,8 @@ impl PlannedSource {
                 None => self.holding = true,
             }
         }
-        let lagging = (0..N_JOINTS).any(|k| (q[k] - self.setpoint[k]).abs() > servo.hold_error);
+        let lagging =
+            (0..N_JOINTS).any(|k| (q[k] - self.setpoint[k]).abs() > self.servo.hold_error);
         if self.holding || lagging {
             return (self.setpoint, [0.0; N_JOINTS]);
         }
