@@ -235,9 +235,8 @@ joints are inside the URDF limits. Gap = median position error minus the analyti
         let of_set: Vec<&AccuracyRow> = rows.iter().filter(|r| r.set == set).collect();
         let n = of_set.first().map_or(0, |r| r.rows);
         blocks.push(Block::Heading(2, format!("{set} ({n} rows)")));
-        let mut t = Table::with_columns(ACCURACY_COLUMNS);
-        for r in of_set {
-            t.push(vec![
+        let t = Table::with_columns(ACCURACY_COLUMNS).with_rows(of_set, |r| {
+            vec![
                 r.solver.clone(),
                 format!("{:.2}", r.position_error_mm_median),
                 format!("{:.2}", r.position_error_mm_mean),
@@ -248,8 +247,8 @@ joints are inside the URDF limits. Gap = median position error minus the analyti
                 r.failures.to_string(),
                 r.median_gap_to_analytic_mm
                     .map_or("–".to_string(), |g| format!("{g:.2}")),
-            ]);
-        }
+            ]
+        });
         blocks.push(Block::Table(t));
     }
     blocks

@@ -354,11 +354,11 @@ pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
         b.push(Block::Heading(2, title.to_string()));
         b.push(Block::Paragraph(design_sentence(rows, design, scope)));
     }
-    let mut t = Table::with_columns("design | scope | outcome | n | units | effect | 95% CI | BH p | min detectable |ρ| | verdict");
     // Pooled and architecture-level designs; the per-solver rows stay in correlation.csv.
     let pooled = |r: &&StudyRow| r.scope.starts_with("networks") || r.scope == "architectures";
-    for r in rows.iter().filter(pooled) {
-        t.push(vec![
+    let columns = "design | scope | outcome | n | units | effect | 95% CI | BH p | min detectable |ρ| | verdict";
+    let t = Table::with_columns(columns).with_rows(rows.iter().filter(pooled), |r| {
+        vec![
             r.design.clone(),
             r.scope.clone(),
             r.outcome.clone(),
@@ -373,8 +373,8 @@ pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
             fmt(r.inference.p_bh, 3),
             fmt(r.min_detectable_rho, 3),
             r.verdict.clone(),
-        ]);
-    }
+        ]
+    });
     b.push(Block::Table(t));
     b
 }

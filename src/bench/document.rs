@@ -36,6 +36,16 @@ impl Table {
     pub fn push(&mut self, row: Vec<String>) {
         self.rows.push(row);
     }
+
+    /// The table with a row appended per item, `cells` giving an item's cells in column order.
+    pub fn with_rows<T>(
+        mut self,
+        items: impl IntoIterator<Item = T>,
+        cells: impl FnMut(T) -> Vec<String>,
+    ) -> Self {
+        self.rows.extend(items.into_iter().map(cells));
+        self
+    }
 }
 
 fn markdown_cell(text: &str) -> String {

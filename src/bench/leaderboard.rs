@@ -379,18 +379,17 @@ pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<
         blocks.push(Block::Paragraph(
             "Per architecture (mean ± 95% t half-width across seeds):".into(),
         ));
-        let mut t = Table::with_columns(ARCHITECTURE_COLUMNS);
         let pm = |(m, h): (f64, f64), d: usize| format!("{m:.d$} ± {h:.d$}");
-        for a in archs {
-            t.push(vec![
+        let t = Table::with_columns(ARCHITECTURE_COLUMNS).with_rows(archs, |a| {
+            vec![
                 a.architecture.clone(),
                 a.models.to_string(),
                 pm(a.success_5mm_pct, 1),
                 pm(a.collision_pct, 1),
                 pm(a.final_error_mm_median, 2),
                 pm(a.local_entropy_mean, 3),
-            ]);
-        }
+            ]
+        });
         blocks.push(Block::Table(t));
     }
     blocks
@@ -406,15 +405,6 @@ fn planning_blocks(entries: &[LeaderboardRow]) -> Vec<Block> {
     if planned.is_empty() {
         return Vec::new();
     }
-    let mut t = Table::new(&[
-        "solver",
-        "scenes",
-        "success 5 mm %",
-        "collision %",
-        "goal in collision %",
-        "plan failed %",
-        "of failures: goal in collision % / plan failed %",
-    ]);
     let cell = |v: f64| {
         if v.is_finite() {
             format!("{v:.1}")
@@ -422,8 +412,17 @@ fn planning_blocks(entries: &[LeaderboardRow]) -> Vec<Block> {
             "–".into()
         }
     };
-    for e in planned {
-        t.push(vec![
+    let t = Table::new(&[
+        "solver",
+        "scenes",
+        "success 5 mm %",
+        "collision %",
+        "goal in collision %",
+        "plan failed %",
+        "of failures: goal in collision % / plan failed %",
+    ])
+    .with_rows(planned, |e| {
+        vec![
             e.solver.clone(),
             e.scenes.to_string(),
             format!("{:.1}", e.success_5mm_pct),
@@ -435,8 +434,8 @@ fn planning_blocks(entries: &[LeaderboardRow]) -> Vec<Block> {
                 cell(e.failures_goal_in_collision_pct),
                 cell(e.failures_plan_failed_pct)
             ),
-        ]);
-    }
+        ]
+    });
     vec![
         Block::Paragraph(
             "Planning executors: a goal in collision is the solver's failure (its answer puts the \

@@ -75,18 +75,19 @@ pub fn attach_top_features(rows: &mut [Paper2dRow], explains: &[(String, Explain
 
 /// `paper2d.md` as report blocks: the published values, then the rows of `paper2d.csv`.
 pub fn blocks(rows: &[Paper2dRow]) -> Vec<Block> {
-    let mut published = Table::with_columns("model | clearance | target error | collisions");
-    for p in PUBLISHED {
-        published.push(vec![
-            p.model.to_string(),
-            format!("{:.4}", p.clearance),
-            format!("{:.4}", p.target_error),
-            if p.collision { "yes" } else { "no" }.to_string(),
-        ]);
-    }
-    let mut measured = Table::with_columns(MEASURED_COLUMNS);
-    for r in rows {
-        measured.push(vec![
+    let published = Table::with_columns("model | clearance | target error | collisions").with_rows(
+        PUBLISHED,
+        |p| {
+            vec![
+                p.model.to_string(),
+                format!("{:.4}", p.clearance),
+                format!("{:.4}", p.target_error),
+                if p.collision { "yes" } else { "no" }.to_string(),
+            ]
+        },
+    );
+    let measured = Table::with_columns(MEASURED_COLUMNS).with_rows(rows, |r| {
+        vec![
             r.solver.clone(),
             r.scenarios.to_string(),
             format!("{:.4}", r.mean_clearance),
@@ -95,8 +96,8 @@ pub fn blocks(rows: &[Paper2dRow]) -> Vec<Block> {
             r.collisions.to_string(),
             r.top_shap_features.clone(),
             r.top_permutation_features.clone(),
-        ]);
-    }
+        ]
+    });
     vec![
         Block::Paragraph(
             "Published (paper §5.1, Fig. 16; 10 scenarios, one obstacle set shown):".into(),

@@ -64,9 +64,8 @@ fn write_text(out: &Path, name: &str, text: &str) -> Result<()> {
 
 /// The latency table from `timings.csv` (wall clock, machine dependent).
 fn latency_blocks(timings: &[SolverTiming]) -> Vec<Block> {
-    let mut t = Table::with_columns(LATENCY_COLUMNS);
-    for r in timings {
-        t.push(vec![
+    let t = Table::with_columns(LATENCY_COLUMNS).with_rows(timings, |r| {
+        vec![
             r.solver.clone(),
             r.suite.clone(),
             r.scenes.to_string(),
@@ -74,8 +73,8 @@ fn latency_blocks(timings: &[SolverTiming]) -> Vec<Block> {
             format!("{:.3}", r.sim_seconds),
             format!("{:.3}", r.attribution_seconds),
             r.inference_path.clone(),
-        ]);
-    }
+        ]
+    });
     vec![Block::Table(t)]
 }
 

@@ -86,15 +86,14 @@ pub fn measure(solvers: &[Box<dyn IkSolver>], poses: &[[f64; 7]]) -> Result<Vec<
 /// The accuracy-stage latency table, in the report's machine-dependent latency section (not in
 /// `accuracy.md`, which stays byte-identical across runs and shards).
 pub fn blocks(rows: &[LatencyRow]) -> Vec<Block> {
-    let mut t = Table::with_columns(LATENCY_COLUMNS);
-    for r in rows {
-        t.push(vec![
+    let t = Table::with_columns(LATENCY_COLUMNS).with_rows(rows, |r| {
+        vec![
             r.solver.clone(),
             format!("{:.3}", r.us_per_pose_batch_1),
             format!("{:.3}", r.us_per_pose_batch_1024),
             r.inference_path.clone(),
-        ]);
-    }
+        ]
+    });
     vec![
         Block::Heading(2, "Latency (wall clock, machine dependent)".into()),
         Block::Paragraph(
