@@ -545,7 +545,7 @@ mod tests {
                 final_error_mm: error_mm,
                 ik_error_mm: error_mm,
                 collided,
-                contact_onsets: collided as u64,
+                contact_onsets: collided as usize,
                 success_5mm: error_mm <= 5.0 && !collided,
                 success_10mm: error_mm <= 10.0 && !collided,
                 success_20mm: error_mm <= 20.0 && !collided,

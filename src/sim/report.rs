@@ -21,9 +21,9 @@ pub struct SceneRow {
     pub end_reason: String,
     #[serde(with = "csv_rows::finite6")]
     pub sim_time_s: f64,
-    pub steps: u64,
-    pub n_obstacles: u64,
-    pub ik_failures: u64,
+    pub steps: usize,
+    pub n_obstacles: usize,
+    pub ik_failures: usize,
     #[serde(with = "csv_rows::finite6")]
     pub final_error_mm: f64,
     #[serde(with = "csv_rows::finite6")]
@@ -49,9 +49,9 @@ pub struct SceneRow {
     pub ee_path_length_m: f64,
     #[serde(with = "csv_rows::finite6")]
     pub joint_jerk_rms: f64,
-    pub joint_limit_hits: u64,
-    pub contact_onsets: u64,
-    pub contact_pairs: u64,
+    pub joint_limit_hits: usize,
+    pub contact_onsets: usize,
+    pub contact_pairs: usize,
     #[serde(with = "csv_rows::finite6_opt")]
     pub first_contact_s: Option<f64>,
     #[serde(with = "csv_rows::finite6")]
@@ -60,7 +60,7 @@ pub struct SceneRow {
     pub max_penetration_mm: f64,
     #[serde(with = "csv_rows::finite6")]
     pub max_contact_force_n: f64,
-    pub self_contact_onsets: u64,
+    pub self_contact_onsets: usize,
     #[serde(with = "csv_rows::finite6")]
     pub self_contact_time_s: f64,
     /// Minimum link–obstacle distance, clipped at 0 (contact).
@@ -72,14 +72,14 @@ pub struct SceneRow {
     #[serde(with = "csv_rows::finite6")]
     pub min_clearance_time_s: f64,
     pub critical_link: String,
-    pub critical_obstacle: Option<u64>,
+    pub critical_obstacle: Option<usize>,
     #[serde(with = "csv_rows::finite6")]
     pub dt_s: f64,
-    pub waypoints: u64,
+    pub waypoints: usize,
     /// The obstacles' motion patterns, `;`-separated.
     pub obstacle_motions: String,
     /// Waypoints an exact IK cannot reach (a property of the scene, not of the solver).
-    pub unreachable_waypoints: u64,
+    pub unreachable_waypoints: usize,
     /// The scene's feasibility certificate (computed by the generator, before any solver ran):
     /// the best IK branch's goal clearance over the time window (`inf` without obstacles).
     #[serde(serialize_with = "fixed::<6, _>")]
@@ -102,7 +102,7 @@ pub struct SceneRow {
     pub plan_time_ms: f64,
     /// `none` | `planned` | `failed` | `goal_in_collision`: how the first plan went.
     pub plan_status: String,
-    pub replans: u64,
+    pub replans: usize,
     #[serde(with = "csv_rows::finite6")]
     pub filter_active_s: f64,
     #[serde(with = "csv_rows::finite6")]
@@ -129,9 +129,9 @@ impl SceneRow {
             status: if r.diverged { "diverged" } else { "ok" }.into(),
             end_reason: r.end.as_str().into(),
             sim_time_s: r.sim_time,
-            steps: r.steps as u64,
-            n_obstacles: r.n_obstacles as u64,
-            ik_failures: r.ik_failures as u64,
+            steps: r.steps,
+            n_obstacles: r.n_obstacles,
+            ik_failures: r.ik_failures,
             final_error_mm: r.final_error_mm,
             final_orientation_deg: r.final_orientation_error_deg,
             ik_error_mm: r.ik_error_mm,
@@ -148,14 +148,14 @@ impl SceneRow {
             settle_time_s: r.settle_time,
             ee_path_length_m: r.ee_path_length,
             joint_jerk_rms: r.jerk_rms,
-            joint_limit_hits: r.joint_limit_hits as u64,
-            contact_onsets: r.contact_onsets as u64,
-            contact_pairs: r.contact_pairs as u64,
+            joint_limit_hits: r.joint_limit_hits,
+            contact_onsets: r.contact_onsets,
+            contact_pairs: r.contact_pairs,
             first_contact_s: r.first_contact_time,
             contact_time_s: r.contact_time,
             max_penetration_mm: r.max_penetration_mm,
             max_contact_force_n: r.max_contact_force,
-            self_contact_onsets: r.self_contact_onsets as u64,
+            self_contact_onsets: r.self_contact_onsets,
             self_contact_time_s: r.self_contact_time,
             // NaN (no obstacle was ever present) stays NaN: f64::max would turn it into 0.
             min_clearance_mm: if r.min_clearance_mm.is_nan() {
@@ -166,11 +166,11 @@ impl SceneRow {
             min_signed_distance_mm: r.min_clearance_mm,
             min_clearance_time_s: r.min_clearance_time,
             critical_link: r.critical_link.clone(),
-            critical_obstacle: r.critical_obstacle.map(|o| o as u64),
+            critical_obstacle: r.critical_obstacle,
             dt_s: dt,
-            waypoints: waypoints as u64,
+            waypoints,
             obstacle_motions: motions.join(";"),
-            unreachable_waypoints: r.unreachable_waypoints as u64,
+            unreachable_waypoints: r.unreachable_waypoints,
             goal_clearance_mm: scene.certificate.goal_clearance_mm,
             straight_path_free: scene.certificate.straight_path_free,
             reference_path: scene.certificate.reference_path.as_str().into(),
@@ -180,7 +180,7 @@ impl SceneRow {
             executor: r.executor.name().into(),
             plan_time_ms: r.execution.plan_time_ms,
             plan_status: r.execution.plan_status.as_str().into(),
-            replans: r.execution.replans as u64,
+            replans: r.execution.replans,
             filter_active_s: r.execution.filter_active_s,
             nullspace_pitch_deg: r.execution.nullspace_pitch_deg,
             nullspace_gain_mm: r.execution.nullspace_gain_mm,
