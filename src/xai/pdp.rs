@@ -14,21 +14,26 @@ pub const DEFAULT_PDP_GRID: usize = 20;
 pub struct PartialDependence {
     pub n_inputs: usize,
     pub n_outputs: usize,
-    pub n_grid: usize,
-    /// `[d × g]`: grid values of feature `i` at `i * g + k`.
+    /// `[d × g]`: grid values of feature `i` at `i * g + k` (`g` = [`Self::n_grid`]).
     pub grid: Vec<f64>,
     /// `[d × g × m]`: `PD_i(grid_ik)_j` at `(i * g + k) * m + j`.
     pub pd: Vec<f64>,
 }
 
 impl PartialDependence {
+    /// Grid points per feature (0 without features).
+    pub fn n_grid(&self) -> usize {
+        self.grid.len().checked_div(self.n_inputs).unwrap_or(0)
+    }
     pub fn grid_of(&self, i: usize) -> &[f64] {
-        &self.grid[i * self.n_grid..(i + 1) * self.n_grid]
+        let g = self.n_grid();
+        &self.grid[i * g..(i + 1) * g]
     }
     /// `PD_i` of output `j` along the grid.
     pub fn curve(&self, i: usize, j: usize) -> Vec<f64> {
-        (0..self.n_grid)
-            .map(|k| self.pd[(i * self.n_grid + k) * self.n_outputs + j])
+        let g = self.n_grid();
+        (0..g)
+            .map(|k| self.pd[(i * g + k) * self.n_outputs + j])
             .collect()
     }
 }
@@ -111,7 +116,6 @@ pub fn partial_dependence<M: BatchModel + ?Sized>(
     Ok(PartialDependence {
         n_inputs: d,
         n_outputs: m,
-        n_grid,
         grid,
         pd,
     })

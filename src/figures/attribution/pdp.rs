@@ -13,7 +13,7 @@ pub fn pdp_lines_svg(pd: &PartialDependence, labels: &FigureLabels, title: &str)
     check_finite("partial dependence", &pd.pd)?;
     check_finite("partial dependence grid", &pd.grid)?;
     let (d, m) = (pd.n_inputs, pd.n_outputs);
-    if d == 0 || m == 0 || pd.n_grid == 0 {
+    if d == 0 || m == 0 || pd.n_grid() == 0 {
         return Err(XaiError::Empty("partial dependence").into());
     }
     let (rows, cols) = grid_shape(d, 4);
