@@ -64,9 +64,8 @@ fn write_text(out: &Path, name: &str, text: &str) -> Result<()> {
 
 /// The latency table from `timings.csv` (wall clock, machine dependent).
 fn latency_blocks(timings: &[SolverTiming]) -> Vec<Block> {
-    let mut t = Table::with_columns(LATENCY_COLUMNS);
-    for r in timings {
-        t.push(vec![
+    let t = Table::with_columns(LATENCY_COLUMNS).with_rows(timings, |r| {
+        vec![
             r.solver.clone(),
             r.suite.clone(),
             r.scenes.to_string(),
@@ -74,8 +73,8 @@ fn latency_blocks(timings: &[SolverTiming]) -> Vec<Block> {
             format!("{:.3}", r.sim_seconds),
             format!("{:.3}", r.attribution_seconds),
             r.inference_path.clone(),
-        ]);
-    }
+        ]
+    });
     vec![Block::Table(t)]
 }
 
@@ -99,7 +98,7 @@ pub fn report(
     let board = leaderboard::blocks(&entries, &archs);
     let board_md = document::to_markdown(&board);
     write_text(out, "leaderboard.md", &board_md)?;
-    csv_rows::write_rows(&out.join("leaderboard.csv"), &leaderboard::rows(&entries))?;
+    csv_rows::write_rows(&out.join("leaderboard.csv"), &entries)?;
     let study = correlate::correlate(
         &table,
         cfg.bootstrap_resamples,
@@ -180,7 +179,7 @@ pub fn report(
 }
 
 /// The figures of `report.html`, in order: bench charts, scene renders, per-solver heatmaps.
-fn report_figures(out: &Path, entries: &[leaderboard::Entry]) -> Vec<(String, PathBuf)> {
+fn report_figures(out: &Path, entries: &[leaderboard::LeaderboardRow]) -> Vec<(String, PathBuf)> {
     let mut figures: Vec<(String, PathBuf)> = vec![
         ("Success rate".into(), out.join("success_rate.svg")),
         (

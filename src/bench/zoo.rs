@@ -437,6 +437,12 @@ mod tests {
         let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let all: Vec<String> = ARCHITECTURES.iter().map(|a| a.to_string()).collect();
+        // The message of a refused `ensure_zoo` call.
+        let refused = |archs: &[String], seeds: &[u64], recipe: &ZooRecipe| {
+            ensure_zoo(&chain, dir.path(), archs, seeds, recipe, 2, false)
+                .unwrap_err()
+                .to_string()
+        };
         let first = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
         assert_eq!(first.len(), 3);
         // Same recipe: reused as is.
@@ -444,9 +450,7 @@ mod tests {
         let before = stamp(&first[1]);
         ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
         assert_eq!(stamp(&first[1]), before);
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(300), 2, false)
-            .unwrap_err()
-            .to_string();
+        let e = refused(&all, &[1], &tiny(300));
         assert!(
             e.contains("trained with 200 samples") && e.contains("asks for 300"),
             "{e}"
@@ -462,9 +466,7 @@ mod tests {
             .remove("gradient")
             .unwrap();
         std::fs::write(&meta_path, meta.to_string()).unwrap();
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false)
-            .unwrap_err()
-            .to_string();
+        let e = refused(&all, &[1], &tiny(200));
         assert!(e.contains("loss numerics None"), "{e}");
         std::fs::write(&meta_path, original).unwrap();
         // Weights without metadata (a save killed between its renames): retrained, not refused.
@@ -477,38 +479,16 @@ mod tests {
         for f in ["model.json", "model.safetensors"] {
             std::fs::copy(first[2].join(f), s2.join(f)).unwrap();
         }
-        let e = ensure_zoo(
-            &chain,
-            dir.path(),
-            &["focused".into()],
-            &[2],
-            &tiny(200),
-            2,
-            false,
-        )
-        .unwrap_err()
-        .to_string();
+        let e = refused(&["focused".into()], &[2], &tiny(200));
         assert!(e.contains("not focused seed 2"), "{e}");
-        let e = ensure_zoo(
-            &chain,
-            dir.path(),
-            &["resnet".into()],
-            &[1],
-            &tiny(200),
-            2,
-            false,
-        )
-        .unwrap_err()
-        .to_string();
+        let e = refused(&["resnet".into()], &[1], &tiny(200));
         assert!(e.contains("unknown architecture `resnet`"), "{e}");
         // A member of the same recipe with the other input encoding does not stand in.
         let rot6d = ZooRecipe {
             input: InputEncoding::Rot6d,
             ..tiny(200)
         };
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &rot6d, 2, false)
-            .unwrap_err()
-            .to_string();
+        let e = refused(&all, &[1], &rot6d);
         assert!(
             e.contains("input encoding quaternion") && e.contains("asks for rot6d"),
             "{e}"
@@ -520,9 +500,7 @@ mod tests {
         let mut bad = good.clone();
         *bad.last_mut().unwrap() ^= 1;
         std::fs::write(&weights, &bad).unwrap();
-        let e = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false)
-            .unwrap_err()
-            .to_string();
+        let e = refused(&all, &[1], &tiny(200));
         assert!(
             e.contains("model.safetensors") && e.contains("does not match"),
             "{e}"

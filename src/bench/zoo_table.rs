@@ -74,12 +74,12 @@ pub fn blocks(rows: &[ZooRow]) -> Vec<Block> {
     if rows.is_empty() {
         return vec![Block::Paragraph("No zoo networks in this run.".into())];
     }
-    let mut t = Table::with_columns(
-        "network | input | samples | max epochs | best epoch | best val loss | training (s) | weights SHA-256",
-    );
     let opt = |v: Option<f64>, digits: usize| v.map_or("–".into(), |v| format!("{v:.digits$}"));
-    for r in rows {
-        t.push(vec![
+    let t = Table::with_columns(
+        "network | input | samples | max epochs | best epoch | best val loss | training (s) | weights SHA-256",
+    )
+    .with_rows(rows, |r| {
+        vec![
             r.solver.clone(),
             r.input_encoding.clone(),
             r.samples.to_string(),
@@ -88,8 +88,8 @@ pub fn blocks(rows: &[ZooRow]) -> Vec<Block> {
             opt(r.best_val_loss, 5),
             opt(r.training_seconds, 0),
             r.weights_sha256.chars().take(12).collect(),
-        ]);
-    }
+        ]
+    });
     vec![
         Block::Paragraph(
             "How each zoo network was trained (from the zoo's manifest.json and model.json; \

@@ -23,7 +23,7 @@ fn bar_panels(
     }
     let (rows, cols) = grid_shape(m, 2);
     let names: Vec<String> = (0..d).map(|i| labels.feature(i)).collect();
-    let svg = svg_document((900, 340 * rows as u32 + 50), |root| {
+    Ok(svg_document((900, 340 * rows as u32 + 50), |root| {
         let root = root.titled(title, ("sans-serif", 22))?;
         for (j, area) in root.split_evenly((rows, cols)).iter().enumerate().take(m) {
             let err = |i: usize| errors.map_or(0.0, |e| e[j][i]);
@@ -69,8 +69,12 @@ fn bar_panels(
             }
         }
         Ok(())
-    })?;
-    Ok(svg)
+    })?)
+}
+
+/// A joints × features matrix as one row of bars per joint.
+fn panel_rows(m: &ImportanceMatrix) -> Vec<Vec<f64>> {
+    (0..m.n_outputs).map(|j| m.row(j).to_vec()).collect()
 }
 
 /// SHAP bar chart: mean |phi| per feature, one panel per joint (2 columns, so 2×2 for
@@ -82,10 +86,7 @@ pub fn shap_bar_svg(
     title: &str,
 ) -> Result<String> {
     check_finite("importance", &importance.values)?;
-    let values: Vec<Vec<f64>> = (0..importance.n_outputs)
-        .map(|j| importance.row(j).to_vec())
-        .collect();
-    bar_panels(&values, None, labels, title, "mean |SHAP|")
+    bar_panels(&panel_rows(importance), None, labels, title, "mean |SHAP|")
 }
 
 /// Permutation-importance bars per joint with ±1 std error bars.
@@ -94,14 +95,8 @@ pub fn permutation_bars_svg(
     labels: &FigureLabels,
     title: &str,
 ) -> Result<String> {
-    check_finite("permutation importance", &pi.mean)?;
-    check_finite("permutation importance std", &pi.std)?;
-    let (d, m) = (pi.n_inputs, pi.n_outputs);
-    let values: Vec<Vec<f64>> = (0..m)
-        .map(|j| (0..d).map(|i| pi.mean(i, j)).collect())
-        .collect();
-    let errs: Vec<Vec<f64>> = (0..m)
-        .map(|j| (0..d).map(|i| pi.std(i, j)).collect())
-        .collect();
+    check_finite("permutation importance", &pi.mean.values)?;
+    check_finite("permutation importance std", &pi.std.values)?;
+    let (values, errs) = (panel_rows(&pi.mean), panel_rows(&pi.std));
     bar_panels(&values, Some(&errs), labels, title, "mean |Δ prediction|")
 }
