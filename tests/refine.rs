@@ -164,9 +164,7 @@ fn parallel_polish_is_bit_identical_to_serial() {
         REFINE_ITERATIONS,
     );
     let with = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
+        iknet_bench::util::pool::pool(Some(threads))
             .unwrap()
             .install(|| refined.solve_batch(&poses).unwrap())
     };

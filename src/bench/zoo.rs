@@ -51,7 +51,7 @@ pub fn ensure_zoo(
     let ZooRecipe {
         samples, epochs, ..
     } = *recipe;
-    let mut manifest = ZooManifest::read(dir)?;
+    let mut manifest = ZooManifest::read(dir)?.unwrap_or_default();
     let mut pinned_now = false;
     let mut out = Vec::new();
     let mut missing = Vec::new();
@@ -77,7 +77,7 @@ pub fn ensure_zoo(
             let complete =
                 folder.join(MODEL_FILE).exists() && check_member(&folder, arch, seed, recipe)?;
             if complete {
-                match manifest.as_ref().and_then(|m| m.member(&name)) {
+                match manifest.member(&name) {
                     Some(entry) => zoo_manifest::verify(&folder, entry)?,
                     None => {
                         eprintln!(
@@ -85,9 +85,7 @@ pub fn ensure_zoo(
                             folder.display(),
                             dir.join(zoo_manifest::MANIFEST_FILE).display()
                         );
-                        manifest
-                            .get_or_insert_with(ZooManifest::default)
-                            .upsert(manifest_entry(&folder, arch, seed, recipe, None)?);
+                        manifest.upsert(manifest_entry(&folder, arch, seed, recipe, None)?);
                         pinned_now = true;
                     }
                 }
@@ -102,8 +100,8 @@ pub fn ensure_zoo(
         }
     }
     if missing.is_empty() {
-        if let (true, Some(m)) = (pinned_now, &manifest) {
-            m.write(dir)?;
+        if pinned_now {
+            manifest.write(dir)?;
         }
         return Ok(out);
     }
@@ -137,7 +135,6 @@ pub fn ensure_zoo(
             seconds
         }
     };
-    let manifest = manifest.get_or_insert_with(ZooManifest::default);
     for (m, secs) in missing.iter().zip(seconds) {
         manifest.upsert(manifest_entry(
             &m.folder,

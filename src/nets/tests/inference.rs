@@ -69,9 +69,7 @@ fn parallel_batches_are_bit_identical_to_serial() {
     let fk = open_manipulator_x();
     let (poses, _) = synthetic_dataset(&fk, 1000, 77).unwrap();
     let on = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
+        crate::util::pool::pool(Some(threads))
             .unwrap()
             .install(|| net.predict(&poses).unwrap())
     };
