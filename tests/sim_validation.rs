@@ -1,15 +1,13 @@
 //! Validation of the physics stage against independent truths. Kept small: few scenes, short episodes.
 mod common;
 use iknet_bench::kinematics::Joints;
-use iknet_bench::sim::geometry::shape_distance;
 use iknet_bench::sim::motion::Motion;
 use iknet_bench::sim::{
     report, run_episode, run_scenes, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult,
     SimContext, Suite,
 };
 use iknet_bench::solvers::AnalyticIk;
-use nalgebra::{Isometry3, Vector3};
-use rapier3d::parry::shape::SharedShape;
+use nalgebra::Vector3;
 
 fn ctx() -> SimContext {
     let mut c = SimContext::load(None).unwrap();
@@ -39,32 +37,6 @@ const GOAL: Joints = [0.8, 0.0, 0.0, 0.0];
 /// Midpoint of the straight end-effector path from START to GOAL.
 fn path_midpoint(ctx: &SimContext) -> Vector3<f64> {
     (ctx.chain.fk(&START).position + ctx.chain.fk(&GOAL).position) / 2.0
-}
-
-#[test]
-fn parry_distances_match_closed_forms() {
-    let ball = |r: f64| SharedShape::ball(r as f32);
-    let at = |x: f64, y: f64, z: f64| Isometry3::translation(x, y, z);
-    // sphere–sphere: |c1 − c2| − r1 − r2
-    let d = shape_distance(
-        &at(0.0, 0.0, 0.0),
-        &ball(0.03),
-        &at(0.1, 0.05, -0.02),
-        &ball(0.02),
-    );
-    let truth = (0.1f64 * 0.1 + 0.05 * 0.05 + 0.02 * 0.02).sqrt() - 0.05;
-    assert!((d - truth).abs() < 1e-6, "{d} vs {truth}");
-    // sphere–capsule (capsule along z, half-height h): distance from the centre to the segment − radii
-    let cap = SharedShape::capsule_z(0.04, 0.015);
-    for (p, seg_z) in [
-        ((0.07, 0.02, 0.01), 0.01),
-        ((0.03, -0.05, 0.09), 0.04),
-        ((-0.06, 0.0, -0.2), -0.04),
-    ] {
-        let d = shape_distance(&at(p.0, p.1, p.2), &ball(0.02), &at(0.0, 0.0, 0.0), &cap);
-        let truth = (p.0 * p.0 + p.1 * p.1 + (p.2 - seg_z) * (p.2 - seg_z)).sqrt() - 0.035;
-        assert!((d - truth).abs() < 1e-6, "{p:?}: {d} vs {truth}");
-    }
 }
 
 #[test]

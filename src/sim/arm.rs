@@ -1,7 +1,7 @@
 //! Building the rapier world: the arm from its URDF as one multibody with a fixed base, servo
 //! motors on joint1..4, fingers held open, and obstacles as kinematic position-based bodies.
 use super::convert::vec_to_rapier;
-use super::geometry::obstacle_shape;
+use super::geometry::obstacle_collider_shape;
 use super::scene::Scene;
 use super::servo::ServoConfig;
 use crate::error::{Error, Result};
@@ -396,7 +396,7 @@ impl SimWorld {
                 RigidBodyBuilder::kinematic_position_based().translation(vec_to_rapier(&p)),
             );
             let collider = colliders.insert_with_parent(
-                ColliderBuilder::new(obstacle_shape(&o.shape))
+                ColliderBuilder::new(obstacle_collider_shape(&o.shape))
                     .active_events(
                         ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS,
                     )

@@ -9,7 +9,8 @@
 //! the arm on the executor's path at the instant it appears, and closing passages end at least as
 //! wide as the arm plus the path margin on both sides.
 use super::certificate::{CertConfig, Certificate, Certifier};
-use super::geometry::{obstacle_shape, signed_distance, ArmGeometry};
+use super::distance::signed_distance;
+use super::geometry::{obstacle_shape, ArmGeometry};
 use super::motion::{Glide, Motion};
 use super::scene::{Obstacle, ObstacleShape, Scene, Suite};
 use super::timed_clearance::{ClearanceProbe, TimedPath};

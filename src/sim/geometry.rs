@@ -1,11 +1,10 @@
 //! The arm's collision geometry placed by the kinematic chain, outside the physics engine: used to
 //! check generated start configurations, and to draw and colour links in renders.
-use super::convert::iso_to_rapier;
+use super::distance::{distance, signed_distance, Shape};
 use super::scene::ObstacleShape;
 use crate::kinematics::{ArmChain, Joints};
 use crate::robot::{Geometry, RobotModel};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-use rapier3d::parry::query;
 use rapier3d::parry::shape::SharedShape;
 
 /// One collision primitive of one chain link.
@@ -16,7 +15,7 @@ pub struct ArmShape {
     /// Pose in the link frame.
     pub local: Isometry3<f64>,
     pub geometry: Geometry,
-    pub shape: SharedShape,
+    pub shape: Shape,
 }
 
 #[derive(Clone)]
@@ -27,26 +26,20 @@ pub struct ArmGeometry {
     pub adjacent: Vec<(usize, usize)>,
 }
 
-/// URDF primitive → parry shape. Meshes have no primitive and are left out (the reference STL
-/// description is only simulated, never used for generation checks).
-pub fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
+/// URDF primitive → distance shape and its pose in the geometry's frame. Meshes have no
+/// primitive and are left out (the reference STL description is only simulated, never used for
+/// generation checks).
+pub fn distance_shape(g: &Geometry) -> Option<(Shape, Isometry3<f64>)> {
     Some(match g {
-        Geometry::Box { size } => (
-            SharedShape::cuboid(
-                size.x as f32 / 2.0,
-                size.y as f32 / 2.0,
-                size.z as f32 / 2.0,
-            ),
-            Isometry3::identity(),
-        ),
-        Geometry::Sphere { radius } => (SharedShape::ball(*radius as f32), Isometry3::identity()),
+        Geometry::Box { size } => (Shape::cuboid(size / 2.0), Isometry3::identity()),
+        Geometry::Sphere { radius } => (Shape::ball(*radius), Isometry3::identity()),
         Geometry::Capsule { radius, length } => (
-            SharedShape::capsule_z(*length as f32 / 2.0, *radius as f32),
+            Shape::capsule_z(*length / 2.0, *radius),
             Isometry3::identity(),
         ),
         // parry cylinders run along y, URDF cylinders along z.
         Geometry::Cylinder { radius, length } => (
-            SharedShape::cylinder(*length as f32 / 2.0, *radius as f32),
+            Shape::cylinder_y(*length / 2.0, *radius),
             Isometry3::from_parts(
                 nalgebra::Translation3::identity(),
                 UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
@@ -56,7 +49,20 @@ pub fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
     })
 }
 
-pub fn obstacle_shape(s: &ObstacleShape) -> SharedShape {
+/// An obstacle's shape for distances (f64).
+pub fn obstacle_shape(s: &ObstacleShape) -> Shape {
+    match *s {
+        ObstacleShape::Sphere { radius } => Shape::ball(radius),
+        ObstacleShape::Box { half_extents: h } => Shape::cuboid(Vector3::from(h)),
+        ObstacleShape::Capsule {
+            half_height,
+            radius,
+        } => Shape::capsule_z(half_height, radius),
+    }
+}
+
+/// An obstacle's shape for the physics engine (rapier's f32 parry).
+pub fn obstacle_collider_shape(s: &ObstacleShape) -> SharedShape {
     match *s {
         ObstacleShape::Sphere { radius } => SharedShape::ball(radius as f32),
         ObstacleShape::Box { half_extents: h } => {
@@ -74,7 +80,7 @@ impl ArmGeometry {
         let mut shapes = Vec::new();
         for (ci, cl) in chain.links.iter().enumerate() {
             for s in &model.links[cl.link].collisions {
-                if let Some((shape, fix)) = parry_shape(&s.geometry) {
+                if let Some((shape, fix)) = distance_shape(&s.geometry) {
                     shapes.push(ArmShape {
                         chain_link: ci,
                         local: s.origin * fix,
@@ -106,6 +112,15 @@ impl ArmGeometry {
             .collect()
     }
 
+    /// World bounding spheres of the shapes at `poses` (centre, radius).
+    pub fn shape_spheres(&self, poses: &[Isometry3<f64>]) -> Vec<(Vector3<f64>, f64)> {
+        self.shapes
+            .iter()
+            .zip(poses)
+            .map(|(s, p)| s.shape.bounding_sphere(p))
+            .collect()
+    }
+
     fn adjacent(&self, a: usize, b: usize) -> bool {
         a == b
             || self
@@ -123,7 +138,7 @@ impl ArmGeometry {
                 if self.adjacent(a.chain_link, b.chain_link) {
                     continue;
                 }
-                let d = shape_distance(&poses[i], &a.shape, &poses[j], &b.shape);
+                let d = distance(&poses[i], &a.shape, &poses[j], &b.shape);
                 best = best.min(d);
             }
         }
@@ -134,7 +149,7 @@ impl ArmGeometry {
     pub fn link_clearances(
         &self,
         poses: &[Isometry3<f64>],
-        obstacle: &SharedShape,
+        obstacle: &Shape,
         at: &Vector3<f64>,
     ) -> Vec<f64> {
         let mut out = vec![f64::INFINITY; self.link_names.len()];
@@ -144,40 +159,5 @@ impl ArmGeometry {
             out[s.chain_link] = out[s.chain_link].min(d);
         }
         out
-    }
-}
-
-/// parry distance (0 when intersecting), in f64.
-pub fn shape_distance(
-    p1: &Isometry3<f64>,
-    s1: &SharedShape,
-    p2: &Isometry3<f64>,
-    s2: &SharedShape,
-) -> f64 {
-    query::distance(
-        &iso_to_rapier(p1),
-        s1.as_ref(),
-        &iso_to_rapier(p2),
-        s2.as_ref(),
-    )
-    .map(|d| d.distance as f64)
-    .unwrap_or(f64::INFINITY)
-}
-
-/// Distance when apart, minus the penetration depth when overlapping.
-pub fn signed_distance(
-    p1: &Isometry3<f64>,
-    s1: &SharedShape,
-    p2: &Isometry3<f64>,
-    s2: &SharedShape,
-) -> f64 {
-    let d = shape_distance(p1, s1, p2, s2);
-    if d > 0.0 {
-        return d;
-    }
-    let (a, b) = (iso_to_rapier(p1), iso_to_rapier(p2));
-    match query::contact(&a, s1.as_ref(), &b, s2.as_ref(), 0.0) {
-        Ok(Some(c)) => (c.dist as f64).min(0.0),
-        _ => 0.0,
     }
 }

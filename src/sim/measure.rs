@@ -1,11 +1,10 @@
 //! Per-scene measurements: contacts (from rapier's events and contact manifolds), clearance (exact
-//! parry distances every step) and task metrics (end-effector error, smoothness, settling).
+//! distances of `sim::distance` every step) and task metrics (end-effector error, smoothness, settling).
 use super::arm::{Owner, SimWorld};
-use super::convert::vec_from_rapier;
+use super::convert::{iso_from_rapier, vec_from_rapier};
+use super::distance::{signed_distance, Shape};
 use crate::kinematics::{Joints, N_JOINTS};
 use nalgebra::Vector3;
-use rapier3d::parry::bounding_volume::BoundingSphere;
-use rapier3d::parry::query;
 use rapier3d::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Mutex;
@@ -204,16 +203,18 @@ impl ContactMeter {
 /// Minimum distance between arm link colliders and present obstacles.
 #[derive(Debug, Clone)]
 pub struct ClearanceMeter {
-    arm: Vec<(ColliderHandle, usize)>,
-    obstacles: Vec<(ColliderHandle, usize)>,
+    /// Per arm collider: its handle, URDF link and f64 shape.
+    arm: Vec<(ColliderHandle, usize, Shape)>,
+    /// Per obstacle collider: its handle, obstacle index and f64 shape.
+    obstacles: Vec<(ColliderHandle, usize, Shape)>,
     pub min: f64,
     pub min_time: f64,
     pub critical_link: Option<usize>,
     pub critical_obstacle: Option<usize>,
     /// Scratch list of candidate pairs (lower bound, arm index, obstacle index).
-    candidates: Vec<(f32, usize, usize)>,
-    /// Scratch list of present obstacles' bounding spheres.
-    spheres: Vec<(usize, BoundingSphere)>,
+    candidates: Vec<(f64, usize, usize)>,
+    /// Scratch list of present obstacles' bounding spheres (index, centre, radius).
+    spheres: Vec<(usize, Vector3<f64>, f64)>,
 }
 
 /// One step's minimum: distance (m, negative = penetration depth), link, obstacle.
@@ -224,9 +225,13 @@ impl ClearanceMeter {
         let mut arm = Vec::new();
         let mut obstacles = Vec::new();
         for &(h, o) in &world.owners {
+            let Some(c) = world.colliders.get(h) else {
+                continue;
+            };
+            let shape = Shape::from_rapier(c.shape());
             match o {
-                Owner::Link(l) => arm.push((h, l)),
-                Owner::Obstacle(i) => obstacles.push((h, i)),
+                Owner::Link(l) => arm.push((h, l, shape)),
+                Owner::Obstacle(i) => obstacles.push((h, i, shape)),
             }
         }
         ClearanceMeter {
@@ -247,39 +252,39 @@ impl ClearanceMeter {
     pub fn measure(&mut self, world: &SimWorld) -> Option<StepClearance> {
         self.candidates.clear();
         self.spheres.clear();
-        for (oi, &(h, _)) in self.obstacles.iter().enumerate() {
+        for (oi, (h, _, shape)) in self.obstacles.iter().enumerate() {
             if !world.obstacles.get(oi).is_some_and(|o| o.present) {
                 continue;
             }
-            if let Some(c) = world.colliders.get(h) {
-                self.spheres
-                    .push((oi, c.shape().compute_bounding_sphere(c.position())));
+            if let Some(c) = world.colliders.get(*h) {
+                let (centre, radius) = shape.bounding_sphere(&iso_from_rapier(c.position()));
+                self.spheres.push((oi, centre, radius));
             }
         }
         if self.spheres.is_empty() {
             return None;
         }
-        for (ai, &(h, _)) in self.arm.iter().enumerate() {
-            let Some(c) = world.colliders.get(h) else {
+        for (ai, (h, _, shape)) in self.arm.iter().enumerate() {
+            let Some(c) = world.colliders.get(*h) else {
                 continue;
             };
-            let s = c.shape().compute_bounding_sphere(c.position());
-            for (oi, os) in &self.spheres {
-                let lb = (s.center - os.center).length() - s.radius - os.radius;
-                self.candidates.push((lb, ai, *oi));
+            let (centre, radius) = shape.bounding_sphere(&iso_from_rapier(c.position()));
+            for &(oi, oc, or) in &self.spheres {
+                let lb = (centre - oc).norm() - radius - or;
+                self.candidates.push((lb, ai, oi));
             }
         }
         // Same result as scanning the pairs in (bound, arm, obstacle) order and stopping once the
         // bound exceeds the best distance, without sorting: a pair is evaluated only if its bound
         // is below the best distance so far, starting from the pair with the smallest bound; ties
         // in distance go to the pair first in that order.
-        let order = |a: &(f32, usize, usize), b: &(f32, usize, usize)| {
+        let order = |a: &(f64, usize, usize), b: &(f64, usize, usize)| {
             a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2))
         };
         let first = *self.candidates.iter().min_by(|a, b| order(a, b))?;
         let mut best = (self.exact(world, first.1, first.2)?, first);
         for &c in &self.candidates {
-            if c == first || (c.0 as f64) > best.0 {
+            if c == first || c.0 > best.0 {
                 continue;
             }
             let Some(d) = self.exact(world, c.1, c.2) else {
@@ -295,21 +300,11 @@ impl ClearanceMeter {
 
     /// Distance between arm collider `ai` and obstacle `oi` (negative = penetration depth).
     fn exact(&self, world: &SimWorld, ai: usize, oi: usize) -> Option<f64> {
-        let ca = world.colliders.get(self.arm[ai].0)?;
-        let co = world.colliders.get(self.obstacles[oi].0)?;
-        Some(
-            match query::distance(ca.position(), ca.shape(), co.position(), co.shape()) {
-                Ok(d) if d.distance > 0.0 => d.distance as f64,
-                // Touching or overlapping: report the penetration depth as a negative clearance.
-                _ => {
-                    match query::contact(ca.position(), ca.shape(), co.position(), co.shape(), 0.0)
-                    {
-                        Ok(Some(c)) => (c.dist as f64).min(0.0),
-                        _ => 0.0,
-                    }
-                }
-            },
-        )
+        let (ha, _, sa) = &self.arm[ai];
+        let (ho, _, so) = &self.obstacles[oi];
+        let pa = iso_from_rapier(world.colliders.get(*ha)?.position());
+        let po = iso_from_rapier(world.colliders.get(*ho)?.position());
+        Some(signed_distance(&pa, sa, &po, so))
     }
 
     pub fn record(&mut self, c: Option<StepClearance>, t: f64) {

@@ -4,6 +4,7 @@ pub mod arm;
 pub mod certificate;
 pub mod context;
 pub mod convert;
+pub mod distance;
 pub mod executor;
 pub mod generate;
 pub mod geometry;

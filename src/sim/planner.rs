@@ -2,7 +2,8 @@
 //! (`rrt` crate). The planner itself is time-blind, so a configuration counts as free only if it
 //! clears every obstacle at every time of the horizon; the certifier then times the path at the
 //! servo speed limit and re-checks it continuously against the obstacles' motion.
-use super::geometry::{shape_distance, ArmGeometry};
+use super::distance::distance;
+use super::geometry::ArmGeometry;
 use super::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
 use crate::kinematics::{ArmChain, Joints, N_JOINTS};
 use rand::Rng;
@@ -84,16 +85,7 @@ pub fn plan_path(
 /// Whether non-adjacent links of the arm stay `margin` apart: `ArmGeometry::self_clearance` with
 /// the exact query only for pairs whose bounding spheres come that close (most never do).
 fn self_clear(geometry: &ArmGeometry, poses: &[nalgebra::Isometry3<f64>], margin: f64) -> bool {
-    let spheres: Vec<(nalgebra::Vector3<f64>, f64)> = geometry
-        .shapes
-        .iter()
-        .zip(poses)
-        .map(|(s, p)| {
-            let b = s.shape.compute_local_bounding_sphere();
-            let c = nalgebra::Point3::new(b.center.x as f64, b.center.y as f64, b.center.z as f64);
-            ((p * c).coords, b.radius as f64)
-        })
-        .collect();
+    let spheres = geometry.shape_spheres(poses);
     let joined = |a: usize, b: usize| {
         a == b
             || geometry
@@ -111,7 +103,7 @@ fn self_clear(geometry: &ArmGeometry, poses: &[nalgebra::Isometry3<f64>], margin
             if lower >= margin {
                 continue;
             }
-            if shape_distance(&poses[i], &a.shape, &poses[j], &b.shape) < margin {
+            if distance(&poses[i], &a.shape, &poses[j], &b.shape) < margin {
                 return false;
             }
         }

@@ -3,11 +3,11 @@
 //! and the obstacles move, so after a query with clearance c the next one can wait until the
 //! bounded motion has used up c − floor ("conservative advancement"). Checks never skip more than
 //! that, and never less than `MIN_STEP` (1 mm of link motion, 10 ms of obstacle time).
-use super::geometry::{obstacle_shape, signed_distance, ArmGeometry};
+use super::distance::{signed_distance, Shape};
+use super::geometry::{obstacle_shape, ArmGeometry};
 use super::scene::Scene;
 use crate::kinematics::{ArmChain, Joints, N_JOINTS};
 use nalgebra::{Isometry3, Vector3};
-use rapier3d::parry::shape::SharedShape;
 
 /// Smallest advance between two checks along a path: bounded link + obstacle motion (m).
 pub const MIN_STEP: f64 = 0.001;
@@ -21,7 +21,7 @@ const FAR: f64 = 0.1;
 
 /// One obstacle as the checks need it.
 struct ObstacleProbe {
-    shape: SharedShape,
+    shape: Shape,
     bounding_radius: f64,
     max_speed: f64,
     appears_at: Option<f64>,
@@ -82,15 +82,10 @@ pub fn joint_reach(chain: &ArmChain, geometry: &ArmGeometry) -> Joints {
     let mut reach = [0.0; N_JOINTS];
     for s in &geometry.shapes {
         let link = &chain.links[s.chain_link];
-        let sphere = s.shape.compute_local_bounding_sphere();
-        let centre = Vector3::new(
-            sphere.center.x as f64,
-            sphere.center.y as f64,
-            sphere.center.z as f64,
-        );
+        let (centre, radius) = s.shape.local_bounding_sphere();
         let own = link.offset.translation.vector.norm()
             + (s.local * nalgebra::Point3::from(centre)).coords.norm()
-            + sphere.radius as f64;
+            + radius;
         // Joint k (0-based) moves links attached after it, i.e. attached_after ≥ k + 1.
         for (k, r) in reach.iter_mut().enumerate() {
             if link.attached_after > k {
@@ -118,13 +113,7 @@ impl<'a> ClearanceProbe<'a> {
         let spheres = geometry
             .shapes
             .iter()
-            .map(|s| {
-                let b = s.shape.compute_local_bounding_sphere();
-                (
-                    Vector3::new(b.center.x as f64, b.center.y as f64, b.center.z as f64),
-                    b.radius as f64,
-                )
-            })
+            .map(|s| s.shape.local_bounding_sphere())
             .collect();
         let fastest_obstacle = obstacles.iter().map(|o| o.max_speed).fold(0.0, f64::max);
         ClearanceProbe {

@@ -2,12 +2,11 @@
 //! sample points with each link's clearance, and the closest points of the critical pair.
 use super::projection::primitive_points;
 use crate::sim::context::SimContext;
-use crate::sim::convert::{iso_to_rapier, vec_from_rapier};
-use crate::sim::geometry::{obstacle_shape, signed_distance};
+use crate::sim::distance::proximity;
+use crate::sim::geometry::obstacle_shape;
 use crate::sim::runner::Trace;
 use crate::sim::scene::Scene;
 use nalgebra::{Isometry3, Vector3};
-use rapier3d::parry::query;
 
 /// One arm snapshot: per collision primitive, world sample points and its link's clearance.
 pub(super) struct Snapshot {
@@ -65,25 +64,12 @@ pub(super) fn critical_points(
         if s.chain_link != link {
             continue;
         }
-        let d = signed_distance(p, &s.shape, &op, &os);
-        let (a, b) = (iso_to_rapier(p), iso_to_rapier(&op));
-        let pts = if d > 0.0 {
-            match query::closest_points(&a, s.shape.as_ref(), &b, os.as_ref(), f32::MAX) {
-                Ok(query::ClosestPoints::WithinMargin(x, y)) => {
-                    Some((vec_from_rapier(x), vec_from_rapier(y)))
-                }
-                _ => None,
-            }
-        } else {
-            match query::contact(&a, s.shape.as_ref(), &b, os.as_ref(), 0.0) {
-                Ok(Some(k)) => Some((vec_from_rapier(k.point1), vec_from_rapier(k.point2))),
-                _ => None,
-            }
+        let Some(c) = proximity(p, &s.shape, &op, &os, f64::MAX) else {
+            continue;
         };
-        if let Some((x, y)) = pts {
-            if best.as_ref().is_none_or(|b| d < b.2) {
-                best = Some((x, y, d));
-            }
+        let (x, y, d) = (c.point1, c.point2, c.distance);
+        if best.as_ref().is_none_or(|b| d < b.2) {
+            best = Some((x, y, d));
         }
     }
     best

@@ -1,7 +1,7 @@
 //! `filtered`: a control-barrier-function safety filter on the commanded joint velocity.
 //!
 //! With h_i(q, t) = d_i(q, t) − margin for every (arm shape, obstacle) pair closer than
-//! `influence` (d_i the parry distance, negative when overlapping), the filter keeps
+//! `influence` (d_i the signed distance of `sim::distance`), the filter keeps
 //! ḣ_i + α h_i ≥ 0, i.e. a_i·q̇ + b_i ≥ 0 with a_i = ∇_q h_i = J_p(q)ᵀ n_i (J_p the positional
 //! Jacobian of the arm's witness point, n_i the unit normal from the obstacle to the arm) and
 //! b_i = −n_i·v_obs + α h_i (v_obs the obstacle's sensed velocity). One active constraint has the
@@ -12,11 +12,9 @@
 //! its direction is kept.
 use super::{Observation, SensedObstacle};
 use crate::kinematics::{ArmChain, Joints, N_JOINTS};
-use crate::sim::convert::{iso_to_rapier, vec_from_rapier};
-use crate::sim::geometry::{signed_distance, ArmGeometry, ArmShape};
-use nalgebra::{Isometry3, Point3, Vector3};
-use rapier3d::parry::query;
-use rapier3d::parry::shape::SharedShape;
+use crate::sim::distance::{proximity, signed_distance};
+use crate::sim::geometry::{ArmGeometry, ArmShape};
+use nalgebra::{Isometry3, Vector3};
 use std::sync::Arc;
 
 #[derive(Debug, Clone)]
@@ -53,20 +51,6 @@ pub struct Barrier {
     pub drift: f64,
 }
 
-/// World bounding spheres of the arm's shapes at `poses` (centre, radius).
-fn shape_spheres(geometry: &ArmGeometry, poses: &[Isometry3<f64>]) -> Vec<(Vector3<f64>, f64)> {
-    geometry
-        .shapes
-        .iter()
-        .zip(poses)
-        .map(|(s, p)| {
-            let b = s.shape.compute_local_bounding_sphere();
-            let c = Point3::new(b.center.x as f64, b.center.y as f64, b.center.z as f64);
-            ((p * c).coords, b.radius as f64)
-        })
-        .collect()
-}
-
 /// The nearest (arm shape, obstacle) pair at shape poses `poses`: (signed distance, shape index,
 /// obstacle index); `None` without a present obstacle.
 ///
@@ -78,7 +62,7 @@ fn nearest_pair(
     observation: &Observation,
     poses: &[Isometry3<f64>],
 ) -> Option<(f64, usize, usize)> {
-    let spheres = shape_spheres(geometry, poses);
+    let spheres = geometry.shape_spheres(poses);
     let mut pairs = Vec::with_capacity(spheres.len() * observation.obstacles.len());
     for (oi, o) in observation.obstacles.iter().enumerate() {
         let Some(p) = o.position else { continue };
@@ -94,32 +78,12 @@ fn nearest_pair(
         }
         let o = &observation.obstacles[oi];
         let at = obstacle_pose(o).expect("only present obstacles are paired");
-        let d = pair_distance(&poses[si], &geometry.shapes[si].shape, &at, &o.shape);
+        let d = signed_distance(&poses[si], &geometry.shapes[si].shape, &at, &o.shape);
         if best.is_none_or(|(b, _, _)| d < b) {
             best = Some((d, si, oi));
         }
     }
     best
-}
-
-/// `geometry::signed_distance`, except between two boxes: parry's box–box distance (separating
-/// axis, then a double projection) can overestimate a separated pair by a millimetre when a box
-/// turns about its nearest edge, which would show as clearance gained by turning. GJK is exact
-/// there (checked against a dense surface sampling in the tests).
-fn pair_distance(
-    p1: &Isometry3<f64>,
-    s1: &SharedShape,
-    p2: &Isometry3<f64>,
-    s2: &SharedShape,
-) -> f64 {
-    if let (Some(a), Some(b)) = (s1.as_cuboid(), s2.as_cuboid()) {
-        let pos12 = iso_to_rapier(&(p1.inverse() * p2));
-        let d = query::details::distance_support_map_support_map(&pos12, a, b) as f64;
-        if d > 0.0 {
-            return d;
-        }
-    }
-    signed_distance(p1, s1, p2, s2)
 }
 
 fn obstacle_pose(o: &SensedObstacle) -> Option<Isometry3<f64>> {
@@ -158,7 +122,7 @@ fn point_jacobian(
 }
 
 /// One (arm shape at `pose`, obstacle) pair as a barrier, if closer than `prediction` (m), with
-/// the gradient of its distance from the parry witness point on the arm.
+/// the gradient of its distance from the witness point on the arm.
 fn pair_barrier(
     chain: &ArmChain,
     frames: &[Isometry3<f64>],
@@ -167,27 +131,20 @@ fn pair_barrier(
     o: &SensedObstacle,
     prediction: f64,
 ) -> Option<Barrier> {
-    let contact = query::contact(
-        &iso_to_rapier(pose),
-        shape.shape.as_ref(),
-        &iso_to_rapier(&obstacle_pose(o)?),
-        o.shape.as_ref(),
-        prediction as f32,
-    )
-    .ok()??;
-    let witness = vec_from_rapier(contact.point1);
+    let contact = proximity(pose, &shape.shape, &obstacle_pose(o)?, &o.shape, prediction)?;
+    let witness = contact.point1;
     // normal1 points from the arm to the obstacle; n from the obstacle to the arm.
-    let n = -vec_from_rapier(contact.normal1);
+    let n = -contact.normal1;
     let jac = point_jacobian(chain, frames, shape.chain_link, &witness);
     Some(Barrier {
-        distance: contact.dist as f64,
+        distance: contact.distance,
         gradient: jac.map(|column| n.dot(&column)),
         drift: -n.dot(&o.velocity),
     })
 }
 
 /// Every (arm shape, obstacle) pair of the arm at `q` closer than `influence`, with the
-/// gradient of its distance from the parry witness point on the arm.
+/// gradient of its distance from the witness point on the arm.
 pub fn barriers(
     chain: &ArmChain,
     geometry: &ArmGeometry,
@@ -196,7 +153,7 @@ pub fn barriers(
     influence: f64,
 ) -> Vec<Barrier> {
     let poses = geometry.shape_poses(chain, q);
-    let spheres = shape_spheres(geometry, &poses);
+    let spheres = geometry.shape_spheres(&poses);
     let frames = chain.frames(q).0;
     let mut out = Vec::new();
     for o in &observation.obstacles {

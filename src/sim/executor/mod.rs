@@ -16,6 +16,7 @@ pub mod filter;
 pub mod nullspace;
 pub mod planned;
 
+use super::distance::Shape;
 use super::geometry::{obstacle_shape, ArmGeometry};
 use super::planner::PlannerConfig;
 use super::scene::Scene;
@@ -27,7 +28,6 @@ use filter::{FilterConfig, SafetyFilter};
 use nalgebra::Vector3;
 use nullspace::NullspaceConfig;
 use planned::{PlanStatus, PlannedSource};
-use rapier3d::parry::shape::SharedShape;
 use std::sync::Arc;
 
 /// The executor of an episode.
@@ -160,7 +160,7 @@ impl Default for ExecutionStats {
 /// One obstacle as an executor senses it.
 #[derive(Clone)]
 pub struct SensedObstacle {
-    pub shape: SharedShape,
+    pub shape: Shape,
     pub bounding_radius: f64,
     /// Centre now; `None` while absent.
     pub position: Option<Vector3<f64>>,
