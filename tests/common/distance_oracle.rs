@@ -29,9 +29,8 @@
 //! # Numerics
 //! Each box computation runs in a box's own frame, where that box's axes are exactly the unit
 //! vectors: cross products with them are then exact (they only permute and negate components),
-//! so even nearly parallel edge axes keep their exact direction. Segment–segment uses cross
-//! products computed with one rounding error (fused multiply-add) to stay accurate for nearly
-//! parallel segments.
+//! so even nearly parallel edge axes keep their exact direction. Segment–segment takes the
+//! line–line parameter in a cross-product form that stays accurate for nearly parallel segments.
 
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
@@ -325,7 +324,7 @@ fn box_box_penetration(a: &Cuboid, b: &Cuboid) -> f64 {
 
 /// Penetration depth by the separating-axis theorem: the least `overlap` (of the two
 /// projections on a unit axis) over the face normals and the normalised cross products of
-/// the edge directions `edges1` × `edges2`. It is ≤ 0 exactly when some axis separates.
+/// the edge directions `edges1` × `edges2`. It is ≤ 0 when some axis separates (or touches).
 fn sat_penetration(
     face_normals: &[Vector3<f64>],
     edges1: &[Vector3<f64>],
@@ -386,31 +385,16 @@ fn closest_parameters(s1: &Segment, s2: &Segment) -> (f64, f64) {
 
 /// The parameter on line 1 (through a1 along d1) of its closest point to line 2 (through a2
 /// along d2), r = a1 − a2; 0 for parallel lines. Ericson's (bf − ce)/(ae − b²) equals
-/// (d1×d2)·(d2×r)/|d1×d2|² (Lagrange's identity); the cross-product form, with accurate cross
-/// products, does not cancel catastrophically when the lines are nearly parallel.
+/// (d1×d2)·(d2×r)/|d1×d2|² (Lagrange's identity). For lines at a small angle θ the dot-product
+/// form loses about ε/θ² of relative accuracy to cancellation, the cross-product form only about
+/// ε/θ; and an error Δs moves the distance by at most Δs·|d1|·θ, so the distance keeps an error
+/// of about ε times the lengths (Ericson's form gives ~1e-9 m for nearly parallel crossing
+/// segments at θ ~ 1e-8).
 fn line_line_parameter(d1: &Vector3<f64>, d2: &Vector3<f64>, r: &Vector3<f64>) -> f64 {
-    let n = accurate_cross(d1, d2);
+    let n = d1.cross(d2);
     let n_sq = n.norm_squared();
     if n_sq == 0.0 {
         return 0.0;
     }
-    n.dot(&accurate_cross(d2, r)) / n_sq
-}
-
-/// u × v with each component within about one rounding error, so that a short cross product
-/// (nearly parallel u and v) still has an accurate direction.
-fn accurate_cross(u: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(
-        difference_of_products(u.y, v.z, u.z, v.y),
-        difference_of_products(u.z, v.x, u.x, v.z),
-        difference_of_products(u.x, v.y, u.y, v.x),
-    )
-}
-
-/// a·b − c·d by Kahan's algorithm: the rounding error of c·d is recovered exactly with a fused
-/// multiply-add and added back.
-fn difference_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
-    let cd = c * d;
-    let cd_error = (-c).mul_add(d, cd);
-    a.mul_add(b, -cd) + cd_error
+    n.dot(&d2.cross(r)) / n_sq
 }
