@@ -27,7 +27,32 @@ pub fn upstream_dir() -> PathBuf {
 /// missing folder is never silently skipped there.
 pub fn reference_for_test(test: &str, needed: &str) -> Option<PathBuf> {
     let in_ci = std::env::var_os("CI").is_some_and(|v| !v.is_empty());
-    found_or_skip(test, reference_dir(), needed, in_ci)
+    let found = found_or_skip(test, reference_dir(), needed, in_ci);
+    if found.is_none() {
+        log_skip(std::env::var_os(SKIP_LOG_ENV), test, needed);
+    }
+    found
+}
+
+/// The environment variable naming a file where skipped tests are listed, one a line:
+/// `scripts/test.sh` sets it and prints the count after the run, because cargo hides the
+/// notices of passing tests.
+pub const SKIP_LOG_ENV: &str = "IKNET_BENCH_SKIP_LOG";
+
+/// Appends `test` to the skip log at `path` (the value of [`SKIP_LOG_ENV`]), if one is named.
+fn log_skip(path: Option<std::ffi::OsString>, test: &str, needed: &str) {
+    use std::io::Write;
+    let Some(path) = path.filter(|p| !p.is_empty()) else {
+        return;
+    };
+    // Best effort: a log that cannot be written only loses the count, never fails the test.
+    if let Ok(mut f) = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+    {
+        let _ = writeln!(f, "{test}: needs {needed}");
+    }
 }
 
 /// [`reference_for_test`] for a file of the upstream IKNet folder: that folder ([`upstream_dir`])
@@ -68,6 +93,17 @@ mod tests {
             let found = found_or_skip("t", dir.path().to_path_buf(), "data.csv", in_ci);
             assert_eq!(found.as_deref(), Some(dir.path()));
         }
+    }
+
+    #[test]
+    fn skips_are_appended_to_the_named_log() {
+        let dir = tempfile::tempdir().unwrap();
+        let log = dir.path().join("skips.txt");
+        log_skip(Some(log.clone().into()), "a", "x.csv");
+        log_skip(Some(log.clone().into()), "b", "y.csv");
+        log_skip(None, "c", "z.csv");
+        let text = std::fs::read_to_string(&log).unwrap();
+        assert_eq!(text, "a: needs x.csv\nb: needs y.csv\n");
     }
 
     #[test]
