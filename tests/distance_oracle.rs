@@ -339,3 +339,41 @@ fn static_certificates_claim_the_oracle_goal_clearance() {
         }
     }
 }
+
+/// The generator's target check uses the obstacles' own closed-form point distance
+/// (`ObstacleShape::signed_distance`): it agrees with the oracle (a sphere of radius 0) on random
+/// points inside, near and around every obstacle shape.
+#[test]
+fn obstacle_point_distance_matches_the_oracle() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let centre = Vector3::new(0.1, -0.05, 0.2);
+    let at = Isometry3::translation(centre.x, centre.y, centre.z);
+    let mut worst: f64 = 0.0;
+    for i in 0..30_000 {
+        let mut len = || rng.random_range(0.0025..0.075);
+        let shape = match i % 3 {
+            0 => ObstacleShape::Sphere { radius: len() },
+            1 => ObstacleShape::Box {
+                half_extents: [len(), len(), len()],
+            },
+            _ => ObstacleShape::Capsule {
+                half_height: len(),
+                radius: len(),
+            },
+        };
+        let p = centre
+            + Vector3::new(
+                rng.random_range(-0.15..0.15),
+                rng.random_range(-0.15..0.15),
+                rng.random_range(-0.15..0.15),
+            );
+        let truth = oracle::signed_distance(
+            &Isometry3::translation(p.x, p.y, p.z),
+            &OracleShape::Sphere { radius: 0.0 },
+            &at,
+            &oracle_shape_of_obstacle(&shape),
+        );
+        worst = worst.max((shape.signed_distance(&centre, &p) - truth).abs());
+    }
+    assert!(worst < 1e-12, "largest deviation {worst} m");
+}
