@@ -33,15 +33,15 @@ for arch in improved focused original; do for seed in $seeds; do for enc in quat
   m="$out/$arch-s$seed-$enc"
   [ -f "$m/model.json" ] || $bin train --arch "$arch" --seed "$seed" --samples "$samples" --epochs "$epochs" \
     --input-encoding "$enc" --out "$m" --no-progress > "$m.train.log" 2>&1
-  syn=$($bin eval --model "$m" --data "$out/test.csv" 2>&1 | sed -n '1,5p')
+  syn=$($bin eval --solver "$m" --data "$out/test.csv" 2>&1 | sed -n '1,5p')
   median=$(echo "$syn" | grep 'position error' | field median)
   p95=$(echo "$syn" | grep 'position error' | field p95)
   viol=$(echo "$syn" | grep 'violations' | sed -n 's/.*violations: \([0-9.]*\)%.*/\1/p')
   rec=""
   if [ -n "$recording" ]; then
-    rec=$($bin eval --model "$m" --data "$recording" 2>&1 | sed -n '/within the joint limits/,$p' | grep 'position error' | field median)
+    rec=$($bin eval --solver "$m" --data "$recording" 2>&1 | sed -n '/within the joint limits/,$p' | grep 'position error' | field median)
   fi
-  $bin ik --method "$m" --input "$out/test.csv" --out "$m.ik.csv" > /dev/null
+  $bin ik --solver "$m" --input "$out/test.csv" --out "$m.ik.csv" > /dev/null
   tail=$(python3 scripts/workspace_tail.py "$m.ik.csv" "$out/test.csv" | sed -n '/rows with/,$p')
   near=$(echo "$tail" | { grep "truth's pitch" || true; } | awk '{for(i=1;i<=NF;i++) if ($i ~ /%$/) {print $i; exit}}')
   alias=$(echo "$tail" | { grep "same rotation" || true; } | awk '{for(i=1;i<=NF;i++) if ($i ~ /%$/) {print $i; exit}}')

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Where in the workspace a solver's errors are (issue 14 §2, the workspace tail).
 
-Reads the CSV that `iknet-bench ik --method SOLVER --input DATASET --out F` writes for a dataset
+Reads the CSV that `iknet-bench ik --solver SOLVER --input DATASET --out F` writes for a dataset
 with joint columns (the pose, the solver's joints as joint1..4, error_mm, ...) together with the
 dataset itself (for the true joints), and prints the error distribution per bin of
   - total pitch q2 + q3 + q4 (the orientation's only non-yaw freedom),

@@ -73,8 +73,8 @@ enum Command {
     Eval {
         /// analytic | dls | upstream | model folder | .safetensors | .pth | TorchScript | .onnx,
         /// optionally followed by +mc<N> (MC-dropout mean of N masks) and/or +refine (DLS polish)
-        #[arg(long)]
-        model: String,
+        #[arg(long, alias = "model")]
+        solver: String,
         #[arg(long)]
         data: PathBuf,
         #[arg(long)]
@@ -108,8 +108,8 @@ enum Command {
     Ik {
         /// Any solver spec: analytic | dls (with the DLS flags below) | upstream | model folder |
         /// .safetensors | .pth | TorchScript | .onnx, optionally +mc<N> and/or +refine
-        #[arg(long, default_value = "analytic")]
-        method: String,
+        #[arg(long, alias = "method", default_value = "analytic")]
+        solver: String,
         #[arg(long)]
         input: PathBuf,
         #[arg(long)]
@@ -232,8 +232,8 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             },
         ),
         Command::Train { args, out } => commands::train::train(&urdf, &args, &out),
-        Command::Eval { model, data, json } => {
-            commands::eval::eval_spec(&urdf, &model, &data, json.as_deref())
+        Command::Eval { solver, data, json } => {
+            commands::eval::eval_spec(&urdf, &solver, &data, json.as_deref())
         }
         Command::Merge { shards, out } => commands::bench::merge(&shards, &out),
         Command::Bench(a) => commands::bench::bench(&urdf, &a),
@@ -246,7 +246,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
         } => commands::bench::correlate(&scenes, bootstrap, permutations, seed, &out),
         Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out),
         Command::Ik {
-            method,
+            solver,
             input,
             out,
             damping,
@@ -254,7 +254,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             tolerance,
         } => commands::fk_ik::ik_with_method(
             &urdf,
-            &method,
+            &solver,
             DlsConfig {
                 damping,
                 max_iterations: iterations,

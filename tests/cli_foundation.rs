@@ -65,11 +65,12 @@ fn generate_is_deterministic_and_round_trips_through_fk_and_ik() {
         text,
         "fk of generated joints must reproduce the file"
     );
-    for method in ["analytic", "dls"] {
+    // `--solver`, and the old spelling `--method` kept as a hidden alias.
+    for (flag, method) in [("--solver", "analytic"), ("--method", "dls")] {
         let ik = dir.path().join(format!("ik-{method}.csv"));
         let (ok, stdout, err) = run(&[
             "ik",
-            "--method",
+            flag,
             method,
             "--input",
             a.to_str().unwrap(),
@@ -90,6 +91,24 @@ fn generate_is_deterministic_and_round_trips_through_fk_and_ik() {
             "{method}: {ok_rows} ok"
         );
     }
+    // `eval --solver`, and the old spelling `--model`, give the same report.
+    let eval = |flag: &str| {
+        let (ok, stdout, err) = run(&["eval", flag, "analytic", "--data", a.to_str().unwrap()]);
+        assert!(ok, "{err}");
+        stdout
+    };
+    // Latency (µs) differs between runs; everything before it on a line must not.
+    let stable = |text: String| -> Vec<String> {
+        text.lines()
+            .map(|l| l.split("latency").next().unwrap_or(l).to_string())
+            .collect()
+    };
+    let by_solver = stable(eval("--solver"));
+    assert!(
+        by_solver.iter().any(|l| l.contains("position error")),
+        "{by_solver:?}"
+    );
+    assert_eq!(by_solver, stable(eval("--model")));
 }
 
 #[test]
