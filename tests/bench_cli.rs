@@ -265,7 +265,10 @@ fn bad_bench_input_fails_cleanly() {
             !o.status.success() && !err.contains("panicked") && !err.is_empty(),
             "{args:?}: {err}"
         );
-        assert!(!dir.path().join("o1/scenes.csv").exists());
+    }
+    // Nothing is left behind: the output folders were never created, or removed again.
+    for o in ["o1", "o2", "o3"] {
+        assert!(!dir.path().join(o).exists(), "{o} left behind");
     }
 }
 

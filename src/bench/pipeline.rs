@@ -7,6 +7,7 @@ use super::{accuracy, paper2d_table, zoo, zoo_table, BenchConfig};
 use crate::error::{Context, Error, Result};
 use crate::kinematics::ArmChain;
 use crate::robot::RobotModel;
+use crate::sim::Suite;
 use crate::solvers::registry::{default_upstream_path, resolve};
 use crate::solvers::IkSolver;
 use crate::util::atomic_file::write_bytes_atomically;
@@ -84,28 +85,45 @@ pub fn bench(
 ) -> Result<String> {
     let started = Instant::now();
     let out: &Path = &cfg.out;
+    for suite in &cfg.suites {
+        Suite::parse(suite)?;
+    }
+    cfg.executor_kinds()?;
+    // A folder this run creates is removed again if the setup fails (an unknown solver, a zoo
+    // member that does not match its manifest, a bad recording path): no output is left behind.
+    // Once the simulation has started, partial results stay for `--resume`.
+    let created = !out.exists();
     check_writable(out)?;
-    // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
-    crate::nets::configure_for_rayon_workers().context("libtorch threads")?;
-    let chain = ArmChain::from_model(robot, 0.0)?;
-    let specs = solver_specs(cfg, &chain, retrain)?;
-    csv_rows::write_rows(
-        &out.join("zoo.csv"),
-        &zoo_table::rows(&cfg.zoo_dir, &specs)?,
-    )?;
-    let solvers: Vec<Box<dyn IkSolver>> = specs
-        .iter()
-        .map(|s| resolve(s, &chain))
-        .collect::<Result<_>>()?;
-    let mut times = StageTimes {
-        setup_and_zoo: started.elapsed().as_secs_f64(),
-        ..StageTimes::default()
+    let setup = || -> Result<(Vec<String>, Vec<Box<dyn IkSolver>>, ArmChain, StageTimes)> {
+        // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
+        crate::nets::configure_for_rayon_workers().context("libtorch threads")?;
+        let chain = ArmChain::from_model(robot, 0.0)?;
+        let specs = solver_specs(cfg, &chain, retrain)?;
+        csv_rows::write_rows(
+            &out.join("zoo.csv"),
+            &zoo_table::rows(&cfg.zoo_dir, &specs)?,
+        )?;
+        let solvers: Vec<Box<dyn IkSolver>> = specs
+            .iter()
+            .map(|s| resolve(s, &chain))
+            .collect::<Result<_>>()?;
+        let setup_and_zoo = started.elapsed().as_secs_f64();
+        // Accuracy first: it takes seconds, and a bad recording path fails before the simulation.
+        let t = Instant::now();
+        accuracy_stage(cfg, &chain, &specs, out)?;
+        let times = StageTimes {
+            setup_and_zoo,
+            accuracy: t.elapsed().as_secs_f64(),
+            ..StageTimes::default()
+        };
+        Ok((specs, solvers, chain, times))
     };
-
-    // Accuracy first: it takes seconds, and a bad recording path fails before the simulation.
-    let t = Instant::now();
-    accuracy_stage(cfg, &chain, &specs, out)?;
-    times.accuracy = t.elapsed().as_secs_f64();
+    let (specs, solvers, chain, mut times) = setup().inspect_err(|_| {
+        if created {
+            // Best effort: the setup error is what the user needs to see.
+            let _ = std::fs::remove_dir_all(out);
+        }
+    })?;
 
     let t = Instant::now();
     run::run(cfg, robot, &solvers, out, shard, resume, progress)?;
