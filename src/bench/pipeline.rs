@@ -73,6 +73,15 @@ pub(crate) fn check_writable(out: &Path) -> Result<()> {
     std::fs::remove_file(out.join(".write-test")).map_err(|e| Error::io(out, e))
 }
 
+/// What the bench has settled before it simulates: solver specs and solvers, the chain, and the
+/// stage times so far.
+struct Setup {
+    specs: Vec<String>,
+    solvers: Vec<Box<dyn IkSolver>>,
+    chain: ArmChain,
+    times: StageTimes,
+}
+
 /// Runs the whole benchmark into `cfg.out` for the robot `robot`; returns the printed summary.
 /// `retrain` trains the configured zoo members anew (`bench --retrain`).
 pub fn bench(
@@ -94,7 +103,7 @@ pub fn bench(
     // Once the simulation has started, partial results stay for `--resume`.
     let created = !out.exists();
     check_writable(out)?;
-    let setup = || -> Result<(Vec<String>, Vec<Box<dyn IkSolver>>, ArmChain, StageTimes)> {
+    let setup = || -> Result<Setup> {
         // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
         crate::nets::configure_for_rayon_workers().context("libtorch threads")?;
         let chain = ArmChain::from_model(robot, 0.0)?;
@@ -116,9 +125,19 @@ pub fn bench(
             accuracy: t.elapsed().as_secs_f64(),
             ..StageTimes::default()
         };
-        Ok((specs, solvers, chain, times))
+        Ok(Setup {
+            specs,
+            solvers,
+            chain,
+            times,
+        })
     };
-    let (specs, solvers, chain, mut times) = setup().inspect_err(|_| {
+    let Setup {
+        specs,
+        solvers,
+        chain,
+        mut times,
+    } = setup().inspect_err(|_| {
         if created {
             // Best effort: the setup error is what the user needs to see.
             let _ = std::fs::remove_dir_all(out);
