@@ -4,7 +4,7 @@ use super::arm::{Owner, SimWorld};
 use super::convert::{iso_from_rapier, vec_from_rapier};
 use super::distance::{signed_distance, Shape};
 use crate::kinematics::{Joints, N_JOINTS};
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Mutex;
@@ -215,6 +215,9 @@ pub struct ClearanceMeter {
     candidates: Vec<(f64, usize, usize)>,
     /// Scratch list of present obstacles' bounding spheres (index, centre, radius).
     spheres: Vec<(usize, Vector3<f64>, f64)>,
+    /// Scratch poses of this step, per arm collider and per obstacle (`None`: not measured).
+    arm_poses: Vec<Option<Isometry3<f64>>>,
+    obstacle_poses: Vec<Option<Isometry3<f64>>>,
 }
 
 /// One step's minimum: distance (m, negative = penetration depth), link, obstacle.
@@ -243,6 +246,8 @@ impl ClearanceMeter {
             critical_obstacle: None,
             candidates: Vec::new(),
             spheres: Vec::new(),
+            arm_poses: Vec::new(),
+            obstacle_poses: Vec::new(),
         }
     }
 
@@ -252,23 +257,34 @@ impl ClearanceMeter {
     pub fn measure(&mut self, world: &SimWorld) -> Option<StepClearance> {
         self.candidates.clear();
         self.spheres.clear();
+        // Each collider's pose is converted to f64 once per step, for its bound and its distances.
+        let pose = |h: &ColliderHandle| {
+            world
+                .colliders
+                .get(*h)
+                .map(|c| iso_from_rapier(c.position()))
+        };
+        self.obstacle_poses.clear();
         for (oi, (h, _, shape)) in self.obstacles.iter().enumerate() {
-            if !world.obstacles.get(oi).is_some_and(|o| o.present) {
-                continue;
-            }
-            if let Some(c) = world.colliders.get(*h) {
-                let (centre, radius) = shape.bounding_sphere(&iso_from_rapier(c.position()));
+            let present = world.obstacles.get(oi).is_some_and(|o| o.present);
+            let p = if present { pose(h) } else { None };
+            if let Some(p) = &p {
+                let (centre, radius) = shape.bounding_sphere(p);
                 self.spheres.push((oi, centre, radius));
             }
+            self.obstacle_poses.push(p);
         }
         if self.spheres.is_empty() {
             return None;
         }
+        self.arm_poses.clear();
         for (ai, (h, _, shape)) in self.arm.iter().enumerate() {
-            let Some(c) = world.colliders.get(*h) else {
+            let p = pose(h);
+            self.arm_poses.push(p);
+            let Some(p) = &p else {
                 continue;
             };
-            let (centre, radius) = shape.bounding_sphere(&iso_from_rapier(c.position()));
+            let (centre, radius) = shape.bounding_sphere(p);
             for &(oi, oc, or) in &self.spheres {
                 let lb = (centre - oc).norm() - radius - or;
                 self.candidates.push((lb, ai, oi));
@@ -282,12 +298,12 @@ impl ClearanceMeter {
             a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2))
         };
         let first = *self.candidates.iter().min_by(|a, b| order(a, b))?;
-        let mut best = (self.exact(world, first.1, first.2)?, first);
+        let mut best = (self.exact(first.1, first.2)?, first);
         for &c in &self.candidates {
             if c == first || c.0 > best.0 {
                 continue;
             }
-            let Some(d) = self.exact(world, c.1, c.2) else {
+            let Some(d) = self.exact(c.1, c.2) else {
                 continue;
             };
             if d < best.0 || (d == best.0 && order(&c, &best.1).is_lt()) {
@@ -298,13 +314,17 @@ impl ClearanceMeter {
         Some((d, self.arm[ai].1, self.obstacles[oi].1))
     }
 
-    /// Distance between arm collider `ai` and obstacle `oi` (negative = penetration depth).
-    fn exact(&self, world: &SimWorld, ai: usize, oi: usize) -> Option<f64> {
-        let (ha, _, sa) = &self.arm[ai];
-        let (ho, _, so) = &self.obstacles[oi];
-        let pa = iso_from_rapier(world.colliders.get(*ha)?.position());
-        let po = iso_from_rapier(world.colliders.get(*ho)?.position());
-        Some(signed_distance(&pa, sa, &po, so))
+    /// Distance between arm collider `ai` and obstacle `oi` at this step's poses (negative =
+    /// penetration depth).
+    fn exact(&self, ai: usize, oi: usize) -> Option<f64> {
+        let pa = self.arm_poses.get(ai)?.as_ref()?;
+        let po = self.obstacle_poses.get(oi)?.as_ref()?;
+        Some(signed_distance(
+            pa,
+            &self.arm[ai].2,
+            po,
+            &self.obstacles[oi].2,
+        ))
     }
 
     pub fn record(&mut self, c: Option<StepClearance>, t: f64) {
