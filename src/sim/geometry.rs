@@ -121,7 +121,9 @@ impl ArmGeometry {
             .collect()
     }
 
-    fn adjacent(&self, a: usize, b: usize) -> bool {
+    /// Whether chain links `a` and `b` are the same link or joined by a joint (their contacts
+    /// are not checked).
+    pub fn adjacent(&self, a: usize, b: usize) -> bool {
         a == b
             || self
                 .adjacent

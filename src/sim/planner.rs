@@ -86,17 +86,10 @@ pub fn plan_path(
 /// the exact query only for pairs whose bounding spheres come that close (most never do).
 fn self_clear(geometry: &ArmGeometry, poses: &[nalgebra::Isometry3<f64>], margin: f64) -> bool {
     let spheres = geometry.shape_spheres(poses);
-    let joined = |a: usize, b: usize| {
-        a == b
-            || geometry
-                .adjacent
-                .iter()
-                .any(|&(x, y)| (x == a && y == b) || (x == b && y == a))
-    };
     for i in 0..geometry.shapes.len() {
         for j in i + 1..geometry.shapes.len() {
             let (a, b) = (&geometry.shapes[i], &geometry.shapes[j]);
-            if joined(a.chain_link, b.chain_link) {
+            if geometry.adjacent(a.chain_link, b.chain_link) {
                 continue;
             }
             let lower = (spheres[i].0 - spheres[j].0).norm() - spheres[i].1 - spheres[j].1;
