@@ -9,6 +9,12 @@ pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 /// What plotters reports when drawing into an SVG string fails.
 pub type DrawError = DrawingAreaErrorKind<std::io::Error>;
 
+impl From<DrawError> for crate::Error {
+    fn from(e: DrawError) -> Self {
+        crate::Error::Figure(e.to_string())
+    }
+}
+
 /// Renders one SVG document of `size` pixels on a white background and returns its text
 /// (`SVGBackend::with_string`), leaving file writing to the caller.
 pub fn svg_document(

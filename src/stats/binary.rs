@@ -1,7 +1,7 @@
 //! Point-biserial correlation between a binary outcome and a continuous variable.
 
 use super::correlation::pearson;
-use super::error::err;
+use super::validate::err;
 use super::{Result, StatsError};
 
 /// Point-biserial correlation r_pb: the Pearson correlation between the 0/1

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::correlation::{pearson_unchecked, spearman_unchecked, CorrelationMethod};
 use super::descriptive::quantile_sorted;
-use super::error::err;
+use super::validate::err;
 use super::validate;
 use super::{Result, StatsError};
 

@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::bootstrap::{percentile_ci, BootstrapCi, BootstrapConfig};
-use super::error::err;
+use super::validate::err;
 use super::{Result, StatsError};
 
 /// Row indices grouped by cluster label, clusters in order of first appearance.

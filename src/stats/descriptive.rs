@@ -1,6 +1,6 @@
 //! Descriptive statistics: mean, sample standard deviation and quantiles.
 
-use super::error::err;
+use super::validate::err;
 use super::validate;
 use super::{Result, StatsError};
 

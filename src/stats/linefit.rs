@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::error::err;
+use super::validate::err;
 use super::special::t_quantile;
 use super::validate;
 use super::{Result, StatsError};

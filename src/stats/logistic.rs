@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use super::error::err;
+use super::validate::err;
 use super::linalg::cholesky;
 use super::special::{normal_quantile, normal_sf};
 use super::validate;

@@ -15,7 +15,7 @@ pub mod bootstrap;
 pub mod clustered;
 pub mod correlation;
 pub mod descriptive;
-pub mod error;
+
 pub mod fixed_effects;
 mod linalg;
 pub mod linefit;
@@ -41,7 +41,7 @@ pub use bootstrap::{
 pub use clustered::{cluster_bootstrap_ci, within_cluster_permutation_p};
 pub use correlation::{pearson, spearman, CorrelationMethod};
 pub use descriptive::{mean, median, p5, p95, quantile, sample_std};
-pub use error::StatsError;
+pub use crate::error::StatsError;
 pub use fixed_effects::{within_fit, within_study, WithinFit, WithinStudy};
 pub use linefit::{fit_line, fit_line_with_band, BandPoint, LineFit, LineFitBand};
 pub use logistic::{logistic_regression, LogisticConfig, LogisticFit};

@@ -1,7 +1,7 @@
 //! Benjamini–Hochberg false-discovery-rate adjustment (Holm's family-wise version is
 //! `paired::holm_adjust`).
 
-use super::error::err;
+use super::validate::err;
 use super::{Result, StatsError};
 
 /// The indices of finite p-values from the smallest up (ties in input order); the step-wise

@@ -1,6 +1,6 @@
 //! Paired comparisons of binary outcomes on the same scenes: the exact McNemar test and Holm's
 //! step-down correction for a family of tests.
-use super::error::err;
+use super::validate::err;
 use super::{Result, StatsError};
 
 /// The discordant counts of two paired binary outcomes: `only_a` = A succeeded and B failed,

@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::correlation::CorrelationMethod;
-use super::error::err;
+use super::validate::err;
 use super::ranks::rank_average;
 use super::validate;
 use super::{Result, StatsError};

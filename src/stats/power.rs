@@ -2,7 +2,7 @@
 //! given power for n pairs, by Fisher's z (atanh ρ ≈ Normal(atanh ρ, 1/(n − 3))):
 //! ρ_min = tanh((z_{1−α/2} + z_power) / √(n − 3)). It tells "no evidence" from "no power".
 
-use super::error::err;
+use super::validate::err;
 use super::special::normal_quantile;
 use super::{Result, StatsError};
 

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::error::err;
+use super::validate::err;
 use super::special::normal_quantile;
 use super::{Result, StatsError};
 

@@ -16,7 +16,7 @@ use statrs::distribution::{Continuous, ContinuousCDF, Normal, StudentsT};
 use statrs::function::beta::checked_beta_reg;
 use statrs::function::gamma::{gamma_lr, gamma_ur};
 
-use crate::stats::error::err;
+use crate::stats::validate::err;
 use crate::stats::{Result, StatsError};
 
 /// Natural log of Γ(x) for x > 0 (statrs' Lanczos approximation).

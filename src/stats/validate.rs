@@ -1,8 +1,12 @@
 //! Shared input checks, so every public function rejects bad data the same way.
 
-use super::error::err;
 use super::{Result, StatsError};
 use crate::util::finite::first_non_finite;
+
+/// `Err` of a statistics error as the crate's error.
+pub(crate) fn err<T>(e: StatsError) -> crate::Result<T> {
+    Err(e.into())
+}
 
 /// Non-empty and all finite.
 pub(crate) fn finite_nonempty(x: &[f64]) -> Result<()> {

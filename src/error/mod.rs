@@ -9,9 +9,13 @@
 //! `anyhow::Context` is kept by [`Error::Context`] (see the [`Context`] trait).
 use std::path::PathBuf;
 
-pub use crate::nets::checkpoint::CheckpointError;
-pub use crate::stats::StatsError;
-pub use crate::xai::XaiError;
+mod checkpoint;
+mod stats;
+mod xai;
+
+pub use checkpoint::CheckpointError;
+pub use stats::StatsError;
+pub use xai::XaiError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -181,9 +185,3 @@ macro_rules! err_as {
     };
 }
 pub(crate) use {bail_as, err_as};
-
-impl From<crate::figures::common::DrawError> for Error {
-    fn from(e: crate::figures::common::DrawError) -> Self {
-        Error::Figure(e.to_string())
-    }
-}

@@ -1,4 +1,4 @@
-//! Error type for the statistics module.
+//! Why a statistic (`crate::stats`) could not be computed.
 
 use thiserror::Error;
 
@@ -31,9 +31,4 @@ pub enum StatsError {
     /// A parameter (level, df, z, probability, ...) is outside its domain.
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
-}
-
-/// `Err` of a statistics error as the crate's error.
-pub(crate) fn err<T>(e: StatsError) -> crate::Result<T> {
-    Err(e.into())
 }
