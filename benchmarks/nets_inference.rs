@@ -5,11 +5,11 @@
 //! net's activations are; `benchmarks/solvers.rs` measures the trained zoo). One intra-op
 //! libtorch thread, as in the harness.
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use iknet_bench::nets::arch::ArchSpec;
-use iknet_bench::nets::model::{IkNet, PoseToJoints};
-use iknet_bench::nets::normalization::Normalization;
-use iknet_bench::nets::torch_fk::open_manipulator_x;
-use iknet_bench::nets::train::synthetic_dataset;
+use iknet_bench::nets::architectures::arch::ArchSpec;
+use iknet_bench::nets::architectures::model::{IkNet, PoseToJoints};
+use iknet_bench::nets::architectures::normalization::Normalization;
+use iknet_bench::nets::training::torch_fk::open_manipulator_x;
+use iknet_bench::nets::training::train::synthetic_dataset;
 use iknet_bench::util::reference::upstream_dir;
 
 fn nets_under_test(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Vec<(String, IkNet)> {
@@ -24,7 +24,7 @@ fn nets_under_test(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Vec<(String, IkNe
     {
         let name = spec.architecture_name();
         let norm = Normalization::from_data(poses, joints).expect("normalisation");
-        let _guard = iknet_bench::nets::model::torch_rng_lock();
+        let _guard = iknet_bench::nets::architectures::model::torch_rng_lock();
         tch::manual_seed(seed as i64);
         let mut net = IkNet::new_rng_locked(&spec, norm, name.clone()).expect("net");
         drop(_guard);
@@ -33,7 +33,7 @@ fn nets_under_test(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Vec<(String, IkNe
     }
     let pth = upstream_dir().join("iknet.pth");
     if pth.is_file() {
-        match iknet_bench::nets::upstream::load_upstream(&pth) {
+        match iknet_bench::nets::import::upstream::load_upstream(&pth) {
             Ok(net) => out.push(("upstream".to_string(), net)),
             Err(e) => eprintln!("skipping upstream net: {e:#}"),
         }

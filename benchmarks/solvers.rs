@@ -11,13 +11,13 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use iknet_bench::datasets::generate;
 use iknet_bench::kinematics::{ArmChain, Pose};
-use iknet_bench::nets::train_model::arch_spec;
 use iknet_bench::nets::ArchSpec;
 use iknet_bench::robot::default_robot;
 use iknet_bench::solvers::neural::seeded_untrained;
 use iknet_bench::solvers::refine::{Refined, REFINE_ITERATIONS};
 use iknet_bench::solvers::registry::{default_upstream_path, resolve};
 use iknet_bench::solvers::IkSolver;
+use iknet_bench::train::arch_spec;
 
 fn net(spec: ArchSpec, name: &str, chain: &ArmChain) -> Box<dyn IkSolver> {
     let zoo = std::path::Path::new("models/zoo").join(format!("{name}-s1"));

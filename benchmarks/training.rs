@@ -1,17 +1,17 @@
 //! Training speed: one optimiser step (forward, FK pose loss and its gradient, backward, Adam)
 //! of each IKNet architecture at batch 128 with one intra-op libtorch thread, exactly the step
-//! `train` runs (`nets::train_step::Trainer::step`). `scripts/anchor-training.sh` runs this
+//! `train` runs (`nets::training::train_step::Trainer::step`). `scripts/anchor-training.sh` runs this
 //! beside the same step in PyTorch eager and prints both. The second group times the step as it
-//! was before, with the loss through tch autograd (`nets::loss::pose_loss`), for comparison.
+//! was before, with the loss through tch autograd (`nets::training::loss::pose_loss`), for comparison.
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use iknet_bench::nets::arch::ArchSpec;
-use iknet_bench::nets::input::{joints_to_tensor, poses_to_tensor};
-use iknet_bench::nets::loss::pose_loss;
-use iknet_bench::nets::model::IkNet;
-use iknet_bench::nets::normalization::Normalization;
-use iknet_bench::nets::torch_fk::open_manipulator_x;
-use iknet_bench::nets::train::{synthetic_dataset, TrainConfig};
-use iknet_bench::nets::train_step::Trainer;
+use iknet_bench::nets::architectures::arch::ArchSpec;
+use iknet_bench::nets::architectures::input::{joints_to_tensor, poses_to_tensor};
+use iknet_bench::nets::architectures::model::IkNet;
+use iknet_bench::nets::architectures::normalization::Normalization;
+use iknet_bench::nets::training::loss::pose_loss;
+use iknet_bench::nets::training::torch_fk::open_manipulator_x;
+use iknet_bench::nets::training::train::{synthetic_dataset, TrainConfig};
+use iknet_bench::nets::training::train_step::Trainer;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use tch::nn::OptimizerConfig;
@@ -28,7 +28,7 @@ fn seeded_per_architecture<T>(mut make: impl FnMut(&ArchSpec) -> T) -> Vec<(Stri
     ]
     .iter()
     .map(|spec| {
-        let _guard = iknet_bench::nets::model::torch_rng_lock();
+        let _guard = iknet_bench::nets::architectures::model::torch_rng_lock();
         tch::manual_seed(1);
         (spec.architecture_name(), make(spec))
     })

@@ -3,12 +3,12 @@
 //! Networks are seeded random initialisations of each architecture: the cost depends on the
 //! architecture, not on the trained weights.
 use criterion::{criterion_group, criterion_main, Criterion};
+use iknet_bench::explain::explain_points;
 use iknet_bench::kinematics::ArmChain;
 use iknet_bench::nets::ArchSpec;
 use iknet_bench::robot::default_robot;
 use iknet_bench::solvers::neural::seeded_untrained;
 use iknet_bench::solvers::{AnalyticIk, IkSolver};
-use iknet_bench::xai::run::explain_points;
 use iknet_bench::xai::{self, solver_model::SolverModel};
 
 fn net(spec: ArchSpec, name: &str) -> Box<dyn IkSolver> {

@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example local_balance_error -- [SOLVER] [SUITE] [BACKGROUND]`
 //! (defaults: upstream, static, 16). Prints one line per quantity; writes nothing.
-use iknet_bench::bench::local_balance::{local_balances, LocalPlan};
+use iknet_bench::bench::run::local_balance::{local_balances, LocalPlan};
 use iknet_bench::robot::default_robot;
 use iknet_bench::sim::{SimContext, Suite};
 use iknet_bench::solvers::registry::resolve;
@@ -31,7 +31,7 @@ fn main() -> iknet_bench::Result<()> {
     let a = local_balances(solver.as_ref(), &ctx.chain, &scenes, &plan(small))?;
     let small_s = t.elapsed().as_secs_f64();
     let b = local_balances(solver.as_ref(), &ctx.chain, &scenes, &plan(256))?;
-    type Col = fn(&iknet_bench::bench::scene_rows::LocalBalanceColumns) -> f64;
+    type Col = fn(&iknet_bench::schema::bench_scenes::LocalBalanceColumns) -> f64;
     let cols: [(&str, Col); 2] = [
         ("target-pose entropy", |c| c.local_entropy),
         ("path entropy (4 waypoints)", |c| c.local_path_entropy),

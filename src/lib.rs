@@ -11,14 +11,17 @@ pub mod commands;
 pub mod datasets;
 pub mod error;
 pub mod evaluation;
+pub mod explain;
 pub mod figures;
 pub mod kinematics;
 pub mod nets;
 pub mod paper2d;
 pub mod robot;
+pub mod schema;
 pub mod sim;
 pub mod solvers;
 pub mod stats;
+pub mod train;
 pub mod util;
 pub mod xai;
 

@@ -1,11 +1,11 @@
 //! The balance ↔ safety study end to end on synthetic scene tables: a planted scene confounder
 //! and an accuracy confounder are removed by the within-scene design, a planted within-scene
 //! effect is detected, and planted failure attributions are found feature by feature.
-use iknet_bench::bench::balance_study::{architecture, study, StudyRow};
-use iknet_bench::bench::failure_attribution::failure_attribution;
-use iknet_bench::bench::local_balance::PoseBalance;
-use iknet_bench::bench::scene_rows::{BenchSceneRow, LocalBalanceColumns};
-use iknet_bench::sim::report::SceneRow;
+use iknet_bench::bench::analysis::balance_study::{architecture, study, StudyRow};
+use iknet_bench::bench::analysis::failure_attribution::failure_attribution;
+use iknet_bench::bench::run::local_balance::PoseBalance;
+use iknet_bench::schema::bench_scenes::{BenchSceneRow, LocalBalanceColumns};
+use iknet_bench::schema::scenes::SceneRow;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -195,10 +195,10 @@ fn architectures_come_from_the_member_names() {
 #[test]
 fn explain_uses_and_exports_the_users_points() {
     use iknet_bench::datasets::HEADER;
+    use iknet_bench::explain::{explain, ExplainConfig};
     use iknet_bench::kinematics::ArmChain;
     use iknet_bench::robot::default_robot;
     use iknet_bench::solvers::AnalyticIk;
-    use iknet_bench::xai::run::{explain, ExplainConfig};
     let dir = tempfile::tempdir().unwrap();
     let write = |name: &str, poses: &[[f64; 7]]| {
         let mut text = HEADER.join(",") + "\n";

@@ -302,11 +302,11 @@ fn correlate_reads_only_the_scenes_file() {
 fn local_balance_background_error_is_small() {
     // The bench's per-scene balance uses 8 background rows (cost); compare it with 50 rows on a
     // sample of poses for the analytic solver and report the error (entropy is in [0, 1]).
-    use iknet_bench::bench::local_balance::local_balances_at;
+    use iknet_bench::bench::run::local_balance::local_balances_at;
+    use iknet_bench::explain::explain_points;
     use iknet_bench::kinematics::ArmChain;
     use iknet_bench::robot::default_robot;
     use iknet_bench::solvers::AnalyticIk;
-    use iknet_bench::xai::run::explain_points;
     let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
     let solver = AnalyticIk::new(chain.clone()).unwrap();
     let (_, xs) = explain_points(&chain, 1, 100, 99);

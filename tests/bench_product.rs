@@ -3,7 +3,7 @@
 //! leaderboard, evaluated for accuracy and correlated across solvers.
 mod common;
 use common::bin;
-use iknet_bench::nets::checkpoint::{save_checkpoint, Provenance, Training};
+use iknet_bench::nets::import::checkpoint::{save_checkpoint, Provenance, Training};
 use iknet_bench::nets::{ArchSpec, IkNet, Normalization};
 
 fn untrained_checkpoint(dir: &std::path::Path) -> std::path::PathBuf {

@@ -2,9 +2,11 @@
 //! generated suites (every default-suite scene feasible, strata consistent with the rule).
 mod common;
 use iknet_bench::kinematics::Joints;
-use iknet_bench::sim::motion::Motion;
-use iknet_bench::sim::timed_clearance::ClearanceProbe;
-use iknet_bench::sim::waypoints::{exact_targets, executor_path, path_at, plan_waypoints_with};
+use iknet_bench::sim::scenes::motion::Motion;
+use iknet_bench::sim::scenes::timed_clearance::ClearanceProbe;
+use iknet_bench::sim::scenes::waypoints::{
+    exact_targets, executor_path, path_at, plan_waypoints_with,
+};
 use iknet_bench::sim::{
     scene_unreachable_waypoints, Obstacle, ObstacleShape, ReferencePath, Scene, SimContext,
     Stratum, Suite,

@@ -4,9 +4,9 @@
 //! any CPU (the folded inference sums in one fixed order, see src/nets/gemm.rs); the `+mc<N>`
 //! rows run through libtorch, whose kernels round differently per CPU, so they are compared
 //! to a relative tolerance.
-use iknet_bench::bench::accuracy::{self, AccuracyRow};
+use iknet_bench::bench::run::accuracy::{self, AccuracyRow};
+use iknet_bench::bench::zoo::manifest::{verify, ZooManifest};
 use iknet_bench::bench::zoo::{member_name, ARCHITECTURES};
-use iknet_bench::bench::zoo_manifest::{verify, ZooManifest};
 use iknet_bench::bench::BenchConfig;
 use iknet_bench::kinematics::ArmChain;
 use iknet_bench::robot::default_robot;

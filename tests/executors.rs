@@ -8,12 +8,14 @@
 mod common;
 use iknet_bench::figures::scene_render;
 use iknet_bench::kinematics::{Joints, Pose};
+use iknet_bench::schema::scenes::SceneRow;
 use iknet_bench::sim::executor::filter::{barriers, clearance};
 use iknet_bench::sim::executor::nullspace::{nullspace_step, pitch, refine_goal, NullspaceConfig};
 use iknet_bench::sim::executor::Observation;
-use iknet_bench::sim::motion::{Glide, Motion};
-use iknet_bench::sim::report::SceneRow;
-use iknet_bench::sim::waypoints::{exact_targets, executor_path, path_at, plan_waypoints_with};
+use iknet_bench::sim::scenes::motion::{Glide, Motion};
+use iknet_bench::sim::scenes::waypoints::{
+    exact_targets, executor_path, path_at, plan_waypoints_with,
+};
 use iknet_bench::sim::{
     run_episode, run_scenes, solve_scenes, Executor, Obstacle, ObstacleShape, Scene, SceneResult,
     SimContext, Suite, Trace,

@@ -4,7 +4,7 @@
 use iknet_bench::datasets::generate;
 use iknet_bench::error::Error;
 use iknet_bench::kinematics::ArmChain;
-use iknet_bench::nets::onnx::{Batching, OnnxNet};
+use iknet_bench::nets::import::onnx::{Batching, OnnxNet};
 use iknet_bench::nets::PoseToJoints;
 use iknet_bench::robot::default_robot;
 use iknet_bench::solvers::registry::resolve;

@@ -5,7 +5,7 @@
 //! type's `Debug` text). They replaced `Debug`-text digests when `Motion` was restructured; the
 //! draws did not change (`scene --json` byte-identical before and after for these 12 scenes, and
 //! the digests recomputed independently from the earlier build's JSON files).
-use iknet_bench::sim::scene_json::scene_json;
+use iknet_bench::sim::scenes::scene_json::scene_json;
 use iknet_bench::sim::{Scene, SimContext, Suite};
 use sha2::{Digest, Sha256};
 

@@ -10,8 +10,8 @@ mod common;
 
 use iknet_bench::sim::arm::Owner;
 use iknet_bench::sim::measure::{ClearanceMeter, EventCollector};
-use iknet_bench::sim::motion::Motion;
-use iknet_bench::sim::scene::{Obstacle, ObstacleShape};
+use iknet_bench::sim::scenes::motion::Motion;
+use iknet_bench::sim::scenes::scene::{Obstacle, ObstacleShape};
 use iknet_bench::sim::{SimContext, SimWorld};
 use nalgebra::Vector3;
 use rapier3d::prelude::*;

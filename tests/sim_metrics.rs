@@ -5,8 +5,8 @@
 //! minimum keeps the penetration, and a scene without obstacles has no clearance at all.
 mod common;
 use iknet_bench::kinematics::Joints;
-use iknet_bench::sim::motion::Motion;
-use iknet_bench::sim::report::SceneRow;
+use iknet_bench::schema::scenes::SceneRow;
+use iknet_bench::sim::scenes::motion::Motion;
 use iknet_bench::sim::{
     run_episode, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult, SimContext,
 };

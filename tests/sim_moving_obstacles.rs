@@ -4,8 +4,8 @@
 mod common;
 
 use iknet_bench::sim::measure::{ClearanceMeter, ContactMeter, EventCollector};
-use iknet_bench::sim::motion::{Glide, Motion};
-use iknet_bench::sim::scene::{Obstacle, ObstacleShape};
+use iknet_bench::sim::scenes::motion::{Glide, Motion};
+use iknet_bench::sim::scenes::scene::{Obstacle, ObstacleShape};
 use iknet_bench::sim::{SimContext, SimWorld};
 use nalgebra::Vector3;
 

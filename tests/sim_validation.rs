@@ -1,10 +1,11 @@
 //! Validation of the physics stage against independent truths. Kept small: few scenes, short episodes.
 mod common;
 use iknet_bench::kinematics::Joints;
-use iknet_bench::sim::motion::Motion;
+use iknet_bench::schema::scenes;
+use iknet_bench::sim::scenes::motion::Motion;
 use iknet_bench::sim::{
-    report, run_episode, run_scenes, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult,
-    SimContext, Suite,
+    run_episode, run_scenes, solve_scenes, Obstacle, ObstacleShape, Scene, SceneResult, SimContext,
+    Suite,
 };
 use iknet_bench::solvers::AnalyticIk;
 use nalgebra::Vector3;
@@ -152,7 +153,7 @@ fn output_is_identical_for_any_thread_count() {
         )
         .unwrap();
         let path = dir.path().join(format!("t{threads}.csv"));
-        report::write_results(
+        scenes::write_results(
             &path,
             "analytic",
             &scenes,

@@ -39,11 +39,11 @@ pub fn bench(urdf: &Path, a: &BenchArgs) -> Result<String> {
         Some(s) => Shard::parse(s)?,
         None => Shard::ALL,
     };
-    bench::pipeline::bench(&cfg, &load_urdf(urdf)?, shard, a.resume, true, a.retrain)
+    bench::run::pipeline::bench(&cfg, &load_urdf(urdf)?, shard, a.resume, true, a.retrain)
 }
 
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<String> {
-    bench::merge::merge(shards, out)
+    bench::report::merge::merge(shards, out)
 }
 
 /// `correlate`: the balance-versus-safety tables from a `scenes.csv` alone.
@@ -54,8 +54,8 @@ pub fn correlate(
     seed: u64,
     out: &Path,
 ) -> Result<String> {
-    let rows = bench::scene_rows::read(scenes)?;
-    let study = bench::correlate::correlate(&rows, bootstrap, permutations, seed, out)?;
+    let rows = crate::schema::bench_scenes::read(scenes)?;
+    let study = bench::analysis::correlate::correlate(&rows, bootstrap, permutations, seed, out)?;
     Ok(format!(
         "{}\ncorrelation tables written to {}",
         study.summary,

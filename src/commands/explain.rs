@@ -1,9 +1,9 @@
 //! `explain`: attributions of one solver into a folder.
 use crate::error::Result;
+use crate::explain::{explain as run_explain, ExplainConfig};
 use crate::kinematics::ArmChain;
 use crate::robot::load_urdf;
 use crate::solvers::registry::resolve;
-use crate::xai::run::{explain as run_explain, ExplainConfig};
 use std::path::Path;
 
 pub struct ExplainArgs<'a> {

@@ -2,8 +2,8 @@
 use super::simulate::{configure, load_context, solver_by_name, SimulateArgs};
 use crate::error::{Error, Result};
 use crate::figures::scene_render;
-use crate::sim::report::SceneRow;
-use crate::sim::scene_json::scene_json;
+use crate::schema::scenes::SceneRow;
+use crate::sim::scenes::scene_json::scene_json;
 use crate::sim::Suite;
 use crate::util::csv_rows;
 use std::path::{Path, PathBuf};

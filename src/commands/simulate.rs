@@ -3,7 +3,8 @@
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::robot::load_urdf;
-use crate::sim::{report, solve_scenes, Executor, SimContext, Suite};
+use crate::schema::scenes;
+use crate::sim::{solve_scenes, Executor, SimContext, Suite};
 use crate::solvers::IkSolver;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -135,7 +136,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<String> {
     let results = ctx.run_scenes(&scenes, &solutions, &pool, &|| bar.inc(1))?;
     let sim_secs = sim_started.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    report::write_results(
+    scenes::write_results(
         &a.out,
         &solver.name(),
         &scenes,

@@ -1,8 +1,8 @@
 //! `train`: one IKNet trained into a model folder.
 use crate::error::Result;
 use crate::kinematics::ArmChain;
-use crate::nets::train_model::{train_model, TrainArgs};
 use crate::robot::load_urdf;
+use crate::train::{train_model, TrainArgs};
 use std::path::Path;
 
 pub fn train(urdf: &Path, args: &TrainArgs, out: &Path) -> Result<String> {

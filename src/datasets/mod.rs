@@ -1,6 +1,7 @@
 //! Seeded pose–joint datasets and their CSV format, plus the import of ROS 2 recordings.
 pub mod generate;
 pub mod pose_csv;
+pub mod recording;
 pub mod ros2;
 
 pub use generate::generate;

@@ -1,4 +1,4 @@
-//! Why a checkpoint (`crate::nets::checkpoint`) cannot be written or loaded.
+//! Why a checkpoint (`crate::nets::import::checkpoint`) cannot be written or loaded.
 use std::path::PathBuf;
 
 #[derive(Debug, thiserror::Error)]

@@ -2,9 +2,9 @@
 //! final-error vs collision Pareto chart, and the distribution of per-scene minimum clearance per
 //! solver (box: p25–p75, whiskers p5–p95, median).
 use super::common::{category_label, svg_document, Area, DrawError};
-use crate::bench::leaderboard::LeaderboardRow;
-use crate::bench::scene_rows::BenchSceneRow;
+use crate::bench::analysis::leaderboard::LeaderboardRow;
 use crate::error::{Error, Result};
+use crate::schema::bench_scenes::BenchSceneRow;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 

@@ -1,13 +1,13 @@
 //! Building the rapier world: the arm from its URDF as one multibody with a fixed base, servo
 //! motors on joint1..4, fingers held open, and obstacles as kinematic position-based bodies.
-use super::convert::vec_to_rapier;
-use super::geometry::obstacle_collider_shape;
-use super::scene::Scene;
-use super::servo::ServoConfig;
 use crate::error::{Error, Result};
 use crate::kinematics::chain::TOOL_LINK;
 use crate::kinematics::{Joints, N_JOINTS};
 use crate::robot::{JointKind, RobotModel};
+use crate::sim::convert::vec_to_rapier;
+use crate::sim::geometry::obstacle_collider_shape;
+use crate::sim::scenes::scene::Scene;
+use crate::sim::servo::ServoConfig;
 use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use std::path::Path;
@@ -390,7 +390,7 @@ impl SimWorld {
         for (i, o) in scene.obstacles.iter().enumerate() {
             let (p, present) = match o.position(0.0) {
                 Some(p) => (p, true),
-                None => (super::obstacles::parking(i), false),
+                None => (crate::sim::obstacles::parking(i), false),
             };
             let body = bodies.insert(
                 RigidBodyBuilder::kinematic_position_based().translation(vec_to_rapier(&p)),

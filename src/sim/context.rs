@@ -1,12 +1,12 @@
 //! Everything a simulation run loads once: the kinematic model used for generation and metrics,
 //! and the rapier template of the simulated description.
-use super::arm::{ArmTemplate, GRIPPER_OPEN};
-use super::generate::{GenConfig, SceneGenerator};
-use super::geometry::ArmGeometry;
-use super::runner::SimConfig;
 use crate::error::Result;
 use crate::kinematics::ArmChain;
 use crate::robot::{default_robot, load_urdf, RobotModel};
+use crate::sim::arm::{ArmTemplate, GRIPPER_OPEN};
+use crate::sim::geometry::ArmGeometry;
+use crate::sim::runner::SimConfig;
+use crate::sim::scenes::generate::{GenConfig, SceneGenerator};
 use std::path::Path;
 
 pub struct SimContext {
@@ -84,7 +84,7 @@ impl SimContext {
         let geometry = ArmGeometry::new(&model, &chain);
         let generator = SceneGenerator::new(chain.clone(), geometry.clone(), GenConfig::default())?;
         let mut config = SimConfig::new(&chain);
-        config.executor.geometry = Some(super::executor::SharedGeometry(std::sync::Arc::new(
+        config.executor.geometry = Some(crate::sim::executor::SharedGeometry(std::sync::Arc::new(
             geometry.clone(),
         )));
         let template = ArmTemplate::load(

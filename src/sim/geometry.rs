@@ -1,9 +1,9 @@
 //! The arm's collision geometry placed by the kinematic chain, outside the physics engine: used to
 //! check generated start configurations, and to draw and colour links in renders.
-use super::distance::{distance, signed_distance, Shape};
-use super::scene::ObstacleShape;
 use crate::kinematics::{ArmChain, Joints};
 use crate::robot::{Geometry, RobotModel};
+use crate::sim::distance::{distance, signed_distance, Shape};
+use crate::sim::scenes::scene::ObstacleShape;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d::parry::shape::SharedShape;
 

@@ -1,9 +1,9 @@
 //! Per-scene measurements: contacts (from rapier's events and contact manifolds), clearance (exact
 //! distances of `sim::distance` every step) and task metrics (end-effector error, smoothness, settling).
-use super::arm::{Owner, SimWorld};
-use super::convert::{iso_from_rapier, vec_from_rapier};
-use super::distance::{signed_distance, Shape};
 use crate::kinematics::{Joints, N_JOINTS};
+use crate::sim::arm::{Owner, SimWorld};
+use crate::sim::convert::{iso_from_rapier, vec_from_rapier};
+use crate::sim::distance::{signed_distance, Shape};
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};

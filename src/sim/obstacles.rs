@@ -15,9 +15,9 @@
 //! what changes is what happens after it, so penetration depth and contact force measure the servos
 //! pressing against an obstacle, as in the static suite. The certificate is unaffected: it checks
 //! the scripted motion against a collision-free path, on which no obstacle is ever held.
-use super::arm::{SimWorld, PARKING_DEPTH};
-use super::convert::vec_to_rapier;
-use super::scene::Scene;
+use crate::sim::arm::{SimWorld, PARKING_DEPTH};
+use crate::sim::convert::vec_to_rapier;
+use crate::sim::scenes::scene::Scene;
 use rapier3d::parry::query;
 use rapier3d::prelude::*;
 
@@ -107,7 +107,7 @@ impl SimWorld {
         };
         self.owners
             .iter()
-            .filter(|(_, o)| matches!(o, super::arm::Owner::Link(_)))
+            .filter(|(_, o)| matches!(o, crate::sim::arm::Owner::Link(_)))
             .filter_map(|(lh, _)| self.colliders.get(*lh))
             .any(|link| {
                 query::intersection_test(pose, shape.as_ref(), link.position(), link.shape())

@@ -2,10 +2,10 @@
 //! (`rrt` crate). The planner itself is time-blind, so a configuration counts as free only if it
 //! clears every obstacle at every time of the horizon; the certifier then times the path at the
 //! servo speed limit and re-checks it continuously against the obstacles' motion.
-use super::distance::distance;
-use super::geometry::ArmGeometry;
-use super::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
 use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::sim::distance::distance;
+use crate::sim::geometry::ArmGeometry;
+use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
 use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

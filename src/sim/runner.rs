@@ -1,18 +1,18 @@
 //! Executing a solver on scenes: plan the end effector's straight path, solve every waypoint of
 //! every scene in ONE `solve_batch` call (open loop), then simulate the scenes in parallel, one
 //! rapier pipeline per scene, results in scene order.
-use super::arm::{ArmTemplate, SimWorld, SolverConfig};
-use super::executor::{
-    Commander, EpisodeSetup, ExecutionStats, Executor, ExecutorConfig, Observation,
-};
-use super::measure::{
-    body_positions_finite, ClearanceMeter, ContactMeter, EventCollector, TaskMeter,
-};
-use super::scene::Scene;
-use super::servo::ServoConfig;
-use super::waypoints::{plan_waypoints_with, unreachable_waypoints};
 use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Joints, Pose, N_JOINTS};
+use crate::sim::arm::{ArmTemplate, SimWorld, SolverConfig};
+use crate::sim::executor::{
+    Commander, EpisodeSetup, ExecutionStats, Executor, ExecutorConfig, Observation,
+};
+use crate::sim::measure::{
+    body_positions_finite, ClearanceMeter, ContactMeter, EventCollector, TaskMeter,
+};
+use crate::sim::scenes::scene::Scene;
+use crate::sim::scenes::waypoints::{plan_waypoints_with, unreachable_waypoints};
+use crate::sim::servo::ServoConfig;
 use crate::solvers::{AnalyticIk, IkSolution, IkSolver, IkStatus};
 use nalgebra::Vector3;
 use rayon::prelude::*;

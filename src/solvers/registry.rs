@@ -82,12 +82,12 @@ fn load_pth(path: &Path) -> Result<IkNet> {
             message: "upstream IKNet weights not found".into(),
         });
     }
-    crate::nets::upstream::load_upstream(path).map_err(|e| neural_err(path, e))
+    crate::nets::import::upstream::load_upstream(path).map_err(|e| neural_err(path, e))
 }
 
 fn load_safetensors(weights: &Path) -> Result<IkNet> {
-    let (net, _) =
-        crate::nets::checkpoint::load_checkpoint(weights).map_err(|e| neural_err(weights, e))?;
+    let (net, _) = crate::nets::import::checkpoint::load_checkpoint(weights)
+        .map_err(|e| neural_err(weights, e))?;
     Ok(net)
 }
 
@@ -138,12 +138,12 @@ fn resolve_file(path: &Path) -> Result<Box<dyn IkSolver>> {
             format!("{SPECS}; no such file"),
         )),
         Some("pt") | Some("ts") | Some("jit") => {
-            let net = crate::nets::torchscript::TorchScriptSolver::load(path)
+            let net = crate::nets::import::torchscript::TorchScriptSolver::load(path)
                 .map_err(|e| neural_err(path, e))?;
             Ok(Box::new(NeuralSolver::new(net, label)))
         }
         Some("onnx") => {
-            let net = crate::nets::onnx::OnnxNet::load(path)?;
+            let net = crate::nets::import::onnx::OnnxNet::load(path)?;
             Ok(Box::new(NeuralSolver::forward_only(net, label)))
         }
         _ => Err(Error::ModelFile {

@@ -1,8 +1,8 @@
 //! Descriptive statistics: mean, sample standard deviation and quantiles.
 
-use super::validate::err;
-use super::validate;
-use super::{Result, StatsError};
+use crate::stats::validate;
+use crate::stats::validate::err;
+use crate::stats::{Result, StatsError};
 
 /// Arithmetic mean Σx / n. Errors on empty or non-finite input.
 pub fn mean(x: &[f64]) -> Result<f64> {

@@ -1,6 +1,6 @@
 //! Shared input checks, so every public function rejects bad data the same way.
 
-use super::{Result, StatsError};
+use crate::stats::{Result, StatsError};
 use crate::util::finite::first_non_finite;
 
 /// `Err` of a statistics error as the crate's error.

@@ -19,8 +19,6 @@ pub mod kernel_shap;
 pub mod model;
 pub mod pdp;
 pub mod permutation;
-pub mod rows;
-pub mod run;
 pub mod shapley_exact;
 pub mod solver_model;
 pub(crate) mod util;

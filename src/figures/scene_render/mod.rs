@@ -13,7 +13,7 @@ use super::common::{svg_document, Area, DrawError};
 use crate::error::{Error, Result};
 use crate::sim::context::SimContext;
 use crate::sim::runner::{ee_positions, SceneResult, Trace};
-use crate::sim::scene::Scene;
+use crate::sim::scenes::scene::Scene;
 use crate::util::atomic_file::write_bytes_atomically;
 use nalgebra::Vector3;
 use overlay::Overlay;

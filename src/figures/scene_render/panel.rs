@@ -4,7 +4,7 @@ use super::overlay::{Overlay, FILTER, PLAN};
 use super::projection::{fit, hull, obstacle_outline, plot_size, View, Window};
 use super::snapshot::Snapshot;
 use crate::figures::common::{Area, DrawError, TAB_BLUE, TAB_GREEN, TAB_ORANGE, TAB_RED};
-use crate::sim::scene::Scene;
+use crate::sim::scenes::scene::Scene;
 use nalgebra::Vector3;
 use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;

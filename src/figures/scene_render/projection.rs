@@ -1,7 +1,7 @@
 //! From 3-D world points to a panel's 2-D drawing: the view projections, sample points of arm
 //! primitives and obstacle outlines, convex hulls, and the data window of a panel.
 use crate::robot::Geometry;
-use crate::sim::scene::ObstacleShape;
+use crate::sim::scenes::scene::ObstacleShape;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 /// A 2-D projection of world points.

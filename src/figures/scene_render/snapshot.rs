@@ -5,7 +5,7 @@ use crate::sim::context::SimContext;
 use crate::sim::distance::proximity;
 use crate::sim::geometry::obstacle_shape;
 use crate::sim::runner::Trace;
-use crate::sim::scene::Scene;
+use crate::sim::scenes::scene::Scene;
 use nalgebra::{Isometry3, Vector3};
 
 /// One arm snapshot: per collision primitive, world sample points and its link's clearance.

@@ -1,13 +1,13 @@
 //! Checkpoint round-trips: safetensors + JSON metadata (and every corruption caught), and the
 //! TorchScript export.
 use super::{all_architectures, max_abs_diff, max_joint_diff, random_net, tiny_train};
-use crate::nets::arch::ArchSpec;
-use crate::nets::checkpoint::{
+use crate::nets::architectures::arch::ArchSpec;
+use crate::nets::architectures::model::{PoseJacobian, PoseToJoints};
+use crate::nets::import::checkpoint::{
     load_checkpoint, metadata_path, save_checkpoint, Provenance, Training,
 };
-use crate::nets::model::{PoseJacobian, PoseToJoints};
-use crate::nets::torch_fk::open_manipulator_x;
-use crate::nets::train::synthetic_dataset;
+use crate::nets::training::torch_fk::open_manipulator_x;
+use crate::nets::training::train::synthetic_dataset;
 use std::path::Path;
 use tch::Tensor;
 
@@ -94,8 +94,8 @@ fn torchscript_trace_matches_native() {
             spec.architecture_name(),
             spec.input.name()
         ));
-        crate::nets::torchscript::export_torchscript(&net, &path).unwrap();
-        let ts = crate::nets::torchscript::TorchScriptSolver::load(&path).unwrap();
+        crate::nets::import::torchscript::export_torchscript(&net, &path).unwrap();
+        let ts = crate::nets::import::torchscript::TorchScriptSolver::load(&path).unwrap();
         let a = ts.predict(&p).unwrap();
         let b = net.predict_tch(&p).unwrap();
         let md = max_joint_diff(&a, &b);
@@ -110,10 +110,12 @@ fn torchscript_trace_matches_native() {
         assert!(md <= 1e-5, "jacobian diff {md}");
     }
     assert!(
-        crate::nets::torchscript::TorchScriptSolver::load(&dir.path().join("none.pt")).is_err()
+        crate::nets::import::torchscript::TorchScriptSolver::load(&dir.path().join("none.pt"))
+            .is_err()
     );
     std::fs::write(dir.path().join("junk.pt"), b"junk").unwrap();
     assert!(
-        crate::nets::torchscript::TorchScriptSolver::load(&dir.path().join("junk.pt")).is_err()
+        crate::nets::import::torchscript::TorchScriptSolver::load(&dir.path().join("junk.pt"))
+            .is_err()
     );
 }

@@ -1,7 +1,7 @@
 //! The torch forward kinematics against the recorded poses, and its input checks.
 use super::{shared, torch_fk_poses};
-use crate::nets::recording::read_recording;
-use crate::nets::torch_fk::open_manipulator_x;
+use crate::datasets::recording::read_recording;
+use crate::nets::training::torch_fk::open_manipulator_x;
 use tch::Tensor;
 
 #[test]

@@ -6,7 +6,7 @@
 /// do not depend on the CPU. On an AVX-512 machine this also checks both AVX-512 paths.
 #[test]
 fn gemm_kernels_match_portable_reference() {
-    use crate::nets::gemm::{Kernel, Packed, Residual};
+    use crate::nets::inference::gemm::{Kernel, Packed, Residual};
     let mut seed = 12345u64;
     let mut rnd = move || {
         seed = seed
@@ -103,7 +103,7 @@ fn gemm_kernels_match_portable_reference() {
 /// inputs and non-finite weights (0·inf = NaN), and wide layers (> 1024 inputs) stay dense.
 #[test]
 fn batch1_zero_skipping_keeps_dense_semantics_at_the_edges() {
-    use crate::nets::gemm::{Kernel, Packed, Residual};
+    use crate::nets::inference::gemm::{Kernel, Packed, Residual};
     let same = |a: f32, b: f32| (a.is_nan() && b.is_nan()) || a.to_bits() == b.to_bits();
     let run = |l: &Packed, x: &[f32]| {
         let ld = x.len().max(l.out_pad);

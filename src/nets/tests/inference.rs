@@ -1,10 +1,10 @@
 //! Inference paths: the folded fast path against libtorch at every batch size, parallel
 //! batches, input checks and the Jacobian.
 use super::{all_architectures, max_joint_diff, random_net};
-use crate::nets::arch::ArchSpec;
-use crate::nets::model::{IkNet, PoseJacobian, PoseToJoints};
-use crate::nets::torch_fk::open_manipulator_x;
-use crate::nets::train::synthetic_dataset;
+use crate::nets::architectures::arch::ArchSpec;
+use crate::nets::architectures::model::{IkNet, PoseJacobian, PoseToJoints};
+use crate::nets::training::torch_fk::open_manipulator_x;
+use crate::nets::training::train::synthetic_dataset;
 
 /// An untrained net (seed `net_seed`) of every architecture and `n` synthetic poses (seed
 /// `data_seed`), handed to `check` with the architecture's name for the failure message.

@@ -1,12 +1,14 @@
 //! The rot6d input encoding against an independent truth (nalgebra's rotation matrix), its
 //! invariance under q → −q (the point of it), and its record in `model.json`.
 use super::random_net;
-use crate::nets::arch::ArchSpec;
-use crate::nets::checkpoint::{load_checkpoint, metadata_path, save_checkpoint, Provenance};
-use crate::nets::input_encoding::{rot6d, InputEncoding};
-use crate::nets::model::PoseToJoints;
-use crate::nets::torch_fk::open_manipulator_x;
-use crate::nets::train::synthetic_dataset;
+use crate::nets::architectures::arch::ArchSpec;
+use crate::nets::architectures::input_encoding::{rot6d, InputEncoding};
+use crate::nets::architectures::model::PoseToJoints;
+use crate::nets::import::checkpoint::{
+    load_checkpoint, metadata_path, save_checkpoint, Provenance,
+};
+use crate::nets::training::torch_fk::open_manipulator_x;
+use crate::nets::training::train::synthetic_dataset;
 use nalgebra::{Quaternion, UnitQuaternion};
 use rand::{Rng, SeedableRng};
 

@@ -8,11 +8,11 @@ mod input_encoding;
 mod training;
 mod upstream;
 
-use crate::nets::arch::ArchSpec;
-use crate::nets::model::IkNet;
-use crate::nets::normalization::Normalization;
-use crate::nets::torch_fk::open_manipulator_x;
-use crate::nets::train::{synthetic_dataset, train, Dataset, TrainConfig, TrainOutcome};
+use crate::nets::architectures::arch::ArchSpec;
+use crate::nets::architectures::model::IkNet;
+use crate::nets::architectures::normalization::Normalization;
+use crate::nets::training::torch_fk::open_manipulator_x;
+use crate::nets::training::train::{synthetic_dataset, train, Dataset, TrainConfig, TrainOutcome};
 use std::path::PathBuf;
 
 /// The shared upstream recording's folder, or None (with a notice) where it is absent; fails
@@ -61,12 +61,12 @@ fn max_joint_diff(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
 pub(super) fn random_net(spec: ArchSpec, seed: i64) -> IkNet {
     let fk = open_manipulator_x();
     let (p, j) = synthetic_dataset(&fk, 256, 1).unwrap();
-    let _g = crate::nets::model::torch_rng_lock();
+    let _g = crate::nets::architectures::model::torch_rng_lock();
     tch::manual_seed(seed);
     let mut n =
         IkNet::new_rng_locked(&spec, Normalization::from_data(&p, &j).unwrap(), "t").unwrap();
     // Give BN non-trivial running statistics so folding is actually exercised.
-    let x = crate::nets::input::poses_to_tensor(&p).unwrap();
+    let x = crate::nets::architectures::input::poses_to_tensor(&p).unwrap();
     for _ in 0..3 {
         let _ = n.forward_train(&x);
     }

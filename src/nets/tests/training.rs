@@ -1,7 +1,7 @@
 //! Training: deterministic for a seed, different across seeds, loss going down, curve written.
 use super::tiny_train;
-use crate::nets::arch::ArchSpec;
-use crate::nets::model::IkNet;
+use crate::nets::architectures::arch::ArchSpec;
+use crate::nets::architectures::model::IkNet;
 
 fn weights(net: &IkNet) -> Vec<(String, Vec<f32>)> {
     let mut v: Vec<_> = net

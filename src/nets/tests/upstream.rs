@@ -1,7 +1,7 @@
 //! The upstream IKNet checkpoint: reference errors reproduced, unreadable files rejected.
 use super::{shared, torch_fk_poses};
-use crate::nets::model::PoseToJoints;
-use crate::nets::recording::read_recording;
+use crate::datasets::recording::read_recording;
+use crate::nets::architectures::model::PoseToJoints;
 use std::path::Path;
 
 #[test]
@@ -9,7 +9,7 @@ fn upstream_reproduces_reference_errors() {
     let Some(dir) = shared("upstream_reproduces_reference_errors") else {
         return;
     };
-    let net = crate::nets::upstream::load_upstream(&dir.join("iknet.pth")).unwrap();
+    let net = crate::nets::import::upstream::load_upstream(&dir.join("iknet.pth")).unwrap();
     let (_, poses) = read_recording(&dir).unwrap();
     let pred = net.predict(&poses).unwrap();
     let (pos, _) = torch_fk_poses(&pred);
@@ -45,7 +45,8 @@ fn upstream_reproduces_reference_errors() {
 
 #[test]
 fn upstream_missing_file_is_error() {
-    let e = crate::nets::upstream::load_upstream(Path::new("/nonexistent/iknet.pth")).unwrap_err();
+    let e = crate::nets::import::upstream::load_upstream(Path::new("/nonexistent/iknet.pth"))
+        .unwrap_err();
     assert!(format!("{e:#}").contains("/nonexistent/iknet.pth"));
 }
 
@@ -56,12 +57,12 @@ fn bad_pth_is_error() {
     std::fs::write(&p, b"PK\x03\x04garbage").unwrap();
     let e = format!(
         "{:#}",
-        crate::nets::upstream::load_upstream(&p).unwrap_err()
+        crate::nets::import::upstream::load_upstream(&p).unwrap_err()
     );
     assert!(e.contains("bad.pth"), "{e}");
     if let Some(d) = shared("bad_pth_is_error") {
         let bytes = std::fs::read(d.join("iknet.pth")).unwrap();
         std::fs::write(&p, &bytes[..bytes.len() - 100]).unwrap();
-        assert!(crate::nets::upstream::load_upstream(&p).is_err());
+        assert!(crate::nets::import::upstream::load_upstream(&p).is_err());
     }
 }

@@ -19,10 +19,10 @@ pub mod planned;
 use super::distance::Shape;
 use super::geometry::{obstacle_shape, ArmGeometry};
 use super::planner::PlannerConfig;
-use super::scene::Scene;
 use super::servo::ServoConfig;
 use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Joints};
+use crate::sim::scenes::scene::Scene;
 use direct::DirectSource;
 use filter::{FilterConfig, SafetyFilter};
 use nalgebra::Vector3;
@@ -213,7 +213,7 @@ pub fn scene_is_dynamic(scene: &Scene) -> bool {
     scene
         .obstacles
         .iter()
-        .any(|o| !matches!(o.motion, super::motion::Motion::Static))
+        .any(|o| !matches!(o.motion, crate::sim::scenes::motion::Motion::Static))
 }
 
 enum Source {

@@ -10,12 +10,12 @@
 use super::{scene_is_dynamic, ExecutorConfig, Observation};
 use crate::kinematics::{ArmChain, Joints, N_JOINTS};
 use crate::sim::geometry::ArmGeometry;
-use crate::sim::motion::Motion;
 use crate::sim::planner::{plan_path, time_path, PlannerConfig};
-use crate::sim::scene::{Obstacle, ObstacleShape, Scene};
+use crate::sim::scenes::motion::Motion;
+use crate::sim::scenes::scene::{Obstacle, ObstacleShape, Scene};
+use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath};
+use crate::sim::scenes::waypoints::path_at;
 use crate::sim::servo::ServoConfig;
-use crate::sim::timed_clearance::{ClearanceProbe, TimedPath};
-use crate::sim::waypoints::path_at;
 use crate::util::seed::{derive, Stream};
 use std::sync::Arc;
 use std::time::Instant;

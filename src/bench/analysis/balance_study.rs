@@ -1,0 +1,380 @@
+//! The balance ↔ safety study from `scenes.csv` alone: every design of `balance_designs` over the
+//! networks (baselines only as marginal references), one typed row per scope × outcome × design
+//! in `correlation.csv`, BH adjustment over the networks' rows, a generated verdict per row and
+//! per design (`balance_study.md`) and a forest plot of every effect (`balance_forest.svg`).
+use crate::bench::analysis::balance_designs::{self as d, Effect, Obs};
+use crate::bench::analysis::inference::{adjust_bh, Inference};
+use crate::bench::report::document::{Block, Table};
+use crate::schema::bench_scenes::{self, is_baseline, BenchSceneRow};
+use crate::util::csv_rows;
+use serde::{Deserialize, Serialize};
+
+/// Outcomes and the sign the paper's claim predicts for more balanced attributions.
+pub const OUTCOMES: [(&str, f64); 4] = [
+    ("min_clearance_mm", 1.0),
+    ("collided", -1.0),
+    ("contact_time_s", -1.0),
+    ("final_error_mm", -1.0),
+];
+
+pub fn outcome(row: &BenchSceneRow, name: &str) -> f64 {
+    match name {
+        "collided" => row.scene.collided as u8 as f64,
+        "min_clearance_mm" => row.scene.min_clearance_mm,
+        "contact_time_s" => row.scene.contact_time_s,
+        "final_error_mm" => row.scene.final_error_mm,
+        _ => f64::NAN,
+    }
+}
+
+/// One row of `correlation.csv` (columns documented in results/README.md).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct StudyRow {
+    pub scope: String,
+    pub outcome: String,
+    pub n: usize,
+    pub design: String,
+    /// The balance column used: local_entropy (target pose) or local_path_entropy.
+    pub balance: String,
+    pub n_units: usize,
+    #[serde(with = "csv_rows::finite5_opt")]
+    pub effect: Option<f64>,
+    pub inference: Inference,
+    #[serde(with = "csv_rows::finite6_opt")]
+    pub slope: Option<f64>,
+    #[serde(with = "csv_rows::finite6_opt")]
+    pub slope_ci_lo: Option<f64>,
+    #[serde(with = "csv_rows::finite6_opt")]
+    pub slope_ci_hi: Option<f64>,
+    #[serde(serialize_with = "csv_rows::finite_opt::<4, _>")]
+    pub min_detectable_rho: Option<f64>,
+    pub verdict: String,
+    pub note: String,
+}
+
+crate::flat_csv_row!(StudyRow);
+
+/// The architecture of a solver name: `improved-s3` → `improved`; other names are their own.
+pub fn architecture(solver: &str) -> &str {
+    match solver.rsplit_once("-s") {
+        Some((arch, seed)) if !seed.is_empty() && seed.bytes().all(|b| b.is_ascii_digit()) => arch,
+        _ => solver,
+    }
+}
+
+/// The study's balance column: the path mean when any network has one, else the target pose.
+pub fn balance_column(table: &[BenchSceneRow]) -> (&'static str, fn(&BenchSceneRow) -> f64) {
+    let nets = || table.iter().filter(|r| !is_baseline(&r.scene.solver));
+    if nets().any(|r| r.local.local_path_entropy.is_finite()) {
+        ("local_path_entropy", |r| r.local.local_path_entropy)
+    } else {
+        ("local_entropy", |r| r.local.local_entropy)
+    }
+}
+
+struct Study<'a> {
+    rows: Vec<StudyRow>,
+    n_boot: usize,
+    n_perm: usize,
+    seed: u64,
+    balance: &'a str,
+}
+
+impl Study<'_> {
+    fn push(&mut self, design: &str, scope: &str, outcome: &str, e: Effect) {
+        let ci = e.ci.unwrap_or([f64::NAN; 2]);
+        let slope = e.slope.unwrap_or((f64::NAN, [f64::NAN; 2]));
+        let some = |v: f64| v.is_finite().then_some(v);
+        self.rows.push(StudyRow {
+            scope: scope.into(),
+            outcome: outcome.into(),
+            n: e.n,
+            design: design.into(),
+            balance: self.balance.into(),
+            n_units: e.n_units,
+            effect: e.effect,
+            inference: Inference {
+                ci_lo: some(ci[0]),
+                ci_hi: some(ci[1]),
+                p_value: e.p_value,
+                p_bh: None,
+            },
+            slope: some(slope.0),
+            slope_ci_lo: some(slope.1[0]),
+            slope_ci_hi: some(slope.1[1]),
+            min_detectable_rho: e.min_detectable,
+            verdict: String::new(),
+            note: e.note,
+        });
+    }
+}
+
+fn scene_key(suites: &[String], r: &BenchSceneRow) -> u64 {
+    let s = suites.iter().position(|x| *x == r.scene.suite).unwrap_or(0) as u64;
+    (s << 40) | r.scene.index
+}
+
+/// Every design's rows (BH-adjusted, with verdicts).
+pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -> Vec<StudyRow> {
+    let (balance_name, balance) = balance_column(table);
+    let solvers = bench_scenes::solvers(table);
+    let suites = bench_scenes::first_appearance(table, |r| &r.scene.suite);
+    let nets: Vec<&String> = solvers.iter().filter(|s| !is_baseline(s)).collect();
+    let archs: Vec<&str> = nets.iter().fold(Vec::new(), |mut v, s| {
+        if !v.contains(&architecture(s)) {
+            v.push(architecture(s));
+        }
+        v
+    });
+    let mut st = Study {
+        rows: Vec::new(),
+        n_boot,
+        n_perm,
+        seed,
+        balance: balance_name,
+    };
+    for (name, _) in OUTCOMES {
+        // Marginal Spearman per solver: the references (baselines use the target-pose entropy,
+        // the only one they have).
+        for s in &solvers {
+            let f: fn(&BenchSceneRow) -> f64 = if is_baseline(s) {
+                |r| r.local.local_entropy
+            } else {
+                balance
+            };
+            let (x, y): (Vec<f64>, Vec<f64>) = bench_scenes::of_solver(table, s)
+                .iter()
+                .map(|r| (f(r), outcome(r, name)))
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .unzip();
+            let e = d::marginal(&x, &y, st.n_boot, st.n_perm, st.seed);
+            st.push(
+                if is_baseline(s) {
+                    "marginal_reference"
+                } else {
+                    "marginal"
+                },
+                s,
+                name,
+                e,
+            );
+        }
+        let obs: Vec<Obs> = table
+            .iter()
+            .filter_map(|r| {
+                let model = nets.iter().position(|s| **s == r.scene.solver)?;
+                let o = Obs {
+                    model,
+                    arch: archs
+                        .iter()
+                        .position(|a| *a == architecture(&r.scene.solver))?,
+                    scene: scene_key(&suites, r),
+                    stratum: r.scene.stratum.clone(),
+                    balance: balance(r),
+                    log_ik_error: r.scene.ik_error_mm.ln_1p(),
+                    outcome: outcome(r, name),
+                };
+                (o.balance.is_finite() && o.outcome.is_finite() && o.log_ik_error.is_finite())
+                    .then_some(o)
+            })
+            .collect();
+        for (m, s) in nets.iter().enumerate() {
+            let own: Vec<Obs> = obs.iter().filter(|o| o.model == m).cloned().collect();
+            st.push(
+                "partial",
+                s,
+                name,
+                d::partial(&own, st.n_boot, st.n_perm, st.seed),
+            );
+        }
+        let strata: [(&str, Option<&str>); 4] = [
+            ("networks", None),
+            ("networks/straight", Some("straight")),
+            ("networks/detour", Some("detour")),
+            ("networks/narrow", Some("narrow")),
+        ];
+        for (scope, stratum) in strata {
+            let keep: Vec<Obs> = obs
+                .iter()
+                .filter(|o| stratum.is_none_or(|s| o.stratum == s))
+                .cloned()
+                .collect();
+            if keep.is_empty() {
+                continue;
+            }
+            st.push(
+                "partial",
+                scope,
+                name,
+                d::partial(&keep, st.n_boot, st.n_perm, st.seed),
+            );
+            st.push(
+                "within_scene",
+                scope,
+                name,
+                d::within_scene(&keep, st.n_boot, st.n_perm, st.seed),
+            );
+        }
+        let points = d::model_means(&obs, nets.len());
+        st.push("across_models", "networks", name, {
+            let (x, y): (Vec<f64>, Vec<f64>) = points.iter().map(|p| (p.1, p.2)).unzip();
+            let mut e = d::marginal(&x, &y, st.n_boot, st.n_perm, st.seed);
+            e.note = "one point per network (mean over its scenes)".into();
+            e
+        });
+        st.push(
+            "between_seeds",
+            "architectures",
+            name,
+            d::between_seeds(&points, st.n_boot, st.n_perm, st.seed),
+        );
+        st.push(
+            "across_architectures",
+            "architectures",
+            name,
+            d::across_architectures(&points, st.n_boot, st.n_perm, st.seed),
+        );
+    }
+    adjust_and_judge(&mut st.rows);
+    st.rows
+}
+
+/// BH over every networks row with a p-value (the baselines' reference rows are not part of the
+/// family), then the verdict of each row.
+fn adjust_and_judge(rows: &mut [StudyRow]) {
+    adjust_bh(
+        rows.iter_mut()
+            .filter(|r| r.design != "marginal_reference")
+            .map(|r| &mut r.inference),
+    );
+    for r in rows.iter_mut() {
+        r.verdict = verdict(r);
+    }
+}
+
+/// supported / contradicted (CI excludes 0 in the predicted / opposite direction and the BH
+/// p-value, where there is one, is below 0.05) or no evidence at this power.
+pub fn verdict(r: &StudyRow) -> String {
+    let sign = OUTCOMES
+        .iter()
+        .find(|o| o.0 == r.outcome)
+        .map_or(1.0, |o| o.1);
+    let (Some(lo), Some(hi)) = (r.inference.ci_lo, r.inference.ci_hi) else {
+        return if r.n_units < crate::bench::analysis::balance_designs::MIN_UNITS_FOR_CI {
+            "no power (too few units)"
+        } else {
+            "undefined"
+        }
+        .into();
+    };
+    let significant = r
+        .inference
+        .p_bh
+        .or(r.inference.p_value)
+        .is_none_or(|p| p < 0.05);
+    if significant && lo * hi > 0.0 {
+        return if lo * sign > 0.0 {
+            "supported"
+        } else {
+            "contradicted"
+        }
+        .into();
+    }
+    match r.min_detectable_rho {
+        Some(m) => format!("no evidence (detectable |ρ| ≥ {m:.2} at 80% power)"),
+        None => "no evidence at this power".into(),
+    }
+}
+
+const DESIGNS: [(&str, &str, &str); 5] = [
+    (
+        "within_scene",
+        "networks",
+        "Within-scene, between-model (scene fixed effects, controlling ln(1 + IK error))",
+    ),
+    (
+        "partial",
+        "networks",
+        "Partial association given IK error (pooled networks)",
+    ),
+    (
+        "within_scene",
+        "networks/straight",
+        "Per stratum: straight scenes (within-scene)",
+    ),
+    (
+        "within_scene",
+        "networks/detour",
+        "Per stratum: detour scenes (within-scene)",
+    ),
+    (
+        "across_architectures",
+        "architectures",
+        "Across architectures (architecture means of seeds)",
+    ),
+];
+
+fn fmt(v: Option<f64>, p: usize) -> String {
+    v.map_or("–".into(), |v| format!("{v:.p$}"))
+}
+
+/// The verdict sentence of one design on the primary outcome (minimum clearance) and collisions
+/// (plain text: the same blocks render as Markdown and HTML, so no inline markup).
+pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str) -> String {
+    let pick = |o: &str| {
+        rows.iter()
+            .find(|r| r.design == design && r.scope == scope && r.outcome == o)
+    };
+    let part = |o: &str| match pick(o) {
+        Some(r) => format!(
+            "{o}: effect {} [95% CI {}, {}], BH p = {}, n = {} ({} units) — {}",
+            fmt(r.effect, 3),
+            fmt(r.inference.ci_lo, 3),
+            fmt(r.inference.ci_hi, 3),
+            fmt(r.inference.p_bh.or(r.inference.p_value), 3),
+            r.n,
+            r.n_units,
+            r.verdict
+        ),
+        None => format!("{o}: not computed"),
+    };
+    format!("{}; {}.", part("min_clearance_mm"), part("collided"))
+}
+
+/// `balance_study.md` blocks: the verdict per design, the method, and the full table.
+pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
+    let balance = rows.first().map_or("local_entropy", |r| r.balance.as_str());
+    let mut b = vec![
+        Block::Heading(1, "Balance ↔ safety study".into()),
+        Block::Paragraph(format!(
+            "Claim tested: networks whose attributions are more balanced (higher {balance}) keep larger clearances and collide less. Networks only; analytic and DLS appear as marginal references. Effects are on a correlation scale (Spearman ρ, partial Spearman, or within-cluster partial r); CIs are 95% percentile bootstraps resampling scenes (or models/architectures); p-values are permutation p-values (within scene for the fixed-effects design); multiple comparisons: Benjamini–Hochberg over all networks rows (every design, scope and outcome). Verdict: supported / contradicted when the CI excludes 0 in the predicted / opposite direction with BH p < 0.05, else no evidence, with the smallest |ρ| the design detects at 80% power."
+        )),
+    ];
+    for (design, scope, title) in DESIGNS {
+        b.push(Block::Heading(2, title.to_string()));
+        b.push(Block::Paragraph(design_sentence(rows, design, scope)));
+    }
+    // Pooled and architecture-level designs; the per-solver rows stay in correlation.csv.
+    let pooled = |r: &&StudyRow| r.scope.starts_with("networks") || r.scope == "architectures";
+    let columns = "design | scope | outcome | n | units | effect | 95% CI | BH p | min detectable |ρ| | verdict";
+    let t = Table::with_columns(columns).with_rows(rows.iter().filter(pooled), |r| {
+        vec![
+            r.design.clone(),
+            r.scope.clone(),
+            r.outcome.clone(),
+            r.n.to_string(),
+            r.n_units.to_string(),
+            fmt(r.effect, 3),
+            format!(
+                "[{}, {}]",
+                fmt(r.inference.ci_lo, 3),
+                fmt(r.inference.ci_hi, 3)
+            ),
+            fmt(r.inference.p_bh, 3),
+            fmt(r.min_detectable_rho, 3),
+            r.verdict.clone(),
+        ]
+    });
+    b.push(Block::Table(t));
+    b
+}

@@ -1,0 +1,172 @@
+//! Balance versus physical safety, from `scenes.csv` alone: the study of `balance_study` (every
+//! design, `correlation.csv`, `balance_study.md`, the forest plot), the failure attribution, and
+//! the descriptive one-point-per-solver scatter of the paper's headline claim.
+use crate::bench::analysis::balance_study;
+use crate::bench::analysis::failure_attribution;
+use crate::bench::report::document::{self, Block};
+use crate::error::{Error, Result};
+use crate::figures::failure_profile::failure_profile_svg;
+use crate::figures::forest::{forest_svg, ForestRow};
+use crate::figures::scatter_fit::{scatter_fit_svg, Band, ScatterFit};
+use crate::schema::bench_scenes::{self, BenchSceneRow};
+use crate::stats;
+use crate::util::atomic_file::write_bytes_atomically;
+use crate::util::csv_rows::{self, fixed};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One row of `correlation_models.csv`: one point per solver of the across-model test.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct ModelPointRow {
+    pub solver: String,
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub mean_local_entropy: f64,
+    #[serde(serialize_with = "fixed::<4, _>")]
+    pub mean_min_clearance_mm: f64,
+    #[serde(serialize_with = "fixed::<5, _>")]
+    pub collision_rate: f64,
+}
+
+crate::flat_csv_row!(ModelPointRow);
+
+/// What the study wrote: the printed summary and the report section's blocks.
+#[derive(Debug, Clone)]
+pub struct StudyOutput {
+    pub summary: String,
+    pub blocks: Vec<Block>,
+}
+
+/// Writes `correlation.csv`, `balance_study.md`, `balance_forest.svg`,
+/// `failure_attribution.csv`, `failure_profile.svg`, `correlation_models.csv` and
+/// `balance_vs_clearance.svg` into `out`.
+pub fn correlate(
+    table: &[BenchSceneRow],
+    n_boot: usize,
+    n_perm: usize,
+    seed: u64,
+    out: &Path,
+) -> Result<StudyOutput> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    // The claim is about each network's own answers: executor rows (`solver+planned`, …) reuse
+    // their solver's attributions and would count every network again, so the study reads the
+    // `direct` rows (an empty executor cell is a file from before executors existed).
+    let direct: Vec<BenchSceneRow> = table
+        .iter()
+        .filter(|r| r.scene.executor.is_empty() || r.scene.executor == "direct")
+        .cloned()
+        .collect();
+    let table = &direct[..];
+    let rows = balance_study::study(table, n_boot, n_perm, seed);
+    csv_rows::write_rows(&out.join("correlation.csv"), &rows)?;
+    let blocks = balance_study::blocks(&rows);
+    write_bytes_atomically(
+        &out.join("balance_study.md"),
+        document::to_markdown(&blocks).as_bytes(),
+    )?;
+    let forest: Vec<ForestRow> = rows
+        .iter()
+        .filter(|r| r.design != "marginal" && r.design != "marginal_reference")
+        .filter(|r| r.scope.starts_with("networks") || r.scope == "architectures")
+        .filter(|r| r.outcome == "min_clearance_mm" || r.outcome == "collided")
+        .map(|r| ForestRow {
+            label: format!("{} · {} · {}", r.design, r.scope, r.outcome),
+            estimate: r.effect.unwrap_or(f64::NAN),
+            lo: r.inference.ci_lo.unwrap_or(f64::NAN),
+            hi: r.inference.ci_hi.unwrap_or(f64::NAN),
+            highlight: r.verdict == "supported" || r.verdict == "contradicted",
+        })
+        .collect();
+    if let Ok(svg) = forest_svg(
+        "Balance ↔ safety: effects with 95% CIs (red: verdict supported/contradicted)",
+        "effect (correlation scale)",
+        &forest,
+    ) {
+        write_bytes_atomically(&out.join("balance_forest.svg"), svg.as_bytes())?;
+    }
+    let (failures, profiles) = failure_attribution::failure_attribution(table, n_boot, seed);
+    csv_rows::write_rows(&out.join("failure_attribution.csv"), &failures)?;
+    if let Ok(svg) = failure_profile_svg(&profiles) {
+        write_bytes_atomically(&out.join("failure_profile.svg"), svg.as_bytes())?;
+    }
+    let mut scopes: Vec<(String, Vec<&BenchSceneRow>)> = bench_scenes::solvers(table)
+        .into_iter()
+        .map(|s| (s.clone(), bench_scenes::of_solver(table, &s)))
+        .collect();
+    scopes.push(("pooled".into(), table.iter().collect()));
+
+    // Across models: one point per solver (mean local entropy, mean minimum clearance).
+    let mut points = Vec::new();
+    let mut mcsv: Vec<ModelPointRow> = Vec::new();
+    for (scope, rows) in scopes.iter().filter(|(s, _)| s != "pooled") {
+        let e: Vec<f64> = rows
+            .iter()
+            .map(|r| r.local.local_entropy)
+            .filter(|v| v.is_finite())
+            .collect();
+        let c: Vec<f64> = rows
+            .iter()
+            .map(|r| r.scene.min_clearance_mm)
+            .filter(|v| v.is_finite())
+            .collect();
+        let col =
+            rows.iter().filter(|r| r.scene.collided).count() as f64 / rows.len().max(1) as f64;
+        if let (Ok(me), Ok(mc)) = (stats::mean(&e), stats::mean(&c)) {
+            points.push((me, mc));
+            mcsv.push(ModelPointRow {
+                solver: scope.clone(),
+                mean_local_entropy: me,
+                mean_min_clearance_mm: mc,
+                collision_rate: col,
+            });
+        }
+    }
+    csv_rows::write_rows(&out.join("correlation_models.csv"), &mcsv)?;
+    let (x, y): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
+    let text = match stats::correlate(&x, &y, n_boot, n_perm, seed) {
+        Ok(s) => {
+            let verdict = if s.spearman_ci[0] > 0.0 {
+                "supports"
+            } else if s.spearman_ci[1] < 0.0 {
+                "contradicts"
+            } else {
+                "neither supports nor contradicts"
+            };
+            format!(
+                "across {} models: Spearman ρ(mean local entropy, mean min clearance) = {:.3} [95% CI {:.3}, {:.3}], permutation p = {:.3} — the data {verdict} the paper's claim that more balanced attributions go with larger clearance",
+                s.n, s.spearman_rho, s.spearman_ci[0], s.spearman_ci[1], s.p_perm_spearman
+            )
+        }
+        Err(e) => format!("across-model correlation undefined: {e}"),
+    };
+    let text = format!(
+        "Within-scene, between-model: {}\nAcross architectures: {}\nall solvers, {text}",
+        balance_study::design_sentence(&rows, "within_scene", "networks"),
+        balance_study::design_sentence(&rows, "across_architectures", "architectures"),
+    );
+    if let Ok(f) = stats::fit_line(&x, &y) {
+        let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let grid: Vec<f64> = (0..=20).map(|i| lo + (hi - lo) * i as f64 / 20.0).collect();
+        let band = f.band(&grid, 0.95).ok().map(|b| Band {
+            x: b.iter().map(|p| p.x).collect(),
+            lower: b.iter().map(|p| p.lower).collect(),
+            upper: b.iter().map(|p| p.upper).collect(),
+        });
+        let svg = scatter_fit_svg(&ScatterFit {
+            points: &points,
+            intercept: f.intercept,
+            slope: f.slope,
+            band: band.as_ref(),
+            title: "Attribution balance vs clearance (one point per solver)",
+            x_label: "mean local attribution entropy",
+            y_label: "mean minimum clearance (mm)",
+        });
+        if let Ok(svg) = svg {
+            write_bytes_atomically(&out.join("balance_vs_clearance.svg"), svg.as_bytes())?;
+        }
+    }
+    Ok(StudyOutput {
+        summary: text,
+        blocks,
+    })
+}

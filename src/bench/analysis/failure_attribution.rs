@@ -1,0 +1,122 @@
+//! Failure attribution: for each network and input feature, does the feature's share of the
+//! local attribution (path mean, `local_share_*`) differ between scenes that went wrong and
+//! scenes that did not? Two contrasts, because a weak network may succeed (≤ 5 mm, no contact)
+//! in almost no scene, which leaves the success group empty:
+//! - `collision`: collided vs collision-free scenes;
+//! - `failure`: failed (collided or missed 5 mm) vs succeeded scenes.
+//!
+//! Rank-biserial effect (bad vs good group) with a bootstrap CI, Mann–Whitney p, BH-adjusted
+//! over every (network, contrast, feature) row.
+use crate::bench::analysis::inference::{adjust_bh, Inference};
+use crate::figures::failure_profile::Profile;
+use crate::schema::bench_scenes::{self, is_baseline, BenchSceneRow};
+use crate::stats::{self, BootstrapConfig};
+use crate::util::csv_rows;
+use crate::xai::FEATURE_NAMES;
+use serde::{Deserialize, Serialize};
+
+/// One row of `failure_attribution.csv`.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct FailureRow {
+    pub solver: String,
+    /// `collision` | `failure` (see the module comment).
+    pub contrast: String,
+    pub feature: String,
+    pub n_failed: usize,
+    pub n_succeeded: usize,
+    #[serde(with = "csv_rows::finite5_opt")]
+    pub mean_share_failed: Option<f64>,
+    #[serde(with = "csv_rows::finite5_opt")]
+    pub mean_share_succeeded: Option<f64>,
+    #[serde(with = "csv_rows::finite5_opt")]
+    pub rank_biserial: Option<f64>,
+    pub inference: Inference,
+    pub note: String,
+}
+
+crate::flat_csv_row!(FailureRow);
+
+/// A scene failed when the arm collided or the end effector missed the target by more than 5 mm.
+pub fn failed(r: &BenchSceneRow) -> bool {
+    r.scene.collided || !r.scene.success_5mm
+}
+
+fn collided(r: &BenchSceneRow) -> bool {
+    r.scene.collided
+}
+
+/// Whether a scene belongs to a contrast's "bad" group.
+pub type BadGroup = fn(&BenchSceneRow) -> bool;
+
+/// The contrasts, each a name and the predicate of its "bad" group.
+pub const CONTRASTS: [(&str, BadGroup); 2] = [("collision", collided), ("failure", failed)];
+
+fn mean(v: &[f64]) -> Option<f64> {
+    stats::mean(v).ok()
+}
+
+/// The rows (BH adjusted) and, per network with both groups, its mean profile.
+pub fn failure_attribution(
+    table: &[BenchSceneRow],
+    n_boot: usize,
+    seed: u64,
+) -> (Vec<FailureRow>, Vec<Profile>) {
+    let mut rows = Vec::new();
+    let mut profiles = Vec::new();
+    for solver in bench_scenes::solvers(table)
+        .iter()
+        .filter(|s| !is_baseline(s))
+    {
+        let own: Vec<&BenchSceneRow> = bench_scenes::of_solver(table, solver)
+            .into_iter()
+            .filter(|r| r.local.shares().iter().all(|v| v.is_finite()))
+            .collect();
+        for (contrast, is_bad) in CONTRASTS {
+            let (bad, good): (Vec<&BenchSceneRow>, Vec<&BenchSceneRow>) =
+                own.iter().partition(|r| is_bad(r));
+            let mut profile = Profile {
+                solver: solver.clone(),
+                contrast: contrast.to_string(),
+                failed: [f64::NAN; 7],
+                succeeded: [f64::NAN; 7],
+                n_failed: bad.len(),
+                n_succeeded: good.len(),
+            };
+            for (k, feature) in FEATURE_NAMES.iter().enumerate() {
+                let a: Vec<f64> = bad.iter().map(|r| r.local.shares()[k]).collect();
+                let b: Vec<f64> = good.iter().map(|r| r.local.shares()[k]).collect();
+                profile.failed[k] = mean(&a).unwrap_or(f64::NAN);
+                profile.succeeded[k] = mean(&b).unwrap_or(f64::NAN);
+                let cfg = BootstrapConfig {
+                    n_resamples: n_boot,
+                    level: 0.95,
+                    seed: seed ^ k as u64,
+                };
+                let test = stats::rank_biserial_test(&a, &b, &cfg);
+                let t = test.as_ref().ok();
+                rows.push(FailureRow {
+                    solver: solver.clone(),
+                    contrast: contrast.to_string(),
+                    feature: feature.to_string(),
+                    n_failed: a.len(),
+                    n_succeeded: b.len(),
+                    mean_share_failed: mean(&a),
+                    mean_share_succeeded: mean(&b),
+                    rank_biserial: t.map(|t| t.rank_biserial.estimate),
+                    inference: Inference {
+                        ci_lo: t.map(|t| t.rank_biserial.lower),
+                        ci_hi: t.map(|t| t.rank_biserial.upper),
+                        p_value: t.map(|t| t.p_value),
+                        p_bh: None,
+                    },
+                    note: test.err().map(|e| e.to_string()).unwrap_or_default(),
+                });
+            }
+            if !bad.is_empty() && !good.is_empty() {
+                profiles.push(profile);
+            }
+        }
+    }
+    adjust_bh(rows.iter_mut().map(|r| &mut r.inference));
+    (rows, profiles)
+}

@@ -1,0 +1,234 @@
+//! ONNX models as IK networks, run by tract (pure Rust, no libtorch). Any model with one f32
+//! input and one output mapping poses [N,7] → joints [N,4] is accepted; a model exported for a
+//! single pose ([7] → [4], as the upstream `iknet.onnx`) or for a fixed batch ([B,7] → [B,4]) is
+//! first re-typed with a symbolic batch, and run pose by pose (or B at a time) only when its
+//! graph cannot take one. Every failure — unreadable bytes, an unsupported operator, other
+//! shapes — is an [`Error::ModelFile`] naming the file.
+use crate::error::{Error, Result};
+use crate::nets::architectures::model::PoseToJoints;
+use std::path::{Path, PathBuf};
+use tract_onnx::prelude::*;
+use tract_onnx::tract_hir::internal::DimLike;
+
+type Plan = TypedSimplePlan<TypedModel>;
+
+/// How poses are fed to the plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Batching {
+    /// Input [N,7] with a symbolic N: one run per call.
+    Symbolic,
+    /// Input [7]: one run per pose.
+    Single,
+    /// Input [B,7] with a fixed B: runs of B poses, the last one padded.
+    Fixed(usize),
+}
+
+pub struct OnnxNet {
+    plan: Plan,
+    batching: Batching,
+    name: String,
+    path: PathBuf,
+}
+
+fn model_error(path: &Path, message: impl Into<String>) -> Error {
+    Error::ModelFile {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Dimensions of a typed fact, `None` where one is symbolic.
+fn concrete_dims(fact: &TypedFact) -> Vec<Option<usize>> {
+    fact.shape.iter().map(|d| d.to_usize().ok()).collect()
+}
+
+fn shape_text(fact: &TypedFact) -> String {
+    format!(
+        "{:?}",
+        fact.shape.iter().map(|d| d.to_string()).collect::<Vec<_>>()
+    )
+}
+
+/// The model typed with input f32 [N,7] for a symbolic N, if its graph then maps to [N,4].
+fn with_symbolic_batch(model: &InferenceModel) -> Option<TypedModel> {
+    let n = model.sym("N");
+    let fact = f32::fact([n.to_dim(), 7.to_dim()]);
+    let typed = model
+        .clone()
+        .with_input_fact(0, fact.into())
+        .and_then(|m| m.into_optimized())
+        .ok()?;
+    let out = typed.output_fact(0).ok()?;
+    let dims: Vec<TDim> = out.shape.iter().cloned().collect();
+    (dims == [n.to_dim(), 4.to_dim()]).then_some(typed)
+}
+
+impl OnnxNet {
+    /// Loads, types and optimises the model, then checks it with a probe pose.
+    pub fn load(path: &Path) -> Result<Self> {
+        if !path.is_file() {
+            return Err(model_error(path, "no such ONNX file"));
+        }
+        let model = tract_onnx::onnx()
+            .model_for_path(path)
+            .map_err(|e| model_error(path, format!("not a readable ONNX model: {e:#}")))?;
+        let (n_in, n_out) = (model.inputs.len(), model.outputs.len());
+        if n_in != 1 || n_out != 1 {
+            return Err(model_error(
+                path,
+                format!("has {n_in} inputs and {n_out} outputs; expected one pose input and one joint output"),
+            ));
+        }
+        let (plan_model, batching) = match with_symbolic_batch(&model) {
+            Some(typed) => (typed, Batching::Symbolic),
+            None => {
+                let typed = model.into_optimized().map_err(|e| {
+                    model_error(
+                        path,
+                        format!(
+                            "cannot be typed or optimised (unsupported operator or shape?): {e:#}"
+                        ),
+                    )
+                })?;
+                let fact = |f: TractResult<&TypedFact>| {
+                    f.cloned().map_err(|e| model_error(path, format!("{e:#}")))
+                };
+                let (i, o) = (fact(typed.input_fact(0))?, fact(typed.output_fact(0))?);
+                let batching = match (concrete_dims(&i).as_slice(), concrete_dims(&o).as_slice()) {
+                    ([Some(7)], [Some(4)]) => Batching::Single,
+                    ([Some(b), Some(7)], [Some(b2), Some(4)]) if b == b2 && *b > 0 => {
+                        Batching::Fixed(*b)
+                    }
+                    _ => {
+                        return Err(model_error(
+                            path,
+                            format!(
+                                "maps {} to {}; expected poses [N,7] to joints [N,4]",
+                                shape_text(&i),
+                                shape_text(&o)
+                            ),
+                        ))
+                    }
+                };
+                if i.datum_type != f32::datum_type() {
+                    return Err(model_error(
+                        path,
+                        format!("input is {:?}; expected f32", i.datum_type),
+                    ));
+                }
+                (typed, batching)
+            }
+        };
+        let plan = plan_model
+            .into_runnable()
+            .map_err(|e| model_error(path, format!("cannot be planned: {e:#}")))?;
+        let net = Self {
+            plan,
+            batching,
+            name: format!(
+                "onnx:{}",
+                path.file_stem()
+                    .map(|s| s.to_string_lossy())
+                    .unwrap_or_default()
+            ),
+            path: path.to_path_buf(),
+        };
+        let probe = net.predict(&[[0.2, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]])?;
+        if probe[0].iter().any(|v| !v.is_finite()) {
+            return Err(model_error(
+                path,
+                "gives non-finite joints for a probe pose",
+            ));
+        }
+        Ok(net)
+    }
+
+    pub fn batching(&self) -> Batching {
+        self.batching
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// One run of the plan on `rows` poses, input shaped `shape`; returns rows × 4 values.
+    fn run(&self, flat: Vec<f32>, shape: &[usize], rows: usize) -> Result<Vec<f32>> {
+        let input = Tensor::from_shape(shape, &flat)
+            .map_err(|e| model_error(&self.path, format!("input tensor: {e:#}")))?;
+        let out = self
+            .plan
+            .run(tvec!(input.into()))
+            .map_err(|e| model_error(&self.path, format!("inference failed: {e:#}")))?;
+        let view = out[0]
+            .to_array_view::<f32>()
+            .map_err(|e| model_error(&self.path, format!("output is not f32: {e:#}")))?;
+        let values: Vec<f32> = view.iter().copied().collect();
+        if values.len() != rows * 4 {
+            return Err(model_error(
+                &self.path,
+                format!(
+                    "gave {} values for {rows} poses; expected {}",
+                    values.len(),
+                    rows * 4
+                ),
+            ));
+        }
+        Ok(values)
+    }
+}
+
+impl PoseToJoints for OnnxNet {
+    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
+        for (i, p) in poses.iter().enumerate() {
+            if let Some(k) = p.iter().position(|v| !v.is_finite()) {
+                return Err(model_error(
+                    &self.path,
+                    format!("pose {i} field {k} is not finite ({})", p[k]),
+                ));
+            }
+        }
+        let flat = |ps: &[[f64; 7]]| -> Vec<f32> {
+            ps.iter()
+                .flat_map(|p| p.iter().map(|&v| v as f32))
+                .collect()
+        };
+        let values = match self.batching {
+            _ if poses.is_empty() => Vec::new(),
+            Batching::Symbolic => self.run(flat(poses), &[poses.len(), 7], poses.len())?,
+            Batching::Single => {
+                let mut v = Vec::with_capacity(poses.len() * 4);
+                for p in poses {
+                    v.extend(self.run(flat(std::slice::from_ref(p)), &[7], 1)?);
+                }
+                v
+            }
+            Batching::Fixed(b) => {
+                let mut v = Vec::with_capacity(poses.len() * 4);
+                for chunk in poses.chunks(b) {
+                    let mut padded = chunk.to_vec();
+                    padded.resize(b, *chunk.last().expect("chunks are non-empty"));
+                    let out = self.run(flat(&padded), &[b, 7], b)?;
+                    v.extend_from_slice(&out[..chunk.len() * 4]);
+                }
+                v
+            }
+        };
+        Ok(values
+            .chunks_exact(4)
+            .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64, c[3] as f64])
+            .collect())
+    }
+
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn inference_path(&self) -> String {
+        let how = match self.batching {
+            Batching::Symbolic => "batched".to_string(),
+            Batching::Single => "pose by pose".to_string(),
+            Batching::Fixed(b) => format!("{b} poses per run"),
+        };
+        format!("tract ONNX f32 ({how})")
+    }
+}

@@ -1,0 +1,338 @@
+//! Training loop (paper §3.1.4): Adam (lr 1e-3, weight decay 1e-5 as L2 like
+//! `torch.optim.Adam`), batch 128, ReduceLROnPlateau (factor 0.5, patience 5, PyTorch's
+//! default relative threshold 1e-4) and early stopping on validation loss (patience 10,
+//! best weights restored). Determinism: `tch::manual_seed(seed)` before initialisation
+//! (also drives dropout) and a ChaCha8 RNG seeded with `seed` for shuffling; with one
+//! intra-op thread the same seed and data give bit-identical weights.
+use crate::error::{bail_as, err_as, Context, Result};
+use crate::nets::architectures::arch::ArchSpec;
+use crate::nets::architectures::input::{joints_to_tensor, poses_to_tensor};
+use crate::nets::architectures::model::IkNet;
+use crate::nets::architectures::normalization::Normalization;
+use crate::nets::training::loss::LossConfig;
+use crate::nets::training::torch_fk::TorchFk;
+use crate::nets::training::train_step::Trainer;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use std::path::PathBuf;
+use tch::{nn, Tensor};
+
+/// What the optimiser minimises; both are reported every epoch either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// Paper eq. 5 through differentiable FK.
+    Pose,
+    /// Plain joint-space MSE against the dataset joints.
+    JointMse,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TrainConfig {
+    pub lr: f64,
+    pub weight_decay: f64,
+    pub batch_size: usize,
+    pub max_epochs: usize,
+    pub early_stop_patience: usize,
+    pub plateau_patience: usize,
+    pub plateau_factor: f64,
+    pub seed: u64,
+    pub objective: Objective,
+    pub loss: LossConfig,
+    /// Standardise inputs/outputs with training statistics (see `normalization`).
+    pub normalize: bool,
+    /// Per-epoch CSV: epoch, train_loss, val_loss, val_joint_mse, lr.
+    pub curve_csv: Option<PathBuf>,
+    pub show_progress: bool,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            lr: 1e-3,
+            weight_decay: 1e-5,
+            batch_size: 128,
+            max_epochs: 200,
+            early_stop_patience: 10,
+            plateau_patience: 5,
+            plateau_factor: 0.5,
+            seed: 0,
+            objective: Objective::Pose,
+            loss: LossConfig::default(),
+            normalize: true,
+            curve_csv: None,
+            show_progress: true,
+        }
+    }
+}
+
+/// Poses and joints of one split (the caller decides the train/val split).
+#[derive(Clone, Copy, Debug)]
+pub struct Dataset<'a> {
+    pub poses: &'a [[f64; 7]],
+    pub joints: &'a [[f64; 4]],
+}
+
+impl Dataset<'_> {
+    fn check(&self, what: &str) -> Result<()> {
+        if self.poses.is_empty() || self.poses.len() != self.joints.len() {
+            bail_as!(
+                Training,
+                "{what} set: need equally many (>0) poses and joints, got {} and {}",
+                self.poses.len(),
+                self.joints.len()
+            );
+        }
+        Ok(())
+    }
+
+    /// sha256 over the poses then the joints as little-endian f64 bytes.
+    pub fn sha256(&self) -> String {
+        let mut h = Sha256::new();
+        for p in self.poses {
+            p.iter().for_each(|v| h.update(v.to_le_bytes()));
+        }
+        for j in self.joints {
+            j.iter().for_each(|v| h.update(v.to_le_bytes()));
+        }
+        format!("{:x}", h.finalize())
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpochRecord {
+    pub epoch: usize,
+    pub train_loss: f64,
+    pub val_loss: f64,
+    pub val_joint_mse: f64,
+    pub lr: f64,
+}
+
+pub struct TrainOutcome {
+    /// Best-validation weights, finalized for inference.
+    pub net: IkNet,
+    pub history: Vec<EpochRecord>,
+    pub best_epoch: usize,
+    pub best_val_loss: f64,
+    pub dataset_sha256: String,
+}
+
+/// PyTorch ReduceLROnPlateau(mode="min", threshold=1e-4 relative, cooldown 0).
+struct Plateau {
+    best: f64,
+    bad: usize,
+    patience: usize,
+    factor: f64,
+}
+
+impl Plateau {
+    fn step(&mut self, metric: f64, lr: f64) -> f64 {
+        if metric < self.best * (1.0 - 1e-4) {
+            self.best = metric;
+            self.bad = 0;
+        } else {
+            self.bad += 1;
+        }
+        if self.bad > self.patience {
+            self.bad = 0;
+            return lr * self.factor;
+        }
+        lr
+    }
+}
+
+fn snapshot(vs: &nn::VarStore) -> Vec<(String, Tensor)> {
+    let mut v: Vec<(String, Tensor)> = vs
+        .variables()
+        .into_iter()
+        .map(|(k, t)| (k, t.detach().copy()))
+        .collect();
+    v.sort_by(|a, b| a.0.cmp(&b.0));
+    v
+}
+
+fn restore(vs: &nn::VarStore, snap: &[(String, Tensor)]) -> Result<()> {
+    let vars = vs.variables();
+    tch::no_grad(|| -> Result<()> {
+        for (k, t) in snap {
+            let mut v = vars
+                .get(k)
+                .ok_or_else(|| err_as!(Training, "restore: variable {k} vanished"))?
+                .shallow_clone();
+            v.f_copy_(t)?;
+        }
+        Ok(())
+    })
+}
+
+pub fn train(
+    spec: &ArchSpec,
+    fk: &TorchFk,
+    train_set: Dataset,
+    val_set: Dataset,
+    cfg: &TrainConfig,
+) -> Result<TrainOutcome> {
+    train_set.check("training")?;
+    val_set.check("validation")?;
+    if cfg.batch_size == 0 || cfg.max_epochs == 0 {
+        bail_as!(
+            Training,
+            "TrainConfig: batch_size and max_epochs must be > 0"
+        );
+    }
+    if !(cfg.lr > 0.0 && cfg.lr.is_finite()) {
+        bail_as!(Training, "TrainConfig: lr must be positive, got {}", cfg.lr);
+    }
+    let norm = if cfg.normalize {
+        Normalization::from_data(train_set.poses, train_set.joints)?
+    } else {
+        Normalization::identity()
+    };
+    let (tp, tj) = (
+        poses_to_tensor(train_set.poses)?,
+        joints_to_tensor(train_set.joints)?,
+    );
+    let (vp, vj) = (
+        poses_to_tensor(val_set.poses)?,
+        joints_to_tensor(val_set.joints)?,
+    );
+
+    let _rng_guard = crate::nets::architectures::model::torch_rng_lock();
+    tch::manual_seed(cfg.seed as i64);
+    let mut trainer = Trainer::new_rng_locked(spec, norm, fk, cfg)?;
+    let mut lr = cfg.lr;
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    let mut plateau = Plateau {
+        best: f64::INFINITY,
+        bad: 0,
+        patience: cfg.plateau_patience,
+        factor: cfg.plateau_factor,
+    };
+
+    let bar = ProgressBar::new(cfg.max_epochs as u64);
+    if !cfg.show_progress {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(spec.architecture_name());
+
+    let mut curve = match &cfg.curve_csv {
+        Some(p) => {
+            let mut w = csv::Writer::from_path(p)
+                .with_context(|| format!("creating training curve {}", p.display()))?;
+            w.write_record(["epoch", "train_loss", "val_loss", "val_joint_mse", "lr"])?;
+            Some((w, p.clone()))
+        }
+        None => None,
+    };
+
+    let n = train_set.poses.len();
+    let mut order: Vec<i64> = (0..n as i64).collect();
+    let mut history = Vec::new();
+    let (mut best_val, mut best_epoch, mut since_best) = (f64::INFINITY, 0usize, 0usize);
+    let mut best = snapshot(trainer.net().var_store());
+    for epoch in 1..=cfg.max_epochs {
+        order.shuffle(&mut rng);
+        let (mut sum, mut count) = (0.0, 0usize);
+        for batch in order.chunks(cfg.batch_size) {
+            let len = batch.len();
+            // BatchNorm cannot normalise a batch of one sample in training mode; drop such a
+            // trailing batch (PyTorch would raise).
+            if len < 2 && n >= 2 {
+                continue;
+            }
+            let l = trainer.step(&tp, &tj, train_set.poses, batch)?;
+            if !l.is_finite() {
+                bail_as!(
+                    Training,
+                    "training diverged: non-finite loss at epoch {epoch}"
+                );
+            }
+            sum += l * len as f64;
+            count += len;
+        }
+        let train_loss = sum / count.max(1) as f64;
+        let (val_loss, val_mse) = trainer.evaluate(&vp, &vj, val_set.poses)?;
+        let rec = EpochRecord {
+            epoch,
+            train_loss,
+            val_loss,
+            val_joint_mse: val_mse,
+            lr,
+        };
+        if let Some((w, p)) = &mut curve {
+            w.write_record([
+                epoch.to_string(),
+                train_loss.to_string(),
+                val_loss.to_string(),
+                val_mse.to_string(),
+                lr.to_string(),
+            ])
+            .with_context(|| format!("writing {}", p.display()))?;
+            w.flush()?;
+        }
+        history.push(rec);
+        bar.set_message(format!(
+            "loss {train_loss:.5} val {val_loss:.5} val_mse {val_mse:.5} lr {lr:.1e}"
+        ));
+        bar.inc(1);
+
+        if val_loss < best_val {
+            best_val = val_loss;
+            best_epoch = epoch;
+            since_best = 0;
+            best = snapshot(trainer.net().var_store());
+        } else {
+            since_best += 1;
+            if since_best >= cfg.early_stop_patience {
+                break;
+            }
+        }
+        let new_lr = plateau.step(val_loss, lr);
+        if new_lr != lr {
+            lr = new_lr;
+            trainer.set_lr(lr);
+        }
+    }
+    bar.finish_and_clear();
+    let mut net = trainer.into_net();
+    restore(net.var_store(), &best)?;
+    net.finalize()?;
+    Ok(TrainOutcome {
+        net,
+        history,
+        best_epoch,
+        best_val_loss: best_val,
+        dataset_sha256: train_set.sha256(),
+    })
+}
+
+/// Poses and the joints that produce them.
+pub type PosesAndJoints = (Vec<[f64; 7]>, Vec<[f64; 4]>);
+
+/// Seeded synthetic dataset: joints drawn by the project's one sampler
+/// ([`crate::datasets::generate::sample_joints`]) within the FK's limits, poses from this
+/// differentiable FK in f64.
+pub fn synthetic_dataset(fk: &TorchFk, n: usize, seed: u64) -> Result<PosesAndJoints> {
+    if fk.dof() != 4 {
+        bail_as!(
+            Training,
+            "synthetic_dataset: expected a 4-joint chain, got {}",
+            fk.dof()
+        );
+    }
+    let spec = fk.joints();
+    let lower = [0, 1, 2, 3].map(|k| spec[k].lower);
+    let upper = [0, 1, 2, 3].map(|k| spec[k].upper);
+    let joints = crate::datasets::generate::sample_joints(&lower, &upper, n, seed);
+    let poses = fk.poses_f64(&joints)?;
+    Ok((poses, joints))
+}

@@ -1,0 +1,171 @@
+//! Training one model into a folder (the `train` subcommand and the zoo): the paper's training procedure (§3.1.4) on a seeded synthetic dataset, saved as a
+//! model folder: `model.safetensors` + `model.json` (metadata) + `training_curve.csv`.
+use crate::datasets::generate;
+use crate::error::{Context, Error, Result};
+use crate::evaluation::{evaluate, EvalReport};
+use crate::kinematics::ArmChain;
+use crate::nets::import::checkpoint::{save_checkpoint, Provenance, Training, TrainingRecipe};
+use crate::nets::training::train::{train, Dataset, Objective, TrainConfig};
+use crate::nets::{ArchSpec, InputEncoding};
+use crate::solvers::neural::{torch_fk, NetRef, NeuralSolver};
+use crate::solvers::registry::MODEL_FILE;
+use crate::util::seed::derive_seed;
+use std::path::Path;
+
+/// One training run's settings; also the `train` subcommand's flags (clap derive, as
+/// `bench::BenchOverrides`: one definition for the CLI and the zoo's in-process trainer).
+#[derive(Debug, Clone, clap::Args)]
+pub struct TrainArgs {
+    /// original | improved | focused
+    #[arg(long)]
+    pub arch: String,
+    /// Training seed: names the dataset, the initial weights, the shuffling and the dropout masks
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Generated samples (80% training, 10% validation, 10% test)
+    #[arg(long, default_value_t = 50_000)]
+    pub samples: usize,
+    /// Largest number of epochs (early stopping usually ends sooner)
+    #[arg(long, default_value_t = 200)]
+    pub epochs: usize,
+    /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE)
+    #[arg(long, default_value = "fk")]
+    pub loss: String,
+    /// How the first layer sees the orientation: quaternion (the paper's) | rot6d (the
+    /// rotation matrix's first two columns, continuous in the rotation; `nets::input_encoding`)
+    #[arg(long, default_value = "quaternion")]
+    pub input_encoding: String,
+    /// Hide the per-epoch progress bar (the training curve CSV is written either way)
+    #[arg(long = "no-progress", action = clap::ArgAction::SetFalse)]
+    pub show_progress: bool,
+}
+
+const TRAIN_INTRA_OP_THREADS: usize = 1;
+
+fn recipe(samples: usize, cfg: &TrainConfig) -> TrainingRecipe {
+    TrainingRecipe {
+        samples,
+        max_epochs: cfg.max_epochs,
+        batch_size: cfg.batch_size,
+        lr: cfg.lr,
+        weight_decay: cfg.weight_decay,
+        early_stop_patience: cfg.early_stop_patience,
+        plateau_patience: cfg.plateau_patience,
+        plateau_factor: cfg.plateau_factor,
+        intra_op_threads: TRAIN_INTRA_OP_THREADS,
+    }
+}
+
+/// The recipe `train_model` records for `samples` and `epochs` (for checking existing models).
+pub fn expected_recipe(samples: usize, epochs: usize) -> TrainingRecipe {
+    recipe(
+        samples,
+        &TrainConfig {
+            max_epochs: epochs,
+            ..TrainConfig::default()
+        },
+    )
+}
+
+/// Restores libtorch's intra-op thread count when training ends (also on error), so library
+/// callers that train in-process keep their own setting.
+struct IntraOpThreadsGuard(i32);
+
+impl Drop for IntraOpThreadsGuard {
+    fn drop(&mut self) {
+        let _ = crate::nets::set_intra_op_threads(self.0.max(1) as usize);
+    }
+}
+
+pub fn arch_spec(name: &str) -> Result<ArchSpec> {
+    match name {
+        "original" => Ok(ArchSpec::original()),
+        "improved" => Ok(ArchSpec::improved()),
+        "focused" => Ok(ArchSpec::focused()),
+        other => Err(Error::unknown_name(
+            "architecture",
+            other,
+            "original, improved or focused",
+        )),
+    }
+}
+
+/// Trains one model and writes its folder. Split: 80% train, 10% validation, 10% test, from one
+/// dataset whose seed is derived from the training seed (so a seed names the whole run).
+pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<EvalReport> {
+    let spec = arch_spec(&args.arch)?.with_input(InputEncoding::parse(&args.input_encoding)?);
+    let objective = match args.loss.as_str() {
+        "fk" => Objective::Pose,
+        "joint" => Objective::JointMse,
+        other => return Err(Error::unknown_name("loss", other, "fk or joint")),
+    };
+    if args.samples < 100 {
+        return Err(Error::Invalid("--samples must be at least 100".into()));
+    }
+    // One intra-op thread: libtorch's reductions then run in one fixed order, so a seed gives
+    // the same weights on any core count (with 2 threads they differ in the last bits, and
+    // training amplifies that). It also keeps the zoo trainer from oversubscribing the cores.
+    let _restore = IntraOpThreadsGuard(tch::get_num_threads());
+    crate::nets::set_intra_op_threads(TRAIN_INTRA_OP_THREADS).context("libtorch threads")?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let rows = generate(
+        chain,
+        args.samples,
+        derive_seed(args.seed, "train-dataset", 0),
+    );
+    let n_train = args.samples * 8 / 10;
+    let n_val = args.samples / 10;
+    let poses: Vec<[f64; 7]> = rows.iter().map(|r| r.pose).collect();
+    let joints: Vec<[f64; 4]> = rows.iter().map(|r| r.joints).collect();
+    let train_set = Dataset {
+        poses: &poses[..n_train],
+        joints: &joints[..n_train],
+    };
+    let val_set = Dataset {
+        poses: &poses[n_train..n_train + n_val],
+        joints: &joints[n_train..n_train + n_val],
+    };
+    let cfg = TrainConfig {
+        max_epochs: args.epochs,
+        seed: args.seed,
+        objective,
+        curve_csv: Some(out.join("training_curve.csv")),
+        show_progress: args.show_progress,
+        ..TrainConfig::default()
+    };
+    let fk = torch_fk(chain)?;
+    let outcome = train(&spec, &fk, train_set, val_set, &cfg).context("training failed")?;
+    let test_rows = &rows[n_train + n_val..];
+    let report = {
+        let solver = NeuralSolver::new(NetRef(&outcome.net), args.arch.as_str());
+        evaluate(&solver, chain, test_rows)?
+    };
+    let mut metrics = std::collections::BTreeMap::new();
+    metrics.insert("best_epoch".into(), outcome.best_epoch as f64);
+    metrics.insert("best_val_loss".into(), outcome.best_val_loss);
+    metrics.insert(
+        "test_position_error_mm_median".into(),
+        report.position_error_mm.median,
+    );
+    metrics.insert(
+        "test_position_error_mm_mean".into(),
+        report.position_error_mm.mean,
+    );
+    metrics.insert(
+        "test_orientation_error_deg_median".into(),
+        report.orientation_error_deg.median,
+    );
+    let prov = Provenance {
+        crate_version: env!("CARGO_PKG_VERSION").to_string(),
+        training: Training {
+            seed: Some(args.seed),
+            dataset_sha256: Some(outcome.dataset_sha256.clone()),
+            objective: Some(objective),
+            loss: Some(cfg.loss.clone()),
+            metrics,
+            recipe: Some(recipe(args.samples, &cfg)),
+        },
+    };
+    save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE))?;
+    Ok(report)
+}
