@@ -3,9 +3,9 @@
 //! effect is detected, and planted failure attributions are found feature by feature.
 use iknet_bench::bench::analysis::balance_study::{architecture, study, StudyRow};
 use iknet_bench::bench::analysis::failure_attribution::failure_attribution;
-use iknet_bench::bench::run::local_balance::PoseBalance;
 use iknet_bench::schema::bench_scenes::{BenchSceneRow, LocalBalanceColumns};
 use iknet_bench::schema::scenes::SceneRow;
+use iknet_bench::xai::PoseBalance;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

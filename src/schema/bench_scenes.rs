@@ -1,9 +1,9 @@
 //! `scenes.csv`: one typed row per (suite, solver, scene) — the simulator's `SceneRow` followed by
 //! the scene's local attribution balance. Every report of the bench is a function of this file.
-use crate::bench::run::local_balance::PoseBalance;
 use crate::error::Result;
 use crate::schema::scenes::SceneRow;
 use crate::util::csv_rows;
+use crate::xai::PoseBalance;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -21,7 +21,8 @@ pub use runner::{
     plan_waypoints, run_episode, run_scenes, scene_unreachable_waypoints, solve_scenes,
     PlannedPath, SceneResult, SimConfig, Trace,
 };
-pub use scenes::certificate::{CertConfig, Certificate, Certifier, ReferencePath, Stratum};
+pub use scenes::certificate::{Certificate, ReferencePath, Stratum};
+pub use scenes::certify::{CertConfig, Certifier};
 pub use scenes::generate::{GenConfig, SceneGenerator};
 pub use scenes::scene::{Obstacle, ObstacleShape, Scene, Suite};
 pub use servo::ServoConfig;

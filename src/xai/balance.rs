@@ -106,6 +106,27 @@ pub fn balance_matrix(m: &ImportanceMatrix) -> Result<MatrixBalance> {
     })
 }
 
+/// Balance of one pose's local attribution; `shares` are the per-feature shares of Σ_joints |φ|
+/// (x, y, z, qx, qy, qz, qw).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseBalance {
+    pub entropy: f64,
+    pub gini: f64,
+    pub max_share: f64,
+    pub position_share: f64,
+    pub shares: [f64; 7],
+}
+
+impl PoseBalance {
+    pub const NAN: PoseBalance = PoseBalance {
+        entropy: f64::NAN,
+        gini: f64::NAN,
+        max_share: f64::NAN,
+        position_share: f64::NAN,
+        shares: [f64::NAN; 7],
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,7 +23,9 @@ pub mod shapley_exact;
 pub mod solver_model;
 pub(crate) mod util;
 
-pub use balance::{balance, balance_matrix, balance_with_split, shares, Balance, MatrixBalance};
+pub use balance::{
+    balance, balance_matrix, balance_with_split, shares, Balance, MatrixBalance, PoseBalance,
+};
 pub use importance::{mean_abs_shap, normalise_importance, ImportanceMatrix, Normalisation};
 pub use integrated_gradients::{integrated_gradients, integrated_gradients_with_rule, IgRule};
 pub use interaction::{

@@ -1,6 +1,7 @@
 //! Scenes as data: obstacles and their motions, seeded generation, the JSON form, and the
 //! feasibility certificates (goal, reference path, clearance over time, stratum).
 pub mod certificate;
+pub mod certify;
 pub mod generate;
 pub mod motion;
 pub mod scene;
