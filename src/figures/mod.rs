@@ -5,6 +5,6 @@ pub mod attribution;
 pub mod common;
 pub mod failure_profile;
 pub mod forest;
-pub mod leaderboard;
+
 pub mod scatter_fit;
 pub mod scene_render;

@@ -3,6 +3,7 @@
 //! the correlations, the Markdown views, the figures, `summary.json` and `report.html`; Markdown
 //! and HTML are both rendered from the same blocks. A missing input is an error naming the file.
 pub mod document;
+pub mod leaderboard_figures;
 pub mod merge;
 pub mod paper2d_table;
 use crate::bench::analysis::correlate;
@@ -14,7 +15,7 @@ use crate::bench::BenchConfig;
 
 use crate::bench::zoo::table;
 use crate::error::{Error, Result};
-use crate::figures::leaderboard as figures;
+use crate::bench::report::leaderboard_figures as figures;
 use crate::schema::bench_scenes;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, CsvRow};

@@ -1,7 +1,7 @@
 //! Leaderboard figures: success and collision rate per solver with their Wilson CIs, the
 //! final-error vs collision Pareto chart, and the distribution of per-scene minimum clearance per
 //! solver (box: p25–p75, whiskers p5–p95, median).
-use super::common::{category_label, svg_document, Area, DrawError};
+use crate::figures::common::{category_label, svg_document, Area, DrawError};
 use crate::bench::analysis::leaderboard::LeaderboardRow;
 use crate::error::{Error, Result};
 use crate::schema::bench_scenes::BenchSceneRow;
@@ -134,7 +134,7 @@ pub fn pareto_svg(entries: &[LeaderboardRow]) -> Result<String> {
         chart
             .configure_mesh()
             .x_labels(6)
-            .x_label_formatter(&|v| super::common::tick(*v, if *v < 1.0 { 3 } else { 1 }))
+            .x_label_formatter(&|v| crate::figures::common::tick(*v, if *v < 1.0 { 3 } else { 1 }))
             .max_light_lines(1)
             .x_desc("median final error (mm, log scale)")
             .y_desc("collision rate (%)")
