@@ -2,9 +2,9 @@
 use clap::{Parser, Subcommand};
 use iknet_bench::commands;
 use iknet_bench::commands::simulate::{SimFlags, SimulateArgs};
+use iknet_bench::commands::train::TrainArgs;
 use iknet_bench::robot::default_urdf_path;
 use iknet_bench::solvers::DlsConfig;
-use iknet_bench::train::TrainArgs;
 use std::path::PathBuf;
 
 #[derive(Parser)]

@@ -198,8 +198,8 @@ fn render_bench_time(reference: &Reference) -> String {
         .as_f64()
         .expect("summary.json: total_s is a number");
     format!(
-        "The reference run, a full `bench` of the default configuration, took {} s after \
-         compiling (`total_s` in `results/reference/summary.json`).\n",
+        "- `./scripts/bench.sh` with the default configuration, after compiling: {} s (the \
+         reference run's `total_s` in `results/reference/summary.json`).\n",
         thousands(seconds.round() as u64)
     )
 }

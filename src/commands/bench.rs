@@ -12,8 +12,23 @@ pub struct BenchArgs {
     /// TOML file with any BenchConfig fields (flags override it).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    #[command(flatten)]
-    pub overrides: BenchOverrides,
+    /// Comma-separated suites (static, dynamic).
+    #[arg(long = "suite", value_name = "SUITE")]
+    pub suites: Option<String>,
+    #[arg(long)]
+    pub scenes: Option<u64>,
+    #[arg(long)]
+    pub seed: Option<u64>,
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
+    #[arg(long)]
+    pub solvers: Option<String>,
+    /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.
+    #[arg(long)]
+    pub upstream: Option<PathBuf>,
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Run a deterministic slice of the scenes: i/N keeps scene indices ≡ i (mod N).
     #[arg(long)]
     pub shard: Option<String>,
@@ -31,8 +46,14 @@ pub struct BenchArgs {
 
 pub fn bench(urdf: &Path, a: &BenchArgs) -> Result<String> {
     let overrides = BenchOverrides {
+        suites: a.suites.clone(),
+        scenes: a.scenes,
+        seed: a.seed,
+        threads: a.threads,
+        solvers: a.solvers.clone(),
+        upstream: a.upstream.clone(),
+        out: a.out.clone(),
         executors: a.executor.clone(),
-        ..a.overrides.clone()
     };
     let cfg = BenchConfig::load(a.config.as_deref(), a.quick)?.with_overrides(&overrides);
     let shard = match &a.shard {

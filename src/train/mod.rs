@@ -12,31 +12,22 @@ use crate::solvers::registry::MODEL_FILE;
 use crate::util::seed::derive_seed;
 use std::path::Path;
 
-/// One training run's settings; also the `train` subcommand's flags (clap derive, as
-/// `bench::BenchOverrides`: one definition for the CLI and the zoo's in-process trainer).
-#[derive(Debug, Clone, clap::Args)]
-pub struct TrainArgs {
+/// One training run's settings (the `train` subcommand's flags, and the zoo's members).
+#[derive(Debug, Clone)]
+pub struct TrainSettings {
     /// original | improved | focused
-    #[arg(long)]
     pub arch: String,
-    /// Training seed: names the dataset, the initial weights, the shuffling and the dropout masks
-    #[arg(long, default_value_t = 0)]
+    /// Names the dataset, the initial weights, the shuffling and the dropout masks.
     pub seed: u64,
-    /// Generated samples (80% training, 10% validation, 10% test)
-    #[arg(long, default_value_t = 50_000)]
+    /// Generated samples (80% training, 10% validation, 10% test).
     pub samples: usize,
-    /// Largest number of epochs (early stopping usually ends sooner)
-    #[arg(long, default_value_t = 200)]
-    pub epochs: usize,
+    /// Largest number of epochs (early stopping usually ends sooner).
+    pub max_epochs: usize,
     /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE)
-    #[arg(long, default_value = "fk")]
     pub loss: String,
-    /// How the first layer sees the orientation: quaternion (the paper's) | rot6d (the
-    /// rotation matrix's first two columns, continuous in the rotation; `nets::input_encoding`)
-    #[arg(long, default_value = "quaternion")]
+    /// quaternion | rot6d (see `nets::architectures::input_encoding`).
     pub input_encoding: String,
-    /// Hide the per-epoch progress bar (the training curve CSV is written either way)
-    #[arg(long = "no-progress", action = clap::ArgAction::SetFalse)]
+    /// Show the per-epoch progress bar (the training curve CSV is written either way).
     pub show_progress: bool,
 }
 
@@ -92,7 +83,7 @@ pub fn arch_spec(name: &str) -> Result<ArchSpec> {
 
 /// Trains one model and writes its folder. Split: 80% train, 10% validation, 10% test, from one
 /// dataset whose seed is derived from the training seed (so a seed names the whole run).
-pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<EvalReport> {
+pub fn train_model(chain: &ArmChain, args: &TrainSettings, out: &Path) -> Result<EvalReport> {
     let spec = arch_spec(&args.arch)?.with_input(InputEncoding::parse(&args.input_encoding)?);
     let objective = match args.loss.as_str() {
         "fk" => Objective::Pose,
@@ -126,7 +117,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainArgs, out: &Path) -> Result<Eva
         joints: &joints[n_train..n_train + n_val],
     };
     let cfg = TrainConfig {
-        max_epochs: args.epochs,
+        max_epochs: args.max_epochs,
         seed: args.seed,
         objective,
         curve_csv: Some(out.join("training_curve.csv")),

@@ -13,9 +13,9 @@ use crate::bench::run::accuracy;
 use crate::bench::run::{Shard, SolverTiming};
 use crate::bench::BenchConfig;
 
+use crate::bench::report::leaderboard_figures as figures;
 use crate::bench::zoo::table;
 use crate::error::{Error, Result};
-use crate::bench::report::leaderboard_figures as figures;
 use crate::schema::bench_scenes;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, CsvRow};

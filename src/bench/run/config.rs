@@ -50,28 +50,20 @@ pub struct BenchConfig {
     pub executor_solvers: Vec<String>,
 }
 
-/// The `bench` flags that override configuration fields (None = keep the configured value).
-#[derive(Debug, Clone, Default, clap::Args)]
+/// Values that override configuration fields (None = keep the configured value): the `bench`
+/// flags.
+#[derive(Debug, Clone, Default)]
 pub struct BenchOverrides {
-    /// Comma-separated suites (static, dynamic).
-    #[arg(long = "suite", value_name = "SUITE")]
+    /// Comma-separated suites.
     pub suites: Option<String>,
-    #[arg(long)]
     pub scenes: Option<u64>,
-    #[arg(long)]
     pub seed: Option<u64>,
-    #[arg(long)]
     pub threads: Option<usize>,
-    /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
-    #[arg(long)]
+    /// Comma-separated solver specs.
     pub solvers: Option<String>,
-    /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.
-    #[arg(long)]
     pub upstream: Option<PathBuf>,
-    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Comma-separated executors (`bench --executor`, a flag listed after `--resume`).
-    #[arg(skip)]
+    /// Comma-separated executors.
     pub executors: Option<String>,
 }
 

@@ -11,7 +11,7 @@ use crate::nets::training::loss::LossConfig;
 use crate::nets::training::train::Objective;
 use crate::nets::InputEncoding;
 use crate::solvers::registry::MODEL_FILE;
-use crate::train::{expected_recipe, train_model, TrainArgs};
+use crate::train::{expected_recipe, train_model, TrainSettings};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -122,11 +122,11 @@ pub fn ensure_zoo(
                 eprintln!("training zoo member {}", member_name(m.arch, m.seed));
                 let started = std::time::Instant::now();
                 remove_stale_temporaries(&m.folder);
-                let args = TrainArgs {
+                let args = TrainSettings {
                     arch: m.arch.into(),
                     seed: m.seed,
                     samples,
-                    epochs,
+                    max_epochs: epochs,
                     loss: "fk".into(),
                     input_encoding: recipe.input.name().into(),
                     show_progress: true,
