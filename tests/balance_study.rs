@@ -1,10 +1,13 @@
 //! The balance ↔ safety study end to end on synthetic scene tables: a planted scene confounder
 //! and an accuracy confounder are removed by the within-scene design, a planted within-scene
 //! effect is detected, and planted failure attributions are found feature by feature.
-use iknet_bench::bench::analysis::balance_study::{architecture, study, StudyRow};
+use iknet_bench::bench::analysis::balance_study::{study, StudyRow};
 use iknet_bench::bench::analysis::failure_attribution::failure_attribution;
-use iknet_bench::schema::bench_scenes::{BenchSceneRow, LocalBalanceColumns};
+use iknet_bench::schema::bench_scenes::{
+    BenchSceneRow, LocalBalanceColumns, SolverIdentity, SolverKind,
+};
 use iknet_bench::schema::scenes::SceneRow;
+use iknet_bench::sim::{Stratum, Suite};
 use iknet_bench::xai::PoseBalance;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -28,7 +31,11 @@ fn table(beta: f64, seed: u64) -> Vec<BenchSceneRow> {
     let mut rows = Vec::new();
     for index in 0..300u64 {
         let a = normal(&mut rng);
-        let stratum = if index % 2 == 0 { "straight" } else { "detour" };
+        let stratum = if index % 2 == 0 {
+            Stratum::Straight
+        } else {
+            Stratum::Detour
+        };
         for solver in NETS.iter().copied().chain(["analytic"]) {
             let log_ik = (0.5 * normal(&mut rng)).exp().ln_1p();
             let own = normal(&mut rng);
@@ -43,19 +50,19 @@ fn table(beta: f64, seed: u64) -> Vec<BenchSceneRow> {
             };
             rows.push(BenchSceneRow {
                 scene: SceneRow {
-                    suite: "static".into(),
+                    suite: Suite::Static,
                     index,
                     solver: solver.into(),
-                    status: "ok".into(),
                     ik_error_mm: log_ik.exp_m1(),
                     final_error_mm: log_ik.exp_m1(),
                     collided,
                     success_5mm: !collided,
                     min_clearance_mm: clearance.max(0.0),
-                    stratum: stratum.into(),
+                    stratum,
                     ..SceneRow::default()
                 },
                 local: LocalBalanceColumns::new(&target, (solver != "analytic").then_some(&target)),
+                identity: fixture_identity(solver),
             });
         }
     }
@@ -183,11 +190,29 @@ fn failure_attribution_finds_the_planted_feature() {
     assert_eq!(profiles.len(), NETS.len());
 }
 
+/// The fixture's networks are zoo-like members `<architecture>-s<seed>`.
+fn fixture_identity(solver: &str) -> SolverIdentity {
+    let member = solver
+        .rsplit_once("-s")
+        .map(|(arch, seed)| (arch, seed.parse().unwrap()));
+    SolverIdentity::new(solver, member)
+}
+
+/// The study groups seeds by the identity columns, not by names: a user's model whose name
+/// looks like a zoo member's is its own group, and a zoo member's group is its architecture.
 #[test]
-fn architectures_come_from_the_member_names() {
-    assert_eq!(architecture("improved-s12"), "improved");
-    assert_eq!(architecture("upstream"), "upstream");
-    assert_eq!(architecture("my-sweep"), "my-sweep");
+fn architecture_groups_come_from_the_identity_columns() {
+    let member = SolverIdentity::new("improved-s12", Some(("improved", 12)));
+    assert_eq!(member.architecture_group(), "improved");
+    assert_eq!(member.solver_kind, SolverKind::Network);
+    let user = SolverIdentity::new("my-sweep-s3", None);
+    assert_eq!(user.architecture_group(), "my-sweep-s3");
+    assert!(!user.is_baseline());
+    assert!(SolverIdentity::new("analytic", None).is_baseline());
+    assert_eq!(
+        SolverIdentity::new("dls", None).solver_kind,
+        SolverKind::Numerical
+    );
 }
 
 /// `explain --data F --background-data G`: the file's poses are the ones explained, and

@@ -328,13 +328,13 @@ fn planner_gets_around_an_obstacle_that_blocks_the_direct_path() {
     let (_, direct) = run(&ctx, &scene, Executor::Direct);
     assert!(direct.collided, "the scene is not a detour: {direct:?}");
     let (_, planned) = run(&ctx, &scene, Executor::Planned);
-    assert_eq!(planned.plan_status, "planned");
+    assert_eq!(planned.plan_status.as_str(), "planned");
     assert!(!planned.collided, "{planned:?}");
     assert!(planned.success_5mm, "{planned:?}");
     assert_eq!(planned.replans, 0, "static scenes plan once");
     assert!(!planned.goal_in_collision);
     // `direct`'s columns are those of today's executor.
-    assert_eq!(direct.executor, "direct");
+    assert_eq!(direct.executor.name(), "direct");
     assert_eq!((direct.plan_status.as_str(), direct.replans), ("none", 0));
     assert_eq!(direct.filter_active_s, 0.0);
 }
@@ -351,7 +351,7 @@ fn a_goal_inside_an_obstacle_is_reported_and_not_replaced() {
     );
     let (_, row) = run(&ctx, &scene, Executor::Planned);
     assert!(row.goal_in_collision);
-    assert_eq!(row.plan_status, "goal_in_collision");
+    assert_eq!(row.plan_status.as_str(), "goal_in_collision");
     assert!(!row.success_5mm);
 }
 
@@ -434,7 +434,9 @@ fn executors_are_identical_for_any_thread_count() {
         outputs.push(rows);
     }
     assert_eq!(outputs[0], outputs[1]);
-    assert!(outputs[0].iter().all(|r| r.executor == "planned+filtered"));
+    assert!(outputs[0]
+        .iter()
+        .all(|r| r.executor.name() == "planned+filtered"));
 }
 
 /// The scene run with a recorded trace (`run` without one): result and trace.

@@ -163,7 +163,7 @@ fn thousands(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
             out.push(',');
         }
         out.push(c);
@@ -182,7 +182,8 @@ fn pct_with_ci(row: &Row, column: &str) -> String {
     )
 }
 
-/// An effect of `correlation.csv` with its CI and verdict: "0.005 [−0.050, 0.065], no evidence …".
+/// An effect of `correlation.csv` with its CI and verdict:
+/// "0.005 [−0.050, 0.065], no evidence …".
 fn effect_with_verdict(row: &Row) -> String {
     format!(
         "{} [{}, {}], {}",
@@ -236,7 +237,8 @@ fn render_headline(reference: &Reference) -> String {
     let mut out = String::new();
     writeln!(
         out,
-        "- Setup: the {} suites, {} certified-feasible scenes each (seed {seed}); {} leaderboard rows.",
+        "- Setup: the {} suites, {} certified-feasible scenes each (seed {seed}); {} \
+         leaderboard rows.",
         suites
             .iter()
             .map(|s| format!("`{s}`"))
@@ -493,7 +495,8 @@ fn readme_states_the_reference_run_as_its_files_say() {
         .filter(|(name, body)| text[block_range(&text, name)] != **body)
         .map(|(name, body)| {
             format!(
-                "block `{name}` differs from results/reference/.\n--- README.md:\n{}--- expected:\n{body}",
+                "block `{name}` differs from results/reference/.\n--- README.md:\n{}--- \
+                 expected:\n{body}",
                 &text[block_range(&text, name)]
             )
         })

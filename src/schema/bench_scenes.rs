@@ -85,15 +85,72 @@ impl LocalBalanceColumns {
     }
 }
 
-/// The reference solvers of the balance study (no learned attributions): analytic and DLS.
-pub fn is_baseline(solver: &str) -> bool {
-    matches!(solver, "analytic" | "dls")
+/// What kind of IK solver a row's solver is.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverKind {
+    /// The exact (closed-form) solver: the benchmark's reference.
+    #[default]
+    Analytic,
+    /// Damped least squares from a seed configuration.
+    Numerical,
+    /// A learned model (a zoo member, the upstream IKNet or a user's model).
+    Network,
+}
+
+impl SolverKind {
+    /// The kind of the solver the registry resolves `name` to.
+    pub fn of(name: &str) -> SolverKind {
+        match name {
+            "analytic" => SolverKind::Analytic,
+            "dls" => SolverKind::Numerical,
+            _ => SolverKind::Network,
+        }
+    }
+
+    /// Reference solvers of the balance study (no learned attributions): analytic and DLS.
+    pub fn is_baseline(self) -> bool {
+        self != SolverKind::Network
+    }
+}
+
+/// Who produced a row: the solver as the registry names it, without the executor suffix of the
+/// row's `solver` label, its kind, and for a zoo member its architecture and training seed (empty
+/// otherwise). Readers use these columns instead of parsing names.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SolverIdentity {
+    pub base_solver: String,
+    pub solver_kind: SolverKind,
+    pub architecture: Option<String>,
+    pub training_seed: Option<u64>,
+}
+
+impl SolverIdentity {
+    /// The identity of solver `name`; `zoo_member` is its (architecture, seed) when it is one.
+    pub fn new(name: &str, zoo_member: Option<(&str, u64)>) -> Self {
+        SolverIdentity {
+            base_solver: name.to_string(),
+            solver_kind: SolverKind::of(name),
+            architecture: zoo_member.map(|(a, _)| a.to_string()),
+            training_seed: zoo_member.map(|(_, s)| s),
+        }
+    }
+
+    pub fn is_baseline(&self) -> bool {
+        self.solver_kind.is_baseline()
+    }
+
+    /// The group a model's seeds share: a zoo member's architecture, else the solver itself.
+    pub fn architecture_group(&self) -> &str {
+        self.architecture.as_deref().unwrap_or(&self.base_solver)
+    }
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct BenchSceneRow {
     pub scene: SceneRow,
     pub local: LocalBalanceColumns,
+    pub identity: SolverIdentity,
 }
 
 crate::flat_csv_row!(BenchSceneRow);
@@ -120,6 +177,18 @@ pub fn first_appearance(rows: &[BenchSceneRow], column: fn(&BenchSceneRow) -> &s
 /// Solvers in order of first appearance.
 pub fn solvers(rows: &[BenchSceneRow]) -> Vec<String> {
     first_appearance(rows, |r| &r.scene.solver)
+}
+
+/// The identity of `solver` (a row label), from its first row.
+pub fn identity_of<'a>(rows: &'a [BenchSceneRow], solver: &str) -> Option<&'a SolverIdentity> {
+    rows.iter()
+        .find(|r| r.scene.solver == solver)
+        .map(|r| &r.identity)
+}
+
+/// `solver` (a row label) is a reference solver of the balance study (analytic or DLS).
+pub fn is_baseline(rows: &[BenchSceneRow], solver: &str) -> bool {
+    identity_of(rows, solver).is_some_and(SolverIdentity::is_baseline)
 }
 
 /// The rows of one solver, in file order.

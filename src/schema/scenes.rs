@@ -1,24 +1,35 @@
 //! The per-scene result row (`simulate`'s CSV, the first columns of the bench's `scenes.csv`): one
 //! typed row per scene, in scene order. Columns are documented in `results/README.md`.
 use crate::error::Result;
-use crate::sim::runner::SceneResult;
+use crate::sim::executor::planned::PlanStatus;
+use crate::sim::runner::{EndReason, SceneResult};
+use crate::sim::scenes::certificate::{ReferencePath, Stratum};
 use crate::sim::scenes::scene::Scene;
+use crate::sim::Executor;
+use crate::sim::Suite;
 use crate::util::csv_rows::{self, fixed};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// Whether the physics stayed finite (`diverged`: the episode was stopped; see `end_reason`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EpisodeStatus {
+    #[default]
+    Ok,
+    Diverged,
+}
 
 /// One scene-episode. Numbers carry 6 decimals (byte-identical files for any thread count); an
 /// empty cell means "none" (never reached, no contact) or a non-finite value.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SceneRow {
-    pub suite: String,
+    pub suite: Suite,
     pub seed: u64,
     pub index: u64,
     pub solver: String,
-    /// `ok` | `diverged`
-    pub status: String,
-    /// `settled` | `timeout` | `diverged`
-    pub end_reason: String,
+    pub status: EpisodeStatus,
+    pub end_reason: EndReason,
     #[serde(with = "csv_rows::finite6")]
     pub sim_time_s: f64,
     pub steps: usize,
@@ -86,22 +97,21 @@ pub struct SceneRow {
     pub goal_clearance_mm: f64,
     /// The executor's path with an exact IK is clear by the margins.
     pub straight_path_free: bool,
-    /// `straight` | `planned` | `none`: the path the certificate found.
-    pub reference_path: String,
+    /// The path the certificate found.
+    pub reference_path: ReferencePath,
     #[serde(serialize_with = "fixed::<6, _>")]
     pub reference_clearance_mm: f64,
-    /// Difficulty: straight | detour | narrow | infeasible.
-    pub stratum: String,
+    /// Difficulty.
+    pub stratum: Stratum,
     /// Infeasible candidates drawn and rejected before this scene.
     pub redraws: u32,
-    /// `direct` | `nullspace` | `planned` | `filtered` | `planned+filtered`.
-    pub executor: String,
+    pub executor: Executor,
     /// Wall-clock planning time (ms; 0 without planning): the one column that differs between
     /// runs.
     #[serde(with = "csv_rows::finite3")]
     pub plan_time_ms: f64,
-    /// `none` | `planned` | `failed` | `goal_in_collision`: how the first plan went.
-    pub plan_status: String,
+    /// How the first plan went.
+    pub plan_status: PlanStatus,
     pub replans: usize,
     #[serde(with = "csv_rows::finite6")]
     pub filter_active_s: f64,
@@ -122,12 +132,16 @@ impl SceneRow {
         // Success: the task done (final error within the radius) without touching anything.
         let succeeded = |radius_mm: f64| !r.diverged && !collided && r.final_error_mm <= radius_mm;
         SceneRow {
-            suite: scene.suite.name().into(),
+            suite: scene.suite,
             seed: scene.seed,
             index: scene.index,
             solver: solver.into(),
-            status: if r.diverged { "diverged" } else { "ok" }.into(),
-            end_reason: r.end.as_str().into(),
+            status: if r.diverged {
+                EpisodeStatus::Diverged
+            } else {
+                EpisodeStatus::Ok
+            },
+            end_reason: r.end,
             sim_time_s: r.sim_time,
             steps: r.steps,
             n_obstacles: r.n_obstacles,
@@ -173,13 +187,13 @@ impl SceneRow {
             unreachable_waypoints: r.unreachable_waypoints,
             goal_clearance_mm: scene.certificate.goal_clearance_mm,
             straight_path_free: scene.certificate.straight_path_free,
-            reference_path: scene.certificate.reference_path.as_str().into(),
+            reference_path: scene.certificate.reference_path,
             reference_clearance_mm: scene.certificate.reference_clearance_mm,
-            stratum: scene.certificate.stratum.as_str().into(),
+            stratum: scene.certificate.stratum,
             redraws: scene.certificate.redraws,
-            executor: r.executor.name().into(),
+            executor: r.executor,
             plan_time_ms: r.execution.plan_time_ms,
-            plan_status: r.execution.plan_status.as_str().into(),
+            plan_status: r.execution.plan_status,
             replans: r.execution.replans,
             filter_active_s: r.execution.filter_active_s,
             nullspace_pitch_deg: r.execution.nullspace_pitch_deg,
@@ -189,7 +203,7 @@ impl SceneRow {
     }
 
     pub fn diverged(&self) -> bool {
-        self.status == "diverged"
+        self.status == EpisodeStatus::Diverged
     }
 }
 

@@ -54,17 +54,9 @@ pub struct StudyRow {
 
 crate::flat_csv_row!(StudyRow);
 
-/// The architecture of a solver name: `improved-s3` → `improved`; other names are their own.
-pub fn architecture(solver: &str) -> &str {
-    match solver.rsplit_once("-s") {
-        Some((arch, seed)) if !seed.is_empty() && seed.bytes().all(|b| b.is_ascii_digit()) => arch,
-        _ => solver,
-    }
-}
-
 /// The study's balance column: the path mean when any network has one, else the target pose.
 pub fn balance_column(table: &[BenchSceneRow]) -> (&'static str, fn(&BenchSceneRow) -> f64) {
-    let nets = || table.iter().filter(|r| !is_baseline(&r.scene.solver));
+    let nets = || table.iter().filter(|r| !r.identity.is_baseline());
     if nets().any(|r| r.local.local_path_entropy.is_finite()) {
         ("local_path_entropy", |r| r.local.local_path_entropy)
     } else {
@@ -110,7 +102,10 @@ impl Study<'_> {
 }
 
 fn scene_key(suites: &[String], r: &BenchSceneRow) -> u64 {
-    let s = suites.iter().position(|x| *x == r.scene.suite).unwrap_or(0) as u64;
+    let s = suites
+        .iter()
+        .position(|x| x == r.scene.suite.name())
+        .unwrap_or(0) as u64;
     (s << 40) | r.scene.index
 }
 
@@ -118,8 +113,10 @@ fn scene_key(suites: &[String], r: &BenchSceneRow) -> u64 {
 pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -> Vec<StudyRow> {
     let (balance_name, balance) = balance_column(table);
     let solvers = bench_scenes::solvers(table);
-    let suites = bench_scenes::first_appearance(table, |r| &r.scene.suite);
-    let nets: Vec<&String> = solvers.iter().filter(|s| !is_baseline(s)).collect();
+    let suites = bench_scenes::first_appearance(table, |r| r.scene.suite.name());
+    let nets: Vec<&String> = solvers.iter().filter(|s| !is_baseline(table, s)).collect();
+    let architecture =
+        |s: &str| bench_scenes::identity_of(table, s).map_or("", |i| i.architecture_group());
     let archs: Vec<&str> = nets.iter().fold(Vec::new(), |mut v, s| {
         if !v.contains(&architecture(s)) {
             v.push(architecture(s));
@@ -137,7 +134,7 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
         // Marginal Spearman per solver: the references (baselines use the target-pose entropy,
         // the only one they have).
         for s in &solvers {
-            let f: fn(&BenchSceneRow) -> f64 = if is_baseline(s) {
+            let f: fn(&BenchSceneRow) -> f64 = if is_baseline(table, s) {
                 |r| r.local.local_entropy
             } else {
                 balance
@@ -149,7 +146,7 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
                 .unzip();
             let e = d::marginal(&x, &y, st.n_boot, st.n_perm, st.seed);
             st.push(
-                if is_baseline(s) {
+                if is_baseline(table, s) {
                     "marginal_reference"
                 } else {
                     "marginal"
@@ -167,9 +164,9 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
                     model,
                     arch: archs
                         .iter()
-                        .position(|a| *a == architecture(&r.scene.solver))?,
+                        .position(|a| *a == r.identity.architecture_group())?,
                     scene: scene_key(&suites, r),
-                    stratum: r.scene.stratum.clone(),
+                    stratum: r.scene.stratum.as_str().to_string(),
                     balance: balance(r),
                     log_ik_error: r.scene.ik_error_mm.ln_1p(),
                     outcome: outcome(r, name),

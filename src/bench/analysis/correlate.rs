@@ -9,6 +9,7 @@ use crate::figures::failure_profile::failure_profile_svg;
 use crate::figures::forest::{forest_svg, ForestRow};
 use crate::figures::scatter_fit::{scatter_fit_svg, Band, ScatterFit};
 use crate::schema::bench_scenes::{self, BenchSceneRow};
+use crate::sim::Executor;
 use crate::stats;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, fixed};
@@ -52,7 +53,7 @@ pub fn correlate(
     // `direct` rows (an empty executor cell is a file from before executors existed).
     let direct: Vec<BenchSceneRow> = table
         .iter()
-        .filter(|r| r.scene.executor.is_empty() || r.scene.executor == "direct")
+        .filter(|r| r.scene.executor == Executor::Direct)
         .cloned()
         .collect();
     let table = &direct[..];

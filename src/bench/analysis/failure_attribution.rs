@@ -65,7 +65,7 @@ pub fn failure_attribution(
     let mut profiles = Vec::new();
     for solver in bench_scenes::solvers(table)
         .iter()
-        .filter(|s| !is_baseline(s))
+        .filter(|s| !is_baseline(table, s))
     {
         let own: Vec<&BenchSceneRow> = bench_scenes::of_solver(table, solver)
             .into_iter()

@@ -8,9 +8,11 @@
 //! IK error, clipped clearance, the engine's penetration and force tails, and per-stratum success
 //! and collision (`straight` / `detour` / `narrow` scenes of the feasibility certificate).
 use crate::bench::report::document::{Block, Table};
-use crate::bench::zoo::parse_member;
 use crate::error::Result;
+use crate::schema::bench_scenes::SolverIdentity;
 use crate::schema::bench_scenes::{self, BenchSceneRow};
+use crate::sim::executor::planned::PlanStatus;
+use crate::sim::{Executor, Stratum, Suite};
 use crate::stats::{self, BootstrapConfig, Discordant};
 use crate::util::csv_rows::fixed;
 use serde::{Deserialize, Serialize};
@@ -23,7 +25,7 @@ const ARCHITECTURE_COLUMNS: &str =
 /// Family-wise error rate of the rank groups.
 pub const RANK_GROUP_ALPHA: f64 = 0.05;
 /// The strata of the feasibility certificate reported per solver.
-pub const STRATA: [&str; 3] = ["straight", "detour", "narrow"];
+pub const STRATA: [Stratum; 3] = [Stratum::Straight, Stratum::Detour, Stratum::Narrow];
 /// The reference every solver is compared with (the sanity rule: the exact solver).
 pub const REFERENCE_SOLVER: &str = "analytic";
 
@@ -66,25 +68,25 @@ fn pct(count: usize, n: usize) -> f64 {
 }
 
 /// The scene a row belongs to: rows of different solvers with the same key are paired.
-fn scene_key(r: &BenchSceneRow) -> (String, u64) {
-    (r.scene.suite.clone(), r.scene.index)
+fn scene_key(r: &BenchSceneRow) -> (Suite, u64) {
+    (r.scene.suite, r.scene.index)
 }
 
 /// success_5mm per scene key of one solver's rows.
-fn successes(rows: &[&BenchSceneRow]) -> HashMap<(String, u64), bool> {
+fn successes(rows: &[&BenchSceneRow]) -> HashMap<(Suite, u64), bool> {
     rows.iter()
         .map(|r| (scene_key(r), r.scene.success_5mm))
         .collect()
 }
 
 /// The paired outcomes of two solvers on the scenes both ran, in the first solver's row order.
-fn paired(a: &[&BenchSceneRow], b: &HashMap<(String, u64), bool>) -> (Vec<bool>, Vec<bool>) {
+fn paired(a: &[&BenchSceneRow], b: &HashMap<(Suite, u64), bool>) -> (Vec<bool>, Vec<bool>) {
     a.iter()
         .filter_map(|r| b.get(&scene_key(r)).map(|&y| (r.scene.success_5mm, y)))
         .unzip()
 }
 
-fn stratum_stats(rows: &[&BenchSceneRow], stratum: &str) -> StratumStats {
+fn stratum_stats(rows: &[&BenchSceneRow], stratum: Stratum) -> StratumStats {
     let of: Vec<&&BenchSceneRow> = rows.iter().filter(|r| r.scene.stratum == stratum).collect();
     StratumStats {
         scenes: of.len(),
@@ -107,7 +109,10 @@ fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<LeaderboardRow> {
     let [success_5mm_ci_lo, success_5mm_ci_hi] = wilson(success)?;
     let [collision_ci_lo, collision_ci_hi] = wilson(collided)?;
     let [straight, detour, narrow] = STRATA.map(|s| stratum_stats(rows, s));
+    let first = rows.first();
     Ok(LeaderboardRow {
+        executor: first.map(|r| r.scene.executor).unwrap_or_default(),
+        identity: first.map(|r| r.identity.clone()).unwrap_or_default(),
         solver: solver.to_string(),
         scenes: n,
         diverged: count(&|r| r.scene.diverged()),
@@ -135,10 +140,10 @@ fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<LeaderboardRow> {
         narrow_success_5mm_pct: narrow.success_5mm_pct,
         narrow_collision_pct: narrow.collision_pct,
         local_entropy_mean: mean(&col(&|r| r.local.local_entropy)),
-        goal_in_collision_pct: plan_share(rows, "goal_in_collision", false),
-        plan_failed_pct: plan_share(rows, "failed", false),
-        failures_goal_in_collision_pct: plan_share(rows, "goal_in_collision", true),
-        failures_plan_failed_pct: plan_share(rows, "failed", true),
+        goal_in_collision_pct: plan_share(rows, PlanStatus::GoalInCollision, false),
+        plan_failed_pct: plan_share(rows, PlanStatus::Failed, false),
+        failures_goal_in_collision_pct: plan_share(rows, PlanStatus::GoalInCollision, true),
+        failures_plan_failed_pct: plan_share(rows, PlanStatus::Failed, true),
         success_diff_vs_analytic_pp: f64::NAN,
         success_diff_ci_lo: f64::NAN,
         success_diff_ci_hi: f64::NAN,
@@ -150,10 +155,10 @@ fn entry(rows: &[&BenchSceneRow], solver: &str) -> Result<LeaderboardRow> {
 /// Share (%) of the rows — or of the failed rows (`failures_only`: not `success_5mm`) — whose
 /// first plan ended with `status`; NaN when no row planned (the executor does not plan) or no row
 /// is in the base.
-fn plan_share(rows: &[&BenchSceneRow], status: &str, failures_only: bool) -> f64 {
+fn plan_share(rows: &[&BenchSceneRow], status: PlanStatus, failures_only: bool) -> f64 {
     if rows
         .iter()
-        .all(|r| matches!(r.scene.plan_status.as_str(), "none" | ""))
+        .all(|r| r.scene.plan_status == PlanStatus::NotPlanned)
     {
         return f64::NAN;
     }
@@ -189,7 +194,7 @@ pub fn compute(
         .collect::<Result<_>>()?;
 
     // Exact McNemar for every pair of solvers on their common scenes, Holm over all pairs.
-    let by_key: Vec<HashMap<(String, u64), bool>> = rows.iter().map(|r| successes(r)).collect();
+    let by_key: Vec<HashMap<(Suite, u64), bool>> = rows.iter().map(|r| successes(r)).collect();
     let mut pairs = Vec::new();
     let mut raw_p = Vec::new();
     for (a, rows_a) in rows.iter().enumerate() {
@@ -265,7 +270,9 @@ pub fn per_architecture(entries: &[LeaderboardRow]) -> Vec<ArchitectureSummary> 
     for arch in crate::bench::zoo::ARCHITECTURES {
         let members: Vec<&LeaderboardRow> = entries
             .iter()
-            .filter(|e| parse_member(&e.solver).is_some_and(|(a, _)| a == arch))
+            .filter(|e| {
+                e.executor == Executor::Direct && e.identity.architecture.as_deref() == Some(arch)
+            })
             .collect();
         if members.is_empty() {
             continue;
@@ -311,7 +318,7 @@ pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<
     ];
     let stratum_headers: Vec<String> = STRATA
         .iter()
-        .map(|s| format!("{s}: success / collision %"))
+        .map(|s| format!("{}: success / collision %", s.as_str()))
         .collect();
     header.extend(stratum_headers.iter().map(String::as_str));
     header.push("local entropy");
@@ -518,6 +525,10 @@ pub struct LeaderboardRow {
     pub failures_goal_in_collision_pct: f64,
     #[serde(with = "crate::util::csv_rows::finite4")]
     pub failures_plan_failed_pct: f64,
+    /// The executor of the row's episodes.
+    pub executor: Executor,
+    /// The solver's identity columns (as in `scenes.csv`).
+    pub identity: SolverIdentity,
 }
 
 crate::flat_csv_row!(LeaderboardRow);
@@ -534,14 +545,13 @@ mod tests {
         index: u64,
         error_mm: f64,
         collided: bool,
-        stratum: &str,
+        stratum: Stratum,
     ) -> BenchSceneRow {
         BenchSceneRow {
             scene: SceneRow {
-                suite: "static".into(),
+                suite: Suite::Static,
                 index,
                 solver: solver.into(),
-                status: "ok".into(),
                 final_error_mm: error_mm,
                 ik_error_mm: error_mm,
                 collided,
@@ -550,10 +560,11 @@ mod tests {
                 success_10mm: error_mm <= 10.0 && !collided,
                 success_20mm: error_mm <= 20.0 && !collided,
                 min_clearance_mm: if collided { 0.0 } else { 30.0 + error_mm },
-                stratum: stratum.into(),
+                stratum,
                 ..SceneRow::default()
             },
             local: LocalBalanceColumns::default(),
+            identity: SolverIdentity::new(solver, None),
         }
     }
 
@@ -566,7 +577,11 @@ mod tests {
         for i in 0..40 {
             // analytic: exact, touches an obstacle on 2 detour scenes.
             let detour = i % 10 == 0;
-            let stratum = if detour { "detour" } else { "straight" };
+            let stratum = if detour {
+                Stratum::Detour
+            } else {
+                Stratum::Straight
+            };
             table.push(row("analytic", i, 0.0, detour && i < 20, stratum));
             // short: 60 mm short of every target, never in contact, larger clearance.
             table.push(row("short", i, 60.0, false, stratum));
@@ -605,16 +620,16 @@ mod tests {
         let mut table = Vec::new();
         for i in 0..10 {
             let status = match i {
-                0 | 1 => "goal_in_collision",
-                2 => "failed",
-                _ => "planned",
+                0 | 1 => PlanStatus::GoalInCollision,
+                2 => PlanStatus::Failed,
+                _ => PlanStatus::Planned,
             };
             let error = if i < 5 { 50.0 } else { 1.0 };
-            let mut r = row("net+planned", i, error, false, "straight");
-            r.scene.plan_status = status.into();
+            let mut r = row("net+planned", i, error, false, Stratum::Straight);
+            r.scene.plan_status = status;
             table.push(r);
-            let mut d = row("net", i, error, false, "straight");
-            d.scene.plan_status = "none".into();
+            let mut d = row("net", i, error, false, Stratum::Straight);
+            d.scene.plan_status = PlanStatus::NotPlanned;
             table.push(d);
         }
         let e = compute(&table, 1, 100).unwrap();
@@ -636,9 +651,9 @@ mod tests {
     #[test]
     fn unpaired_scenes_are_left_out_of_the_paired_tests() {
         let table = vec![
-            row("analytic", 0, 0.0, false, "straight"),
-            row("analytic", 1, 0.0, false, "straight"),
-            row("other", 1, 50.0, false, "straight"),
+            row("analytic", 0, 0.0, false, Stratum::Straight),
+            row("analytic", 1, 0.0, false, Stratum::Straight),
+            row("other", 1, 50.0, false, Stratum::Straight),
         ];
         let e = compute(&table, 1, 100).unwrap();
         let other = e.iter().find(|e| e.solver == "other").unwrap();

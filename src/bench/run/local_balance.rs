@@ -10,7 +10,7 @@
 use crate::error::{Context, Result};
 use crate::explain::explain_points;
 use crate::kinematics::ArmChain;
-use crate::schema::bench_scenes::{is_baseline, LocalBalanceColumns};
+use crate::schema::bench_scenes::{LocalBalanceColumns, SolverKind};
 use crate::sim::runner::plan_waypoints;
 use crate::sim::Scene;
 use crate::solvers::IkSolver;
@@ -48,7 +48,7 @@ pub fn local_balances(
     scenes: &[Scene],
     plan: &LocalPlan,
 ) -> Result<Vec<LocalBalanceColumns>> {
-    let baseline = is_baseline(&solver.name());
+    let baseline = SolverKind::of(&solver.name()).is_baseline();
     let (stride, path_points) = if baseline {
         (plan.baseline_stride, 0)
     } else {

@@ -12,7 +12,7 @@ pub mod pipeline;
 use crate::bench::run::local_balance::local_balances;
 use crate::bench::BenchConfig;
 use crate::error::{Error, Result};
-use crate::schema::bench_scenes::{self, BenchSceneRow};
+use crate::schema::bench_scenes::{self, BenchSceneRow, SolverIdentity};
 use crate::schema::scenes::SceneRow;
 use crate::sim::executor::planned::PlanStatus;
 use crate::sim::{run_scenes, solve_scenes, Executor, SimContext, Suite};
@@ -119,15 +119,30 @@ fn run_identity(cfg: &BenchConfig, solvers: &[String], shard: Shard) -> String {
     .to_string()
 }
 
+/// How `run` goes through the units: which scenes, whether finished units are reused, whether a
+/// progress bar is drawn.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions {
+    pub shard: Shard,
+    pub resume: bool,
+    pub progress: bool,
+}
+
+/// Simulates every (suite, solver × executor) unit into `out` (`scenes.csv`, `timings.csv`,
+/// `partial/`); `identities[i]` is `solvers[i]`'s identity columns.
 pub fn run(
     cfg: &BenchConfig,
     robot: &crate::robot::RobotModel,
     solvers: &[Box<dyn IkSolver>],
+    identities: &[SolverIdentity],
     out: &Path,
-    shard: Shard,
-    resume: bool,
-    progress: bool,
+    options: RunOptions,
 ) -> Result<Vec<SolverTiming>> {
+    let RunOptions {
+        shard,
+        resume,
+        progress,
+    } = options;
     let ctx = SimContext::new(robot.clone(), None)?;
     let executors = cfg.executor_kinds()?;
     let pool = crate::util::pool::pool(cfg.threads)?;
@@ -182,7 +197,7 @@ pub fn run(
     for suite_name in &cfg.suites {
         let suite = Suite::parse(suite_name)?;
         let mut scenes = None;
-        for solver in solvers {
+        for (solver, identity) in solvers.iter().zip(identities) {
             let wanted: Vec<Executor> = executors
                 .iter()
                 .copied()
@@ -245,13 +260,12 @@ pub fn run(
                     &|| bar.inc(1),
                 )?;
                 let sim_seconds = t.elapsed().as_secs_f64();
-                let mut plan_ms: Vec<f64> = results
+                let plan_ms: Vec<f64> = results
                     .iter()
                     .filter(|r| r.execution.plan_status != PlanStatus::NotPlanned)
                     .map(|r| r.execution.plan_time_ms)
                     .collect();
-                plan_ms.sort_by(f64::total_cmp);
-                let plan_ms_median = plan_ms.get(plan_ms.len() / 2).copied().unwrap_or(f64::NAN);
+                let plan_ms_median = crate::stats::median(&plan_ms).unwrap_or(f64::NAN);
                 let rows: Vec<BenchSceneRow> = scenes
                     .iter()
                     .zip(&results)
@@ -263,6 +277,7 @@ pub fn run(
                             ..SceneRow::new(s, label, r, sim.dt, sim.waypoints)
                         },
                         local: b.clone(),
+                        identity: identity.clone(),
                     })
                     .collect();
                 bench_scenes::write(path, &rows)?;
@@ -300,11 +315,11 @@ pub fn merge_scene_rows(shard_dirs: &[PathBuf]) -> Result<Vec<BenchSceneRow>> {
     for d in shard_dirs {
         rows.extend(bench_scenes::read(&d.join("scenes.csv"))?);
     }
-    let suites = bench_scenes::first_appearance(&rows, |r| &r.scene.suite);
+    let suites = bench_scenes::first_appearance(&rows, |r| r.scene.suite.name());
     let solvers = bench_scenes::solvers(&rows);
     let key = |r: &BenchSceneRow| {
         (
-            suites.iter().position(|s| *s == r.scene.suite),
+            suites.iter().position(|s| s == r.scene.suite.name()),
             solvers.iter().position(|s| *s == r.scene.solver),
             r.scene.index,
         )
@@ -314,7 +329,9 @@ pub fn merge_scene_rows(shard_dirs: &[PathBuf]) -> Result<Vec<BenchSceneRow>> {
         if key(&w[0]) == key(&w[1]) {
             return Err(Error::Merge(format!(
                 "scene {}/{}/{} appears in more than one shard",
-                w[0].scene.suite, w[0].scene.solver, w[0].scene.index
+                w[0].scene.suite.name(),
+                w[0].scene.solver,
+                w[0].scene.index
             )));
         }
     }

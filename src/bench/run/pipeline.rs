@@ -6,11 +6,13 @@ use crate::bench::report::{self, StageTimes};
 use crate::bench::run::accuracy;
 use crate::bench::run::{self, Shard};
 use crate::bench::zoo::table;
+use crate::bench::zoo::table::ZooRow;
 use crate::bench::{zoo, BenchConfig};
 use crate::error::{Context, Error, Result};
 use crate::explain::{explain, ExplainConfig};
 use crate::kinematics::ArmChain;
 use crate::robot::RobotModel;
+use crate::schema::bench_scenes::SolverIdentity;
 use crate::sim::Suite;
 use crate::solvers::registry::{default_upstream_path, resolve};
 use crate::solvers::IkSolver;
@@ -81,8 +83,25 @@ pub(crate) fn check_writable(out: &Path) -> Result<()> {
 struct Setup {
     specs: Vec<String>,
     solvers: Vec<Box<dyn IkSolver>>,
+    identities: Vec<SolverIdentity>,
     chain: ArmChain,
     times: StageTimes,
+}
+
+/// Each solver's identity columns: zoo members (the rows of `zoo.csv`) with their architecture
+/// and seed.
+fn identities(solvers: &[Box<dyn IkSolver>], zoo_rows: &[ZooRow]) -> Vec<SolverIdentity> {
+    solvers
+        .iter()
+        .map(|s| {
+            let name = s.name();
+            let member = zoo_rows
+                .iter()
+                .find(|z| z.solver == name)
+                .map(|z| (z.architecture.as_str(), z.seed));
+            SolverIdentity::new(&name, member)
+        })
+        .collect()
 }
 
 /// Runs the whole benchmark into `cfg.out` for the robot `robot`; returns the printed summary.
@@ -111,11 +130,13 @@ pub fn bench(
         crate::nets::configure_for_rayon_workers().context("libtorch threads")?;
         let chain = ArmChain::from_model(robot, 0.0)?;
         let specs = solver_specs(cfg, &chain, retrain)?;
-        csv_rows::write_rows(&out.join("zoo.csv"), &table::rows(&cfg.zoo_dir, &specs)?)?;
+        let zoo_rows = table::rows(&cfg.zoo_dir, &specs)?;
+        csv_rows::write_rows(&out.join("zoo.csv"), &zoo_rows)?;
         let solvers: Vec<Box<dyn IkSolver>> = specs
             .iter()
             .map(|s| resolve(s, &chain))
             .collect::<Result<_>>()?;
+        let identities = identities(&solvers, &zoo_rows);
         let setup_and_zoo = started.elapsed().as_secs_f64();
         // Accuracy first: it takes seconds, and a bad recording path fails before the simulation.
         let t = Instant::now();
@@ -128,6 +149,7 @@ pub fn bench(
         Ok(Setup {
             specs,
             solvers,
+            identities,
             chain,
             times,
         })
@@ -135,6 +157,7 @@ pub fn bench(
     let Setup {
         specs,
         solvers,
+        identities,
         chain,
         mut times,
     } = setup().inspect_err(|_| {
@@ -145,7 +168,12 @@ pub fn bench(
     })?;
 
     let t = Instant::now();
-    run::run(cfg, robot, &solvers, out, shard, resume, progress)?;
+    let options = run::RunOptions {
+        shard,
+        resume,
+        progress,
+    };
+    run::run(cfg, robot, &solvers, &identities, out, options)?;
     times.simulation_and_local_attribution = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
@@ -164,7 +192,7 @@ pub fn bench(
     times.paper2d = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    render_scenes(cfg, robot, &solvers, out)?;
+    render_scenes(cfg, robot, &solvers, &identities, out)?;
     times.renders = t.elapsed().as_secs_f64();
 
     report::report(cfg, out, &specs, shard, &times.to_json(), started)
@@ -227,6 +255,7 @@ fn render_scenes(
     cfg: &BenchConfig,
     robot: &RobotModel,
     solvers: &[Box<dyn IkSolver>],
+    identities: &[SolverIdentity],
     out: &Path,
 ) -> Result<()> {
     use crate::figures::scene_render;
@@ -236,11 +265,20 @@ fn render_scenes(
     guarded.config.executor.kind = Executor::PlannedFiltered;
     let dir = out.join("renders");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-    let wanted = |name: &str| name == "analytic" || name == "upstream" || name.ends_with("-s1");
+    let first_seed = cfg.zoo_seeds.first().copied();
+    let wanted = |name: &str, id: &SolverIdentity| {
+        name == "analytic"
+            || name == "upstream"
+            || (id.training_seed.is_some() && id.training_seed == first_seed)
+    };
     for suite_name in &cfg.suites {
         let suite = Suite::parse(suite_name)?;
         let scene = direct.generator.generate(suite, cfg.seed, 0)?;
-        for s in solvers.iter().filter(|s| wanted(&s.name())) {
+        for (s, _) in solvers
+            .iter()
+            .zip(identities)
+            .filter(|(s, id)| wanted(&s.name(), id))
+        {
             let mut runs = vec![(&direct, Executor::Direct)];
             if s.name() == "analytic" {
                 runs.push((&guarded, Executor::PlannedFiltered));

@@ -410,13 +410,6 @@ fn check_member(folder: &Path, arch: &str, seed: u64, recipe: &ZooRecipe) -> Res
     }
 }
 
-/// (architecture, seed) of a zoo member name like `improved-s2`, if it is one.
-pub fn parse_member(name: &str) -> Option<(String, u64)> {
-    let (arch, seed) = name.rsplit_once("-s")?;
-    ARCHITECTURES.contains(&arch).then_some(())?;
-    Some((arch.to_string(), seed.parse().ok()?))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

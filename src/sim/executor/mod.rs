@@ -31,12 +31,15 @@ use planned::{PlanStatus, PlannedSource};
 use std::sync::Arc;
 
 /// The executor of an episode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Executor {
+    #[default]
     Direct,
     Nullspace,
     Planned,
     Filtered,
+    #[serde(rename = "planned+filtered")]
     PlannedFiltered,
 }
 

@@ -21,9 +21,12 @@ use std::sync::Arc;
 use std::time::Instant;
 
 /// How the episode's first plan went.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum PlanStatus {
     /// The executor does not plan.
+    #[serde(rename = "none")]
+    #[default]
     NotPlanned,
     Planned,
     /// No path found: the episode ran `direct` instead.

@@ -1,13 +1,15 @@
 //! A scene's feasibility certificate as data: its goal clearance, reference path and stratum
 //! (computed by [`crate::sim::scenes::certify`], before any solver under test runs).
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ReferencePath {
     /// The executor's own path with an exact IK.
     Straight,
     /// A planned joint-space detour.
     Planned,
     /// No certified path.
+    #[default]
     None,
 }
 
@@ -22,7 +24,8 @@ impl ReferencePath {
 }
 
 /// Difficulty of a scene, from its certificate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Stratum {
     /// The executor's path with an exact IK is free: any accurate IK succeeds.
     Straight,
@@ -31,6 +34,7 @@ pub enum Stratum {
     /// The reference path's clearance is below `narrow_below` (wins over the two above).
     Narrow,
     /// No certified goal or path (only in the unfiltered suites).
+    #[default]
     Infeasible,
 }
 

@@ -8,9 +8,13 @@ use nalgebra::Vector3;
 
 /// The scene families of the benchmark. `Static` and `Dynamic` hold certified-feasible scenes
 /// only; the `*Unfiltered` suites are the original draws, every scene certified but none rejected.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
 pub enum Suite {
     /// Every obstacle stays put; feasible scenes only.
+    #[default]
     Static,
     /// Obstacles approach, close passages, appear, jitter or patrol, avoidably; feasible only.
     Dynamic,
