@@ -224,6 +224,17 @@ fn bench_is_deterministic_across_thread_counts() {
     ] {
         assert!(a.join(f).exists(), "{f} missing");
     }
+    // summary.json names the commit the binary was built from (build.rs) and --out as given.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["git_commit"], env!("IKNET_BENCH_BUILD_COMMIT"));
+    let commit = summary["git_commit"].as_str().unwrap();
+    assert!(
+        commit == "unknown"
+            || (commit.len() == 40 && commit.bytes().all(|b| b.is_ascii_hexdigit())),
+        "{commit}"
+    );
+    assert_eq!(summary["config"]["out"], a.to_str().unwrap());
 }
 
 #[test]

@@ -46,17 +46,6 @@ impl StageTimes {
     }
 }
 
-fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
-}
-
 fn read_required<T: CsvRow>(out: &Path, name: &str) -> Result<Vec<T>> {
     let path = out.join(name);
     if !path.is_file() {
@@ -161,7 +150,7 @@ pub fn report(
     write_html(out, &sections, &report_figures(out, &entries))?;
     let summary = serde_json::json!({
         "crate_version": env!("CARGO_PKG_VERSION"),
-        "git_commit": git_commit(),
+        "git_commit": env!("IKNET_BENCH_BUILD_COMMIT"),
         "config": cfg,
         "config_hash": cfg.hash(),
         "shard": shard,
