@@ -76,7 +76,13 @@ pub fn correlate(
     out: &Path,
 ) -> Result<String> {
     let rows = crate::schema::bench_scenes::read(scenes)?;
-    let study = bench::analysis::correlate::correlate(&rows, bootstrap, permutations, seed, out)?;
+    let study = bench::analysis::balance_analysis::balance_analysis(
+        &rows,
+        bootstrap,
+        permutations,
+        seed,
+        out,
+    )?;
     Ok(format!(
         "{}\ncorrelation tables written to {}",
         study.summary,

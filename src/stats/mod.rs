@@ -25,7 +25,7 @@ pub use association::correlation::{pearson, spearman, CorrelationMethod};
 pub use association::partial::{partial_pearson, partial_spearman};
 pub use association::power::min_detectable_rho;
 pub use association::ranks::rank_average;
-pub use association::summary::{correlate, CorrelationSummary};
+pub use association::summary::{correlation_summary, CorrelationSummary};
 pub use descriptive::{mean, median, p5, p95, quantile, sample_std};
 pub use hypothesis::multiplicity::bh_adjust;
 pub use hypothesis::paired::{holm_adjust, mcnemar_exact, Discordant};

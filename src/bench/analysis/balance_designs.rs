@@ -60,7 +60,7 @@ fn distinct(v: impl Iterator<Item = u64>) -> usize {
 
 /// Marginal Spearman ρ(balance, outcome) with a bootstrap CI and a permutation p-value.
 pub fn marginal(x: &[f64], y: &[f64], n_boot: usize, n_perm: usize, seed: u64) -> Effect {
-    match stats::correlate(x, y, n_boot, n_perm, seed) {
+    match stats::correlation_summary(x, y, n_boot, n_perm, seed) {
         Ok(s) => Effect {
             n: x.len(),
             n_units: x.len(),

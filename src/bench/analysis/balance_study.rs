@@ -3,7 +3,7 @@
 //! in `correlation.csv`, BH adjustment over the networks' rows, a generated verdict per row and
 //! per design (`balance_study.md`) and a forest plot of every effect (`balance_forest.svg`).
 use crate::bench::analysis::balance_designs::{self as d, Effect, Obs};
-use crate::bench::analysis::inference::{adjust_bh, Inference};
+use crate::bench::analysis::estimate_columns::{adjust_bh, EstimateColumns};
 use crate::bench::report::document::{Block, Table};
 use crate::schema::bench_scenes::{self, is_baseline, BenchSceneRow};
 use crate::util::csv_rows;
@@ -39,7 +39,7 @@ pub struct StudyRow {
     pub n_units: usize,
     #[serde(with = "csv_rows::finite5_opt")]
     pub effect: Option<f64>,
-    pub inference: Inference,
+    pub inference: EstimateColumns,
     #[serde(with = "csv_rows::finite6_opt")]
     pub slope: Option<f64>,
     #[serde(with = "csv_rows::finite6_opt")]
@@ -85,7 +85,7 @@ impl Study<'_> {
             balance: self.balance.into(),
             n_units: e.n_units,
             effect: e.effect,
-            inference: Inference {
+            inference: EstimateColumns {
                 ci_lo: some(ci[0]),
                 ci_hi: some(ci[1]),
                 p_value: e.p_value,

@@ -7,7 +7,7 @@
 //!
 //! Rank-biserial effect (bad vs good group) with a bootstrap CI, Mann–Whitney p, BH-adjusted
 //! over every (network, contrast, feature) row.
-use crate::bench::analysis::inference::{adjust_bh, Inference};
+use crate::bench::analysis::estimate_columns::{adjust_bh, EstimateColumns};
 use crate::figures::failure_profile::Profile;
 use crate::schema::bench_scenes::{self, is_baseline, BenchSceneRow};
 use crate::stats::{self, BootstrapConfig};
@@ -30,7 +30,7 @@ pub struct FailureRow {
     pub mean_share_succeeded: Option<f64>,
     #[serde(with = "csv_rows::finite5_opt")]
     pub rank_biserial: Option<f64>,
-    pub inference: Inference,
+    pub inference: EstimateColumns,
     pub note: String,
 }
 
@@ -103,7 +103,7 @@ pub fn failure_attribution(
                     mean_share_failed: mean(&a),
                     mean_share_succeeded: mean(&b),
                     rank_biserial: t.map(|t| t.rank_biserial.estimate),
-                    inference: Inference {
+                    inference: EstimateColumns {
                         ci_lo: t.map(|t| t.rank_biserial.lower),
                         ci_hi: t.map(|t| t.rank_biserial.upper),
                         p_value: t.map(|t| t.p_value),

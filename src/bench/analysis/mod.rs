@@ -1,8 +1,8 @@
 //! What the bench computes from `scenes.csv` alone: the leaderboard, the balance ↔ safety study and
 //! the failure attribution.
+pub mod balance_analysis;
 pub mod balance_designs;
 pub mod balance_study;
-pub mod correlate;
+pub mod estimate_columns;
 pub mod failure_attribution;
-pub mod inference;
 pub mod leaderboard;

@@ -6,7 +6,7 @@ pub mod document;
 pub mod leaderboard_figures;
 pub mod merge;
 pub mod paper2d_table;
-use crate::bench::analysis::correlate;
+use crate::bench::analysis::balance_analysis;
 use crate::bench::analysis::leaderboard;
 use crate::bench::report::document::{Block, Table};
 use crate::bench::run::accuracy;
@@ -98,7 +98,7 @@ pub fn report(
     let board_md = document::to_markdown(&board);
     write_text(out, "leaderboard.md", &board_md)?;
     csv_rows::write_rows(&out.join("leaderboard.csv"), &entries)?;
-    let study = correlate::correlate(
+    let study = balance_analysis::balance_analysis(
         &table,
         cfg.bootstrap_resamples,
         cfg.permutations,

@@ -15,8 +15,8 @@ use crate::error::{Error, Result};
 use crate::schema::bench_scenes::{self, BenchSceneRow, SolverIdentity};
 use crate::schema::scenes::SceneRow;
 use crate::sim::executor::planned::PlanStatus;
-use crate::sim::{run_scenes, solve_scenes, Executor, SimContext, Suite};
-use crate::solvers::IkSolver;
+use crate::sim::{run_scenes, solve_scenes, Executor, Scene, SimContext, Suite};
+use crate::solvers::{IkSolution, IkSolver};
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, fixed};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -128,27 +128,9 @@ pub struct RunOptions {
     pub progress: bool,
 }
 
-/// Simulates every (suite, solver × executor) unit into `out` (`scenes.csv`, `timings.csv`,
-/// `partial/`); `identities[i]` is `solvers[i]`'s identity columns.
-pub fn run(
-    cfg: &BenchConfig,
-    robot: &crate::robot::RobotModel,
-    solvers: &[Box<dyn IkSolver>],
-    identities: &[SolverIdentity],
-    out: &Path,
-    options: RunOptions,
-) -> Result<Vec<SolverTiming>> {
-    let RunOptions {
-        shard,
-        resume,
-        progress,
-    } = options;
-    let ctx = SimContext::new(robot.clone(), None)?;
-    let executors = cfg.executor_kinds()?;
-    let pool = crate::util::pool::pool(cfg.threads)?;
-    let partial = out.join("partial");
-    let names: Vec<String> = solvers.iter().map(|s| s.name()).collect();
-    let identity = run_identity(cfg, &names, shard);
+/// Checks `--resume` against the interrupted run's identity (or clears `partial/` for a fresh
+/// run) and records this run's identity.
+fn prepare_partial(partial: &Path, identity: &str, resume: bool) -> Result<()> {
     let id_path = partial.join("run.json");
     if resume {
         match std::fs::read_to_string(&id_path) {
@@ -165,22 +147,13 @@ pub fn run(
             ),
         }
     } else if partial.exists() {
-        std::fs::remove_dir_all(&partial).map_err(|e| Error::io(&partial, e))?;
+        std::fs::remove_dir_all(partial).map_err(|e| Error::io(partial, e))?;
     }
-    std::fs::create_dir_all(&partial).map_err(|e| Error::io(&partial, e))?;
-    write_bytes_atomically(&id_path, identity.as_bytes())?;
+    std::fs::create_dir_all(partial).map_err(|e| Error::io(partial, e))?;
+    write_bytes_atomically(&id_path, identity.as_bytes())
+}
 
-    let indices = shard.indices(cfg.scenes);
-    let episodes_per_suite: usize = solvers
-        .iter()
-        .map(|s| {
-            executors
-                .iter()
-                .filter(|&&e| cfg.runs_executor(&s.name(), e))
-                .count()
-        })
-        .sum();
-    let total = (cfg.suites.len() * episodes_per_suite * indices.len()) as u64;
+fn progress_bar(progress: bool, total: u64) -> ProgressBar {
     let bar = if progress {
         ProgressBar::new(total)
     } else {
@@ -192,120 +165,250 @@ pub fn run(
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let mut timings = Vec::new();
-    let mut all_rows: Vec<BenchSceneRow> = Vec::new();
+    bar
+}
+
+/// What every unit of a run shares.
+struct Runner<'a> {
+    cfg: &'a BenchConfig,
+    ctx: SimContext,
+    pool: rayon::ThreadPool,
+    bar: ProgressBar,
+    partial: PathBuf,
+    indices: Vec<u64>,
+    resume: bool,
+}
+
+/// The rows and timings of finished units, in run order.
+#[derive(Default)]
+struct Finished {
+    rows: Vec<BenchSceneRow>,
+    timings: Vec<SolverTiming>,
+}
+
+/// One solver's units of one suite: its executors, their row labels and partial files.
+struct SolverUnits<'a> {
+    suite_name: &'a str,
+    solver: &'a dyn IkSolver,
+    identity: &'a SolverIdentity,
+    executors: Vec<Executor>,
+    labels: Vec<String>,
+    paths: Vec<PathBuf>,
+}
+
+/// A solver's answers and local attributions on a suite's scenes, shared by its executors.
+struct SolvedScenes<'a> {
+    scenes: &'a [Scene],
+    solutions: Vec<Vec<IkSolution>>,
+    ik_seconds: f64,
+    balances: Vec<crate::schema::bench_scenes::LocalBalanceColumns>,
+    attribution_seconds: f64,
+}
+
+impl Runner<'_> {
+    fn units<'b>(
+        &self,
+        suite_name: &'b str,
+        solver: &'b dyn IkSolver,
+        identity: &'b SolverIdentity,
+        executors: &[Executor],
+    ) -> SolverUnits<'b> {
+        let executors: Vec<Executor> = executors
+            .iter()
+            .copied()
+            .filter(|&e| self.cfg.runs_executor(&solver.name(), e))
+            .collect();
+        let labels: Vec<String> = executors
+            .iter()
+            .map(|&e| row_label(&solver.name(), e))
+            .collect();
+        let paths = labels
+            .iter()
+            .map(|l| unit_path(&self.partial, suite_name, l))
+            .collect();
+        SolverUnits {
+            suite_name,
+            solver,
+            identity,
+            executors,
+            labels,
+            paths,
+        }
+    }
+
+    /// With `--resume`, the units' rows and timings from `partial/` when all of them finished.
+    fn reuse(&self, units: &SolverUnits, done: &mut Finished) -> Result<bool> {
+        let timing_paths: Vec<PathBuf> = units.paths.iter().map(|p| timing_path(p)).collect();
+        if !self.resume || !units.paths.iter().chain(&timing_paths).all(|p| p.exists()) {
+            return Ok(false);
+        }
+        for (p, t) in units.paths.iter().zip(&timing_paths) {
+            done.rows.extend(bench_scenes::read(p)?);
+            done.timings.extend(csv_rows::read_rows::<SolverTiming>(t)?);
+        }
+        self.bar
+            .inc((units.paths.len() * self.indices.len()) as u64);
+        Ok(true)
+    }
+
+    fn generate(&self, suite: Suite) -> Result<Vec<Scene>> {
+        self.pool.install(|| {
+            self.indices
+                .par_iter()
+                .map(|&i| self.ctx.generator.generate(suite, self.cfg.seed, i))
+                .collect::<Result<Vec<_>>>()
+        })
+    }
+
+    fn solve<'s>(&self, solver: &dyn IkSolver, scenes: &'s [Scene]) -> Result<SolvedScenes<'s>> {
+        let ctx = &self.ctx;
+        let t = Instant::now();
+        let solutions = solve_scenes(solver, &ctx.chain, scenes, ctx.config.waypoints)?;
+        let ik_seconds = t.elapsed().as_secs_f64();
+        // Local attributions depend on the solver only: computed once for all executors.
+        let t = Instant::now();
+        let plan = self.cfg.local_plan(ctx.config.waypoints);
+        let balances = self
+            .pool
+            .install(|| local_balances(solver, &ctx.chain, scenes, &plan))?;
+        Ok(SolvedScenes {
+            scenes,
+            solutions,
+            ik_seconds,
+            balances,
+            attribution_seconds: t.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Simulates unit `k` of `units` and writes its partial files.
+    fn simulate(
+        &self,
+        units: &SolverUnits,
+        k: usize,
+        solved: &SolvedScenes,
+        done: &mut Finished,
+    ) -> Result<()> {
+        let (executor, label, path) = (units.executors[k], &units.labels[k], &units.paths[k]);
+        self.bar
+            .set_message(format!("{}: {label}", units.suite_name));
+        let mut sim = self.ctx.config.clone();
+        sim.executor.kind = executor;
+        let scenes = solved.scenes;
+        let t = Instant::now();
+        let results = run_scenes(
+            &self.ctx.template,
+            &self.ctx.chain,
+            scenes,
+            &solved.solutions,
+            &sim,
+            &self.pool,
+            &|| self.bar.inc(1),
+        )?;
+        let sim_seconds = t.elapsed().as_secs_f64();
+        let plan_ms: Vec<f64> = results
+            .iter()
+            .filter(|r| r.execution.plan_status != PlanStatus::NotPlanned)
+            .map(|r| r.execution.plan_time_ms)
+            .collect();
+        let rows: Vec<BenchSceneRow> = scenes
+            .iter()
+            .zip(&results)
+            .zip(&solved.balances)
+            .map(|((s, r), b)| BenchSceneRow {
+                scene: SceneRow {
+                    // Wall-clock: in timings.csv, so scenes.csv stays byte-identical.
+                    plan_time_ms: f64::NAN,
+                    ..SceneRow::new(s, label, r, sim.dt, sim.waypoints)
+                },
+                local: b.clone(),
+                identity: units.identity.clone(),
+            })
+            .collect();
+        bench_scenes::write(path, &rows)?;
+        done.rows.extend(rows);
+        let n_poses = scenes.len() * self.ctx.config.waypoints;
+        let timing = SolverTiming {
+            solver: label.clone(),
+            suite: units.suite_name.to_string(),
+            ik_us_per_pose: solved.ik_seconds * 1e6 / n_poses.max(1) as f64,
+            sim_seconds,
+            attribution_seconds: if executor == Executor::Direct {
+                solved.attribution_seconds
+            } else {
+                0.0
+            },
+            scenes: scenes.len(),
+            inference_path: units.solver.inference_path(),
+            plan_ms_median: crate::stats::median(&plan_ms).unwrap_or(f64::NAN),
+        };
+        // Kept beside the unit's rows, so a resumed run reports the reused unit's cost.
+        csv_rows::write_rows(&timing_path(path), std::slice::from_ref(&timing))?;
+        done.timings.push(timing);
+        Ok(())
+    }
+}
+
+/// Simulates every (suite, solver × executor) unit into `out` (`scenes.csv`, `timings.csv`,
+/// `partial/`); `identities[i]` is `solvers[i]`'s identity columns.
+pub fn run(
+    cfg: &BenchConfig,
+    robot: &crate::robot::RobotModel,
+    solvers: &[Box<dyn IkSolver>],
+    identities: &[SolverIdentity],
+    out: &Path,
+    options: RunOptions,
+) -> Result<Vec<SolverTiming>> {
+    let executors = cfg.executor_kinds()?;
+    let partial = out.join("partial");
+    let names: Vec<String> = solvers.iter().map(|s| s.name()).collect();
+    prepare_partial(
+        &partial,
+        &run_identity(cfg, &names, options.shard),
+        options.resume,
+    )?;
+    let indices = options.shard.indices(cfg.scenes);
+    let episodes_per_suite: usize = solvers
+        .iter()
+        .map(|s| {
+            executors
+                .iter()
+                .filter(|&&e| cfg.runs_executor(&s.name(), e))
+                .count()
+        })
+        .sum();
+    let total = (cfg.suites.len() * episodes_per_suite * indices.len()) as u64;
+    let runner = Runner {
+        cfg,
+        ctx: SimContext::new(robot.clone(), None)?,
+        pool: crate::util::pool::pool(cfg.threads)?,
+        bar: progress_bar(options.progress, total),
+        partial,
+        indices,
+        resume: options.resume,
+    };
+    let mut done = Finished::default();
     for suite_name in &cfg.suites {
         let suite = Suite::parse(suite_name)?;
         let mut scenes = None;
         for (solver, identity) in solvers.iter().zip(identities) {
-            let wanted: Vec<Executor> = executors
-                .iter()
-                .copied()
-                .filter(|&e| cfg.runs_executor(&solver.name(), e))
-                .collect();
-            let labels: Vec<String> = wanted
-                .iter()
-                .map(|&e| row_label(&solver.name(), e))
-                .collect();
-            let paths: Vec<PathBuf> = labels
-                .iter()
-                .map(|l| unit_path(&partial, suite_name, l))
-                .collect();
-            let timing_paths: Vec<PathBuf> = paths.iter().map(|p| timing_path(p)).collect();
-            if resume && paths.iter().chain(&timing_paths).all(|p| p.exists()) {
-                for (p, t) in paths.iter().zip(&timing_paths) {
-                    all_rows.extend(bench_scenes::read(p)?);
-                    timings.extend(csv_rows::read_rows::<SolverTiming>(t)?);
-                }
-                bar.inc((paths.len() * indices.len()) as u64);
+            let units = runner.units(suite_name, solver.as_ref(), identity, &executors);
+            if runner.reuse(&units, &mut done)? {
                 continue;
             }
             if scenes.is_none() {
-                scenes = Some(pool.install(|| {
-                    indices
-                        .par_iter()
-                        .map(|&i| ctx.generator.generate(suite, cfg.seed, i))
-                        .collect::<Result<Vec<_>>>()
-                })?);
+                scenes = Some(runner.generate(suite)?);
             }
-            let scenes = scenes.as_ref().expect("generated above");
-            let t = Instant::now();
-            let solutions =
-                solve_scenes(solver.as_ref(), &ctx.chain, scenes, ctx.config.waypoints)?;
-            let ik = t.elapsed().as_secs_f64();
-            let n_poses = scenes.len() * ctx.config.waypoints;
-            // Local attributions depend on the solver only: computed once for all executors.
-            let t = Instant::now();
-            let balances = pool.install(|| {
-                local_balances(
-                    solver.as_ref(),
-                    &ctx.chain,
-                    scenes,
-                    &cfg.local_plan(ctx.config.waypoints),
-                )
-            })?;
-            let attribution_seconds = t.elapsed().as_secs_f64();
-            for ((&executor, label), path) in wanted.iter().zip(&labels).zip(&paths) {
-                bar.set_message(format!("{suite_name}: {label}"));
-                let mut sim = ctx.config.clone();
-                sim.executor.kind = executor;
-                let t = Instant::now();
-                let results = run_scenes(
-                    &ctx.template,
-                    &ctx.chain,
-                    scenes,
-                    &solutions,
-                    &sim,
-                    &pool,
-                    &|| bar.inc(1),
-                )?;
-                let sim_seconds = t.elapsed().as_secs_f64();
-                let plan_ms: Vec<f64> = results
-                    .iter()
-                    .filter(|r| r.execution.plan_status != PlanStatus::NotPlanned)
-                    .map(|r| r.execution.plan_time_ms)
-                    .collect();
-                let plan_ms_median = crate::stats::median(&plan_ms).unwrap_or(f64::NAN);
-                let rows: Vec<BenchSceneRow> = scenes
-                    .iter()
-                    .zip(&results)
-                    .zip(&balances)
-                    .map(|((s, r), b)| BenchSceneRow {
-                        scene: SceneRow {
-                            // Wall-clock: in timings.csv, so scenes.csv stays byte-identical.
-                            plan_time_ms: f64::NAN,
-                            ..SceneRow::new(s, label, r, sim.dt, sim.waypoints)
-                        },
-                        local: b.clone(),
-                        identity: identity.clone(),
-                    })
-                    .collect();
-                bench_scenes::write(path, &rows)?;
-                all_rows.extend(rows);
-                let timing = SolverTiming {
-                    solver: label.clone(),
-                    suite: suite_name.clone(),
-                    ik_us_per_pose: ik * 1e6 / n_poses.max(1) as f64,
-                    sim_seconds,
-                    attribution_seconds: if executor == Executor::Direct {
-                        attribution_seconds
-                    } else {
-                        0.0
-                    },
-                    scenes: scenes.len(),
-                    inference_path: solver.inference_path(),
-                    plan_ms_median,
-                };
-                // Kept beside the unit's rows, so a resumed run reports the reused unit's cost.
-                csv_rows::write_rows(&timing_path(path), std::slice::from_ref(&timing))?;
-                timings.push(timing);
+            let solved =
+                runner.solve(solver.as_ref(), scenes.as_deref().expect("generated above"))?;
+            for k in 0..units.executors.len() {
+                runner.simulate(&units, k, &solved, &mut done)?;
             }
         }
     }
-    bar.finish_and_clear();
-    bench_scenes::write(&out.join("scenes.csv"), &all_rows)?;
-    csv_rows::write_rows(&out.join("timings.csv"), &timings)?;
-    Ok(timings)
+    runner.bar.finish_and_clear();
+    bench_scenes::write(&out.join("scenes.csv"), &done.rows)?;
+    csv_rows::write_rows(&out.join("timings.csv"), &done.timings)?;
+    Ok(done.timings)
 }
 
 /// Merges the `scenes.csv` of several shard folders into the exact rows one unsharded run writes:

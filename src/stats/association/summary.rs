@@ -8,7 +8,7 @@ use crate::stats::intervals::bootstrap::{bootstrap_ci_correlation, BootstrapConf
 use crate::stats::Result;
 use crate::util::seed::{derive, Stream};
 
-/// Confidence level used by [`correlate`].
+/// Confidence level used by [`correlation_summary`].
 pub const SUMMARY_LEVEL: f64 = 0.95;
 
 /// Pearson and Spearman correlations with bootstrap CIs and permutation p-values.
@@ -50,7 +50,7 @@ fn sub_seed(seed: u64, stream: u64) -> u64 {
 /// and Pearson permutation tests use sub-seeds 2 and 3. Everything is a pure
 /// function of the inputs. Errors as the component functions do (n < 3,
 /// constant vector, non-finite values, n_boot or n_perm = 0).
-pub fn correlate(
+pub fn correlation_summary(
     x: &[f64],
     y: &[f64],
     n_boot: usize,

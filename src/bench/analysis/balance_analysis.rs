@@ -1,7 +1,7 @@
 //! Balance versus physical safety, from `scenes.csv` alone: the study of `balance_study` (every
 //! design, `correlation.csv`, `balance_study.md`, the forest plot), the failure attribution, and
 //! the descriptive one-point-per-solver scatter of the paper's headline claim.
-use crate::bench::analysis::balance_study;
+use crate::bench::analysis::balance_study::{self, StudyRow};
 use crate::bench::analysis::failure_attribution;
 use crate::bench::report::document::{self, Block};
 use crate::error::{Error, Result};
@@ -40,7 +40,7 @@ pub struct StudyOutput {
 /// Writes `correlation.csv`, `balance_study.md`, `balance_forest.svg`,
 /// `failure_attribution.csv`, `failure_profile.svg`, `correlation_models.csv` and
 /// `balance_vs_clearance.svg` into `out`.
-pub fn correlate(
+pub fn balance_analysis(
     table: &[BenchSceneRow],
     n_boot: usize,
     n_perm: usize,
@@ -50,7 +50,7 @@ pub fn correlate(
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     // The claim is about each network's own answers: executor rows (`solver+planned`, …) reuse
     // their solver's attributions and would count every network again, so the study reads the
-    // `direct` rows (an empty executor cell is a file from before executors existed).
+    // `direct` rows.
     let direct: Vec<BenchSceneRow> = table
         .iter()
         .filter(|r| r.scene.executor == Executor::Direct)
@@ -64,6 +64,33 @@ pub fn correlate(
         &out.join("balance_study.md"),
         document::to_markdown(&blocks).as_bytes(),
     )?;
+    write_forest(&rows, out)?;
+    let (failures, profiles) = failure_attribution::failure_attribution(table, n_boot, seed);
+    csv_rows::write_rows(&out.join("failure_attribution.csv"), &failures)?;
+    if let Ok(svg) = failure_profile_svg(&profiles) {
+        write_bytes_atomically(&out.join("failure_profile.svg"), svg.as_bytes())?;
+    }
+    let points = model_points(table);
+    csv_rows::write_rows(&out.join("correlation_models.csv"), &points)?;
+    let (x, y): (Vec<f64>, Vec<f64>) = points
+        .iter()
+        .map(|p| (p.mean_local_entropy, p.mean_min_clearance_mm))
+        .unzip();
+    let text = format!(
+        "Within-scene, between-model: {}\nAcross architectures: {}\nall solvers, {}",
+        balance_study::design_sentence(&rows, "within_scene", "networks"),
+        balance_study::design_sentence(&rows, "across_architectures", "architectures"),
+        across_models_sentence(&x, &y, n_boot, n_perm, seed),
+    );
+    write_scatter(&x, &y, out)?;
+    Ok(StudyOutput {
+        summary: text,
+        blocks,
+    })
+}
+
+/// The forest plot of every networks effect with its CI (`balance_forest.svg`).
+fn write_forest(rows: &[StudyRow], out: &Path) -> Result<()> {
     let forest: Vec<ForestRow> = rows
         .iter()
         .filter(|r| r.design != "marginal" && r.design != "marginal_reference")
@@ -84,21 +111,15 @@ pub fn correlate(
     ) {
         write_bytes_atomically(&out.join("balance_forest.svg"), svg.as_bytes())?;
     }
-    let (failures, profiles) = failure_attribution::failure_attribution(table, n_boot, seed);
-    csv_rows::write_rows(&out.join("failure_attribution.csv"), &failures)?;
-    if let Ok(svg) = failure_profile_svg(&profiles) {
-        write_bytes_atomically(&out.join("failure_profile.svg"), svg.as_bytes())?;
-    }
-    let mut scopes: Vec<(String, Vec<&BenchSceneRow>)> = bench_scenes::solvers(table)
-        .into_iter()
-        .map(|s| (s.clone(), bench_scenes::of_solver(table, &s)))
-        .collect();
-    scopes.push(("pooled".into(), table.iter().collect()));
+    Ok(())
+}
 
-    // Across models: one point per solver (mean local entropy, mean minimum clearance).
+/// Across models: one point per solver (mean local entropy, mean minimum clearance, collision
+/// rate), for the solvers with both means.
+fn model_points(table: &[BenchSceneRow]) -> Vec<ModelPointRow> {
     let mut points = Vec::new();
-    let mut mcsv: Vec<ModelPointRow> = Vec::new();
-    for (scope, rows) in scopes.iter().filter(|(s, _)| s != "pooled") {
+    for solver in bench_scenes::solvers(table) {
+        let rows = bench_scenes::of_solver(table, &solver);
         let e: Vec<f64> = rows
             .iter()
             .map(|r| r.local.local_entropy)
@@ -112,18 +133,20 @@ pub fn correlate(
         let col =
             rows.iter().filter(|r| r.scene.collided).count() as f64 / rows.len().max(1) as f64;
         if let (Ok(me), Ok(mc)) = (stats::mean(&e), stats::mean(&c)) {
-            points.push((me, mc));
-            mcsv.push(ModelPointRow {
-                solver: scope.clone(),
+            points.push(ModelPointRow {
+                solver,
                 mean_local_entropy: me,
                 mean_min_clearance_mm: mc,
                 collision_rate: col,
             });
         }
     }
-    csv_rows::write_rows(&out.join("correlation_models.csv"), &mcsv)?;
-    let (x, y): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
-    let text = match stats::correlate(&x, &y, n_boot, n_perm, seed) {
+    points
+}
+
+/// The descriptive across-model Spearman correlation and its reading of the paper's claim.
+fn across_models_sentence(x: &[f64], y: &[f64], n_boot: usize, n_perm: usize, seed: u64) -> String {
+    match stats::correlation_summary(x, y, n_boot, n_perm, seed) {
         Ok(s) => {
             let verdict = if s.spearman_ci[0] > 0.0 {
                 "supports"
@@ -138,36 +161,35 @@ pub fn correlate(
             )
         }
         Err(e) => format!("across-model correlation undefined: {e}"),
-    };
-    let text = format!(
-        "Within-scene, between-model: {}\nAcross architectures: {}\nall solvers, {text}",
-        balance_study::design_sentence(&rows, "within_scene", "networks"),
-        balance_study::design_sentence(&rows, "across_architectures", "architectures"),
-    );
-    if let Ok(f) = stats::fit_line(&x, &y) {
-        let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
-        let hi = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let grid: Vec<f64> = (0..=20).map(|i| lo + (hi - lo) * i as f64 / 20.0).collect();
-        let band = f.band(&grid, 0.95).ok().map(|b| Band {
-            x: b.iter().map(|p| p.x).collect(),
-            lower: b.iter().map(|p| p.lower).collect(),
-            upper: b.iter().map(|p| p.upper).collect(),
-        });
-        let svg = scatter_fit_svg(&ScatterFit {
-            points: &points,
-            intercept: f.intercept,
-            slope: f.slope,
-            band: band.as_ref(),
-            title: "Attribution balance vs clearance (one point per solver)",
-            x_label: "mean local attribution entropy",
-            y_label: "mean minimum clearance (mm)",
-        });
-        if let Ok(svg) = svg {
-            write_bytes_atomically(&out.join("balance_vs_clearance.svg"), svg.as_bytes())?;
-        }
     }
-    Ok(StudyOutput {
-        summary: text,
-        blocks,
-    })
+}
+
+/// The scatter of the model points with a least-squares line and its 95% band
+/// (`balance_vs_clearance.svg`).
+fn write_scatter(x: &[f64], y: &[f64], out: &Path) -> Result<()> {
+    let Ok(f) = stats::fit_line(x, y) else {
+        return Ok(());
+    };
+    let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let grid: Vec<f64> = (0..=20).map(|i| lo + (hi - lo) * i as f64 / 20.0).collect();
+    let band = f.band(&grid, 0.95).ok().map(|b| Band {
+        x: b.iter().map(|p| p.x).collect(),
+        lower: b.iter().map(|p| p.lower).collect(),
+        upper: b.iter().map(|p| p.upper).collect(),
+    });
+    let points: Vec<(f64, f64)> = x.iter().copied().zip(y.iter().copied()).collect();
+    let svg = scatter_fit_svg(&ScatterFit {
+        points: &points,
+        intercept: f.intercept,
+        slope: f.slope,
+        band: band.as_ref(),
+        title: "Attribution balance vs clearance (one point per solver)",
+        x_label: "mean local attribution entropy",
+        y_label: "mean minimum clearance (mm)",
+    });
+    if let Ok(svg) = svg {
+        write_bytes_atomically(&out.join("balance_vs_clearance.svg"), svg.as_bytes())?;
+    }
+    Ok(())
 }
