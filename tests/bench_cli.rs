@@ -235,6 +235,18 @@ fn bench_is_deterministic_across_thread_counts() {
         "{commit}"
     );
     assert_eq!(summary["config"]["out"], a.to_str().unwrap());
+    // results/README.md documents every file and folder the bench writes.
+    let documented = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results/README.md"),
+    )
+    .unwrap();
+    for entry in std::fs::read_dir(&a).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().to_string();
+        assert!(
+            documented.contains(&format!("`{name}`")) || documented.contains(&format!("`{name}/")),
+            "results/README.md does not document {name}"
+        );
+    }
 }
 
 #[test]

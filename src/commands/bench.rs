@@ -4,21 +4,19 @@ use crate::error::Result;
 use crate::robot::load_urdf;
 use std::path::{Path, PathBuf};
 
-#[derive(Debug, Clone, clap::Args)]
-pub struct BenchArgs {
-    /// Small sizes that finish in about a minute.
-    #[arg(long)]
-    pub quick: bool,
-    /// TOML file with any BenchConfig fields (flags override it).
-    #[arg(long)]
-    pub config: Option<PathBuf>,
+/// The `bench` flags that override configuration fields (None = keep the configured value).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct OverrideArgs {
     /// Comma-separated suites (static, dynamic).
     #[arg(long = "suite", value_name = "SUITE")]
     pub suites: Option<String>,
+    /// Scenes per suite.
     #[arg(long)]
     pub scenes: Option<u64>,
+    /// Master seed: a scene is a pure function of (suite, seed, index).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Worker threads (default: every core); results are byte-identical for any count.
     #[arg(long)]
     pub threads: Option<usize>,
     /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
@@ -27,8 +25,21 @@ pub struct BenchArgs {
     /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.
     #[arg(long)]
     pub upstream: Option<PathBuf>,
+    /// Output folder (default: results).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct BenchArgs {
+    /// Small sizes that finish in about a minute.
+    #[arg(long)]
+    pub quick: bool,
+    /// TOML file with any BenchConfig fields (flags override it).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    #[command(flatten)]
+    pub overrides: OverrideArgs,
     /// Run a deterministic slice of the scenes: i/N keeps scene indices ≡ i (mod N).
     #[arg(long)]
     pub shard: Option<String>,
@@ -45,14 +56,15 @@ pub struct BenchArgs {
 }
 
 pub fn bench(urdf: &Path, a: &BenchArgs) -> Result<String> {
+    let o = &a.overrides;
     let overrides = BenchOverrides {
-        suites: a.suites.clone(),
-        scenes: a.scenes,
-        seed: a.seed,
-        threads: a.threads,
-        solvers: a.solvers.clone(),
-        upstream: a.upstream.clone(),
-        out: a.out.clone(),
+        suites: o.suites.clone(),
+        scenes: o.scenes,
+        seed: o.seed,
+        threads: o.threads,
+        solvers: o.solvers.clone(),
+        upstream: o.upstream.clone(),
+        out: o.out.clone(),
         executors: a.executor.clone(),
     };
     let cfg = BenchConfig::load(a.config.as_deref(), a.quick)?.with_overrides(&overrides);

@@ -4,6 +4,7 @@ pub mod atomic_file;
 mod csv_header;
 pub mod csv_rows;
 pub mod finite;
+pub mod messages;
 pub mod pool;
 pub mod reference;
 pub mod seed;

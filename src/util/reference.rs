@@ -1,6 +1,7 @@
 //! Where the shared reference data lives (the ROBOTIS URDF and meshes, the upstream IKNet weights
 //! and the real-robot recording): `../shared/reference` beside the checkout, or the folder named
 //! by `IKNET_BENCH_REFERENCE`. Everything that reads the data finds it through [`reference_dir`].
+use crate::util::messages::note;
 use std::path::PathBuf;
 
 /// The environment variable that overrides the reference folder.
@@ -74,10 +75,10 @@ fn found_or_skip(test: &str, dir: PathBuf, needed: &str, in_ci: bool) -> Option<
          present in CI (set {REFERENCE_ENV} to its location)",
         path.display()
     );
-    eprintln!(
+    note(&format!(
         "NOTICE: skipping {test}: reference data not found at {} (set {REFERENCE_ENV})",
         path.display()
-    );
+    ));
     None
 }
 

@@ -13,6 +13,7 @@ use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
 use crate::solvers::IkSolver;
 use crate::util::csv_rows::{self, display, display_opt};
+use crate::util::messages::note;
 use crate::util::seed::derive_seed;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -66,10 +67,10 @@ pub fn eval_sets(
             message: "kinematics_pose.csv and joint_states.csv not found (recording_dir)".into(),
         });
     } else {
-        eprintln!(
+        note(&format!(
             "NOTICE: real-robot recording not found in {}; accuracy is reported on the synthetic test set only",
             recording_dir.display()
-        );
+        ));
     }
     Ok(sets)
 }

@@ -19,6 +19,7 @@ use crate::sim::{run_scenes, solve_scenes, Executor, Scene, SimContext, Suite};
 use crate::solvers::{IkSolution, IkSolver};
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, fixed};
+use crate::util::messages::note;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -141,10 +142,10 @@ fn prepare_partial(partial: &Path, identity: &str, resume: bool) -> Result<()> {
                     id_path.display()
                 )))
             }
-            Err(_) => eprintln!(
+            Err(_) => note(&format!(
                 "note: nothing to resume in {}; starting afresh",
                 partial.display()
-            ),
+            )),
         }
     } else if partial.exists() {
         std::fs::remove_dir_all(partial).map_err(|e| Error::io(partial, e))?;

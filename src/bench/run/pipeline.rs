@@ -7,6 +7,7 @@ use crate::bench::run::accuracy;
 use crate::bench::run::{self, Shard};
 use crate::bench::zoo::table;
 use crate::bench::zoo::table::ZooRow;
+use crate::bench::zoo::ZooArm;
 use crate::bench::{zoo, BenchConfig};
 use crate::error::{Context, Error, Result};
 use crate::explain::{explain, ExplainConfig};
@@ -18,18 +19,19 @@ use crate::solvers::registry::{default_upstream_path, resolve};
 use crate::solvers::IkSolver;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows;
+use crate::util::messages::note;
 use std::path::Path;
 use std::time::Instant;
 
 /// The solver specs of a run: the configured list (where the entry `zoo` stands for every zoo
 /// member, trained on demand, or anew when `retrain`), else analytic, DLS, the upstream IKNet
 /// (when its weights are there) and the zoo.
-pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain, retrain: bool) -> Result<Vec<String>> {
+pub fn solver_specs(cfg: &BenchConfig, arm: ZooArm, retrain: bool) -> Result<Vec<String>> {
     if !cfg.solvers.is_empty() {
         let mut specs = Vec::new();
         for s in &cfg.solvers {
             if s == "zoo" {
-                specs.extend(zoo_members(cfg, chain, retrain)?);
+                specs.extend(zoo_members(cfg, arm, retrain)?);
             } else {
                 specs.push(s.clone());
             }
@@ -43,19 +45,19 @@ pub fn solver_specs(cfg: &BenchConfig, chain: &ArmChain, retrain: bool) -> Resul
     } else if upstream.exists() {
         specs.push(upstream.display().to_string());
     } else {
-        eprintln!(
+        note(&format!(
             "note: upstream IKNet weights not found at {} (pass --upstream PATH); skipping it",
             upstream.display()
-        );
+        ));
     }
-    specs.extend(zoo_members(cfg, chain, retrain)?);
+    specs.extend(zoo_members(cfg, arm, retrain)?);
     Ok(specs)
 }
 
 /// The zoo's member folders (trained when missing, or all of them when `retrain`).
-fn zoo_members(cfg: &BenchConfig, chain: &ArmChain, retrain: bool) -> Result<Vec<String>> {
+fn zoo_members(cfg: &BenchConfig, arm: ZooArm, retrain: bool) -> Result<Vec<String>> {
     let folders = zoo::ensure_zoo(
-        chain,
+        arm,
         &cfg.zoo_dir,
         &cfg.zoo_architectures,
         &cfg.zoo_seeds,
@@ -129,7 +131,11 @@ pub fn bench(
         // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
         crate::nets::configure_for_rayon_workers().context("libtorch threads")?;
         let chain = ArmChain::from_model(robot, 0.0)?;
-        let specs = solver_specs(cfg, &chain, retrain)?;
+        let arm = ZooArm {
+            chain: &chain,
+            urdf: &robot.source,
+        };
+        let specs = solver_specs(cfg, arm, retrain)?;
         let zoo_rows = table::rows(&cfg.zoo_dir, &specs)?;
         csv_rows::write_rows(&out.join("zoo.csv"), &zoo_rows)?;
         let solvers: Vec<Box<dyn IkSolver>> = specs

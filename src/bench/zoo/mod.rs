@@ -12,6 +12,7 @@ use crate::nets::training::train::Objective;
 use crate::nets::InputEncoding;
 use crate::solvers::registry::MODEL_FILE;
 use crate::train::{expected_recipe, train_model, TrainSettings};
+use crate::util::messages::note;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -26,6 +27,14 @@ pub struct ZooRecipe {
     pub input: InputEncoding,
 }
 
+/// The arm a zoo is trained for: its chain (in-process training) and the URDF it was loaded
+/// from (passed to child `train` processes as `--urdf`, so both train for the same arm).
+#[derive(Debug, Clone, Copy)]
+pub struct ZooArm<'a> {
+    pub chain: &'a ArmChain,
+    pub urdf: &'a Path,
+}
+
 pub fn member_name(arch: &str, seed: u64) -> String {
     format!("{arch}-s{seed}")
 }
@@ -36,13 +45,13 @@ pub fn member_name(arch: &str, seed: u64) -> String {
 /// `iknet-bench` binary (libtorch's RNG is process-global, so two trainings in one process
 /// would interleave their dropout draws); elsewhere (library users, unit tests) one after
 /// another in this process. Both give the same weights: `train` uses one intra-op thread.
-/// Child processes use the default URDF, which is the arm `bench` simulates.
+/// Child processes get the arm's URDF (`--urdf`), so the job count cannot change the arm.
 ///
 /// A member the zoo's manifest pins must match it byte for byte (else an error naming the file);
 /// a complete member the manifest lacks is pinned as it is; every member trained here is pinned
 /// with its training time. `retrain` trains every configured member anew.
 pub fn ensure_zoo(
-    chain: &ArmChain,
+    arm: ZooArm,
     dir: &Path,
     architectures: &[String],
     seeds: &[u64],
@@ -82,11 +91,11 @@ pub fn ensure_zoo(
                 match manifest.member(&name) {
                     Some(entry) => manifest::verify(&folder, entry)?,
                     None => {
-                        eprintln!(
+                        note(&format!(
                             "note: pinning {} in {}",
                             folder.display(),
                             dir.join(manifest::MANIFEST_FILE).display()
-                        );
+                        ));
                         manifest.upsert(manifest_entry(&folder, arch, seed, recipe, None)?);
                         pinned_now = true;
                     }
@@ -107,19 +116,22 @@ pub fn ensure_zoo(
         }
         return Ok(out);
     }
-    eprintln!(
+    note(&format!(
         "training {} zoo member(s) in {} ({samples} samples, ≤ {epochs} epochs each)",
         missing.len(),
         dir.display()
-    );
+    ));
     let seconds = match trainer_executable() {
         Some(exe) if jobs > 1 && missing.len() > 1 => {
-            train_in_subprocesses(&exe, &missing, recipe, jobs)?
+            train_in_subprocesses(&exe, arm.urdf, &missing, recipe, jobs)?
         }
         _ => {
             let mut seconds = Vec::new();
             for m in &missing {
-                eprintln!("training zoo member {}", member_name(m.arch, m.seed));
+                note(&format!(
+                    "training zoo member {}",
+                    member_name(m.arch, m.seed)
+                ));
                 let started = std::time::Instant::now();
                 remove_stale_temporaries(&m.folder);
                 let args = TrainSettings {
@@ -131,7 +143,7 @@ pub fn ensure_zoo(
                     input_encoding: recipe.input.name().into(),
                     show_progress: true,
                 };
-                train_model(chain, &args, &m.folder)?;
+                train_model(arm.chain, &args, &m.folder)?;
                 seconds.push(started.elapsed().as_secs_f64());
             }
             seconds
@@ -200,6 +212,7 @@ fn trainer_executable() -> Option<PathBuf> {
 /// each member's wall-clock training seconds, in the order of `members`.
 fn train_in_subprocesses(
     exe: &Path,
+    urdf: &Path,
     members: &[Member],
     recipe: &ZooRecipe,
     jobs: usize,
@@ -218,6 +231,8 @@ fn train_in_subprocesses(
         let log = std::fs::File::create(&log_path).map_err(|e| Error::io(&log_path, e))?;
         let log2 = log.try_clone().map_err(|e| Error::io(&log_path, e))?;
         let child = Command::new(exe)
+            .arg("--urdf")
+            .arg(urdf)
             .arg("train")
             .args(["--arch", m.arch])
             .args(["--seed", &m.seed.to_string()])
@@ -348,10 +363,10 @@ fn check_member(folder: &Path, arch: &str, seed: u64, recipe: &ZooRecipe) -> Res
     } = *recipe;
     let weights = folder.join(MODEL_FILE);
     let Ok(meta) = load_metadata(&weights) else {
-        eprintln!(
+        note(&format!(
             "note: {} has weights but no readable metadata (interrupted save?); retraining it",
             folder.display()
-        );
+        ));
         return Ok(false);
     };
     let trained_arch = meta.arch.architecture_name();
@@ -392,10 +407,10 @@ fn check_member(folder: &Path, arch: &str, seed: u64, recipe: &ZooRecipe) -> Res
     let expected = expected_recipe(samples, epochs);
     match meta.training.recipe {
         None => {
-            eprintln!(
+            note(&format!(
                 "note: {} records no training recipe; using it as the configured zoo member",
                 folder.display()
-            );
+            ));
             Ok(true)
         }
         Some(r) if r == expected => Ok(true),
@@ -415,6 +430,14 @@ mod tests {
     use super::*;
     use crate::robot::default_robot;
 
+    fn arm(chain: &ArmChain) -> ZooArm<'_> {
+        static URDF: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+        ZooArm {
+            chain,
+            urdf: URDF.get_or_init(crate::robot::default_urdf_path),
+        }
+    }
+
     /// `samples` samples, 1 epoch, the paper's quaternion input.
     fn tiny(samples: usize) -> ZooRecipe {
         ZooRecipe {
@@ -431,16 +454,16 @@ mod tests {
         let all: Vec<String> = ARCHITECTURES.iter().map(|a| a.to_string()).collect();
         // The message of a refused `ensure_zoo` call.
         let refused = |archs: &[String], seeds: &[u64], recipe: &ZooRecipe| {
-            ensure_zoo(&chain, dir.path(), archs, seeds, recipe, 2, false)
+            ensure_zoo(arm(&chain), dir.path(), archs, seeds, recipe, 2, false)
                 .unwrap_err()
                 .to_string()
         };
-        let first = ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
+        let first = ensure_zoo(arm(&chain), dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
         assert_eq!(first.len(), 3);
         // Same recipe: reused as is.
         let stamp = |p: &Path| std::fs::read(p.join(MODEL_FILE)).unwrap();
         let before = stamp(&first[1]);
-        ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
+        ensure_zoo(arm(&chain), dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
         assert_eq!(stamp(&first[1]), before);
         let e = refused(&all, &[1], &tiny(300));
         assert!(
@@ -463,7 +486,7 @@ mod tests {
         std::fs::write(&meta_path, original).unwrap();
         // Weights without metadata (a save killed between its renames): retrained, not refused.
         std::fs::remove_file(first[0].join("model.json")).unwrap();
-        ensure_zoo(&chain, dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
+        ensure_zoo(arm(&chain), dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
         assert!(first[0].join("model.json").is_file());
         // A folder holding another seed's checkpoint is refused.
         let s2 = dir.path().join("focused-s2");
@@ -498,7 +521,16 @@ mod tests {
             "{e}"
         );
         let improved = ["improved".to_string()];
-        ensure_zoo(&chain, dir.path(), &improved, &[1], &tiny(200), 2, true).unwrap();
+        ensure_zoo(
+            arm(&chain),
+            dir.path(),
+            &improved,
+            &[1],
+            &tiny(200),
+            2,
+            true,
+        )
+        .unwrap();
         assert_eq!(std::fs::read(&weights).unwrap(), good);
         let manifest = ZooManifest::read(dir.path()).unwrap().unwrap();
         let entry = manifest.member("improved-s1").unwrap();
