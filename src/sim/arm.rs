@@ -9,7 +9,7 @@ use crate::sim::geometry::obstacle_collider_shape;
 use crate::sim::scenes::scene::Scene;
 use crate::sim::servo::ServoConfig;
 use rapier3d::prelude::*;
-use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
+use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot, UrdfRobotHandles};
 use std::path::Path;
 
 /// Finger opening (m): the prismatic gripper joints sit at their upper limit.
@@ -329,6 +329,8 @@ pub struct SimWorld {
 }
 
 impl SimWorld {
+    /// `scene`'s world at t = 0: the template's arm at the scene's start joints, fingers open,
+    /// and the obstacles where their scripts put them.
     pub fn build(template: &ArmTemplate, scene: &Scene, dt: f64) -> Result<Self> {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -339,10 +341,9 @@ impl SimWorld {
             &mut multibody_joints,
             UrdfMultibodyOptions::empty(),
         );
-        let missing = || Error::Invalid("the arm's joints did not form one multibody".into());
         let arm_joints = template.arm_joints.map(|i| handles.joints[i].joint);
         if arm_joints.iter().any(Option::is_none) {
-            return Err(missing());
+            return Err(not_one_multibody());
         }
         let arm_joints = arm_joints.map(|h| h.unwrap_or_else(|| unreachable!()));
         let mut owners = Vec::new();
@@ -352,93 +353,18 @@ impl SimWorld {
                 owners.push((c.handle, Owner::Link(owner)));
             }
         }
-
-        // Start configuration: generalized coordinates are displaced from zero, then the link
-        // poses follow by forward kinematics.
-        {
-            let (mb, _) = multibody_joints
-                .get_mut(arm_joints[0])
-                .ok_or_else(missing)?;
-            let mut disp = vec![0.0f32; mb.ndofs()];
-            let dof = |mb: &Multibody, link: usize| mb.link(link).map(|l| l.assembly_id());
-            for k in 0..N_JOINTS {
-                let h = handles.joints[template.arm_joints[k]]
-                    .joint
-                    .ok_or_else(missing)?;
-                let link = multibody_joints.get(h).ok_or_else(missing)?.1;
-                let (mb, _) = multibody_joints.get(arm_joints[0]).ok_or_else(missing)?;
-                let d = dof(mb, link).ok_or_else(missing)?;
-                disp[d] = scene.start[k] as f32;
-            }
-            for &fi in &template.finger_joints {
-                if let Some(h) = handles.joints[fi].joint {
-                    let link = multibody_joints.get(h).ok_or_else(missing)?.1;
-                    let (mb, _) = multibody_joints.get(arm_joints[0]).ok_or_else(missing)?;
-                    let d = dof(mb, link).ok_or_else(missing)?;
-                    disp[d] = GRIPPER_OPEN as f32;
-                }
-            }
-            let (mb, _) = multibody_joints
-                .get_mut(arm_joints[0])
-                .ok_or_else(missing)?;
-            mb.apply_displacements(&disp);
-            mb.forward_kinematics(&bodies, false);
-            mb.update_rigid_bodies(&mut bodies, false);
-        }
-
-        let mut obstacles = Vec::with_capacity(scene.obstacles.len());
-        for (i, o) in scene.obstacles.iter().enumerate() {
-            let (p, present) = match o.position(0.0) {
-                Some(p) => (p, true),
-                None => (crate::sim::obstacles::parking(i), false),
-            };
-            let body = bodies.insert(
-                RigidBodyBuilder::kinematic_position_based().translation(vec_to_rapier(&p)),
-            );
-            let collider = colliders.insert_with_parent(
-                ColliderBuilder::new(obstacle_collider_shape(&o.shape))
-                    .active_events(
-                        ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS,
-                    )
-                    // Kinematic obstacles must also report touching the fixed base link.
-                    .active_collision_types(
-                        ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_FIXED,
-                    )
-                    .enabled(present),
-                body,
-                &mut bodies,
-            );
-            owners.push((collider, Owner::Obstacle(i)));
-            obstacles.push(ObstacleBody {
-                body,
-                collider,
-                present,
-                held: 0.0,
-                blocked_appearances: 0,
-            });
-        }
-
-        let sc = &template.solver;
-        // One softness for kinematic and fixed counterparts alike: the obstacles are kinematic,
-        // and rapier's stiffer static softness would otherwise apply to the base link only.
-        let softness = SpringCoefficients::new(sc.contact_hz, sc.contact_damping);
-        // Contact recycling would keep manifold distances stale by up to 5 cm while a pair drifts
-        // slowly; the penetration depths reported here must be current, so every pair is updated.
-        let params = IntegrationParameters {
-            dt: dt as f32,
-            contact_recycling: false,
-            num_solver_iterations: sc.substeps,
-            num_internal_pgs_iterations: sc.pgs_iterations,
-            length_unit: sc.length_unit,
-            normalized_prediction_distance: sc.prediction_distance / sc.length_unit,
-            contact_softness: softness,
-            static_contact_softness: softness,
-            ..IntegrationParameters::default()
-        };
-
+        set_start_configuration(
+            template,
+            scene,
+            &handles,
+            arm_joints[0],
+            &mut multibody_joints,
+            &mut bodies,
+        )?;
+        let obstacles = insert_obstacles(scene, &mut bodies, &mut colliders, &mut owners);
         Ok(SimWorld {
             gravity: Vector::new(0.0, 0.0, -9.81),
-            params,
+            params: integration_parameters(&template.solver, dt),
             pipeline: PhysicsPipeline::new(),
             islands: IslandManager::new(),
             broad_phase: DefaultBroadPhase::default(),
@@ -488,7 +414,8 @@ impl SimWorld {
         }
     }
 
-    /// Moves obstacles to where their motion puts them at time `t` (the end of the coming step).
+    /// Advances the world by one step of `params.dt`, reporting collision and contact-force
+    /// events to `events`.
     pub fn step<E: EventHandler>(&mut self, events: &E) {
         self.pipeline.step(
             self.gravity,
@@ -505,5 +432,106 @@ impl SimWorld {
             &(),
             events,
         );
+    }
+}
+
+fn not_one_multibody() -> Error {
+    Error::Invalid("the arm's joints did not form one multibody".into())
+}
+
+/// Start configuration: generalized coordinates are displaced from zero (joint1..4 to
+/// `scene.start`, the fingers to `GRIPPER_OPEN`), then the link poses follow by forward
+/// kinematics. `root` is any joint handle of the arm's multibody.
+fn set_start_configuration(
+    template: &ArmTemplate,
+    scene: &Scene,
+    handles: &UrdfRobotHandles<Option<MultibodyJointHandle>>,
+    root: MultibodyJointHandle,
+    multibody_joints: &mut MultibodyJointSet,
+    bodies: &mut RigidBodySet,
+) -> Result<()> {
+    let missing = not_one_multibody;
+    let (mb, _) = multibody_joints.get_mut(root).ok_or_else(missing)?;
+    let mut disp = vec![0.0f32; mb.ndofs()];
+    let dof = |mb: &Multibody, link: usize| mb.link(link).map(|l| l.assembly_id());
+    for k in 0..N_JOINTS {
+        let h = handles.joints[template.arm_joints[k]]
+            .joint
+            .ok_or_else(missing)?;
+        let link = multibody_joints.get(h).ok_or_else(missing)?.1;
+        let (mb, _) = multibody_joints.get(root).ok_or_else(missing)?;
+        let d = dof(mb, link).ok_or_else(missing)?;
+        disp[d] = scene.start[k] as f32;
+    }
+    for &fi in &template.finger_joints {
+        if let Some(h) = handles.joints[fi].joint {
+            let link = multibody_joints.get(h).ok_or_else(missing)?.1;
+            let (mb, _) = multibody_joints.get(root).ok_or_else(missing)?;
+            let d = dof(mb, link).ok_or_else(missing)?;
+            disp[d] = GRIPPER_OPEN as f32;
+        }
+    }
+    let (mb, _) = multibody_joints.get_mut(root).ok_or_else(missing)?;
+    mb.apply_displacements(&disp);
+    mb.forward_kinematics(bodies, false);
+    mb.update_rigid_bodies(bodies, false);
+    Ok(())
+}
+
+/// One kinematic position-based body per obstacle, at its t = 0 position, or parked with its
+/// collider disabled if it is absent then; each collider is appended to `owners`.
+fn insert_obstacles(
+    scene: &Scene,
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+    owners: &mut Vec<(ColliderHandle, Owner)>,
+) -> Vec<ObstacleBody> {
+    let mut obstacles = Vec::with_capacity(scene.obstacles.len());
+    for (i, o) in scene.obstacles.iter().enumerate() {
+        let (p, present) = match o.position(0.0) {
+            Some(p) => (p, true),
+            None => (crate::sim::obstacles::parking(i), false),
+        };
+        let body = bodies
+            .insert(RigidBodyBuilder::kinematic_position_based().translation(vec_to_rapier(&p)));
+        let collider = colliders.insert_with_parent(
+            ColliderBuilder::new(obstacle_collider_shape(&o.shape))
+                .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
+                // Kinematic obstacles must also report touching the fixed base link.
+                .active_collision_types(
+                    ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_FIXED,
+                )
+                .enabled(present),
+            body,
+            bodies,
+        );
+        owners.push((collider, Owner::Obstacle(i)));
+        obstacles.push(ObstacleBody {
+            body,
+            collider,
+            present,
+            held: 0.0,
+            blocked_appearances: 0,
+        });
+    }
+    obstacles
+}
+
+fn integration_parameters(sc: &SolverConfig, dt: f64) -> IntegrationParameters {
+    // One softness for kinematic and fixed counterparts alike: the obstacles are kinematic,
+    // and rapier's stiffer static softness would otherwise apply to the base link only.
+    let softness = SpringCoefficients::new(sc.contact_hz, sc.contact_damping);
+    // Contact recycling would keep manifold distances stale by up to 5 cm while a pair drifts
+    // slowly; the penetration depths reported here must be current, so every pair is updated.
+    IntegrationParameters {
+        dt: dt as f32,
+        contact_recycling: false,
+        num_solver_iterations: sc.substeps,
+        num_internal_pgs_iterations: sc.pgs_iterations,
+        length_unit: sc.length_unit,
+        normalized_prediction_distance: sc.prediction_distance / sc.length_unit,
+        contact_softness: softness,
+        static_contact_softness: softness,
+        ..IntegrationParameters::default()
     }
 }

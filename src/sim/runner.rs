@@ -148,6 +148,14 @@ pub struct PlannedPath {
 }
 
 impl Trace {
+    /// Records the joints reached at `t` and whether the safety filter shaped the command that
+    /// led there.
+    fn record_step(&mut self, t: f64, q: Joints, filter_active: bool) {
+        self.times.push(t);
+        self.joints.push(q);
+        self.filter_active.push(filter_active);
+    }
+
     /// Records the executor's current plan made at `t` when it is not the one recorded last:
     /// the first plan stays, a later one replaces the previous later one.
     fn record_plan(&mut self, t: f64, path: Option<&[(f64, Joints)]>) {
@@ -252,6 +260,14 @@ fn ik_error_mm(chain: &ArmChain, scene: &Scene, solutions: &[IkSolution]) -> f64
     })
 }
 
+/// Waypoints whose solution the solver did not report as `Ok`.
+fn ik_failures(solutions: &[IkSolution]) -> usize {
+    solutions
+        .iter()
+        .filter(|s| s.status != IkStatus::Ok)
+        .count()
+}
+
 fn diverged_result(
     chain: &ArmChain,
     scene: &Scene,
@@ -265,10 +281,7 @@ fn diverged_result(
         sim_time: 0.0,
         steps: 0,
         n_obstacles: scene.obstacles.len(),
-        ik_failures: solutions
-            .iter()
-            .filter(|s| s.status != IkStatus::Ok)
-            .count(),
+        ik_failures: ik_failures(solutions),
         unreachable_waypoints,
         final_error_mm: f64::NAN,
         final_orientation_error_deg: f64::NAN,
@@ -296,157 +309,266 @@ fn diverged_result(
     }
 }
 
+/// `run_episode` inside its panic guard.
 fn episode(
     template: &ArmTemplate,
     chain: &ArmChain,
     scene: &Scene,
     solutions: &[IkSolution],
     cfg: &SimConfig,
-    mut trace: Option<&mut Trace>,
+    trace: Option<&mut Trace>,
 ) -> Result<SceneResult> {
-    let mut world = SimWorld::build(template, scene, cfg.dt)?;
-    let events = EventCollector::default();
-    let mut contacts = ContactMeter::new(&world);
-    let mut clearance = ClearanceMeter::new(&world);
-    let mut task = TaskMeter::new(scene.target.position);
-    let clamp =
-        |q: &Joints| -> Joints { [0, 1, 2, 3].map(|k| q[k].clamp(chain.lower[k], chain.upper[k])) };
-    let targets: Vec<Joints> = solutions.iter().map(|s| clamp(&s.joints)).collect();
-    let ik_failures = solutions
-        .iter()
-        .filter(|s| s.status != IkStatus::Ok)
-        .count();
-    let dt = cfg.dt;
-    // The executor senses the obstacles where the world placed them, never ahead.
-    let senses = cfg.executor.kind != Executor::Direct;
-    let mut observation = Observation::new(scene);
-    observation.sense(scene, 0.0, dt);
-    let mut commander = Commander::new(
-        &cfg.executor,
-        EpisodeSetup {
+    let mut episode = Episode::new(template, chain, scene, solutions, cfg)?;
+    let finish = episode.run(trace);
+    Ok(episode.result(finish))
+}
+
+/// One episode's world, meters and executor while its steps run.
+struct Episode<'a> {
+    template: &'a ArmTemplate,
+    chain: &'a ArmChain,
+    scene: &'a Scene,
+    solutions: &'a [IkSolution],
+    cfg: &'a SimConfig,
+    world: SimWorld,
+    events: EventCollector,
+    contacts: ContactMeter,
+    clearance: ClearanceMeter,
+    task: TaskMeter,
+    observation: Observation,
+    commander: Commander,
+}
+
+/// How the step loop ended.
+struct Finish {
+    end: EndReason,
+    steps: usize,
+    /// Joint positions after the last step that did not diverge.
+    q: Joints,
+    /// When the final stretch of rest on the goal began.
+    settle_time: Option<f64>,
+}
+
+/// Consecutive steps at rest on the goal once every set-point has been issued; `hold_steps` of
+/// them settle the episode.
+struct Settling {
+    hold_steps: usize,
+    settled_for: usize,
+    since: Option<f64>,
+}
+
+impl Settling {
+    /// Counts a step at `t` with the arm at rest or not; true once it has rested long enough.
+    fn settled(&mut self, at_rest: bool, t: f64) -> bool {
+        if at_rest {
+            self.settled_for += 1;
+            if self.settled_for == 1 {
+                self.since = Some(t);
+            }
+            self.settled_for >= self.hold_steps
+        } else {
+            self.settled_for = 0;
+            self.since = None;
+            false
+        }
+    }
+}
+
+impl<'a> Episode<'a> {
+    fn new(
+        template: &'a ArmTemplate,
+        chain: &'a ArmChain,
+        scene: &'a Scene,
+        solutions: &'a [IkSolution],
+        cfg: &'a SimConfig,
+    ) -> Result<Self> {
+        let world = SimWorld::build(template, scene, cfg.dt)?;
+        let events = EventCollector::default();
+        let contacts = ContactMeter::new(&world);
+        let clearance = ClearanceMeter::new(&world);
+        let task = TaskMeter::new(scene.target.position);
+        let clamp = |q: &Joints| -> Joints {
+            [0, 1, 2, 3].map(|k| q[k].clamp(chain.lower[k], chain.upper[k]))
+        };
+        let targets: Vec<Joints> = solutions.iter().map(|s| clamp(&s.joints)).collect();
+        let mut observation = Observation::new(scene);
+        observation.sense(scene, 0.0, cfg.dt);
+        let commander = Commander::new(
+            &cfg.executor,
+            EpisodeSetup {
+                chain,
+                scene,
+                targets,
+                timeout: cfg.timeout,
+                servo: &cfg.servo,
+                observation: &observation,
+            },
+        )?;
+        Ok(Episode {
+            template,
             chain,
             scene,
-            targets,
-            timeout: cfg.timeout,
-            servo: &cfg.servo,
-            observation: &observation,
-        },
-    )?;
-    let max_steps = (cfg.timeout / dt).ceil() as usize;
-    let hold_steps = (cfg.servo.settle_hold / dt).ceil().max(1.0) as usize;
-    let (mut q, _) = world.joint_state();
-    let mut end = EndReason::Timeout;
-    let mut settled_for = 0usize;
-    let mut settle_time = None;
-    let mut steps = 0;
-    if let Some(t) = trace.as_deref_mut() {
-        t.times.push(0.0);
-        t.joints.push(q);
-        t.filter_active.push(false);
-        t.record_plan(0.0, commander.current_path());
+            solutions,
+            cfg,
+            world,
+            events,
+            contacts,
+            clearance,
+            task,
+            observation,
+            commander,
+        })
     }
-    for step in 1..=max_steps {
-        let t = step as f64 * dt;
-        if senses {
-            observation.sense(scene, t - dt, dt);
+
+    /// Steps until the arm settles on the goal, the simulation diverges or the timeout.
+    fn run(&mut self, mut trace: Option<&mut Trace>) -> Finish {
+        let dt = self.cfg.dt;
+        let max_steps = (self.cfg.timeout / dt).ceil() as usize;
+        let mut settling = Settling {
+            hold_steps: (self.cfg.servo.settle_hold / dt).ceil().max(1.0) as usize,
+            settled_for: 0,
+            since: None,
+        };
+        let (mut q, _) = self.world.joint_state();
+        let mut end = EndReason::Timeout;
+        let mut steps = 0;
+        if let Some(t) = trace.as_deref_mut() {
+            t.record_step(0.0, q, false);
+            t.record_plan(0.0, self.commander.current_path());
         }
-        let (sp, sv) = commander.update(&q, &observation, dt, &cfg.servo);
-        world.command(&sp, &sv, &cfg.servo);
-        world.place_obstacles(scene, t);
-        world.step(&events);
-        steps = step;
-        let (qn, v) = world.joint_state();
+        for step in 1..=max_steps {
+            let t = step as f64 * dt;
+            let state = self.advance(&q, t);
+            steps = step;
+            let Some((qn, v)) = state else {
+                end = EndReason::Diverged;
+                break;
+            };
+            q = qn;
+            self.measure(&q, t);
+            if let Some(tr) = trace.as_deref_mut() {
+                tr.record_step(t, q, self.commander.filter_active());
+                // A replan in this step's update was made seeing the obstacles at t − dt.
+                tr.record_plan(t - dt, self.commander.current_path());
+            }
+            if self.commander.finished() && settling.settled(self.at_rest(&q, &v), t) {
+                end = EndReason::Settled;
+                break;
+            }
+        }
+        Finish {
+            end,
+            steps,
+            q,
+            settle_time: settling.since,
+        }
+    }
+
+    /// Senses, commands and steps the world to time `t` from joints `q`: the new joint positions
+    /// and velocities, or `None` if the simulation blew up.
+    fn advance(&mut self, q: &Joints, t: f64) -> Option<(Joints, Joints)> {
+        let (cfg, dt) = (self.cfg, self.cfg.dt);
+        // The executor senses the obstacles where the world placed them, never ahead.
+        if cfg.executor.kind != Executor::Direct {
+            self.observation.sense(self.scene, t - dt, dt);
+        }
+        let (sp, sv) = self.commander.update(q, &self.observation, dt, &cfg.servo);
+        self.world.command(&sp, &sv, &cfg.servo);
+        self.world.place_obstacles(self.scene, t);
+        self.world.step(&self.events);
+        let (qn, v) = self.world.joint_state();
         let finite = qn.iter().chain(v.iter()).all(|x| x.is_finite());
         if !finite
             || v.iter().any(|x| x.abs() > cfg.runaway_velocity)
-            || !body_positions_finite(&world)
+            || !body_positions_finite(&self.world)
         {
-            end = EndReason::Diverged;
-            break;
+            return None;
         }
-        q = qn;
-        contacts.after_step(&world, &events, t, dt);
-        let c = clearance.measure(&world);
-        clearance.record(c, t);
-        let ee = chain.fk(&q).position;
-        task.record(t, dt, &q, &ee, &chain.lower, &chain.upper);
-        if let Some(tr) = trace.as_deref_mut() {
-            tr.times.push(t);
-            tr.joints.push(q);
-            tr.filter_active.push(commander.filter_active());
-            // A replan in this step's update was made seeing the obstacles at t − dt.
-            tr.record_plan(t - dt, commander.current_path());
-        }
-        if commander.finished() {
-            let last = commander.goal();
-            let near = (0..N_JOINTS).all(|k| (q[k] - last[k]).abs() <= cfg.servo.settle_tolerance);
-            let slow = v.iter().all(|x| x.abs() <= cfg.servo.settle_velocity);
-            if near && slow {
-                settled_for += 1;
-                if settled_for == 1 {
-                    settle_time = Some(t);
-                }
-                if settled_for >= hold_steps {
-                    end = EndReason::Settled;
-                    break;
-                }
+        Some((qn, v))
+    }
+
+    /// Feeds the step that ended at `t` with joints `q` to the meters.
+    fn measure(&mut self, q: &Joints, t: f64) {
+        let dt = self.cfg.dt;
+        self.contacts.after_step(&self.world, &self.events, t, dt);
+        let c = self.clearance.measure(&self.world);
+        self.clearance.record(c, t);
+        let ee = self.chain.fk(q).position;
+        self.task
+            .record(t, dt, q, &ee, &self.chain.lower, &self.chain.upper);
+    }
+
+    /// Joints `q` within the settle tolerance of the goal and velocities `v` below the settle
+    /// velocity.
+    fn at_rest(&self, q: &Joints, v: &Joints) -> bool {
+        let servo = &self.cfg.servo;
+        let last = self.commander.goal();
+        let near = (0..N_JOINTS).all(|k| (q[k] - last[k]).abs() <= servo.settle_tolerance);
+        let slow = v.iter().all(|x| x.abs() <= servo.settle_velocity);
+        near && slow
+    }
+
+    fn result(&self, finish: Finish) -> SceneResult {
+        let (chain, scene, cfg) = (self.chain, self.scene, self.cfg);
+        let (contacts, clearance, task) = (&self.contacts, &self.clearance, &self.task);
+        let Finish {
+            end,
+            steps,
+            q,
+            settle_time,
+        } = finish;
+        let diverged = end == EndReason::Diverged;
+        let final_pose = chain.fk(&q);
+        let (pe, oe) = final_pose.error_to(&scene.target);
+        let mm = |x: f64| x * 1000.0;
+        SceneResult {
+            diverged,
+            end,
+            sim_time: steps as f64 * cfg.dt,
+            steps,
+            n_obstacles: scene.obstacles.len(),
+            ik_failures: ik_failures(self.solutions),
+            unreachable_waypoints: scene_unreachable_waypoints(chain, scene, cfg.waypoints),
+            final_error_mm: if diverged { f64::NAN } else { mm(pe) },
+            final_orientation_error_deg: if diverged { f64::NAN } else { oe.to_degrees() },
+            ik_error_mm: ik_error_mm(chain, scene, self.solutions),
+            time_to_5mm: task.time_to_5mm,
+            within_5mm_since: if diverged {
+                None
             } else {
-                settled_for = 0;
-                settle_time = None;
-            }
+                task.within_5mm_since
+            },
+            settle_time: if end == EndReason::Settled {
+                settle_time
+            } else {
+                None
+            },
+            ee_path_length: task.path_length,
+            jerk_rms: task.jerk_rms(),
+            joint_limit_hits: task.limit_hits,
+            contact_onsets: contacts.onsets,
+            contact_pairs: contacts.distinct_pairs.len(),
+            first_contact_time: contacts.first_contact_time,
+            contact_time: contacts.contact_time,
+            max_penetration_mm: mm(contacts.max_penetration),
+            max_contact_force: contacts.max_force,
+            self_contact_onsets: contacts.self_onsets,
+            self_contact_time: contacts.self_contact_time,
+            min_clearance_mm: if clearance.min.is_finite() {
+                mm(clearance.min)
+            } else {
+                f64::NAN
+            },
+            min_clearance_time: clearance.min_time,
+            critical_link: clearance
+                .critical_link
+                .map(|l| self.template.link_names[l].clone())
+                .unwrap_or_default(),
+            critical_obstacle: clearance.critical_obstacle,
+            executor: cfg.executor.kind,
+            execution: self.commander.stats(),
         }
     }
-    let diverged = end == EndReason::Diverged;
-    let final_pose = chain.fk(&q);
-    let (pe, oe) = final_pose.error_to(&scene.target);
-    let mm = |x: f64| x * 1000.0;
-    Ok(SceneResult {
-        diverged,
-        end,
-        sim_time: steps as f64 * dt,
-        steps,
-        n_obstacles: scene.obstacles.len(),
-        ik_failures,
-        unreachable_waypoints: scene_unreachable_waypoints(chain, scene, cfg.waypoints),
-        final_error_mm: if diverged { f64::NAN } else { mm(pe) },
-        final_orientation_error_deg: if diverged { f64::NAN } else { oe.to_degrees() },
-        ik_error_mm: ik_error_mm(chain, scene, solutions),
-        time_to_5mm: task.time_to_5mm,
-        within_5mm_since: if diverged {
-            None
-        } else {
-            task.within_5mm_since
-        },
-        settle_time: if end == EndReason::Settled {
-            settle_time
-        } else {
-            None
-        },
-        ee_path_length: task.path_length,
-        jerk_rms: task.jerk_rms(),
-        joint_limit_hits: task.limit_hits,
-        contact_onsets: contacts.onsets,
-        contact_pairs: contacts.distinct_pairs.len(),
-        first_contact_time: contacts.first_contact_time,
-        contact_time: contacts.contact_time,
-        max_penetration_mm: mm(contacts.max_penetration),
-        max_contact_force: contacts.max_force,
-        self_contact_onsets: contacts.self_onsets,
-        self_contact_time: contacts.self_contact_time,
-        min_clearance_mm: if clearance.min.is_finite() {
-            mm(clearance.min)
-        } else {
-            f64::NAN
-        },
-        min_clearance_time: clearance.min_time,
-        critical_link: clearance
-            .critical_link
-            .map(|l| template.link_names[l].clone())
-            .unwrap_or_default(),
-        critical_obstacle: clearance.critical_obstacle,
-        executor: cfg.executor.kind,
-        execution: commander.stats(),
-    })
 }
 
 /// Simulates scenes in parallel on `pool`; results in scene order whatever the thread count.

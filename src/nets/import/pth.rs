@@ -91,238 +91,344 @@ fn storage_kind(name: &str) -> Result<Kind> {
 
 /// Minimal pickle VM for state_dict pickles.
 fn unpickle(data: &[u8]) -> Result<Value> {
-    let mut stack: Vec<Value> = Vec::new();
-    let mut memo: HashMap<u32, Value> = HashMap::new();
-    let mut pos = 0usize;
-    let take = |pos: &mut usize, n: usize| -> Result<&[u8]> {
-        let s = data
-            .get(*pos..*pos + n)
-            .ok_or_else(|| err_as!(Import, "pickle: truncated at byte {}", *pos))?;
-        *pos += n;
-        Ok(s)
-    };
-    let pop = |stack: &mut Vec<Value>| {
-        stack
-            .pop()
-            .ok_or_else(|| err_as!(Import, "pickle: stack underflow"))
-    };
-    let pop_mark = |stack: &mut Vec<Value>| -> Result<Vec<Value>> {
-        let m = stack
-            .iter()
-            .rposition(|v| matches!(v, Value::Mark))
-            .ok_or_else(|| err_as!(Import, "pickle: missing MARK"))?;
-        let items = stack.split_off(m + 1);
-        stack.pop();
-        Ok(items)
-    };
-    loop {
-        let op = take(&mut pos, 1)?[0];
+    Unpickler {
+        data,
+        pos: 0,
+        stack: Vec::new(),
+        memo: HashMap::new(),
+    }
+    .run()
+}
+
+/// State of the pickle VM: the input and the read position, the stack and the memo.
+struct Unpickler<'a> {
+    data: &'a [u8],
+    pos: usize,
+    stack: Vec<Value>,
+    memo: HashMap<u32, Value>,
+}
+
+impl<'a> Unpickler<'a> {
+    /// Executes opcodes until STOP, whose popped value is the result.
+    fn run(mut self) -> Result<Value> {
+        loop {
+            let op = self.take(1)?[0];
+            if op == b'.' {
+                return self.pop();
+            }
+            self.execute(op)?;
+        }
+    }
+
+    /// One opcode other than STOP; `pos` is just past the opcode byte.
+    fn execute(&mut self, op: u8) -> Result<()> {
         match op {
+            // PROTO: the protocol byte is not checked.
             0x80 => {
-                take(&mut pos, 1)?;
+                self.take(1)?;
             }
-            b'.' => return pop(&mut stack),
-            b'c' => {
-                let mut line = || -> Result<String> {
-                    let end = data[pos..]
-                        .iter()
-                        .position(|&b| b == b'\n')
-                        .ok_or_else(|| err_as!(Import, "pickle: bad GLOBAL"))?;
-                    let s = String::from_utf8_lossy(&data[pos..pos + end]).into_owned();
-                    pos += end + 1;
-                    Ok(s)
-                };
-                let module = line()?;
-                let name = line()?;
-                stack.push(Value::Global(module, name));
-            }
+            b'c' => self.global()?,
             b'q' => {
-                let k = take(&mut pos, 1)?[0] as u32;
-                memo.insert(
-                    k,
-                    stack
-                        .last()
-                        .cloned()
-                        .ok_or_else(|| err_as!(Import, "pickle: BINPUT on empty stack"))?,
-                );
+                let k = self.take(1)?[0] as u32;
+                self.memo_put(k, "BINPUT")?;
             }
             b'r' => {
-                let b = take(&mut pos, 4)?;
-                let k = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
-                memo.insert(
-                    k,
-                    stack
-                        .last()
-                        .cloned()
-                        .ok_or_else(|| err_as!(Import, "pickle: LONG_BINPUT on empty stack"))?,
-                );
+                let k = self.take_u32()?;
+                self.memo_put(k, "LONG_BINPUT")?;
             }
-            b'h' | b'j' => {
-                let k = if op == b'h' {
-                    take(&mut pos, 1)?[0] as u32
-                } else {
-                    let b = take(&mut pos, 4)?;
-                    u32::from_le_bytes([b[0], b[1], b[2], b[3]])
-                };
-                stack.push(
-                    memo.get(&k)
-                        .cloned()
-                        .ok_or_else(|| err_as!(Import, "pickle: memo {k} unset"))?,
-                );
+            b'h' => {
+                let k = self.take(1)?[0] as u32;
+                self.memo_get(k)?;
             }
-            b'(' => stack.push(Value::Mark),
-            b')' => stack.push(Value::Tuple(vec![])),
-            b']' => stack.push(Value::List(vec![])),
-            b'}' => stack.push(Value::Dict(vec![])),
-            b'N' => stack.push(Value::None),
-            0x88 => stack.push(Value::Bool(true)),
-            0x89 => stack.push(Value::Bool(false)),
-            b'K' => stack.push(Value::Int(take(&mut pos, 1)?[0] as i64)),
-            b'M' => {
-                let b = take(&mut pos, 2)?;
-                stack.push(Value::Int(u16::from_le_bytes([b[0], b[1]]) as i64));
+            b'j' => {
+                let k = self.take_u32()?;
+                self.memo_get(k)?;
             }
-            b'J' => {
-                let b = take(&mut pos, 4)?;
-                stack.push(Value::Int(
-                    i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64
-                ));
-            }
-            0x8a => {
-                let n = take(&mut pos, 1)?[0] as usize;
-                let b = take(&mut pos, n)?;
-                if n > 8 {
-                    bail_as!(Import, "pickle: LONG1 of {n} bytes unsupported");
-                }
-                let mut v: i64 = 0;
-                for (i, &x) in b.iter().enumerate() {
-                    v |= (x as i64) << (8 * i);
-                }
-                if n > 0 && n < 8 && b[n - 1] & 0x80 != 0 {
-                    v -= 1i64 << (8 * n);
-                }
-                stack.push(Value::Int(v));
-            }
-            b'G' => {
-                let b = take(&mut pos, 8)?;
-                stack.push(Value::Float(f64::from_be_bytes(
-                    b.try_into().expect("8 bytes"),
-                )));
-            }
-            b'X' => {
-                let b = take(&mut pos, 4)?;
-                let n = u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize;
-                stack.push(Value::Str(
-                    String::from_utf8_lossy(take(&mut pos, n)?).into_owned(),
-                ));
-            }
+            b'(' => self.stack.push(Value::Mark),
+            b')' => self.stack.push(Value::Tuple(vec![])),
+            b']' => self.stack.push(Value::List(vec![])),
+            b'}' => self.stack.push(Value::Dict(vec![])),
+            b'N' => self.stack.push(Value::None),
+            0x88 => self.stack.push(Value::Bool(true)),
+            0x89 => self.stack.push(Value::Bool(false)),
+            b'K' => self.binint1()?,
+            b'M' => self.binint2()?,
+            b'J' => self.binint()?,
+            0x8a => self.long1()?,
+            b'G' => self.binfloat()?,
+            b'X' => self.binunicode()?,
             b't' => {
-                let items = pop_mark(&mut stack)?;
-                stack.push(Value::Tuple(items));
+                let items = self.pop_mark()?;
+                self.stack.push(Value::Tuple(items));
             }
-            0x85..=0x87 => {
-                let n = (op - 0x84) as usize;
-                if stack.len() < n {
-                    bail_as!(Import, "pickle: stack underflow in TUPLE{n}");
-                }
-                let items = stack.split_off(stack.len() - n);
-                stack.push(Value::Tuple(items));
-            }
-            b'a' => {
-                let v = pop(&mut stack)?;
-                match stack.last_mut() {
-                    Some(Value::List(l)) => l.push(v),
-                    _ => bail_as!(Import, "pickle: APPEND to non-list"),
-                }
-            }
-            b'e' => {
-                let items = pop_mark(&mut stack)?;
-                match stack.last_mut() {
-                    Some(Value::List(l)) => l.extend(items),
-                    _ => bail_as!(Import, "pickle: APPENDS to non-list"),
-                }
-            }
-            b's' => {
-                let v = pop(&mut stack)?;
-                let k = pop(&mut stack)?;
-                match stack.last_mut() {
-                    Some(Value::Dict(d)) => d.push((k, v)),
-                    _ => bail_as!(Import, "pickle: SETITEM on non-dict"),
-                }
-            }
-            b'u' => {
-                let items = pop_mark(&mut stack)?;
-                if items.len() % 2 != 0 {
-                    bail_as!(Import, "pickle: SETITEMS with odd item count");
-                }
-                let Some(Value::Dict(d)) = stack.last_mut() else {
-                    bail_as!(Import, "pickle: SETITEMS on non-dict")
-                };
-                let mut it = items.into_iter();
-                while let (Some(k), Some(v)) = (it.next(), it.next()) {
-                    d.push((k, v));
-                }
-            }
+            0x85..=0x87 => self.tuple_n((op - 0x84) as usize)?,
+            b'a' => self.append()?,
+            b'e' => self.appends()?,
+            b's' => self.setitem()?,
+            b'u' => self.setitems()?,
             b'b' => {
                 // BUILD sets attributes (OrderedDict `_metadata`); not needed for the weights.
-                pop(&mut stack)?;
+                self.pop()?;
             }
-            b'Q' => {
-                let pid = pop(&mut stack)?;
-                let Value::Tuple(t) = pid else {
-                    bail_as!(Import, "pickle: persistent id is not a tuple")
-                };
-                match t.as_slice() {
-                    [Value::Str(tag), Value::Global(_, ty), Value::Str(key), ..]
-                        if tag == "storage" =>
-                    {
-                        stack.push(Value::Storage {
-                            kind: storage_kind(ty)?,
-                            key: key.clone(),
-                        });
-                    }
-                    _ => bail_as!(Import, "pickle: unsupported persistent id"),
-                }
-            }
-            b'R' => {
-                let args = pop(&mut stack)?;
-                let f = pop(&mut stack)?;
-                let Value::Tuple(args) = args else {
-                    bail_as!(Import, "pickle: REDUCE args are not a tuple")
-                };
-                let v = match &f {
-                    Value::Global(m, n) if m == "collections" && n == "OrderedDict" => {
-                        Value::Dict(vec![])
-                    }
-                    Value::Global(m, n) if m == "torch._utils" && n == "_rebuild_tensor_v2" => {
-                        if args.len() < 4 {
-                            bail_as!(
-                                Import,
-                                "pickle: _rebuild_tensor_v2 with {} args",
-                                args.len()
-                            );
-                        }
-                        let Value::Int(offset) = args[1] else {
-                            bail_as!(Import, "pickle: tensor offset is not an int")
-                        };
-                        Value::Tensor {
-                            storage: Box::new(args[0].clone()),
-                            offset,
-                            size: as_int_vec(&args[2], "tensor size")?,
-                            stride: as_int_vec(&args[3], "tensor stride")?,
-                        }
-                    }
-                    _ => Value::Opaque,
-                };
-                stack.push(v);
-            }
+            b'Q' => self.persistent_load()?,
+            b'R' => self.reduce()?,
             other => bail_as!(
                 Import,
                 "pickle: unsupported opcode 0x{other:02x} at byte {}",
-                pos - 1
+                self.pos - 1
             ),
         }
+        Ok(())
     }
+
+    // --- Input ---
+
+    /// The next `n` bytes.
+    fn take(&mut self, n: usize) -> Result<&'a [u8]> {
+        let s = self
+            .data
+            .get(self.pos..self.pos + n)
+            .ok_or_else(|| err_as!(Import, "pickle: truncated at byte {}", self.pos))?;
+        self.pos += n;
+        Ok(s)
+    }
+
+    fn take_u32(&mut self) -> Result<u32> {
+        let b = self.take(4)?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+
+    /// A newline-terminated operand (GLOBAL's module and name), newline consumed.
+    fn line(&mut self) -> Result<String> {
+        let end = self.data[self.pos..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .ok_or_else(|| err_as!(Import, "pickle: bad GLOBAL"))?;
+        let s = String::from_utf8_lossy(&self.data[self.pos..self.pos + end]).into_owned();
+        self.pos += end + 1;
+        Ok(s)
+    }
+
+    // --- Stack and memo ---
+
+    fn pop(&mut self) -> Result<Value> {
+        self.stack
+            .pop()
+            .ok_or_else(|| err_as!(Import, "pickle: stack underflow"))
+    }
+
+    /// The items above the topmost MARK, the MARK removed.
+    fn pop_mark(&mut self) -> Result<Vec<Value>> {
+        let m = self
+            .stack
+            .iter()
+            .rposition(|v| matches!(v, Value::Mark))
+            .ok_or_else(|| err_as!(Import, "pickle: missing MARK"))?;
+        let items = self.stack.split_off(m + 1);
+        self.stack.pop();
+        Ok(items)
+    }
+
+    /// BINPUT / LONG_BINPUT: memoises the top of the stack, leaving it there.
+    fn memo_put(&mut self, k: u32, opname: &str) -> Result<()> {
+        let top = self
+            .stack
+            .last()
+            .cloned()
+            .ok_or_else(|| err_as!(Import, "pickle: {opname} on empty stack"))?;
+        self.memo.insert(k, top);
+        Ok(())
+    }
+
+    /// BINGET / LONG_BINGET.
+    fn memo_get(&mut self, k: u32) -> Result<()> {
+        let v = self
+            .memo
+            .get(&k)
+            .cloned()
+            .ok_or_else(|| err_as!(Import, "pickle: memo {k} unset"))?;
+        self.stack.push(v);
+        Ok(())
+    }
+
+    // --- Scalars ---
+
+    fn binint1(&mut self) -> Result<()> {
+        let v = self.take(1)?[0] as i64;
+        self.stack.push(Value::Int(v));
+        Ok(())
+    }
+
+    fn binint2(&mut self) -> Result<()> {
+        let b = self.take(2)?;
+        self.stack
+            .push(Value::Int(u16::from_le_bytes([b[0], b[1]]) as i64));
+        Ok(())
+    }
+
+    fn binint(&mut self) -> Result<()> {
+        let b = self.take(4)?;
+        self.stack.push(Value::Int(
+            i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64
+        ));
+        Ok(())
+    }
+
+    /// LONG1: a little-endian two's-complement integer of up to 8 bytes.
+    fn long1(&mut self) -> Result<()> {
+        let n = self.take(1)?[0] as usize;
+        let b = self.take(n)?;
+        if n > 8 {
+            bail_as!(Import, "pickle: LONG1 of {n} bytes unsupported");
+        }
+        let mut v: i64 = 0;
+        for (i, &x) in b.iter().enumerate() {
+            v |= (x as i64) << (8 * i);
+        }
+        if n > 0 && n < 8 && b[n - 1] & 0x80 != 0 {
+            v -= 1i64 << (8 * n);
+        }
+        self.stack.push(Value::Int(v));
+        Ok(())
+    }
+
+    fn binfloat(&mut self) -> Result<()> {
+        let b = self.take(8)?;
+        self.stack.push(Value::Float(f64::from_be_bytes(
+            b.try_into().expect("8 bytes"),
+        )));
+        Ok(())
+    }
+
+    fn binunicode(&mut self) -> Result<()> {
+        let n = self.take_u32()? as usize;
+        let s = String::from_utf8_lossy(self.take(n)?).into_owned();
+        self.stack.push(Value::Str(s));
+        Ok(())
+    }
+
+    // --- Containers ---
+
+    /// TUPLE1..TUPLE3: the top `n` items become one tuple.
+    fn tuple_n(&mut self, n: usize) -> Result<()> {
+        if self.stack.len() < n {
+            bail_as!(Import, "pickle: stack underflow in TUPLE{n}");
+        }
+        let items = self.stack.split_off(self.stack.len() - n);
+        self.stack.push(Value::Tuple(items));
+        Ok(())
+    }
+
+    fn append(&mut self) -> Result<()> {
+        let v = self.pop()?;
+        match self.stack.last_mut() {
+            Some(Value::List(l)) => l.push(v),
+            _ => bail_as!(Import, "pickle: APPEND to non-list"),
+        }
+        Ok(())
+    }
+
+    fn appends(&mut self) -> Result<()> {
+        let items = self.pop_mark()?;
+        match self.stack.last_mut() {
+            Some(Value::List(l)) => l.extend(items),
+            _ => bail_as!(Import, "pickle: APPENDS to non-list"),
+        }
+        Ok(())
+    }
+
+    fn setitem(&mut self) -> Result<()> {
+        let v = self.pop()?;
+        let k = self.pop()?;
+        match self.stack.last_mut() {
+            Some(Value::Dict(d)) => d.push((k, v)),
+            _ => bail_as!(Import, "pickle: SETITEM on non-dict"),
+        }
+        Ok(())
+    }
+
+    fn setitems(&mut self) -> Result<()> {
+        let items = self.pop_mark()?;
+        if items.len() % 2 != 0 {
+            bail_as!(Import, "pickle: SETITEMS with odd item count");
+        }
+        let Some(Value::Dict(d)) = self.stack.last_mut() else {
+            bail_as!(Import, "pickle: SETITEMS on non-dict")
+        };
+        let mut it = items.into_iter();
+        while let (Some(k), Some(v)) = (it.next(), it.next()) {
+            d.push((k, v));
+        }
+        Ok(())
+    }
+
+    // --- Objects ---
+
+    /// GLOBAL: `module\nname\n`.
+    fn global(&mut self) -> Result<()> {
+        let module = self.line()?;
+        let name = self.line()?;
+        self.stack.push(Value::Global(module, name));
+        Ok(())
+    }
+
+    /// BINPERSID: a `("storage", torch.<Type>Storage, key, …)` id becomes a storage reference.
+    fn persistent_load(&mut self) -> Result<()> {
+        let pid = self.pop()?;
+        let Value::Tuple(t) = pid else {
+            bail_as!(Import, "pickle: persistent id is not a tuple")
+        };
+        match t.as_slice() {
+            [Value::Str(tag), Value::Global(_, ty), Value::Str(key), ..] if tag == "storage" => {
+                self.stack.push(Value::Storage {
+                    kind: storage_kind(ty)?,
+                    key: key.clone(),
+                });
+            }
+            _ => bail_as!(Import, "pickle: unsupported persistent id"),
+        }
+        Ok(())
+    }
+
+    /// REDUCE: only OrderedDict and `_rebuild_tensor_v2` calls are understood; any other call
+    /// yields an opaque value.
+    fn reduce(&mut self) -> Result<()> {
+        let args = self.pop()?;
+        let f = self.pop()?;
+        let Value::Tuple(args) = args else {
+            bail_as!(Import, "pickle: REDUCE args are not a tuple")
+        };
+        let v = match &f {
+            Value::Global(m, n) if m == "collections" && n == "OrderedDict" => Value::Dict(vec![]),
+            Value::Global(m, n) if m == "torch._utils" && n == "_rebuild_tensor_v2" => {
+                rebuild_tensor(&args)?
+            }
+            _ => Value::Opaque,
+        };
+        self.stack.push(v);
+        Ok(())
+    }
+}
+
+/// `_rebuild_tensor_v2(storage, offset, size, stride, …)`; the trailing arguments
+/// (requires_grad, backward hooks) do not matter for weights.
+fn rebuild_tensor(args: &[Value]) -> Result<Value> {
+    if args.len() < 4 {
+        bail_as!(
+            Import,
+            "pickle: _rebuild_tensor_v2 with {} args",
+            args.len()
+        );
+    }
+    let Value::Int(offset) = args[1] else {
+        bail_as!(Import, "pickle: tensor offset is not an int")
+    };
+    Ok(Value::Tensor {
+        storage: Box::new(args[0].clone()),
+        offset,
+        size: as_int_vec(&args[2], "tensor size")?,
+        stride: as_int_vec(&args[3], "tensor stride")?,
+    })
 }
 
 /// Named CPU tensors of a `torch.save`d state_dict, in file order.

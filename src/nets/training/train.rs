@@ -130,6 +130,15 @@ struct Plateau {
 }
 
 impl Plateau {
+    fn new(cfg: &TrainConfig) -> Self {
+        Plateau {
+            best: f64::INFINITY,
+            bad: 0,
+            patience: cfg.plateau_patience,
+            factor: cfg.plateau_factor,
+        }
+    }
+
     fn step(&mut self, metric: f64, lr: f64) -> f64 {
         if metric < self.best * (1.0 - 1e-4) {
             self.best = metric;
@@ -169,13 +178,92 @@ fn restore(vs: &nn::VarStore, snap: &[(String, Tensor)]) -> Result<()> {
     })
 }
 
-pub fn train(
-    spec: &ArchSpec,
-    fk: &TorchFk,
-    train_set: Dataset,
-    val_set: Dataset,
-    cfg: &TrainConfig,
-) -> Result<TrainOutcome> {
+/// A split as the trainer takes it: input and joint tensors and the f64 poses they came from.
+struct SplitTensors<'a> {
+    inputs: Tensor,
+    joints: Tensor,
+    poses: &'a [[f64; 7]],
+}
+
+impl<'a> SplitTensors<'a> {
+    fn new(set: Dataset<'a>) -> Result<Self> {
+        Ok(SplitTensors {
+            inputs: poses_to_tensor(set.poses)?,
+            joints: joints_to_tensor(set.joints)?,
+            poses: set.poses,
+        })
+    }
+}
+
+/// Early stopping: the best validation loss so far, its epoch, the epochs since, and the
+/// weights that reached it.
+struct Best {
+    val_loss: f64,
+    epoch: usize,
+    since: usize,
+    weights: Vec<(String, Tensor)>,
+}
+
+impl Best {
+    /// Takes this epoch's validation loss, snapshotting the weights on a new best; true once
+    /// `patience` epochs in a row brought none.
+    fn stop_after(
+        &mut self,
+        epoch: usize,
+        val_loss: f64,
+        trainer: &Trainer,
+        patience: usize,
+    ) -> bool {
+        if val_loss < self.val_loss {
+            self.val_loss = val_loss;
+            self.epoch = epoch;
+            self.since = 0;
+            self.weights = snapshot(trainer.net().var_store());
+            false
+        } else {
+            self.since += 1;
+            self.since >= patience
+        }
+    }
+}
+
+/// The per-epoch CSV of `TrainConfig::curve_csv`, flushed after every row.
+struct Curve {
+    writer: csv::Writer<std::fs::File>,
+    path: PathBuf,
+}
+
+impl Curve {
+    /// Creates the file with its header, if the configuration asks for one.
+    fn create(cfg: &TrainConfig) -> Result<Option<Curve>> {
+        let Some(p) = &cfg.curve_csv else {
+            return Ok(None);
+        };
+        let mut w = csv::Writer::from_path(p)
+            .with_context(|| format!("creating training curve {}", p.display()))?;
+        w.write_record(["epoch", "train_loss", "val_loss", "val_joint_mse", "lr"])?;
+        Ok(Some(Curve {
+            writer: w,
+            path: p.clone(),
+        }))
+    }
+
+    fn write(&mut self, rec: &EpochRecord) -> Result<()> {
+        self.writer
+            .write_record([
+                rec.epoch.to_string(),
+                rec.train_loss.to_string(),
+                rec.val_loss.to_string(),
+                rec.val_joint_mse.to_string(),
+                rec.lr.to_string(),
+            ])
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        self.writer.flush()?;
+        Ok(())
+    }
+}
+
+fn check_inputs(train_set: &Dataset, val_set: &Dataset, cfg: &TrainConfig) -> Result<()> {
     train_set.check("training")?;
     val_set.check("validation")?;
     if cfg.batch_size == 0 || cfg.max_epochs == 0 {
@@ -187,32 +275,10 @@ pub fn train(
     if !(cfg.lr > 0.0 && cfg.lr.is_finite()) {
         bail_as!(Training, "TrainConfig: lr must be positive, got {}", cfg.lr);
     }
-    let norm = if cfg.normalize {
-        Normalization::from_data(train_set.poses, train_set.joints)?
-    } else {
-        Normalization::identity()
-    };
-    let (tp, tj) = (
-        poses_to_tensor(train_set.poses)?,
-        joints_to_tensor(train_set.joints)?,
-    );
-    let (vp, vj) = (
-        poses_to_tensor(val_set.poses)?,
-        joints_to_tensor(val_set.joints)?,
-    );
+    Ok(())
+}
 
-    let _rng_guard = crate::nets::architectures::model::torch_rng_lock();
-    tch::manual_seed(cfg.seed as i64);
-    let mut trainer = Trainer::new_rng_locked(spec, norm, fk, cfg)?;
-    let mut lr = cfg.lr;
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut plateau = Plateau {
-        best: f64::INFINITY,
-        bad: 0,
-        patience: cfg.plateau_patience,
-        factor: cfg.plateau_factor,
-    };
-
+fn progress_bar(spec: &ArchSpec, cfg: &TrainConfig) -> ProgressBar {
     let bar = ProgressBar::new(cfg.max_epochs as u64);
     if !cfg.show_progress {
         bar.set_draw_target(ProgressDrawTarget::hidden());
@@ -223,44 +289,77 @@ pub fn train(
             .progress_chars("=> "),
     );
     bar.set_prefix(spec.architecture_name());
+    bar
+}
 
-    let mut curve = match &cfg.curve_csv {
-        Some(p) => {
-            let mut w = csv::Writer::from_path(p)
-                .with_context(|| format!("creating training curve {}", p.display()))?;
-            w.write_record(["epoch", "train_loss", "val_loss", "val_joint_mse", "lr"])?;
-            Some((w, p.clone()))
+/// One pass over the training split in batches of `order`: the sample-weighted mean batch loss.
+fn train_epoch(
+    trainer: &mut Trainer,
+    train: &SplitTensors,
+    order: &[i64],
+    batch_size: usize,
+    epoch: usize,
+) -> Result<f64> {
+    let n = train.poses.len();
+    let (mut sum, mut count) = (0.0, 0usize);
+    for batch in order.chunks(batch_size) {
+        let len = batch.len();
+        // BatchNorm cannot normalise a batch of one sample in training mode; drop such a
+        // trailing batch (PyTorch would raise).
+        if len < 2 && n >= 2 {
+            continue;
         }
-        None => None,
-    };
+        let l = trainer.step(&train.inputs, &train.joints, train.poses, batch)?;
+        if !l.is_finite() {
+            bail_as!(
+                Training,
+                "training diverged: non-finite loss at epoch {epoch}"
+            );
+        }
+        sum += l * len as f64;
+        count += len;
+    }
+    Ok(sum / count.max(1) as f64)
+}
 
-    let n = train_set.poses.len();
-    let mut order: Vec<i64> = (0..n as i64).collect();
+pub fn train(
+    spec: &ArchSpec,
+    fk: &TorchFk,
+    train_set: Dataset,
+    val_set: Dataset,
+    cfg: &TrainConfig,
+) -> Result<TrainOutcome> {
+    check_inputs(&train_set, &val_set, cfg)?;
+    let norm = if cfg.normalize {
+        Normalization::from_data(train_set.poses, train_set.joints)?
+    } else {
+        Normalization::identity()
+    };
+    let train_data = SplitTensors::new(train_set)?;
+    let val_data = SplitTensors::new(val_set)?;
+
+    let _rng_guard = crate::nets::architectures::model::torch_rng_lock();
+    tch::manual_seed(cfg.seed as i64);
+    let mut trainer = Trainer::new_rng_locked(spec, norm, fk, cfg)?;
+    let mut lr = cfg.lr;
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    let mut plateau = Plateau::new(cfg);
+    let bar = progress_bar(spec, cfg);
+    let mut curve = Curve::create(cfg)?;
+
+    let mut order: Vec<i64> = (0..train_set.poses.len() as i64).collect();
     let mut history = Vec::new();
-    let (mut best_val, mut best_epoch, mut since_best) = (f64::INFINITY, 0usize, 0usize);
-    let mut best = snapshot(trainer.net().var_store());
+    let mut best = Best {
+        val_loss: f64::INFINITY,
+        epoch: 0,
+        since: 0,
+        weights: snapshot(trainer.net().var_store()),
+    };
     for epoch in 1..=cfg.max_epochs {
         order.shuffle(&mut rng);
-        let (mut sum, mut count) = (0.0, 0usize);
-        for batch in order.chunks(cfg.batch_size) {
-            let len = batch.len();
-            // BatchNorm cannot normalise a batch of one sample in training mode; drop such a
-            // trailing batch (PyTorch would raise).
-            if len < 2 && n >= 2 {
-                continue;
-            }
-            let l = trainer.step(&tp, &tj, train_set.poses, batch)?;
-            if !l.is_finite() {
-                bail_as!(
-                    Training,
-                    "training diverged: non-finite loss at epoch {epoch}"
-                );
-            }
-            sum += l * len as f64;
-            count += len;
-        }
-        let train_loss = sum / count.max(1) as f64;
-        let (val_loss, val_mse) = trainer.evaluate(&vp, &vj, val_set.poses)?;
+        let train_loss = train_epoch(&mut trainer, &train_data, &order, cfg.batch_size, epoch)?;
+        let (val_loss, val_mse) =
+            trainer.evaluate(&val_data.inputs, &val_data.joints, val_data.poses)?;
         let rec = EpochRecord {
             epoch,
             train_loss,
@@ -268,16 +367,8 @@ pub fn train(
             val_joint_mse: val_mse,
             lr,
         };
-        if let Some((w, p)) = &mut curve {
-            w.write_record([
-                epoch.to_string(),
-                train_loss.to_string(),
-                val_loss.to_string(),
-                val_mse.to_string(),
-                lr.to_string(),
-            ])
-            .with_context(|| format!("writing {}", p.display()))?;
-            w.flush()?;
+        if let Some(c) = &mut curve {
+            c.write(&rec)?;
         }
         history.push(rec);
         bar.set_message(format!(
@@ -285,16 +376,8 @@ pub fn train(
         ));
         bar.inc(1);
 
-        if val_loss < best_val {
-            best_val = val_loss;
-            best_epoch = epoch;
-            since_best = 0;
-            best = snapshot(trainer.net().var_store());
-        } else {
-            since_best += 1;
-            if since_best >= cfg.early_stop_patience {
-                break;
-            }
+        if best.stop_after(epoch, val_loss, &trainer, cfg.early_stop_patience) {
+            break;
         }
         let new_lr = plateau.step(val_loss, lr);
         if new_lr != lr {
@@ -304,13 +387,13 @@ pub fn train(
     }
     bar.finish_and_clear();
     let mut net = trainer.into_net();
-    restore(net.var_store(), &best)?;
+    restore(net.var_store(), &best.weights)?;
     net.finalize()?;
     Ok(TrainOutcome {
         net,
         history,
-        best_epoch,
-        best_val_loss: best_val,
+        best_epoch: best.epoch,
+        best_val_loss: best.val_loss,
         dataset_sha256: train_set.sha256(),
     })
 }

@@ -78,6 +78,17 @@ pub fn logistic_regression(
     outcome: &[bool],
     cfg: &LogisticConfig,
 ) -> Result<LogisticFit> {
+    let n1 = check_inputs(predictors, outcome, cfg)?;
+    let y: Vec<f64> = outcome.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
+    // Row i of the design matrix is [1, x₁ᵢ, ..., x_kᵢ].
+    let row = |i: usize, j: usize| if j == 0 { 1.0 } else { predictors[j - 1][i] };
+    let mle = newton(&y, &row, predictors.len() + 1, cfg)?;
+    wald_fit(mle, &y, &row, n1, cfg)
+}
+
+/// The argument and data errors of [`logistic_regression`], in the order they are reported.
+/// Returns the number of positive outcomes.
+fn check_inputs(predictors: &[&[f64]], outcome: &[bool], cfg: &LogisticConfig) -> Result<usize> {
     let n = outcome.len();
     if n == 0 {
         return err(StatsError::Empty);
@@ -113,40 +124,34 @@ pub fn logistic_regression(
             });
         }
     }
-    let y: Vec<f64> = outcome.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
-    // Row i of the design matrix is [1, x₁ᵢ, ..., x_kᵢ].
-    let row = |i: usize, j: usize| if j == 0 { 1.0 } else { predictors[j - 1][i] };
+    Ok(n1)
+}
 
+/// The converged Newton iterate.
+struct Mle {
+    beta: Vec<f64>,
+    deviance: f64,
+    iterations: usize,
+}
+
+/// Newton–Raphson from β = 0 over `k` coefficients until the `LogisticConfig::tol` criteria
+/// hold; separation and non-convergence are errors.
+fn newton(
+    y: &[f64],
+    row: &dyn Fn(usize, usize) -> f64,
+    k: usize,
+    cfg: &LogisticConfig,
+) -> Result<Mle> {
+    let n = y.len();
     let mut beta = vec![0.0; k];
-    let mut dev = deviance(&beta, &y, &row);
-    let mut converged = false;
-    let mut iterations = 0;
+    let mut dev = deviance(&beta, y, row);
     for it in 1..=cfg.max_iter {
-        iterations = it;
-        let (grad, hess) = gradient_hessian(&beta, &y, &row);
+        let (grad, hess) = gradient_hessian(&beta, y, row);
         let Some(l) = cholesky(hess) else {
-            return Err(singular_or_separated(&beta, &row, n, it).into());
+            return Err(singular_or_separated(&beta, row, n, it).into());
         };
         let delta = l.solve(&DVector::from_column_slice(&grad));
-        // Step halving keeps the deviance monotone (a safeguard; the
-        // logistic log-likelihood is concave so full steps almost always work).
-        let mut scale = 1.0;
-        let mut cand: Vec<f64>;
-        let mut cand_dev;
-        let mut halvings = 0;
-        loop {
-            cand = beta
-                .iter()
-                .zip(&delta)
-                .map(|(b, d)| b + scale * d)
-                .collect();
-            cand_dev = deviance(&cand, &y, &row);
-            if cand_dev <= dev * (1.0 + 1e-12) || halvings >= 40 {
-                break;
-            }
-            scale *= 0.5;
-            halvings += 1;
-        }
+        let (cand, cand_dev, scale) = halving_step(&beta, &delta, dev, y, row);
         let step_ok = delta
             .iter()
             .zip(&cand)
@@ -161,22 +166,65 @@ pub fn logistic_regression(
             });
         }
         if dev_ok && step_ok {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
-        if extreme_fitted(&beta, &row, n, 1e-8) {
-            return err(StatsError::PerfectSeparation {
-                iterations,
-                detail: "no convergence and fitted probabilities numerically 0 or 1 (quasi-complete separation)".into(),
+            return Ok(Mle {
+                beta,
+                deviance: dev,
+                iterations: it,
             });
         }
-        return err(StatsError::NotConverged { iterations });
     }
-    let (_, hess) = gradient_hessian(&beta, &y, &row);
+    // Every iteration ran without converging.
+    let iterations = cfg.max_iter;
+    if extreme_fitted(&beta, row, n, 1e-8) {
+        return err(StatsError::PerfectSeparation {
+            iterations,
+            detail: "no convergence and fitted probabilities numerically 0 or 1 (quasi-complete separation)".into(),
+        });
+    }
+    err(StatsError::NotConverged { iterations })
+}
+
+/// The Newton step `delta` from `beta`, halved until the deviance does not exceed `dev` (at
+/// most 40 times): the candidate, its deviance and the scale applied. Halving keeps the
+/// deviance monotone (a safeguard; the logistic log-likelihood is concave so full steps almost
+/// always work).
+fn halving_step(
+    beta: &[f64],
+    delta: &DVector<f64>,
+    dev: f64,
+    y: &[f64],
+    row: &dyn Fn(usize, usize) -> f64,
+) -> (Vec<f64>, f64, f64) {
+    let mut scale = 1.0;
+    let mut halvings = 0;
+    loop {
+        let cand: Vec<f64> = beta.iter().zip(delta).map(|(b, d)| b + scale * d).collect();
+        let cand_dev = deviance(&cand, y, row);
+        if cand_dev <= dev * (1.0 + 1e-12) || halvings >= 40 {
+            return (cand, cand_dev, scale);
+        }
+        scale *= 0.5;
+        halvings += 1;
+    }
+}
+
+/// Wald inference at the MLE, and the null deviance from the `n1` positive outcomes.
+fn wald_fit(
+    mle: Mle,
+    y: &[f64],
+    row: &dyn Fn(usize, usize) -> f64,
+    n1: usize,
+    cfg: &LogisticConfig,
+) -> Result<LogisticFit> {
+    let Mle {
+        beta,
+        deviance: dev,
+        iterations,
+    } = mle;
+    let n = y.len();
+    let (_, hess) = gradient_hessian(&beta, y, row);
     let Some(l) = cholesky(hess) else {
-        return Err(singular_or_separated(&beta, &row, n, iterations).into());
+        return Err(singular_or_separated(&beta, row, n, iterations).into());
     };
     let std_errors: Vec<f64> = l.inverse().diagonal().iter().map(|v| v.sqrt()).collect();
     let zc = normal_quantile(0.5 + cfg.level / 2.0)?;
