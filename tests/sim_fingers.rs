@@ -7,7 +7,7 @@ use iknet_bench::sim::{FingerModel, SimContext, SimWorld};
 
 fn world(fingers: FingerModel, q: [f64; 4]) -> (SimContext, SimWorld) {
     let mut ctx = SimContext::load(None).unwrap();
-    ctx.config.solver.fingers = fingers;
+    ctx.config.engine.fingers = fingers;
     ctx.reload_template().unwrap();
     let scene = common::obstacle_free_scene(q);
     let w = SimWorld::build(&ctx.template, &scene, ctx.config.dt).unwrap();

@@ -28,7 +28,7 @@ pub struct ArmTemplate {
     pub link_names: Vec<String>,
     /// Per `robot.links` (after merging), per collider: its index into `link_names`.
     collider_links: Vec<Vec<usize>>,
-    pub solver: SolverConfig,
+    pub engine: EngineConfig,
 }
 
 /// How the gripper fingers are modelled. Neither has a servo of its own in the benchmark.
@@ -44,7 +44,7 @@ pub enum FingerModel {
 
 /// Engine settings of the arm's world.
 #[derive(Debug, Clone)]
-pub struct SolverConfig {
+pub struct EngineConfig {
     /// rapier substeps per step (`num_solver_iterations`); each recomputes the multibody mass
     /// matrix, the dominant cost.
     pub substeps: usize,
@@ -71,9 +71,9 @@ pub struct SolverConfig {
     pub prediction_distance: f32,
 }
 
-impl Default for SolverConfig {
+impl Default for EngineConfig {
     fn default() -> Self {
-        SolverConfig {
+        EngineConfig {
             substeps: 2,
             pgs_iterations: 2,
             fingers: FingerModel::Rigid,
@@ -198,7 +198,7 @@ impl ArmTemplate {
     /// Builds the rapier multibody from the robot as loaded (its URDF is not read again). The
     /// servoed joints are the actuated joints on the path from the root to the tool link, in
     /// chain order, as `ArmChain` takes them; the prismatic joints are the fingers.
-    pub fn load(model: &RobotModel, servo: &ServoConfig, solver: &SolverConfig) -> Result<Self> {
+    pub fn load(model: &RobotModel, servo: &ServoConfig, engine: &EngineConfig) -> Result<Self> {
         let err = |m: String| Error::Urdf {
             path: model.source.clone(),
             message: m,
@@ -222,7 +222,7 @@ impl ArmTemplate {
             .iter()
             .map(|l| urdf_robot.links[l.urdf_link_index].name.clone())
             .collect();
-        let collider_links = match solver.fingers {
+        let collider_links = match engine.fingers {
             FingerModel::Rigid => weld_leaves(&mut robot, urdf_robot),
             FingerModel::Sprung => (0..robot.links.len())
                 .map(|i| vec![i; robot.links[i].colliders.len()])
@@ -282,7 +282,7 @@ impl ArmTemplate {
             finger_joints,
             link_names,
             collider_links,
-            solver: solver.clone(),
+            engine: engine.clone(),
         })
     }
 }
@@ -364,7 +364,7 @@ impl SimWorld {
         let obstacles = insert_obstacles(scene, &mut bodies, &mut colliders, &mut owners);
         Ok(SimWorld {
             gravity: Vector::new(0.0, 0.0, -9.81),
-            params: integration_parameters(&template.solver, dt),
+            params: integration_parameters(&template.engine, dt),
             pipeline: PhysicsPipeline::new(),
             islands: IslandManager::new(),
             broad_phase: DefaultBroadPhase::default(),
@@ -517,7 +517,7 @@ fn insert_obstacles(
     obstacles
 }
 
-fn integration_parameters(sc: &SolverConfig, dt: f64) -> IntegrationParameters {
+fn integration_parameters(sc: &EngineConfig, dt: f64) -> IntegrationParameters {
     // One softness for kinematic and fixed counterparts alike: the obstacles are kinematic,
     // and rapier's stiffer static softness would otherwise apply to the base link only.
     let softness = SpringCoefficients::new(sc.contact_hz, sc.contact_damping);

@@ -90,7 +90,7 @@ impl SimContext {
         let template = ArmTemplate::load(
             simulated.as_ref().unwrap_or(&model),
             &config.servo,
-            &config.solver,
+            &config.engine,
         )?;
         Ok(SimContext {
             model,
@@ -103,12 +103,12 @@ impl SimContext {
         })
     }
 
-    /// Rebuilds the rapier template after the servo gains or solver settings changed.
+    /// Rebuilds the rapier template after the servo gains or engine settings changed.
     pub fn reload_template(&mut self) -> Result<()> {
         self.template = ArmTemplate::load(
             self.simulated.as_ref().unwrap_or(&self.model),
             &self.config.servo,
-            &self.config.solver,
+            &self.config.engine,
         )?;
         Ok(())
     }

@@ -13,7 +13,7 @@ pub mod runner;
 pub mod scenes;
 pub mod servo;
 
-pub use arm::{ArmTemplate, FingerModel, SimWorld, SolverConfig};
+pub use arm::{ArmTemplate, EngineConfig, FingerModel, SimWorld};
 pub use context::SimContext;
 pub use executor::{Executor, ExecutorConfig};
 pub use geometry::ArmGeometry;

@@ -3,7 +3,7 @@
 //! rapier pipeline per scene, results in scene order.
 use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Joints, Pose, N_JOINTS};
-use crate::sim::arm::{ArmTemplate, SimWorld, SolverConfig};
+use crate::sim::arm::{ArmTemplate, EngineConfig, SimWorld};
 use crate::sim::executor::{
     Commander, EpisodeSetup, ExecutionStats, Executor, ExecutorConfig, Observation,
 };
@@ -24,7 +24,7 @@ pub struct SimConfig {
     pub timeout: f64,
     pub servo: ServoConfig,
     /// Engine settings (baked into the template: call `SimContext::reload_template` after a change).
-    pub solver: SolverConfig,
+    pub engine: EngineConfig,
     /// A joint speed above this (rad/s) means the simulation blew up.
     pub runaway_velocity: f64,
     /// How the solver's answers become set-points (`direct` by default).
@@ -38,7 +38,7 @@ impl SimConfig {
             waypoints: 20,
             timeout: 3.0,
             servo: ServoConfig::for_chain(chain),
-            solver: SolverConfig::default(),
+            engine: EngineConfig::default(),
             runaway_velocity: 100.0,
             executor: ExecutorConfig::default(),
         }
