@@ -109,11 +109,18 @@ fn scene_key(suites: &[String], r: &BenchSceneRow) -> u64 {
     (s << 40) | r.scene.index
 }
 
+/// The networks of a study and the groups their seeds share.
+struct Models<'a> {
+    nets: Vec<&'a String>,
+    archs: Vec<&'a str>,
+    suites: Vec<String>,
+    balance: fn(&BenchSceneRow) -> f64,
+}
+
 /// Every design's rows (BH-adjusted, with verdicts).
 pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -> Vec<StudyRow> {
     let (balance_name, balance) = balance_column(table);
     let solvers = bench_scenes::solvers(table);
-    let suites = bench_scenes::first_appearance(table, |r| r.scene.suite.name());
     let nets: Vec<&String> = solvers.iter().filter(|s| !is_baseline(table, s)).collect();
     let architecture =
         |s: &str| bench_scenes::identity_of(table, s).map_or("", |i| i.architecture_group());
@@ -123,6 +130,12 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
         }
         v
     });
+    let models = Models {
+        nets,
+        archs,
+        suites: bench_scenes::first_appearance(table, |r| r.scene.suite.name()),
+        balance,
+    };
     let mut st = Study {
         rows: Vec::new(),
         n_boot,
@@ -131,9 +144,49 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
         balance: balance_name,
     };
     for (name, _) in OUTCOMES {
-        // Marginal Spearman per solver: the references (baselines use the target-pose entropy,
-        // the only one they have).
-        for s in &solvers {
+        st.marginals(table, &solvers, balance, name);
+        let obs = observations(table, &models, name);
+        st.network_designs(&obs, &models.nets, name);
+    }
+    adjust_and_judge(&mut st.rows);
+    st.rows
+}
+
+/// The networks' rows of `outcome` as observations (rows with a non-finite value left out).
+fn observations(table: &[BenchSceneRow], models: &Models, outcome_name: &str) -> Vec<Obs> {
+    table
+        .iter()
+        .filter_map(|r| {
+            let model = models.nets.iter().position(|s| **s == r.scene.solver)?;
+            let o = Obs {
+                model,
+                arch: models
+                    .archs
+                    .iter()
+                    .position(|a| *a == r.identity.architecture_group())?,
+                scene: scene_key(&models.suites, r),
+                stratum: r.scene.stratum.as_str().to_string(),
+                balance: (models.balance)(r),
+                log_ik_error: r.scene.ik_error_mm.ln_1p(),
+                outcome: outcome(r, outcome_name),
+            };
+            (o.balance.is_finite() && o.outcome.is_finite() && o.log_ik_error.is_finite())
+                .then_some(o)
+        })
+        .collect()
+}
+
+impl Study<'_> {
+    /// Marginal Spearman per solver: the references (baselines use the target-pose entropy, the
+    /// only one they have).
+    fn marginals(
+        &mut self,
+        table: &[BenchSceneRow],
+        solvers: &[String],
+        balance: fn(&BenchSceneRow) -> f64,
+        name: &str,
+    ) {
+        for s in solvers {
             let f: fn(&BenchSceneRow) -> f64 = if is_baseline(table, s) {
                 |r| r.local.local_entropy
             } else {
@@ -144,45 +197,23 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
                 .map(|r| (f(r), outcome(r, name)))
                 .filter(|(a, b)| a.is_finite() && b.is_finite())
                 .unzip();
-            let e = d::marginal(&x, &y, st.n_boot, st.n_perm, st.seed);
-            st.push(
-                if is_baseline(table, s) {
-                    "marginal_reference"
-                } else {
-                    "marginal"
-                },
-                s,
-                name,
-                e,
-            );
+            let e = d::marginal(&x, &y, self.n_boot, self.n_perm, self.seed);
+            let design = if is_baseline(table, s) {
+                "marginal_reference"
+            } else {
+                "marginal"
+            };
+            self.push(design, s, name, e);
         }
-        let obs: Vec<Obs> = table
-            .iter()
-            .filter_map(|r| {
-                let model = nets.iter().position(|s| **s == r.scene.solver)?;
-                let o = Obs {
-                    model,
-                    arch: archs
-                        .iter()
-                        .position(|a| *a == r.identity.architecture_group())?,
-                    scene: scene_key(&suites, r),
-                    stratum: r.scene.stratum.as_str().to_string(),
-                    balance: balance(r),
-                    log_ik_error: r.scene.ik_error_mm.ln_1p(),
-                    outcome: outcome(r, name),
-                };
-                (o.balance.is_finite() && o.outcome.is_finite() && o.log_ik_error.is_finite())
-                    .then_some(o)
-            })
-            .collect();
+    }
+
+    /// The networks' designs: partial per network and per stratum scope, within-scene per
+    /// scope, and the model-level designs over the networks' means.
+    fn network_designs(&mut self, obs: &[Obs], nets: &[&String], name: &str) {
+        let (n_boot, n_perm, seed) = (self.n_boot, self.n_perm, self.seed);
         for (m, s) in nets.iter().enumerate() {
             let own: Vec<Obs> = obs.iter().filter(|o| o.model == m).cloned().collect();
-            st.push(
-                "partial",
-                s,
-                name,
-                d::partial(&own, st.n_boot, st.n_perm, st.seed),
-            );
+            self.push("partial", s, name, d::partial(&own, n_boot, n_perm, seed));
         }
         let strata: [(&str, Option<&str>); 4] = [
             ("networks", None),
@@ -199,41 +230,27 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
             if keep.is_empty() {
                 continue;
             }
-            st.push(
+            self.push(
                 "partial",
                 scope,
                 name,
-                d::partial(&keep, st.n_boot, st.n_perm, st.seed),
+                d::partial(&keep, n_boot, n_perm, seed),
             );
-            st.push(
-                "within_scene",
-                scope,
-                name,
-                d::within_scene(&keep, st.n_boot, st.n_perm, st.seed),
-            );
+            let e = d::within_scene(&keep, n_boot, n_perm, seed);
+            self.push("within_scene", scope, name, e);
         }
-        let points = d::model_means(&obs, nets.len());
-        st.push("across_models", "networks", name, {
+        let points = d::model_means(obs, nets.len());
+        self.push("across_models", "networks", name, {
             let (x, y): (Vec<f64>, Vec<f64>) = points.iter().map(|p| (p.1, p.2)).unzip();
-            let mut e = d::marginal(&x, &y, st.n_boot, st.n_perm, st.seed);
+            let mut e = d::marginal(&x, &y, n_boot, n_perm, seed);
             e.note = "one point per network (mean over its scenes)".into();
             e
         });
-        st.push(
-            "between_seeds",
-            "architectures",
-            name,
-            d::between_seeds(&points, st.n_boot, st.n_perm, st.seed),
-        );
-        st.push(
-            "across_architectures",
-            "architectures",
-            name,
-            d::across_architectures(&points, st.n_boot, st.n_perm, st.seed),
-        );
+        let e = d::between_seeds(&points, n_boot, n_perm, seed);
+        self.push("between_seeds", "architectures", name, e);
+        let e = d::across_architectures(&points, n_boot, n_perm, seed);
+        self.push("across_architectures", "architectures", name, e);
     }
-    adjust_and_judge(&mut st.rows);
-    st.rows
 }
 
 /// BH over every networks row with a p-value (the baselines' reference rows are not part of the
