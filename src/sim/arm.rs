@@ -77,10 +77,9 @@ impl Default for EngineConfig {
             substeps: 2,
             pgs_iterations: 2,
             fingers: FingerModel::Rigid,
-            // Tolerances for cm-sized links and 240 Hz contacts: on 300 static scenes
-            // (seed 0, analytic) the median penetration of colliding episodes fell from 5.4 to
-            // 0.34 mm; 480 and 1000 Hz changed the tail by < 1 mm, so the softness no longer
-            // limits it (see the closing note of issue 11 §2).
+            // Tolerances for cm-sized links and 240 Hz contacts: stiffer contacts (480 and
+            // 1000 Hz) change the penetration tail by < 1 mm, so the softness does not limit it
+            // (docs/physics.md).
             length_unit: 0.1,
             contact_hz: 240.0,
             contact_damping: 10.0,

@@ -11,10 +11,10 @@
 //!   postponed appearance is recorded, and the contact meter counts it as a contact onset (the
 //!   obstacle met the arm), so `collided` stays true for the episode.
 //!
-//! Collisions are therefore counted exactly as before (the first touch is a contact either way);
-//! what changes is what happens after it, so penetration depth and contact force measure the servos
-//! pressing against an obstacle, as in the static suite. The certificate is unaffected: it checks
-//! the scripted motion against a collision-free path, on which no obstacle is ever held.
+//! The first touch is a contact either way, so collisions count the same as for an unyielding
+//! obstacle; after it, penetration depth and contact force measure the servos pressing against
+//! the obstacle, as in the static suite. The certificate checks the scripted motion against a
+//! collision-free path, on which no obstacle is ever held.
 use crate::sim::arm::{SimWorld, PARKING_DEPTH};
 use crate::sim::convert::vec_to_rapier;
 use crate::sim::scenes::scene::Scene;

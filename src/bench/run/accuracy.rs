@@ -339,7 +339,7 @@ mod tests {
         let sets = eval_sets(&chain, 0, 10, &dir, true).unwrap();
         assert_eq!(sets.len(), 3);
         let (within, all) = (&sets[1].rows, &sets[2].rows);
-        // 8,758 recorded rows, 7,843 of them inside the URDF limits (issue 3's split).
+        // 8,758 recorded rows, 7,843 of them inside the URDF limits.
         assert_eq!((within.len(), all.len()), (7843, 8758));
         let solvers = vec![resolve("analytic", &chain).unwrap()];
         let table = evaluate_all(&solvers, &chain, &sets[1..]).unwrap();

@@ -8,13 +8,11 @@
 //! broadcast input value feeds every vector of the panel.
 //!
 //! - GEMV (batch 1) is bound by streaming the weights from L2 (the Original net has ~830 KB
-//!   of f32 weights; the 2 MB L2 of this machine holds them): it walks four panels at once,
-//!   so that 8 independent FMA chains cover the 4-cycle FMA latency and the 4 streams keep
-//!   the L2 prefetcher busy. Inputs that are
-//!   exactly zero (ReLU outputs; 45–65% of them in the trained Original nets) need no weights:
-//!   when at most 3/4 of the inputs are nonzero, the kernel streams only the rows of the
-//!   nonzero ones (AVX-512 compare + compress builds the index list). This cut the trained
-//!   Original's batch-1 latency from ~9.4 µs to ~7.9 µs; the cost now depends on the input.
+//!   of f32 weights): it walks four panels at once, so that 8 independent FMA chains cover the
+//!   4-cycle FMA latency and the 4 streams keep the L2 prefetcher busy. Inputs that are exactly
+//!   zero (ReLU outputs) need no weights: when at most 3/4 of the inputs are nonzero, the kernel
+//!   streams only the rows of the nonzero ones (AVX-512 compare + compress builds the index
+//!   list), so its cost depends on the input (measurements: `docs/nets.md`).
 //! - GEMM (batch ≥ 2) is compute bound: a 12-pose × 32-output register tile (24 zmm
 //!   accumulators) loads each weight vector once per 12 poses, so the FMA units, not the
 //!   loads, limit it. A panel (n_in × 32 × 4 B ≤ 16 KB for the Improved/Focused widths)
@@ -28,9 +26,6 @@
 //! term that adds exactly ±0, which leaves a nonzero sum unchanged. This order differs from
 //! libtorch's, so results agree with libtorch to f32 rounding (tests compare within 1e-4 rad),
 //! not bit for bit.
-//!
-//! Fixing the order cost the batch-1 kernel its second accumulator set (even/odd inputs),
-//! which split each output's sum in two; its chains per group halved from 4·G to 2·G.
 
 /// Outputs per full panel (two AVX-512 vectors, four AVX2 vectors).
 pub const PANEL: usize = 32;
