@@ -88,7 +88,8 @@ fn path_at(tail: &str) -> (Vec<Vec<String>>, &str) {
         let end = tail
             .find(|c: char| !(c.is_alphanumeric() || c == '_'))
             .unwrap_or(tail.len());
-        if end == 0 || !tail.starts_with(|c: char| c.is_lowercase()) {
+        // `self` in a group names the module before it.
+        if end == 0 || !tail.starts_with(|c: char| c.is_lowercase()) || &tail[..end] == "self" {
             break;
         }
         segments.push(tail[..end].to_string());
@@ -292,10 +293,20 @@ fn no_two_source_files_import_each_other() {
             }
         }
     }
-    assert_eq!(
-        find_cycle(&graph),
-        None,
-        "source files that import each other"
+    // Every cycle, one edge of each removed to find the next (a readable failure message).
+    let mut cycles = Vec::new();
+    while let Some(cycle) = find_cycle(&graph) {
+        let n = cycle.len();
+        let split = |m: &String| m.split("::").map(String::from).collect::<Vec<_>>();
+        if let Some(edges) = graph.get_mut(&split(&cycle[n - 2])) {
+            edges.remove(&split(&cycle[n - 1]));
+        }
+        cycles.push(cycle.join(" → "));
+    }
+    assert!(
+        cycles.is_empty(),
+        "source files that import each other:\n{}",
+        cycles.join("\n")
     );
 }
 

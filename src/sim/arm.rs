@@ -17,6 +17,11 @@ pub const GRIPPER_OPEN: f64 = 0.019;
 /// Where absent obstacles wait: far below the table, out of every link's reach.
 pub const PARKING_DEPTH: f64 = -10.0;
 
+/// Where absent obstacle `i` waits (apart from the others, so parked obstacles never touch).
+pub fn parking(i: usize) -> nalgebra::Vector3<f64> {
+    nalgebra::Vector3::new(i as f64, 0.0, PARKING_DEPTH)
+}
+
 /// The parsed robot, ready to be cloned into each scene's world (parsing once per run).
 #[derive(Clone)]
 pub struct ArmTemplate {
@@ -489,7 +494,7 @@ fn insert_obstacles(
     for (i, o) in scene.obstacles.iter().enumerate() {
         let (p, present) = match o.position(0.0) {
             Some(p) => (p, true),
-            None => (crate::sim::obstacles::parking(i), false),
+            None => (parking(i), false),
         };
         let body = bodies
             .insert(RigidBodyBuilder::kinematic_position_based().translation(vec_to_rapier(&p)));

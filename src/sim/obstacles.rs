@@ -15,16 +15,11 @@
 //! obstacle; after it, penetration depth and contact force measure the servos pressing against
 //! the obstacle, as in the static suite. The certificate checks the scripted motion against a
 //! collision-free path, on which no obstacle is ever held.
-use crate::sim::arm::{SimWorld, PARKING_DEPTH};
+use crate::sim::arm::{parking, SimWorld};
 use crate::sim::convert::vec_to_rapier;
 use crate::sim::scenes::scene::Scene;
 use rapier3d::parry::query;
 use rapier3d::prelude::*;
-
-/// Where absent obstacle `i` waits: far below the table, out of every link's reach.
-pub fn parking(i: usize) -> nalgebra::Vector3<f64> {
-    nalgebra::Vector3::new(i as f64, 0.0, PARKING_DEPTH)
-}
 
 impl SimWorld {
     /// Moves every obstacle to its script position at time `t` (the end of the coming step),

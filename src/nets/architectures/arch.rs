@@ -96,54 +96,6 @@ impl ArchSpec {
         }
         Ok(())
     }
-
-    /// Builds the module with its variables under `p` (initialised per Table 1).
-    pub fn build(&self, p: &nn::Path) -> Result<Box<dyn IkModule>> {
-        self.validate()?;
-        Ok(match self.architecture {
-            Architecture::Original => {
-                Box::new(crate::nets::architectures::original::OriginalIkNet::new(
-                    p,
-                    self.input,
-                    &self.hidden,
-                    self.dropout,
-                ))
-            }
-            Architecture::Improved => {
-                Box::new(crate::nets::architectures::improved::ImprovedIkNet::new(
-                    p,
-                    self.input,
-                    &self.hidden,
-                    self.dropout,
-                ))
-            }
-            Architecture::Focused => {
-                Box::new(crate::nets::architectures::focused::FocusedIkNet::new(
-                    p,
-                    self.input,
-                    &self.hidden,
-                    self.dropout,
-                ))
-            }
-        })
-    }
-
-    /// Every variable name with its shape, as `build` creates them; used to validate
-    /// checkpoints before loading.
-    pub fn expected_shapes(&self) -> Result<Vec<(String, Vec<i64>)>> {
-        // Building draws initial weights from libtorch's global RNG; hold the lock so a
-        // concurrent seeded training run is not perturbed.
-        let _guard = crate::nets::architectures::model::torch_rng_lock();
-        let vs = nn::VarStore::new(tch::Device::Cpu);
-        let _m = self.build(&vs.root())?;
-        let mut v: Vec<(String, Vec<i64>)> = vs
-            .variables()
-            .into_iter()
-            .map(|(k, t)| (k, t.size()))
-            .collect();
-        v.sort();
-        Ok(v)
-    }
 }
 
 /// What a network does at each dropout site: `t.dropout(p, train)` in training and eval mode,

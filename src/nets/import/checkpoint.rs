@@ -6,8 +6,8 @@
 use crate::nets::architectures::arch::ArchSpec;
 use crate::nets::architectures::model::IkNet;
 use crate::nets::architectures::normalization::Normalization;
+use crate::nets::training::config::Objective;
 use crate::nets::training::loss::LossConfig;
-use crate::nets::training::train::Objective;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::{BTreeMap, HashMap};

@@ -11,8 +11,9 @@ mod upstream;
 use crate::nets::architectures::arch::ArchSpec;
 use crate::nets::architectures::model::IkNet;
 use crate::nets::architectures::normalization::Normalization;
+use crate::nets::training::config::TrainConfig;
 use crate::nets::training::torch_fk::open_manipulator_x;
-use crate::nets::training::train::{synthetic_dataset, train, Dataset, TrainConfig, TrainOutcome};
+use crate::nets::training::train::{synthetic_dataset, train, Dataset, TrainOutcome};
 use std::path::PathBuf;
 
 /// The shared upstream recording's folder, or None (with a notice) where it is absent; fails
