@@ -1,11 +1,13 @@
 //! iknet-bench: a physics-simulator-backed benchmark harness for neural inverse kinematics on the
 //! ROBOTIS OpenManipulator-X.
 //!
-//! Data flow (one module per stage):
-//! `robot` (URDF → model) → `kinematics` (chain, FK, Jacobian) → `datasets` → `solvers` (one
-//! `IkSolver` trait: analytic, DLS, IKNets, TorchScript, upstream) → `sim` → `xai` → `stats` →
-//! `bench` (pipeline → result files → report). `commands` are thin adapters (arguments → one library
-//! call → message); `main.rs` only parses flags.
+//! Libraries, lowest first: `error`, `util`; `robot` (URDF → model), `stats`, `paper2d`;
+//! `kinematics` (chain, FK, Jacobian); `datasets`; `nets`; `solvers` (one `IkSolver` trait:
+//! analytic, DLS, IKNets, TorchScript, ONNX, upstream); `evaluation`, `sim`, `xai`; `figures`.
+//! Applications above them: `schema` (result rows), `explain`, `train`, `bench` (run → analysis →
+//! report, from files only). `commands` are thin adapters (arguments → one library call →
+//! message); `main.rs` only parses flags. `docs/architecture.md` has the layers;
+//! `tests/layering.rs` checks them.
 pub mod bench;
 pub mod commands;
 pub mod datasets;

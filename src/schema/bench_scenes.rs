@@ -119,9 +119,13 @@ impl SolverKind {
 /// otherwise). Readers use these columns instead of parsing names.
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SolverIdentity {
+    /// The registry's name of the solver (`improved-s1`, not `improved-s1+planned`).
     pub base_solver: String,
+    /// Reference, numerical or learned.
     pub solver_kind: SolverKind,
+    /// A zoo member's architecture (`original`, `improved`, `focused`); empty otherwise.
     pub architecture: Option<String>,
+    /// A zoo member's training seed; empty otherwise.
     pub training_seed: Option<u64>,
 }
 

@@ -229,14 +229,9 @@ pub fn run_episode(
     let mut local = Trace::default();
     let want_trace = trace.is_some();
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        episode(
-            template,
-            chain,
-            scene,
-            solutions,
-            cfg,
-            want_trace.then_some(&mut local),
-        )
+        let mut episode = Episode::new(template, chain, scene, solutions, cfg)?;
+        let finish = episode.run(want_trace.then_some(&mut local));
+        Ok(episode.result(finish))
     }));
     if let Some(t) = trace {
         *t = local;
@@ -307,20 +302,6 @@ fn diverged_result(
         executor,
         execution: ExecutionStats::default(),
     }
-}
-
-/// `run_episode` inside its panic guard.
-fn episode(
-    template: &ArmTemplate,
-    chain: &ArmChain,
-    scene: &Scene,
-    solutions: &[IkSolution],
-    cfg: &SimConfig,
-    trace: Option<&mut Trace>,
-) -> Result<SceneResult> {
-    let mut episode = Episode::new(template, chain, scene, solutions, cfg)?;
-    let finish = episode.run(trace);
-    Ok(episode.result(finish))
 }
 
 /// One episode's world, meters and executor while its steps run.

@@ -321,18 +321,19 @@ impl<'a> Unpickler<'a> {
 
     fn append(&mut self) -> Result<()> {
         let v = self.pop()?;
-        match self.stack.last_mut() {
-            Some(Value::List(l)) => l.push(v),
-            _ => bail_as!(Import, "pickle: APPEND to non-list"),
-        }
-        Ok(())
+        self.extend_top_list(vec![v], "APPEND")
     }
 
     fn appends(&mut self) -> Result<()> {
         let items = self.pop_mark()?;
+        self.extend_top_list(items, "APPENDS")
+    }
+
+    /// `items` appended to the list on top of the stack (`op` names the opcode in the error).
+    fn extend_top_list(&mut self, items: Vec<Value>, op: &str) -> Result<()> {
         match self.stack.last_mut() {
             Some(Value::List(l)) => l.extend(items),
-            _ => bail_as!(Import, "pickle: APPENDS to non-list"),
+            _ => bail_as!(Import, "pickle: {op} to non-list"),
         }
         Ok(())
     }
