@@ -71,7 +71,7 @@ fn table(beta: f64, seed: u64) -> Vec<BenchSceneRow> {
 
 fn row<'a>(rows: &'a [StudyRow], design: &str, scope: &str, outcome: &str) -> &'a StudyRow {
     rows.iter()
-        .find(|r| r.design == design && r.scope == scope && r.outcome == outcome)
+        .find(|r| r.design.as_str() == design && r.scope == scope && r.outcome.as_str() == outcome)
         .unwrap_or_else(|| panic!("no row {design} {scope} {outcome}"))
 }
 
@@ -153,7 +153,7 @@ fn failure_attribution_finds_the_planted_feature() {
     for contrast in ["collision", "failure"] {
         let x = rows
             .iter()
-            .find(|r| r.solver == "alpha-s1" && r.contrast == contrast && r.feature == "x")
+            .find(|r| r.solver == "alpha-s1" && r.contrast.as_str() == contrast && r.feature == "x")
             .unwrap();
         assert!(
             x.rank_biserial.unwrap() > 0.9 && x.inference.p_bh.unwrap() < 1e-3,
@@ -176,7 +176,7 @@ fn failure_attribution_finds_the_planted_feature() {
     let (rows, profiles) = failure_attribution(&t, 200, 0);
     let find = |contrast: &str| {
         rows.iter()
-            .find(|r| r.solver == "alpha-s1" && r.contrast == contrast && r.feature == "x")
+            .find(|r| r.solver == "alpha-s1" && r.contrast.as_str() == contrast && r.feature == "x")
             .unwrap()
     };
     let (collision, failure) = (find("collision"), find("failure"));

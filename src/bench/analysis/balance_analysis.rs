@@ -1,7 +1,7 @@
 //! Balance versus physical safety, from `scenes.csv` alone: the study of `balance_study` (every
 //! design, `correlation.csv`, `balance_study.md`, the forest plot), the failure attribution, and
 //! the descriptive one-point-per-solver scatter of the paper's headline claim.
-use crate::bench::analysis::balance_study::{self, StudyRow};
+use crate::bench::analysis::balance_study::{self, Design, Outcome, StudyRow};
 use crate::bench::analysis::failure_attribution;
 use crate::bench::report::document::{self, Block};
 use crate::error::{Error, Result};
@@ -78,8 +78,8 @@ pub fn balance_analysis(
         .unzip();
     let text = format!(
         "Within-scene, between-model: {}\nAcross architectures: {}\nall solvers, {}",
-        balance_study::design_sentence(&rows, "within_scene", "networks"),
-        balance_study::design_sentence(&rows, "across_architectures", "architectures"),
+        balance_study::design_sentence(&rows, Design::WithinScene, "networks"),
+        balance_study::design_sentence(&rows, Design::AcrossArchitectures, "architectures"),
         across_models_sentence(&x, &y, n_boot, n_perm, seed),
     );
     write_scatter(&x, &y, out)?;
@@ -93,11 +93,16 @@ pub fn balance_analysis(
 fn write_forest(rows: &[StudyRow], out: &Path) -> Result<()> {
     let forest: Vec<ForestRow> = rows
         .iter()
-        .filter(|r| r.design != "marginal" && r.design != "marginal_reference")
+        .filter(|r| !r.design.is_marginal())
         .filter(|r| r.scope.starts_with("networks") || r.scope == "architectures")
-        .filter(|r| r.outcome == "min_clearance_mm" || r.outcome == "collided")
+        .filter(|r| matches!(r.outcome, Outcome::MinClearanceMm | Outcome::Collided))
         .map(|r| ForestRow {
-            label: format!("{} · {} · {}", r.design, r.scope, r.outcome),
+            label: format!(
+                "{} · {} · {}",
+                r.design.as_str(),
+                r.scope,
+                r.outcome.as_str()
+            ),
             estimate: r.effect.unwrap_or(f64::NAN),
             lo: r.inference.ci_lo.unwrap_or(f64::NAN),
             hi: r.inference.ci_hi.unwrap_or(f64::NAN),

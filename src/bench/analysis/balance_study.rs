@@ -9,21 +9,83 @@ use crate::schema::bench_scenes::{self, is_baseline, BenchSceneRow};
 use crate::util::csv_rows;
 use serde::{Deserialize, Serialize};
 
-/// Outcomes and the sign the paper's claim predicts for more balanced attributions.
-pub const OUTCOMES: [(&str, f64); 4] = [
-    ("min_clearance_mm", 1.0),
-    ("collided", -1.0),
-    ("contact_time_s", -1.0),
-    ("final_error_mm", -1.0),
-];
+/// A safety outcome of the study, named as its `scenes.csv` column.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    #[default]
+    MinClearanceMm,
+    Collided,
+    ContactTimeS,
+    FinalErrorMm,
+}
 
-pub fn outcome(row: &BenchSceneRow, name: &str) -> f64 {
-    match name {
-        "collided" => row.scene.collided as u8 as f64,
-        "min_clearance_mm" => row.scene.min_clearance_mm,
-        "contact_time_s" => row.scene.contact_time_s,
-        "final_error_mm" => row.scene.final_error_mm,
-        _ => f64::NAN,
+impl Outcome {
+    pub const ALL: [Outcome; 4] = [
+        Outcome::MinClearanceMm,
+        Outcome::Collided,
+        Outcome::ContactTimeS,
+        Outcome::FinalErrorMm,
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Outcome::MinClearanceMm => "min_clearance_mm",
+            Outcome::Collided => "collided",
+            Outcome::ContactTimeS => "contact_time_s",
+            Outcome::FinalErrorMm => "final_error_mm",
+        }
+    }
+
+    /// The sign the paper's claim predicts for more balanced attributions.
+    pub fn claimed_sign(self) -> f64 {
+        match self {
+            Outcome::MinClearanceMm => 1.0,
+            _ => -1.0,
+        }
+    }
+
+    /// The outcome's value in a scene row (`collided` as 0/1).
+    pub fn of(self, row: &BenchSceneRow) -> f64 {
+        match self {
+            Outcome::Collided => row.scene.collided as u8 as f64,
+            Outcome::MinClearanceMm => row.scene.min_clearance_mm,
+            Outcome::ContactTimeS => row.scene.contact_time_s,
+            Outcome::FinalErrorMm => row.scene.final_error_mm,
+        }
+    }
+}
+
+/// A study design (the `design` column; see results/README.md).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Design {
+    #[default]
+    Marginal,
+    MarginalReference,
+    Partial,
+    WithinScene,
+    AcrossModels,
+    BetweenSeeds,
+    AcrossArchitectures,
+}
+
+impl Design {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Design::Marginal => "marginal",
+            Design::MarginalReference => "marginal_reference",
+            Design::Partial => "partial",
+            Design::WithinScene => "within_scene",
+            Design::AcrossModels => "across_models",
+            Design::BetweenSeeds => "between_seeds",
+            Design::AcrossArchitectures => "across_architectures",
+        }
+    }
+
+    /// A per-solver design (the others pool networks or architectures).
+    pub fn is_marginal(self) -> bool {
+        matches!(self, Design::Marginal | Design::MarginalReference)
     }
 }
 
@@ -31,9 +93,9 @@ pub fn outcome(row: &BenchSceneRow, name: &str) -> f64 {
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct StudyRow {
     pub scope: String,
-    pub outcome: String,
+    pub outcome: Outcome,
     pub n: usize,
-    pub design: String,
+    pub design: Design,
     /// The balance column used: local_entropy (target pose) or local_path_entropy.
     pub balance: String,
     pub n_units: usize,
@@ -73,15 +135,15 @@ struct Study<'a> {
 }
 
 impl Study<'_> {
-    fn push(&mut self, design: &str, scope: &str, outcome: &str, e: Effect) {
+    fn push(&mut self, design: Design, scope: &str, outcome: Outcome, e: Effect) {
         let ci = e.ci.unwrap_or([f64::NAN; 2]);
         let slope = e.slope.unwrap_or((f64::NAN, [f64::NAN; 2]));
         let some = |v: f64| v.is_finite().then_some(v);
         self.rows.push(StudyRow {
             scope: scope.into(),
-            outcome: outcome.into(),
+            outcome,
             n: e.n,
-            design: design.into(),
+            design,
             balance: self.balance.into(),
             n_units: e.n_units,
             effect: e.effect,
@@ -143,7 +205,7 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
         seed,
         balance: balance_name,
     };
-    for (name, _) in OUTCOMES {
+    for name in Outcome::ALL {
         st.marginals(table, &solvers, balance, name);
         let obs = observations(table, &models, name);
         st.network_designs(&obs, &models.nets, name);
@@ -153,7 +215,7 @@ pub fn study(table: &[BenchSceneRow], n_boot: usize, n_perm: usize, seed: u64) -
 }
 
 /// The networks' rows of `outcome` as observations (rows with a non-finite value left out).
-fn observations(table: &[BenchSceneRow], models: &Models, outcome_name: &str) -> Vec<Obs> {
+fn observations(table: &[BenchSceneRow], models: &Models, outcome: Outcome) -> Vec<Obs> {
     table
         .iter()
         .filter_map(|r| {
@@ -168,7 +230,7 @@ fn observations(table: &[BenchSceneRow], models: &Models, outcome_name: &str) ->
                 stratum: r.scene.stratum.as_str().to_string(),
                 balance: (models.balance)(r),
                 log_ik_error: r.scene.ik_error_mm.ln_1p(),
-                outcome: outcome(r, outcome_name),
+                outcome: outcome.of(r),
             };
             (o.balance.is_finite() && o.outcome.is_finite() && o.log_ik_error.is_finite())
                 .then_some(o)
@@ -184,7 +246,7 @@ impl Study<'_> {
         table: &[BenchSceneRow],
         solvers: &[String],
         balance: fn(&BenchSceneRow) -> f64,
-        name: &str,
+        name: Outcome,
     ) {
         for s in solvers {
             let f: fn(&BenchSceneRow) -> f64 = if is_baseline(table, s) {
@@ -194,14 +256,14 @@ impl Study<'_> {
             };
             let (x, y): (Vec<f64>, Vec<f64>) = bench_scenes::of_solver(table, s)
                 .iter()
-                .map(|r| (f(r), outcome(r, name)))
+                .map(|r| (f(r), name.of(r)))
                 .filter(|(a, b)| a.is_finite() && b.is_finite())
                 .unzip();
             let e = d::marginal(&x, &y, self.n_boot, self.n_perm, self.seed);
             let design = if is_baseline(table, s) {
-                "marginal_reference"
+                Design::MarginalReference
             } else {
-                "marginal"
+                Design::Marginal
             };
             self.push(design, s, name, e);
         }
@@ -209,11 +271,11 @@ impl Study<'_> {
 
     /// The networks' designs: partial per network and per stratum scope, within-scene per
     /// scope, and the model-level designs over the networks' means.
-    fn network_designs(&mut self, obs: &[Obs], nets: &[&String], name: &str) {
+    fn network_designs(&mut self, obs: &[Obs], nets: &[&String], name: Outcome) {
         let (n_boot, n_perm, seed) = (self.n_boot, self.n_perm, self.seed);
         for (m, s) in nets.iter().enumerate() {
             let own: Vec<Obs> = obs.iter().filter(|o| o.model == m).cloned().collect();
-            self.push("partial", s, name, d::partial(&own, n_boot, n_perm, seed));
+            self.push(Design::Partial, s, name, d::partial(&own, n_boot, n_perm, seed));
         }
         let strata: [(&str, Option<&str>); 4] = [
             ("networks", None),
@@ -231,25 +293,25 @@ impl Study<'_> {
                 continue;
             }
             self.push(
-                "partial",
+                Design::Partial,
                 scope,
                 name,
                 d::partial(&keep, n_boot, n_perm, seed),
             );
             let e = d::within_scene(&keep, n_boot, n_perm, seed);
-            self.push("within_scene", scope, name, e);
+            self.push(Design::WithinScene, scope, name, e);
         }
         let points = d::model_means(obs, nets.len());
-        self.push("across_models", "networks", name, {
+        self.push(Design::AcrossModels, "networks", name, {
             let (x, y): (Vec<f64>, Vec<f64>) = points.iter().map(|p| (p.1, p.2)).unzip();
             let mut e = d::marginal(&x, &y, n_boot, n_perm, seed);
             e.note = "one point per network (mean over its scenes)".into();
             e
         });
         let e = d::between_seeds(&points, n_boot, n_perm, seed);
-        self.push("between_seeds", "architectures", name, e);
+        self.push(Design::BetweenSeeds, "architectures", name, e);
         let e = d::across_architectures(&points, n_boot, n_perm, seed);
-        self.push("across_architectures", "architectures", name, e);
+        self.push(Design::AcrossArchitectures, "architectures", name, e);
     }
 }
 
@@ -258,7 +320,7 @@ impl Study<'_> {
 fn adjust_and_judge(rows: &mut [StudyRow]) {
     adjust_bh(
         rows.iter_mut()
-            .filter(|r| r.design != "marginal_reference")
+            .filter(|r| r.design != Design::MarginalReference)
             .map(|r| &mut r.inference),
     );
     for r in rows.iter_mut() {
@@ -269,10 +331,7 @@ fn adjust_and_judge(rows: &mut [StudyRow]) {
 /// supported / contradicted (CI excludes 0 in the predicted / opposite direction and the BH
 /// p-value, where there is one, is below 0.05) or no evidence at this power.
 pub fn verdict(r: &StudyRow) -> String {
-    let sign = OUTCOMES
-        .iter()
-        .find(|o| o.0 == r.outcome)
-        .map_or(1.0, |o| o.1);
+    let sign = r.outcome.claimed_sign();
     let (Some(lo), Some(hi)) = (r.inference.ci_lo, r.inference.ci_hi) else {
         return if r.n_units < crate::bench::analysis::balance_designs::MIN_UNITS_FOR_CI {
             "no power (too few units)"
@@ -300,29 +359,29 @@ pub fn verdict(r: &StudyRow) -> String {
     }
 }
 
-const DESIGNS: [(&str, &str, &str); 5] = [
+const DESIGNS: [(Design, &str, &str); 5] = [
     (
-        "within_scene",
+        Design::WithinScene,
         "networks",
         "Within-scene, between-model (scene fixed effects, controlling ln(1 + IK error))",
     ),
     (
-        "partial",
+        Design::Partial,
         "networks",
         "Partial association given IK error (pooled networks)",
     ),
     (
-        "within_scene",
+        Design::WithinScene,
         "networks/straight",
         "Per stratum: straight scenes (within-scene)",
     ),
     (
-        "within_scene",
+        Design::WithinScene,
         "networks/detour",
         "Per stratum: detour scenes (within-scene)",
     ),
     (
-        "across_architectures",
+        Design::AcrossArchitectures,
         "architectures",
         "Across architectures (architecture means of seeds)",
     ),
@@ -334,14 +393,15 @@ fn fmt(v: Option<f64>, p: usize) -> String {
 
 /// The verdict sentence of one design on the primary outcome (minimum clearance) and collisions
 /// (plain text: the same blocks render as Markdown and HTML, so no inline markup).
-pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str) -> String {
-    let pick = |o: &str| {
+pub fn design_sentence(rows: &[StudyRow], design: Design, scope: &str) -> String {
+    let pick = |o: Outcome| {
         rows.iter()
             .find(|r| r.design == design && r.scope == scope && r.outcome == o)
     };
-    let part = |o: &str| match pick(o) {
+    let part = |o: Outcome| match pick(o) {
         Some(r) => format!(
-            "{o}: effect {} [95% CI {}, {}], BH p = {}, n = {} ({} units) — {}",
+            "{}: effect {} [95% CI {}, {}], BH p = {}, n = {} ({} units) — {}",
+            o.as_str(),
             fmt(r.effect, 3),
             fmt(r.inference.ci_lo, 3),
             fmt(r.inference.ci_hi, 3),
@@ -350,9 +410,13 @@ pub fn design_sentence(rows: &[StudyRow], design: &str, scope: &str) -> String {
             r.n_units,
             r.verdict
         ),
-        None => format!("{o}: not computed"),
+        None => format!("{}: not computed", o.as_str()),
     };
-    format!("{}; {}.", part("min_clearance_mm"), part("collided"))
+    format!(
+        "{}; {}.",
+        part(Outcome::MinClearanceMm),
+        part(Outcome::Collided)
+    )
 }
 
 /// `balance_study.md` blocks: the verdict per design, the method, and the full table.
@@ -373,9 +437,9 @@ pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
     let columns = "design | scope | outcome | n | units | effect | 95% CI | BH p | min detectable |ρ| | verdict";
     let t = Table::with_columns(columns).with_rows(rows.iter().filter(pooled), |r| {
         vec![
-            r.design.clone(),
+            r.design.as_str().to_string(),
             r.scope.clone(),
-            r.outcome.clone(),
+            r.outcome.as_str().to_string(),
             r.n.to_string(),
             r.n_units.to_string(),
             fmt(r.effect, 3),

@@ -19,8 +19,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct FailureRow {
     pub solver: String,
-    /// `collision` | `failure` (see the module comment).
-    pub contrast: String,
+    pub contrast: Contrast,
     pub feature: String,
     pub n_failed: usize,
     pub n_succeeded: usize,
@@ -45,11 +44,35 @@ fn collided(r: &BenchSceneRow) -> bool {
     r.scene.collided
 }
 
-/// Whether a scene belongs to a contrast's "bad" group.
-pub type BadGroup = fn(&BenchSceneRow) -> bool;
+/// Which scenes count as the "bad" group (see the module comment).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Contrast {
+    /// Collided vs collision-free.
+    #[default]
+    Collision,
+    /// Collided or missed 5 mm vs succeeded.
+    Failure,
+}
 
-/// The contrasts, each a name and the predicate of its "bad" group.
-pub const CONTRASTS: [(&str, BadGroup); 2] = [("collision", collided), ("failure", failed)];
+impl Contrast {
+    pub const ALL: [Contrast; 2] = [Contrast::Collision, Contrast::Failure];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Contrast::Collision => "collision",
+            Contrast::Failure => "failure",
+        }
+    }
+
+    /// The scene belongs to the contrast's "bad" group.
+    pub fn is_bad(self, r: &BenchSceneRow) -> bool {
+        match self {
+            Contrast::Collision => collided(r),
+            Contrast::Failure => failed(r),
+        }
+    }
+}
 
 fn mean(v: &[f64]) -> Option<f64> {
     stats::mean(v).ok()
@@ -71,12 +94,12 @@ pub fn failure_attribution(
             .into_iter()
             .filter(|r| r.local.shares().iter().all(|v| v.is_finite()))
             .collect();
-        for (contrast, is_bad) in CONTRASTS {
+        for contrast in Contrast::ALL {
             let (bad, good): (Vec<&BenchSceneRow>, Vec<&BenchSceneRow>) =
-                own.iter().partition(|r| is_bad(r));
+                own.iter().partition(|r| contrast.is_bad(r));
             let mut profile = Profile {
                 solver: solver.clone(),
-                contrast: contrast.to_string(),
+                contrast: contrast.as_str().to_string(),
                 failed: [f64::NAN; 7],
                 succeeded: [f64::NAN; 7],
                 n_failed: bad.len(),
@@ -96,7 +119,7 @@ pub fn failure_attribution(
                 let t = test.as_ref().ok();
                 rows.push(FailureRow {
                     solver: solver.clone(),
-                    contrast: contrast.to_string(),
+                    contrast,
                     feature: feature.to_string(),
                     n_failed: a.len(),
                     n_succeeded: b.len(),

@@ -66,7 +66,7 @@ fn latency_blocks(timings: &[SolverTiming]) -> Vec<Block> {
     let t = Table::with_columns(LATENCY_COLUMNS).with_rows(timings, |r| {
         vec![
             r.solver.clone(),
-            r.suite.clone(),
+            r.suite.name().to_string(),
             r.scenes.to_string(),
             format!("{:.4}", r.ik_us_per_pose),
             format!("{:.3}", r.sim_seconds),

@@ -73,7 +73,7 @@ pub fn row_label(solver: &str, executor: Executor) -> String {
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct SolverTiming {
     pub solver: String,
-    pub suite: String,
+    pub suite: Suite,
     pub scenes: usize,
     #[serde(serialize_with = "fixed::<4, _>")]
     pub ik_us_per_pose: f64,
@@ -189,6 +189,7 @@ struct Finished {
 
 /// One solver's units of one suite: its executors, their row labels and partial files.
 struct SolverUnits<'a> {
+    suite: Suite,
     suite_name: &'a str,
     solver: &'a dyn IkSolver,
     identity: &'a SolverIdentity,
@@ -209,6 +210,7 @@ struct SolvedScenes<'a> {
 impl Runner<'_> {
     fn units<'b>(
         &self,
+        suite: Suite,
         suite_name: &'b str,
         solver: &'b dyn IkSolver,
         identity: &'b SolverIdentity,
@@ -228,6 +230,7 @@ impl Runner<'_> {
             .map(|l| unit_path(&self.partial, suite_name, l))
             .collect();
         SolverUnits {
+            suite,
             suite_name,
             solver,
             identity,
@@ -330,7 +333,7 @@ impl Runner<'_> {
         let n_poses = scenes.len() * self.ctx.config.waypoints;
         let timing = SolverTiming {
             solver: label.clone(),
-            suite: units.suite_name.to_string(),
+            suite: units.suite,
             ik_us_per_pose: solved.ik_seconds * 1e6 / n_poses.max(1) as f64,
             sim_seconds,
             attribution_seconds: if executor == Executor::Direct {
@@ -392,7 +395,7 @@ pub fn run(
         let suite = Suite::parse(suite_name)?;
         let mut scenes = None;
         for (solver, identity) in solvers.iter().zip(identities) {
-            let units = runner.units(suite_name, solver.as_ref(), identity, &executors);
+            let units = runner.units(suite, suite_name, solver.as_ref(), identity, &executors);
             if runner.reuse(&units, &mut done)? {
                 continue;
             }
