@@ -1,11 +1,12 @@
 //! The balance ↔ safety study end to end on synthetic scene tables: a planted scene confounder
 //! and an accuracy confounder are removed by the within-scene design, a planted within-scene
 //! effect is detected, and planted failure attributions are found feature by feature.
-use iknet_bench::bench::analysis::balance_study::{study, StudyRow};
+use iknet_bench::bench::analysis::balance_study::study;
 use iknet_bench::bench::analysis::failure_attribution::failure_attribution;
 use iknet_bench::schema::bench_scenes::{
     BenchSceneRow, LocalBalanceColumns, SolverIdentity, SolverKind,
 };
+use iknet_bench::schema::correlation::StudyRow;
 use iknet_bench::schema::scenes::SceneRow;
 use iknet_bench::sim::{Stratum, Suite};
 use iknet_bench::xai::PoseBalance;

@@ -4,12 +4,13 @@
 //! any CPU (the folded inference sums in one fixed order, see src/nets/gemm.rs); the `+mc<N>`
 //! rows run through libtorch, whose kernels round differently per CPU, so they are compared
 //! to a relative tolerance.
-use iknet_bench::bench::run::accuracy::{self, AccuracyRow};
+use iknet_bench::bench::run::accuracy::{self};
 use iknet_bench::bench::zoo::manifest::{verify, ZooManifest};
 use iknet_bench::bench::zoo::{member_name, ARCHITECTURES};
 use iknet_bench::bench::BenchConfig;
 use iknet_bench::kinematics::ArmChain;
 use iknet_bench::robot::default_robot;
+use iknet_bench::schema::accuracy::AccuracyRow;
 use iknet_bench::solvers::registry::resolve;
 use iknet_bench::solvers::IkSolver;
 use iknet_bench::util::csv_rows::{named_fields, read_rows};

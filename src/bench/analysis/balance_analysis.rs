@@ -1,7 +1,7 @@
 //! Balance versus physical safety, from `scenes.csv` alone: the study of `balance_study` (every
 //! design, `correlation.csv`, `balance_study.md`, the forest plot), the failure attribution, and
 //! the descriptive one-point-per-solver scatter of the paper's headline claim.
-use crate::bench::analysis::balance_study::{self, Design, Outcome, StudyRow};
+use crate::bench::analysis::balance_study::{self};
 use crate::bench::analysis::failure_attribution;
 use crate::bench::report::document::{self, Block};
 use crate::error::{Error, Result};
@@ -9,26 +9,13 @@ use crate::figures::failure_profile::failure_profile_svg;
 use crate::figures::forest::{forest_svg, ForestRow};
 use crate::figures::scatter_fit::{scatter_fit_svg, Band, ScatterFit};
 use crate::schema::bench_scenes::{self, BenchSceneRow};
+use crate::schema::correlation::ModelPointRow;
+use crate::schema::correlation::{Design, Outcome, StudyRow};
 use crate::sim::Executor;
 use crate::stats;
 use crate::util::atomic_file::write_bytes_atomically;
-use crate::util::csv_rows::{self, fixed};
-use serde::{Deserialize, Serialize};
+use crate::util::csv_rows::{self};
 use std::path::Path;
-
-/// One row of `correlation_models.csv`: one point per solver of the across-model test.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct ModelPointRow {
-    pub solver: String,
-    #[serde(serialize_with = "fixed::<6, _>")]
-    pub mean_local_entropy: f64,
-    #[serde(serialize_with = "fixed::<4, _>")]
-    pub mean_min_clearance_mm: f64,
-    #[serde(serialize_with = "fixed::<5, _>")]
-    pub collision_rate: f64,
-}
-
-crate::flat_csv_row!(ModelPointRow);
 
 /// What the study wrote: the printed summary and the report section's blocks.
 #[derive(Debug, Clone)]

@@ -3,6 +3,5 @@
 pub mod balance_analysis;
 pub mod balance_designs;
 pub mod balance_study;
-pub mod estimate_columns;
 pub mod failure_attribution;
 pub mod leaderboard;

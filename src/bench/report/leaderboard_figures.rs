@@ -1,10 +1,10 @@
 //! Leaderboard figures: success and collision rate per solver with their Wilson CIs, the
 //! final-error vs collision Pareto chart, and the distribution of per-scene minimum clearance per
 //! solver (box: p25–p75, whiskers p5–p95, median).
-use crate::bench::analysis::leaderboard::LeaderboardRow;
 use crate::error::{Error, Result};
 use crate::figures::common::{category_label, svg_document, Area, DrawError};
 use crate::schema::bench_scenes::BenchSceneRow;
+use crate::schema::leaderboard::LeaderboardRow;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 

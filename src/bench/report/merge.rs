@@ -3,10 +3,11 @@
 //! permutations…), so no flag has to be repeated; shards whose settings disagree, duplicated or
 //! missing shards are refused before anything is written.
 use crate::bench::report::{self, RESULTS_README};
-use crate::bench::run::{self, Shard, SolverTiming};
+use crate::bench::run::{self, Shard};
 use crate::bench::BenchConfig;
 use crate::error::{Error, Result};
 use crate::schema::bench_scenes;
+use crate::schema::timings::SolverTiming;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows;
 use std::path::{Path, PathBuf};
@@ -121,11 +122,11 @@ pub fn merge(shard_dirs: &[PathBuf], out: &Path) -> Result<String> {
     }
     // Accuracy, attributions and the paper2d table do not depend on the shard: the first's.
     let first = &shard_dirs[0];
-    let accuracy: Vec<crate::bench::run::accuracy::AccuracyRow> =
+    let accuracy: Vec<crate::schema::accuracy::AccuracyRow> =
         csv_rows::read_rows(&first.join("accuracy.csv"))?;
-    let paper2d: Vec<crate::bench::report::paper2d_table::Paper2dRow> =
+    let paper2d: Vec<crate::schema::paper2d::Paper2dRow> =
         csv_rows::read_rows(&first.join("paper2d.csv"))?;
-    let latency: Vec<crate::bench::run::accuracy::latency::LatencyRow> =
+    let latency: Vec<crate::schema::accuracy::LatencyRow> =
         csv_rows::read_rows(&first.join("accuracy_latency.csv"))?;
 
     crate::bench::run::pipeline::check_writable(out)?;
@@ -134,7 +135,7 @@ pub fn merge(shard_dirs: &[PathBuf], out: &Path) -> Result<String> {
     csv_rows::write_rows(&out.join("accuracy.csv"), &accuracy)?;
     csv_rows::write_rows(&out.join("paper2d.csv"), &paper2d)?;
     csv_rows::write_rows(&out.join("accuracy_latency.csv"), &latency)?;
-    let zoo: Vec<crate::bench::zoo::table::ZooRow> = csv_rows::read_rows(&first.join("zoo.csv"))?;
+    let zoo: Vec<crate::schema::zoo::ZooRow> = csv_rows::read_rows(&first.join("zoo.csv"))?;
     csv_rows::write_rows(&out.join("zoo.csv"), &zoo)?;
     copy_tree(&first.join("xai"), &out.join("xai"))?;
     copy_tree(&first.join("renders"), &out.join("renders"))?;

@@ -10,13 +10,17 @@ use crate::bench::analysis::balance_analysis;
 use crate::bench::analysis::leaderboard;
 use crate::bench::report::document::{Block, Table};
 use crate::bench::run::accuracy;
-use crate::bench::run::{Shard, SolverTiming};
+use crate::bench::run::Shard;
 use crate::bench::BenchConfig;
+use crate::schema::timings::SolverTiming;
 
 use crate::bench::report::leaderboard_figures as figures;
 use crate::bench::zoo::table;
 use crate::error::{Error, Result};
+use crate::schema::accuracy::AccuracyRow;
 use crate::schema::bench_scenes;
+use crate::schema::paper2d::Paper2dRow;
+use crate::schema::zoo::ZooRow;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, CsvRow};
 use serde::Serialize;
@@ -87,10 +91,10 @@ pub fn report(
     started: Instant,
 ) -> Result<String> {
     let table = bench_scenes::read(&out.join("scenes.csv"))?;
-    let accuracy_rows: Vec<accuracy::AccuracyRow> = read_required(out, "accuracy.csv")?;
-    let paper2d_rows: Vec<paper2d_table::Paper2dRow> = read_required(out, "paper2d.csv")?;
+    let accuracy_rows: Vec<AccuracyRow> = read_required(out, "accuracy.csv")?;
+    let paper2d_rows: Vec<Paper2dRow> = read_required(out, "paper2d.csv")?;
     let timings: Vec<SolverTiming> = read_required(out, "timings.csv")?;
-    let zoo_rows: Vec<table::ZooRow> = read_required(out, "zoo.csv")?;
+    let zoo_rows: Vec<ZooRow> = read_required(out, "zoo.csv")?;
 
     let entries = leaderboard::compute(&table, cfg.seed, cfg.bootstrap_resamples)?;
     let archs = leaderboard::per_architecture(&entries);
@@ -114,7 +118,7 @@ pub fn report(
     write_text(out, "paper2d.md", &document::to_markdown(&paper2d_blocks))?;
     let mut latency = latency_blocks(&timings);
     latency.extend(accuracy::latency::blocks(&read_required::<
-        accuracy::latency::LatencyRow,
+        crate::schema::accuracy::LatencyRow,
     >(
         out, "accuracy_latency.csv"
     )?));
@@ -178,7 +182,10 @@ pub fn report(
 }
 
 /// The figures of `report.html`, in order: bench charts, scene renders, per-solver heatmaps.
-fn report_figures(out: &Path, entries: &[leaderboard::LeaderboardRow]) -> Vec<(String, PathBuf)> {
+fn report_figures(
+    out: &Path,
+    entries: &[crate::schema::leaderboard::LeaderboardRow],
+) -> Vec<(String, PathBuf)> {
     let mut figures: Vec<(String, PathBuf)> = vec![
         ("Success rate".into(), out.join("success_rate.svg")),
         (

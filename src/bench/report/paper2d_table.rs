@@ -5,32 +5,12 @@ use crate::bench::report::document::{Block, Table};
 use crate::error::{Context, Result};
 use crate::explain::ExplainSummary;
 use crate::paper2d::{self, EvalConfig, ScenarioConfig, PUBLISHED};
+use crate::schema::paper2d::Paper2dRow;
 use crate::solvers::IkSolver;
-use crate::util::csv_rows::display;
-use serde::{Deserialize, Serialize};
 
 /// Columns of the measured table in `paper2d.md`.
 const MEASURED_COLUMNS: &str =
     "solver | scenarios | mean clearance | worst clearance | mean target error | collisions | top SHAP feature per joint | top permutation feature per joint";
-
-/// One row of `paper2d.csv`: one solver on N scenarios of the planar protocol, with the top
-/// features of its global attributions (comma-separated, one per joint).
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct Paper2dRow {
-    pub solver: String,
-    pub scenarios: usize,
-    #[serde(serialize_with = "display")]
-    pub mean_clearance: f64,
-    #[serde(serialize_with = "display")]
-    pub worst_clearance: f64,
-    #[serde(serialize_with = "display")]
-    pub mean_target_error: f64,
-    pub collisions: usize,
-    pub top_shap_features: String,
-    pub top_permutation_features: String,
-}
-
-crate::flat_csv_row!(Paper2dRow);
 
 pub fn evaluate(solver: &dyn IkSolver, seed: u64, scenarios: usize) -> Result<Paper2dRow> {
     let sc = paper2d::generate_scenarios(seed, scenarios as u64, &ScenarioConfig::default())

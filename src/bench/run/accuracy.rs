@@ -11,11 +11,11 @@ use crate::datasets::{generate, ros2, rows_within_limits, DatasetRow};
 use crate::error::Result;
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
+use crate::schema::accuracy::AccuracyRow;
 use crate::solvers::IkSolver;
-use crate::util::csv_rows::{self, display, display_opt};
+use crate::util::csv_rows::{self};
 use crate::util::messages::note;
 use crate::util::seed::derive_seed;
-use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Columns of the per-set accuracy table in `accuracy.md`.
@@ -134,47 +134,6 @@ fn analytic_median(reports: &[EvalReport]) -> Option<f64> {
         .find(|r| r.solver == "analytic")
         .map(|r| r.position_error_mm.median)
 }
-
-/// CSV through the csv crate, so set names with commas are quoted.
-/// One row of `accuracy.csv`: one solver on one evaluation set (columns in `results/README.md`).
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct AccuracyRow {
-    pub set: String,
-    pub solver: String,
-    pub rows: usize,
-    #[serde(serialize_with = "display")]
-    pub joint_mae_rad_1: f64,
-    #[serde(serialize_with = "display")]
-    pub joint_mae_rad_2: f64,
-    #[serde(serialize_with = "display")]
-    pub joint_mae_rad_3: f64,
-    #[serde(serialize_with = "display")]
-    pub joint_mae_rad_4: f64,
-    #[serde(serialize_with = "display")]
-    pub position_error_mm_mean: f64,
-    #[serde(serialize_with = "display")]
-    pub position_error_mm_median: f64,
-    #[serde(serialize_with = "display")]
-    pub position_error_mm_p95: f64,
-    #[serde(serialize_with = "display")]
-    pub position_error_mm_max: f64,
-    #[serde(serialize_with = "display")]
-    pub orientation_error_deg_mean: f64,
-    #[serde(serialize_with = "display")]
-    pub orientation_error_deg_median: f64,
-    #[serde(serialize_with = "display")]
-    pub orientation_error_deg_p95: f64,
-    #[serde(serialize_with = "display")]
-    pub orientation_error_deg_max: f64,
-    #[serde(serialize_with = "display")]
-    pub limit_violation_pct: f64,
-    pub failures: usize,
-    /// Median position error minus the analytic solver's on the same set; empty without analytic.
-    #[serde(serialize_with = "display_opt")]
-    pub median_gap_to_analytic_mm: Option<f64>,
-}
-
-crate::flat_csv_row!(AccuracyRow);
 
 pub fn rows(table: &AccuracyTable) -> Vec<AccuracyRow> {
     let mut out = Vec::new();

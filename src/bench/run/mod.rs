@@ -14,11 +14,12 @@ use crate::bench::BenchConfig;
 use crate::error::{Error, Result};
 use crate::schema::bench_scenes::{self, BenchSceneRow, SolverIdentity};
 use crate::schema::scenes::SceneRow;
+use crate::schema::timings::SolverTiming;
 use crate::sim::executor::planned::PlanStatus;
 use crate::sim::{run_scenes, solve_scenes, Executor, Scene, SimContext, Suite};
 use crate::solvers::{IkSolution, IkSolver};
 use crate::util::atomic_file::write_bytes_atomically;
-use crate::util::csv_rows::{self, fixed};
+use crate::util::csv_rows::{self};
 use crate::util::messages::note;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -67,29 +68,6 @@ pub fn row_label(solver: &str, executor: Executor) -> String {
         e => format!("{solver}+{}", e.name()),
     }
 }
-
-/// One row of `timings.csv`: wall-clock cost of one (suite, solver) unit (machine dependent, so
-/// kept out of `scenes.csv`).
-#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
-pub struct SolverTiming {
-    pub solver: String,
-    pub suite: Suite,
-    pub scenes: usize,
-    #[serde(serialize_with = "fixed::<4, _>")]
-    pub ik_us_per_pose: f64,
-    #[serde(serialize_with = "fixed::<3, _>")]
-    pub sim_seconds: f64,
-    #[serde(serialize_with = "fixed::<3, _>")]
-    pub attribution_seconds: f64,
-    /// The code that computed the solutions (`IkSolver::inference_path`).
-    pub inference_path: String,
-    /// Median wall-clock planning time per planned episode (ms; empty without planning): kept
-    /// here, `scenes.csv` leaves its `plan_time_ms` empty.
-    #[serde(with = "crate::util::csv_rows::finite3")]
-    pub plan_ms_median: f64,
-}
-
-crate::flat_csv_row!(SolverTiming);
 
 /// The one-row `timings.csv` of a finished unit, beside its scene rows in `partial/`.
 fn timing_path(unit: &Path) -> PathBuf {

@@ -5,9 +5,8 @@
 use super::document::{Block, Table};
 use crate::error::Result;
 use crate::kinematics::{CanonicalPose, Pose};
+use crate::schema::accuracy::LatencyRow;
 use crate::solvers::IkSolver;
-use crate::util::csv_rows::fixed;
-use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// The two batch sizes reported: one pose per call (a controller loop) and a large batch.
@@ -18,19 +17,6 @@ const ROUNDS: usize = 3;
 
 const LATENCY_COLUMNS: &str =
     "solver | µs/pose at batch 1 | µs/pose at batch 1024 | inference path";
-
-/// One row of `accuracy_latency.csv` (columns in `results/README.md`).
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct LatencyRow {
-    pub solver: String,
-    #[serde(serialize_with = "fixed::<4, _>")]
-    pub us_per_pose_batch_1: f64,
-    #[serde(serialize_with = "fixed::<4, _>")]
-    pub us_per_pose_batch_1024: f64,
-    pub inference_path: String,
-}
-
-crate::flat_csv_row!(LatencyRow);
 
 /// Best-of-rounds wall time per pose (µs) of solving `poses` in calls of `batch` poses.
 fn us_per_pose(solver: &dyn IkSolver, poses: &[Pose], batch: usize) -> Result<f64> {
