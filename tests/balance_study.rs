@@ -3,6 +3,7 @@
 //! effect is detected, and planted failure attributions are found feature by feature.
 use iknet_bench::bench::analysis::balance_study::study;
 use iknet_bench::bench::analysis::failure_attribution::failure_attribution;
+use iknet_bench::nets::Architecture;
 use iknet_bench::schema::bench_scenes::{
     BenchSceneRow, LocalBalanceColumns, SolverIdentity, SolverKind,
 };
@@ -191,11 +192,16 @@ fn failure_attribution_finds_the_planted_feature() {
     assert_eq!(profiles.len(), NETS.len());
 }
 
-/// The fixture's networks are zoo-like members `<architecture>-s<seed>`.
+/// The fixture's networks are zoo-like members `<family>-s<seed>`: `alpha` seeds share one
+/// architecture, `beta` seeds another.
 fn fixture_identity(solver: &str) -> SolverIdentity {
-    let member = solver
-        .rsplit_once("-s")
-        .map(|(arch, seed)| (arch, seed.parse().unwrap()));
+    let member = solver.rsplit_once("-s").map(|(family, seed)| {
+        let arch = match family {
+            "alpha" => Architecture::Original,
+            _ => Architecture::Improved,
+        };
+        (arch, seed.parse().unwrap())
+    });
     SolverIdentity::new(solver, member)
 }
 
@@ -203,7 +209,7 @@ fn fixture_identity(solver: &str) -> SolverIdentity {
 /// looks like a zoo member's is its own group, and a zoo member's group is its architecture.
 #[test]
 fn architecture_groups_come_from_the_identity_columns() {
-    let member = SolverIdentity::new("improved-s12", Some(("improved", 12)));
+    let member = SolverIdentity::new("improved-s12", Some((Architecture::Improved, 12)));
     assert_eq!(member.architecture_group(), "improved");
     assert_eq!(member.solver_kind, SolverKind::Network);
     let user = SolverIdentity::new("my-sweep-s3", None);

@@ -1,6 +1,7 @@
 //! `scenes.csv`: one typed row per (suite, solver, scene) — the simulator's `SceneRow` followed by
 //! the scene's local attribution balance. Every report of the bench is a function of this file.
 use crate::error::Result;
+use crate::nets::Architecture;
 use crate::schema::scenes::SceneRow;
 use crate::util::csv_rows;
 use crate::xai::PoseBalance;
@@ -124,18 +125,18 @@ pub struct SolverIdentity {
     /// Reference, numerical or learned.
     pub solver_kind: SolverKind,
     /// A zoo member's architecture (`original`, `improved`, `focused`); empty otherwise.
-    pub architecture: Option<String>,
+    pub architecture: Option<Architecture>,
     /// A zoo member's training seed; empty otherwise.
     pub training_seed: Option<u64>,
 }
 
 impl SolverIdentity {
     /// The identity of solver `name`; `zoo_member` is its (architecture, seed) when it is one.
-    pub fn new(name: &str, zoo_member: Option<(&str, u64)>) -> Self {
+    pub fn new(name: &str, zoo_member: Option<(Architecture, u64)>) -> Self {
         SolverIdentity {
             base_solver: name.to_string(),
             solver_kind: SolverKind::of(name),
-            architecture: zoo_member.map(|(a, _)| a.to_string()),
+            architecture: zoo_member.map(|(a, _)| a),
             training_seed: zoo_member.map(|(_, s)| s),
         }
     }
@@ -146,7 +147,7 @@ impl SolverIdentity {
 
     /// The group a model's seeds share: a zoo member's architecture, else the solver itself.
     pub fn architecture_group(&self) -> &str {
-        self.architecture.as_deref().unwrap_or(&self.base_solver)
+        self.architecture.map_or(&self.base_solver, |a| a.as_str())
     }
 }
 

@@ -1,4 +1,5 @@
 //! `zoo.csv`: the run's zoo networks and how they were trained.
+use crate::nets::{Architecture, InputEncoding};
 use crate::util::csv_rows::{display_opt, none_if_empty};
 use serde::{Deserialize, Serialize};
 
@@ -6,9 +7,9 @@ use serde::{Deserialize, Serialize};
 pub struct ZooRow {
     /// The solver name of the member (its folder name).
     pub solver: String,
-    pub architecture: String,
+    pub architecture: Architecture,
     pub seed: u64,
-    pub input_encoding: String,
+    pub input_encoding: InputEncoding,
     /// Generated samples (train + validation + test).
     pub samples: usize,
     pub max_epochs: usize,

@@ -266,12 +266,10 @@ pub fn compute(
 /// Mean ± 95% t half-width across the seeds of each architecture (zoo members only).
 pub fn per_architecture(entries: &[LeaderboardRow]) -> Vec<ArchitectureSummary> {
     let mut out = Vec::new();
-    for arch in crate::bench::zoo::ARCHITECTURES {
+    for arch in crate::nets::Architecture::ALL {
         let members: Vec<&LeaderboardRow> = entries
             .iter()
-            .filter(|e| {
-                e.executor == Executor::Direct && e.identity.architecture.as_deref() == Some(arch)
-            })
+            .filter(|e| e.executor == Executor::Direct && e.identity.architecture == Some(arch))
             .collect();
         if members.is_empty() {
             continue;
@@ -284,7 +282,7 @@ pub fn per_architecture(entries: &[LeaderboardRow]) -> Vec<ArchitectureSummary> 
             }
         };
         out.push(ArchitectureSummary {
-            architecture: arch.to_string(),
+            architecture: arch.as_str().to_string(),
             models: members.len(),
             success_5mm_pct: ci(&|e| e.success_5mm_pct),
             collision_pct: ci(&|e| e.collision_pct),

@@ -100,7 +100,7 @@ fn identities(solvers: &[Box<dyn IkSolver>], zoo_rows: &[ZooRow]) -> Vec<SolverI
             let member = zoo_rows
                 .iter()
                 .find(|z| z.solver == name)
-                .map(|z| (z.architecture.as_str(), z.seed));
+                .map(|z| (z.architecture, z.seed));
             SolverIdentity::new(&name, member)
         })
         .collect()

@@ -5,6 +5,7 @@ use crate::bench::report::document::{Block, Table};
 use crate::bench::zoo::manifest::ZooManifest;
 use crate::error::Result;
 use crate::nets::import::checkpoint::load_metadata;
+use crate::nets::{Architecture, InputEncoding};
 use crate::schema::zoo::ZooRow;
 use crate::solvers::registry::MODEL_FILE;
 use std::path::Path;
@@ -30,9 +31,11 @@ pub fn rows(zoo_dir: &Path, specs: &[String]) -> Result<Vec<ZooRow>> {
         let meta = load_metadata(&folder.join(MODEL_FILE))?;
         out.push(ZooRow {
             solver: entry.name.clone(),
-            architecture: entry.architecture.clone(),
+            architecture: Architecture::parse(&entry.architecture)
+                .map_err(|e| e.context(format!("{}: {}", manifest_file(zoo_dir), entry.name)))?,
             seed: entry.seed,
-            input_encoding: entry.input_encoding.clone(),
+            input_encoding: InputEncoding::parse(&entry.input_encoding)
+                .map_err(|e| e.context(format!("{}: {}", manifest_file(zoo_dir), entry.name)))?,
             samples: entry.samples,
             max_epochs: entry.max_epochs,
             best_epoch: meta.training.metrics.get("best_epoch").copied(),
@@ -42,6 +45,13 @@ pub fn rows(zoo_dir: &Path, specs: &[String]) -> Result<Vec<ZooRow>> {
         });
     }
     Ok(out)
+}
+
+fn manifest_file(zoo_dir: &Path) -> String {
+    zoo_dir
+        .join(crate::bench::zoo::manifest::MANIFEST_FILE)
+        .display()
+        .to_string()
 }
 
 /// The report's zoo section (`zoo.md`).
@@ -56,7 +66,7 @@ pub fn blocks(rows: &[ZooRow]) -> Vec<Block> {
     .with_rows(rows, |r| {
         vec![
             r.solver.clone(),
-            r.input_encoding.clone(),
+            r.input_encoding.name().to_string(),
             r.samples.to_string(),
             r.max_epochs.to_string(),
             opt(r.best_epoch, 0),

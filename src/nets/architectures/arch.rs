@@ -8,12 +8,40 @@ use tch::{nn, Tensor};
 pub const POSE_DIM: i64 = 7;
 pub const JOINT_DIM: i64 = 4;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Architecture {
+    /// The paper's baseline (and the upstream IKNet's architecture).
+    #[default]
     Original,
     Improved,
     Focused,
+}
+
+impl Architecture {
+    pub const ALL: [Architecture; 3] = [
+        Architecture::Original,
+        Architecture::Improved,
+        Architecture::Focused,
+    ];
+
+    /// The architecture's name in files and flags (`original`, `improved`, `focused`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Architecture::Original => "original",
+            Architecture::Improved => "improved",
+            Architecture::Focused => "focused",
+        }
+    }
+
+    pub fn parse(name: &str) -> Result<Self> {
+        Architecture::ALL
+            .into_iter()
+            .find(|a| a.as_str() == name)
+            .ok_or_else(|| {
+                crate::Error::unknown_name("architecture", name, "original, improved or focused")
+            })
+    }
 }
 
 /// Widths and dropout of one network.
@@ -183,6 +211,6 @@ pub fn batch_norm(p: nn::Path, dim: i64) -> nn::BatchNorm {
 
 impl ArchSpec {
     pub fn architecture_name(&self) -> String {
-        format!("{:?}", self.architecture).to_lowercase()
+        self.architecture.as_str().to_string()
     }
 }
