@@ -1,7 +1,7 @@
 //! Balance versus physical safety, from `scenes.csv` alone: the study of `balance_study` (every
 //! design, `correlation.csv`, `balance_study.md`, the forest plot), the failure attribution, and
 //! the descriptive one-point-per-solver scatter of the paper's headline claim.
-use crate::bench::analysis::balance_study::{self};
+use crate::bench::analysis::balance_study;
 use crate::bench::analysis::failure_attribution;
 use crate::bench::report::document::{self, Block};
 use crate::error::{Error, Result};
@@ -14,7 +14,7 @@ use crate::schema::correlation::{Design, Outcome, StudyRow};
 use crate::sim::Executor;
 use crate::stats;
 use crate::util::atomic_file::write_bytes_atomically;
-use crate::util::csv_rows::{self};
+use crate::util::csv_rows;
 use std::path::Path;
 
 /// What the study wrote: the printed summary and the report section's blocks.

@@ -13,7 +13,7 @@ use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
 use crate::schema::accuracy::AccuracyRow;
 use crate::solvers::IkSolver;
-use crate::util::csv_rows::{self};
+use crate::util::csv_rows;
 use crate::util::messages::note;
 use crate::util::seed::derive_seed;
 use std::path::Path;

@@ -19,7 +19,7 @@ use crate::sim::executor::planned::PlanStatus;
 use crate::sim::{run_scenes, solve_scenes, Executor, Scene, SimContext, Suite};
 use crate::solvers::{IkSolution, IkSolver};
 use crate::util::atomic_file::write_bytes_atomically;
-use crate::util::csv_rows::{self};
+use crate::util::csv_rows;
 use crate::util::messages::note;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
