@@ -6,9 +6,10 @@
 //! to a relative tolerance.
 use iknet_bench::bench::run::accuracy::{self};
 use iknet_bench::bench::zoo::manifest::{verify, ZooManifest};
-use iknet_bench::bench::zoo::{member_name, ARCHITECTURES};
+use iknet_bench::bench::zoo::member_name;
 use iknet_bench::bench::BenchConfig;
 use iknet_bench::kinematics::ArmChain;
+use iknet_bench::nets::Architecture;
 use iknet_bench::robot::default_robot;
 use iknet_bench::schema::accuracy::AccuracyRow;
 use iknet_bench::solvers::registry::resolve;
@@ -32,9 +33,13 @@ fn every_default_member_is_committed_and_pinned_by_the_manifest() {
         .unwrap()
         .expect("models/zoo/manifest.json is committed");
     let cfg = BenchConfig::default();
-    let mut want: Vec<String> = ARCHITECTURES
+    let mut want: Vec<String> = Architecture::ALL
         .iter()
-        .flat_map(|a| cfg.zoo_seeds.iter().map(move |&s| member_name(a, s)))
+        .flat_map(|a| {
+            cfg.zoo_seeds
+                .iter()
+                .map(move |&s| member_name(a.as_str(), s))
+        })
         .collect();
     want.sort();
     let names: Vec<&str> = manifest.members.iter().map(|m| m.name.as_str()).collect();

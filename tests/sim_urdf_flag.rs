@@ -185,20 +185,6 @@ fn scene_runs_the_robot_it_is_given() {
 
     // A longer tool offset moves the end effector, so the scene's start pose (and with it the
     // metrics) change.
-    let longer = dir.path().join("longer.urdf");
-    let text = project_urdf();
-    let tool = r#"<origin xyz="0.126 0.0 0.0" rpy="0 0 0"/><parent link="link5"/>"#;
-    assert!(
-        text.contains(tool),
-        "the tool joint's origin moved in the URDF"
-    );
-    std::fs::write(
-        &longer,
-        text.replace(
-            tool,
-            r#"<origin xyz="0.156 0.0 0.0" rpy="0 0 0"/><parent link="link5"/>"#,
-        ),
-    )
-    .unwrap();
+    let longer = longer_urdf(dir.path());
     assert_ne!(scene_with(&longer), default.1);
 }

@@ -7,6 +7,7 @@ use crate::kinematics::ArmChain;
 use crate::nets::import::checkpoint::{save_checkpoint, Provenance, Training, TrainingRecipe};
 use crate::nets::training::config::{Objective, TrainConfig};
 use crate::nets::training::train::{train, Dataset};
+use crate::nets::Architecture;
 use crate::nets::{ArchSpec, InputEncoding};
 use crate::solvers::neural::{torch_fk, NetRef, NeuralSolver};
 use crate::solvers::registry::MODEL_FILE;
@@ -69,17 +70,13 @@ impl Drop for IntraOpThreadsGuard {
     }
 }
 
+/// The paper's layer widths of the architecture named `name`.
 pub fn arch_spec(name: &str) -> Result<ArchSpec> {
-    match name {
-        "original" => Ok(ArchSpec::original()),
-        "improved" => Ok(ArchSpec::improved()),
-        "focused" => Ok(ArchSpec::focused()),
-        other => Err(Error::unknown_name(
-            "architecture",
-            other,
-            "original, improved or focused",
-        )),
-    }
+    Ok(match Architecture::parse(name)? {
+        Architecture::Original => ArchSpec::original(),
+        Architecture::Improved => ArchSpec::improved(),
+        Architecture::Focused => ArchSpec::focused(),
+    })
 }
 
 /// Trains one model and writes its folder. Split: 80% train, 10% validation, 10% test, from one

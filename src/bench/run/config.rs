@@ -1,6 +1,6 @@
 //! Bench configuration: defaults, overridable by `--config bench.toml` and by flags.
-use crate::bench::zoo::ARCHITECTURES;
 use crate::error::{Error, Result};
+use crate::nets::Architecture;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -77,7 +77,7 @@ impl Default for BenchConfig {
             solvers: vec![],
             out: PathBuf::from("results"),
             zoo_dir: PathBuf::from("models/zoo"),
-            zoo_architectures: ARCHITECTURES.iter().map(|a| a.to_string()).collect(),
+            zoo_architectures: Architecture::ALL.map(|a| a.as_str().to_string()).to_vec(),
             zoo_seeds: vec![1, 2, 3],
             // The paper's recipe with the continuous rot6d input: the committed zoo in
             // models/zoo (benchmarks/budget_zoo.toml keeps the old budget recipe).

@@ -275,7 +275,7 @@ fn render_scenes(
     let wanted = |name: &str, id: &SolverIdentity| {
         name == "analytic"
             || name == "upstream"
-            || (id.training_seed.is_some() && id.training_seed == first_seed)
+            || id.training_seed.is_some_and(|s| Some(s) == first_seed)
     };
     for suite_name in &cfg.suites {
         let suite = Suite::parse(suite_name)?;

@@ -9,14 +9,13 @@ use crate::kinematics::ArmChain;
 use crate::nets::import::checkpoint::load_metadata;
 use crate::nets::training::config::Objective;
 use crate::nets::training::loss::LossConfig;
+use crate::nets::Architecture;
 use crate::nets::InputEncoding;
 use crate::solvers::registry::MODEL_FILE;
 use crate::train::{expected_recipe, train_model, TrainSettings};
 use crate::util::messages::note;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
-
-pub const ARCHITECTURES: [&str; 3] = ["original", "improved", "focused"];
 
 /// How every member of a zoo is trained (each architecture × seed gets the same recipe).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,18 +66,9 @@ pub fn ensure_zoo(
     let mut out = Vec::new();
     let mut missing = Vec::new();
     for name in architectures {
-        let arch = ARCHITECTURES
-            .iter()
-            .copied()
-            .find(|a| a == name)
-            .ok_or_else(|| {
-                Error::unknown_name(
-                    "architecture",
-                    name.as_str(),
-                    "original, improved or focused",
-                )
-                .context("zoo_architectures")
-            })?;
+        let arch = Architecture::parse(name)
+            .map_err(|e| e.context("zoo_architectures"))?
+            .as_str();
         for &seed in seeds {
             let name = member_name(arch, seed);
             let folder = dir.join(&name);
@@ -451,7 +441,7 @@ mod tests {
     fn a_member_trained_with_another_recipe_is_refused() {
         let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
         let dir = tempfile::tempdir().unwrap();
-        let all: Vec<String> = ARCHITECTURES.iter().map(|a| a.to_string()).collect();
+        let all: Vec<String> = Architecture::ALL.map(|a| a.as_str().to_string()).to_vec();
         // The message of a refused `ensure_zoo` call.
         let refused = |archs: &[String], seeds: &[u64], recipe: &ZooRecipe| {
             ensure_zoo(arm(&chain), dir.path(), archs, seeds, recipe, 2, false)
