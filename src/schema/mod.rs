@@ -22,63 +22,63 @@ mod tests {
     use crate::sim::runner::EndReason;
     use crate::sim::{Executor, ReferencePath, Stratum, Suite};
 
-    /// The text serde writes for a unit variant.
-    fn text<T: serde::Serialize>(v: T) -> String {
-        serde_json::to_value(v)
-            .unwrap()
-            .as_str()
-            .unwrap()
-            .to_string()
+    /// Every variant writes (serde) the same text as its name (`as_str`/`name`): the two are
+    /// written separately, as serde attributes and as match arms.
+    fn check<T: serde::Serialize + Copy>(variants: &[T], name: fn(T) -> &'static str) {
+        for &v in variants {
+            let written = serde_json::to_value(v).unwrap();
+            assert_eq!(written.as_str(), Some(name(v)));
+        }
     }
 
-    /// Every enum column writes the same text as the name the code prints elsewhere (the two are
-    /// written separately: serde attributes and `as_str`/`name`).
     #[test]
     fn enum_columns_write_their_names() {
-        let mut pairs: Vec<(String, &str)> = Vec::new();
-        pairs.extend(Suite::ALL.map(|v| (text(v), v.name())));
-        pairs.extend(Executor::ALL.map(|v| (text(v), v.name())));
-        pairs.extend(Architecture::ALL.map(|v| (text(v), v.as_str())));
-        pairs.extend(Outcome::ALL.map(|v| (text(v), v.as_str())));
-        pairs.extend(Contrast::ALL.map(|v| (text(v), v.as_str())));
-        let strata = [
-            Stratum::Straight,
-            Stratum::Detour,
-            Stratum::Narrow,
-            Stratum::Infeasible,
-        ];
-        pairs.extend(strata.map(|v| (text(v), v.as_str())));
-        let paths = [
-            ReferencePath::Straight,
-            ReferencePath::Planned,
-            ReferencePath::None,
-        ];
-        pairs.extend(paths.map(|v| (text(v), v.as_str())));
-        let ends = [EndReason::Settled, EndReason::Timeout, EndReason::Diverged];
-        pairs.extend(ends.map(|v| (text(v), v.as_str())));
-        let plans = [
-            PlanStatus::NotPlanned,
-            PlanStatus::Planned,
-            PlanStatus::Failed,
-            PlanStatus::GoalInCollision,
-        ];
-        pairs.extend(plans.map(|v| (text(v), v.as_str())));
-        let designs = [
-            Design::Marginal,
-            Design::MarginalReference,
-            Design::Partial,
-            Design::WithinScene,
-            Design::AcrossModels,
-            Design::BetweenSeeds,
-            Design::AcrossArchitectures,
-        ];
-        pairs.extend(designs.map(|v| (text(v), v.as_str())));
-        pairs
-            .extend([InputEncoding::Quaternion, InputEncoding::Rot6d].map(|v| (text(v), v.name())));
-        for (written, name) in &pairs {
-            assert_eq!(written, name);
-        }
-        assert_eq!(text(EpisodeStatus::Ok), "ok");
-        assert_eq!(text(EpisodeStatus::Diverged), "diverged");
+        use PlanStatus::*;
+        check(&Suite::ALL, |v| v.name());
+        check(&Executor::ALL, |v| v.name());
+        check(&Architecture::ALL, Architecture::as_str);
+        check(&Outcome::ALL, Outcome::as_str);
+        check(&Contrast::ALL, Contrast::as_str);
+        check(
+            &[InputEncoding::Quaternion, InputEncoding::Rot6d],
+            InputEncoding::name,
+        );
+        check(
+            &[
+                Stratum::Straight,
+                Stratum::Detour,
+                Stratum::Narrow,
+                Stratum::Infeasible,
+            ],
+            |v| v.as_str(),
+        );
+        check(
+            &[
+                ReferencePath::Straight,
+                ReferencePath::Planned,
+                ReferencePath::None,
+            ],
+            |v| v.as_str(),
+        );
+        check(
+            &[EndReason::Settled, EndReason::Timeout, EndReason::Diverged],
+            |v| v.as_str(),
+        );
+        check(&[NotPlanned, Planned, Failed, GoalInCollision], |v| {
+            v.as_str()
+        });
+        check(
+            &[Design::Marginal, Design::MarginalReference, Design::Partial],
+            Design::as_str,
+        );
+        check(&[Design::WithinScene, Design::AcrossModels], Design::as_str);
+        check(
+            &[Design::BetweenSeeds, Design::AcrossArchitectures],
+            Design::as_str,
+        );
+        check(&[EpisodeStatus::Ok, EpisodeStatus::Diverged], |v| match v {
+            EpisodeStatus::Ok => "ok",
+            EpisodeStatus::Diverged => "diverged",
+        });
     }
 }
