@@ -1,8 +1,10 @@
-//! The project's collision primitives enclose the reference meshes: every vertex of each ROBOTIS STL
-//! mesh lies inside the union of its link's boxes, and the volume ratio (mesh volume / box volume)
-//! says how tight the enclosure is.
+//! The project's collision primitives enclose the reference meshes: for every shipped robot, every
+//! vertex of each reference STL mesh lies inside the union of its link's boxes, and the volume
+//! ratio (mesh volume / box volume) says how tight the enclosure is. (`scripts/write_robot_urdfs.py`
+//! also checks every triangle for the arms it writes; the OpenManipulator-X's boxes enclose the
+//! vertices but leave gaps at their cut, see docs/findings.md.)
 mod common;
-use iknet_bench::robot::{default_robot, load_urdf, Geometry};
+use iknet_bench::robot::{load_urdf, Geometry, Shape, ShippedRobot, SHIPPED};
 use nalgebra::Point3;
 use std::path::Path;
 
@@ -31,58 +33,81 @@ fn read_binary_stl(path: &Path) -> Vec<[Point3<f64>; 3]> {
         .collect()
 }
 
-#[test]
-fn boxes_enclose_reference_meshes() {
-    let Some(reference) = common::shared_reference(
-        "boxes_enclose_reference_meshes",
-        "open_manipulator_x/open_manipulator_x.urdf",
-    ) else {
-        return;
-    };
-    let theirs = load_urdf(&reference.join("open_manipulator_x/open_manipulator_x.urdf")).unwrap();
-    let ours = default_robot().unwrap();
+/// The reference meshes of a link: its collision meshes, else (when its collision geometry is
+/// primitives, as the Panda fingers') its visual meshes.
+fn reference_meshes(link: &iknet_bench::robot::Link) -> Vec<&Shape> {
+    fn meshes(shapes: &[Shape]) -> Vec<&Shape> {
+        shapes
+            .iter()
+            .filter(|s| matches!(s.geometry, Geometry::Mesh { .. }))
+            .collect()
+    }
+    let c = meshes(&link.collisions);
+    if c.is_empty() {
+        meshes(&link.visuals)
+    } else {
+        c
+    }
+}
+
+/// How far `v` lies outside the nearest of `boxes` (≤ 0 when inside one).
+fn excess(boxes: &[Shape], v: &Point3<f64>) -> f64 {
+    boxes
+        .iter()
+        .map(|s| {
+            let Geometry::Box { size } = s.geometry else {
+                panic!("expected boxes")
+            };
+            let local = s.origin.inverse_transform_point(v);
+            (0..3)
+                .map(|k| local[k].abs() - size[k] / 2.0)
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Every vertex of every reference mesh of `robot` lies inside its link's boxes; returns the
+/// number of links checked.
+fn check_enclosure(robot: &ShippedRobot) -> Option<usize> {
+    let test = format!("boxes_enclose_reference_meshes_{}", robot.name);
+    let reference = common::shared_reference(&test, robot.reference_urdf)?;
+    let theirs = load_urdf(&reference.join(robot.reference_urdf)).unwrap();
+    let ours = load_urdf(&robot.urdf_path()).unwrap();
     let mut checked = 0;
     for link in &theirs.links {
-        let Some(vis) = link.visuals.first() else {
+        let shapes = reference_meshes(link);
+        if shapes.is_empty() {
             continue;
-        };
-        let Geometry::Mesh { path, scale } = &vis.geometry else {
-            continue;
-        };
+        }
         let mine = &ours.links[ours.link_index(&link.name).unwrap()];
         assert!(
             !mine.collisions.is_empty(),
-            "{} has no collision primitives",
+            "{}: {} has no collision primitives",
+            robot.name,
             link.name
         );
-        let tris = read_binary_stl(path);
-        let mut mesh_volume = 0.0;
-        let mut outside = 0;
-        let mut worst: f64 = 0.0;
-        for t in &tris {
-            let p =
-                t.map(|v| vis.origin * Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z));
-            mesh_volume += p[0].coords.dot(&p[1].coords.cross(&p[2].coords)) / 6.0;
-            for v in p {
-                // Distance outside the nearest box (0 when inside one).
-                let excess = mine
-                    .collisions
-                    .iter()
-                    .map(|s| {
-                        let Geometry::Box { size } = s.geometry else {
-                            panic!("expected boxes")
-                        };
-                        let local = s.origin.inverse_transform_point(&v);
-                        (0..3)
-                            .map(|k| local[k].abs() - size[k] / 2.0)
-                            .fold(f64::NEG_INFINITY, f64::max)
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                if excess > 1e-9 {
-                    outside += 1;
-                    worst = worst.max(excess);
+        let (mut triangles, mut mesh_volume, mut outside, mut worst) = (0, 0.0, 0, 0.0f64);
+        for shape in shapes {
+            let Geometry::Mesh { path, scale } = &shape.geometry else {
+                unreachable!()
+            };
+            let tris = read_binary_stl(path);
+            triangles += tris.len();
+            let mut volume = 0.0;
+            for t in &tris {
+                let p = t.map(|v| {
+                    shape.origin * Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z)
+                });
+                volume += p[0].coords.dot(&p[1].coords.cross(&p[2].coords)) / 6.0;
+                for v in p {
+                    let e = excess(&mine.collisions, &v);
+                    if e > 1e-9 {
+                        outside += 1;
+                        worst = worst.max(e);
+                    }
                 }
             }
+            mesh_volume += f64::abs(volume);
         }
         let box_volume: f64 = mine
             .collisions
@@ -93,24 +118,37 @@ fn boxes_enclose_reference_meshes() {
             })
             .sum();
         eprintln!(
-            "{:<18} {:>6} triangles, mesh volume {:.3e} m³, boxes {:.3e} m³, ratio {:.3}",
+            "{:<6} {:<26} {:>7} triangles, mesh volume {:.3e} m³, boxes {:.3e} m³, ratio {:.3}",
+            robot.name,
             link.name,
-            tris.len(),
-            mesh_volume.abs(),
+            triangles,
+            mesh_volume,
             box_volume,
-            mesh_volume.abs() / box_volume
+            mesh_volume / box_volume
         );
         assert_eq!(
             outside, 0,
-            "{}: {outside} vertices outside the boxes (worst {worst:.2e} m)",
-            link.name
+            "{} {}: {outside} vertices outside the boxes (worst {worst:.2e} m)",
+            robot.name, link.name
         );
         assert!(
-            mesh_volume.abs() / box_volume > 0.1,
-            "{}: enclosure implausibly loose",
+            mesh_volume / box_volume > 0.1,
+            "{} {}: enclosure implausibly loose",
+            robot.name,
             link.name
         );
         checked += 1;
     }
-    assert_eq!(checked, 7);
+    Some(checked)
+}
+
+#[test]
+fn boxes_enclose_reference_meshes() {
+    // Links with reference meshes per robot (the OpenManipulator-X's fingers count once each).
+    for (name, links) in [("omx", 7), ("so101", 7), ("ur5", 7), ("panda", 11)] {
+        let robot = SHIPPED.iter().find(|r| r.name == name).unwrap();
+        if let Some(checked) = check_enclosure(robot) {
+            assert_eq!(checked, links, "{name}");
+        }
+    }
 }

@@ -1,11 +1,12 @@
-//! The serial arm chain extracted from a `RobotModel`: the four actuated revolute joints on the path
-//! from the root to the tool link, with every fixed transform folded into the joint origins.
+//! The 4-DoF arm: a [`SerialChain`] of exactly four revolute joints to `end_effector_link`, held
+//! in fixed-size arrays (and an f32 copy beside the networks) for the hot loops.
 //! Nothing here is hard-coded: all offsets, axes and limits come from the parsed description.
 use super::pose::{canonical_quaternion, Pose};
+use super::serial::{ChainJoint, ChainLink, Dof, SerialChain, SideJoints, ToolFrame};
 use super::{Joints, N_JOINTS};
 use crate::error::{Error, Result};
 use crate::robot::{JointKind, RobotModel};
-use nalgebra::{Isometry3, Matrix6x4, RealField, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix6x4, RealField, Unit, UnitQuaternion, Vector3};
 
 /// Name of the tool link whose pose is the end-effector pose.
 pub const TOOL_LINK: &str = "end_effector_link";
@@ -44,16 +45,6 @@ impl<T: RealField + Copy> ChainConstants<T> {
     }
 }
 
-/// A link that moves with the chain: `offset` places it relative to the frame after joint
-/// `attached_after` (0 = the fixed base, k = after joint k's rotation).
-#[derive(Debug, Clone)]
-pub struct ChainLink {
-    pub link: usize,
-    pub name: String,
-    pub attached_after: usize,
-    pub offset: Isometry3<f64>,
-}
-
 #[derive(Debug, Clone)]
 pub struct ArmChain {
     pub joint_names: [String; N_JOINTS],
@@ -71,13 +62,18 @@ impl ArmChain {
     /// Builds the chain with the gripper fingers held at `gripper_opening` (m, prismatic position).
     pub fn from_model(model: &RobotModel, gripper_opening: f64) -> Result<Self> {
         let err = |m: String| Error::Kinematics(format!("{}: {m}", model.source.display()));
-        let tool = model
-            .link_index(TOOL_LINK)
-            .ok_or_else(|| err(format!("no link named `{TOOL_LINK}`")))?;
-        let path = model.path_to(tool);
-        let actuated: Vec<_> = path.iter().filter(|j| j.kind != JointKind::Fixed).collect();
-        if actuated.len() != N_JOINTS || actuated.iter().any(|j| j.kind != JointKind::Revolute) {
-            let kinds: Vec<String> = actuated
+        let tool = ToolFrame::Link(TOOL_LINK.into());
+        let side = SideJoints {
+            opening: gripper_opening,
+        };
+        let serial = SerialChain::from_model(model, &tool, side)?;
+        let revolute = |j: &ChainJoint| j.kind == JointKind::Revolute && j.multiplier == 1.0;
+        if serial.joints.len() != N_JOINTS
+            || serial.dof() != N_JOINTS
+            || !serial.joints.iter().all(revolute)
+        {
+            let kinds: Vec<String> = serial
+                .joints
                 .iter()
                 .map(|j| format!("{}:{:?}", j.name, j.kind))
                 .collect();
@@ -85,97 +81,27 @@ impl ArmChain {
                 "expected exactly {N_JOINTS} revolute joints between the root and `{TOOL_LINK}`, found {kinds:?}"
             )));
         }
-        // Fold fixed joints into the next actuated joint's origin (or into the tool transform).
-        let mut origin = [Isometry3::identity(); N_JOINTS];
-        let mut axis = [Vector3::z_axis(); N_JOINTS];
-        let mut pending = Isometry3::identity();
-        let mut k = 0;
-        // Frame in which each link's own frame sits: (attached_after, offset).
-        let mut placement: Vec<Option<(usize, Isometry3<f64>)>> = vec![None; model.links.len()];
-        placement[model.root] = Some((0, Isometry3::identity()));
-        for j in &path {
-            if j.kind == JointKind::Fixed {
-                pending *= j.origin;
-                placement[j.child] = Some((k, pending));
-            } else {
-                origin[k] = pending * j.origin;
-                axis[k] = j.axis;
-                pending = Isometry3::identity();
-                k += 1;
-                placement[j.child] = Some((k, Isometry3::identity()));
-            }
-        }
-        let tool_tf = pending;
-        // Side links (fingers, …) hang off chain links through fixed or prismatic joints.
-        loop {
-            let mut changed = false;
-            for j in &model.joints {
-                if placement[j.child].is_some() {
-                    continue;
-                }
-                let Some((after, parent_off)) = placement[j.parent] else {
-                    continue;
-                };
-                let off = match j.kind {
-                    JointKind::Fixed => parent_off * j.origin,
-                    JointKind::Prismatic => {
-                        let d = gripper_opening.clamp(j.limits.lower, j.limits.upper);
-                        parent_off * j.origin * Translation3::from(j.axis.into_inner() * d)
-                    }
-                    _ => {
-                        return Err(err(format!(
-                            "joint `{}` ({:?}) is off the arm chain; only fixed or prismatic side joints are supported",
-                            j.name, j.kind
-                        )))
-                    }
-                };
-                placement[j.child] = Some((after, off));
-                changed = true;
-            }
-            if !changed {
-                break;
-            }
-        }
-        let links = model
-            .links
-            .iter()
-            .enumerate()
-            .filter(|(_, l)| !l.collisions.is_empty())
-            .filter_map(|(i, l)| {
-                placement[i].map(|(after, offset)| ChainLink {
-                    link: i,
-                    name: l.name.clone(),
-                    attached_after: after,
-                    offset,
-                })
-            })
-            .collect();
-
-        let pick = |f: &dyn Fn(&crate::robot::Joint) -> f64| -> Joints {
-            [
-                f(actuated[0]),
-                f(actuated[1]),
-                f(actuated[2]),
-                f(actuated[3]),
-            ]
-        };
+        let origin: [Isometry3<f64>; N_JOINTS] = std::array::from_fn(|k| serial.joints[k].origin);
+        let axis: [Unit<Vector3<f64>>; N_JOINTS] = std::array::from_fn(|k| serial.joints[k].axis);
+        let pick =
+            |f: &dyn Fn(&Dof) -> f64| -> Joints { std::array::from_fn(|k| f(&serial.dofs[k])) };
         let f64c = ChainConstants {
             origin,
             axis,
-            tool: tool_tf,
+            tool: serial.tool,
         };
         let f32c = ChainConstants {
             origin: origin.map(|o| o.cast::<f32>()),
             axis: axis.map(|a| Unit::new_normalize(a.into_inner().cast::<f32>())),
-            tool: tool_tf.cast::<f32>(),
+            tool: serial.tool.cast::<f32>(),
         };
         Ok(ArmChain {
-            joint_names: [0, 1, 2, 3].map(|i| actuated[i].name.clone()),
-            lower: pick(&|j| j.limits.lower),
-            upper: pick(&|j| j.limits.upper),
-            max_velocity: pick(&|j| j.limits.velocity),
-            max_effort: pick(&|j| j.limits.effort),
-            links,
+            joint_names: std::array::from_fn(|k| serial.dofs[k].name.clone()),
+            lower: pick(&|d| d.lower),
+            upper: pick(&|d| d.upper),
+            max_velocity: pick(&|d| d.velocity),
+            max_effort: pick(&|d| d.effort),
+            links: serial.links,
             f64c,
             f32c,
         })

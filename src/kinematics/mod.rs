@@ -1,9 +1,11 @@
-//! Kinematics of the 4-DoF arm, computed from the parsed robot description.
+//! Kinematics computed from the parsed robot description: any serial chain, and the 4-DoF arm.
 pub mod chain;
 pub mod pose;
+pub mod serial;
 
-pub use chain::{ArmChain, ChainLink};
+pub use chain::ArmChain;
 pub use pose::{canonical_quaternion, CanonicalPose, Pose, PoseWarning, JOINT_FIELDS, POSE_FIELDS};
+pub use serial::{ChainLink, SerialChain, SideJoints, ToolFrame};
 
 /// Number of actuated arm joints (joint1..joint4).
 pub const N_JOINTS: usize = 4;

@@ -2,9 +2,11 @@
 //! urdf-rs types stop at `urdf_loader` (and its parse, kept opaque in `ParsedUrdf` for the
 //! simulator's loader); everything downstream speaks these types.
 pub mod model;
+pub mod registry;
 pub mod urdf_loader;
 
 pub use model::*;
+pub use registry::{resolve_robot, RobotSource, ShippedRobot, SHIPPED};
 pub use urdf_loader::load_urdf;
 
 use std::path::PathBuf;

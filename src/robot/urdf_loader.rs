@@ -59,7 +59,12 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel> {
         };
         let axis_v = Vector3::from(j.axis.xyz.0);
         finite(axis_v.as_slice()).map_err(|m| ctx(format!("axis: {m}")))?;
-        let axis = Unit::try_new(axis_v, 1e-9).ok_or_else(|| ctx("axis has zero length".into()))?;
+        // A fixed joint's axis means nothing; exporters (Onshape's) write `0 0 0` there.
+        let axis = match Unit::try_new(axis_v, 1e-9) {
+            Some(a) => a,
+            None if kind == JointKind::Fixed => Vector3::x_axis(),
+            None => return Err(ctx("axis has zero length".into())),
+        };
         let origin = pose(&j.origin).map_err(|m| ctx(format!("origin: {m}")))?;
         let l = &j.limit;
         finite(&[l.lower, l.upper, l.velocity, l.effort])

@@ -4,6 +4,7 @@ pub mod analytic;
 pub mod dls;
 pub mod mc_dropout;
 pub mod neural;
+pub mod numerical;
 pub mod refine;
 pub mod registry;
 
