@@ -3,7 +3,6 @@ use clap::{Parser, Subcommand};
 use iknet_bench::commands;
 use iknet_bench::commands::simulate::{SimFlags, SimulateArgs};
 use iknet_bench::commands::train::TrainArgs;
-use iknet_bench::robot::default_urdf_path;
 use iknet_bench::solvers::DlsConfig;
 use std::path::PathBuf;
 
@@ -14,9 +13,15 @@ use std::path::PathBuf;
     about = "Physics-backed benchmark harness for neural inverse kinematics (OpenManipulator-X)"
 )]
 struct Cli {
-    /// Robot description (URDF); defaults to the project's OpenManipulator-X.
+    /// The robot: omx | so101 | ur5 | panda (shipped in robots/) or any URDF file (alias
+    /// --urdf). Default: omx. `dataset generate`, `fk` and `ik --solver reference` work for
+    /// any serial chain; the other commands need a 4-DoF arm with an `end_effector_link` so far.
+    #[arg(long, global = true, alias = "urdf", value_name = "NAME|PATH.urdf")]
+    robot: Option<String>,
+    /// The link whose pose IK solves for (default: the shipped robot's TCP frame; for a user URDF,
+    /// the link reached through the most rotational joints, see docs/robots.md).
     #[arg(long, global = true)]
-    urdf: Option<PathBuf>,
+    tool_link: Option<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -106,8 +111,9 @@ enum Command {
     /// Inverse kinematics: reads the pose columns of a CSV, writes joints, status and the FK error
     /// of each answer (and the joint error when the input has joint columns).
     Ik {
-        /// Any solver spec: analytic | dls (with the DLS flags below) | upstream | model folder |
-        /// .safetensors | .pth | TorchScript | .onnx, optionally +mc<N> and/or +refine
+        /// Any solver spec: reference (the robot's exact solver, any robot) | analytic | dls (with
+        /// the DLS flags below) | upstream | model folder | .safetensors | .pth | TorchScript |
+        /// .onnx, optionally +mc<N> and/or +refine
         #[arg(long, alias = "method", default_value = "analytic")]
         solver: String,
         #[arg(long)]
@@ -189,11 +195,16 @@ fn main() {
 }
 
 fn run(cli: Cli) -> iknet_bench::Result<String> {
-    let urdf = cli.urdf.unwrap_or_else(default_urdf_path);
+    let source = match &cli.robot {
+        Some(spec) => iknet_bench::robot::resolve_robot(spec)?,
+        None => iknet_bench::robot::resolve_robot("omx")?,
+    };
+    let robot = || commands::robot::Robot::load(&source, cli.tool_link.as_deref());
+    let urdf = source.urdf.clone();
     match cli.command {
         Command::Dataset {
             action: DatasetAction::Generate { samples, seed, out },
-        } => commands::dataset::generate(&urdf, samples, seed, &out),
+        } => commands::dataset::generate(&robot()?, samples, seed, &out),
         Command::Dataset {
             action:
                 DatasetAction::ImportRos2 {
@@ -244,7 +255,10 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             seed,
             out,
         } => commands::bench::correlate(&scenes, bootstrap, permutations, seed, &out),
-        Command::Fk { input, out } => commands::fk_ik::fk(&urdf, &input, &out),
+        Command::Fk { input, out } => commands::fk_ik::fk(&robot()?, &input, &out),
+        Command::Ik {
+            solver, input, out, ..
+        } if solver == "reference" => commands::fk_ik::ik_reference(&robot()?, &input, &out),
         Command::Ik {
             solver,
             input,

@@ -73,3 +73,79 @@ fn reference_ik_solves_fk_targets_on_every_robot() {
         assert!(rate >= 0.999, "{}: {rate}", r.name);
     }
 }
+
+#[test]
+fn ur5_closed_form_returns_every_branch_exactly() {
+    use iknet_bench::solvers::ur_analytic::{UrAnalytic, UR5_DH};
+    let chain = shipped_chain("ur5");
+    let ur = UrAnalytic::new(&chain, UR5_DH).expect("the UR5 chain matches UR's DH");
+    let (mut branches, mut worst) = (0, 0.0f64);
+    for q in targets(&chain, 2000, 11) {
+        let target = chain.fk(&q);
+        let found = ur.branches(&target);
+        assert!(!found.is_empty(), "no branch for {q:?}");
+        for b in &found {
+            let (dp, dr) = chain.fk(b).error_to(&target);
+            worst = worst.max(dp.max(dr));
+            assert!(dp <= 1e-9 && dr <= 1e-9, "branch {b:?}: {dp} m {dr} rad");
+            assert!(chain.within_limits(b, 0.0));
+        }
+        // The configuration the target came from is one of the branches (up to full turns).
+        let turns = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| {
+                    let d = (x - y).rem_euclid(std::f64::consts::TAU);
+                    d.min(std::f64::consts::TAU - d)
+                })
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            found.iter().any(|b| turns(b, &q) < 1e-6),
+            "{q:?} not among {found:?}"
+        );
+        branches += found.len();
+    }
+    eprintln!(
+        "ur5 closed form: {:.2} branches per target, worst error {worst:.1e}",
+        branches as f64 / 2000.0
+    );
+    // A chain the DH model does not describe is refused (here the Panda's first six joints do not
+    // even form a 6-DoF chain, and a UR5 with a longer forearm disagrees with the DH).
+    assert!(UrAnalytic::new(&shipped_chain("panda"), UR5_DH).is_none());
+    let mut longer = UR5_DH;
+    longer.a3 -= 0.01;
+    assert!(UrAnalytic::new(&chain, longer).is_none());
+}
+
+#[test]
+fn the_reference_is_the_closed_form_where_there_is_one() {
+    use iknet_bench::solvers::reference::ReferenceIk;
+    let expected = [
+        ("omx", "closed form (OpenManipulator-X"),
+        ("so101", "numerical"),
+        ("ur5", "closed form (UR DH"),
+        ("panda", "numerical"),
+    ];
+    for (name, method) in expected {
+        let r = SHIPPED.iter().find(|r| r.name == name).unwrap();
+        let model = load_urdf(&r.urdf_path()).unwrap();
+        let chain = shipped_chain(name);
+        let reference = ReferenceIk::new(&model, chain.clone(), NumericalConfig::default());
+        assert!(
+            reference.method().starts_with(method),
+            "{name}: {}",
+            reference.method()
+        );
+        for q in targets(&chain, 200, 5) {
+            let target = chain.fk(&q);
+            let a = reference.solve(&target, Some(&q));
+            let (dp, dr) = chain.fk(&a.joints).error_to(&target);
+            assert!(
+                a.solved && dp <= 1e-9 && dr <= 1e-9,
+                "{name}: {dp} m {dr} rad"
+            );
+            assert!(!reference.branches(&target).is_empty());
+        }
+    }
+}

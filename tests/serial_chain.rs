@@ -209,3 +209,26 @@ fn shipped_fk_matches_the_reference_urdfs() {
         );
     }
 }
+
+#[test]
+fn the_4dof_chain_computes_the_same_bits_as_the_serial_chain() {
+    use iknet_bench::kinematics::ArmChain;
+    let model = iknet_bench::robot::default_robot().unwrap();
+    let arm = ArmChain::from_model(&model, 0.0).unwrap();
+    let tool = ToolFrame::Link("end_effector_link".into());
+    let serial = SerialChain::from_model(&model, &tool, SideJoints { opening: 0.0 }).unwrap();
+    assert_eq!(
+        SerialChain::default_tool(&model),
+        model.link_index("end_effector_link").unwrap()
+    );
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    for _ in 0..10_000 {
+        let q = random_q(&serial, &mut rng);
+        let q4 = [q[0], q[1], q[2], q[3]];
+        assert_eq!(arm.fk(&q4).to_array(), serial.fk(&q).to_array());
+        let (ta, ja) = arm.tool_and_jacobian(&q4);
+        let (ts, js) = serial.tool_and_jacobian(&q);
+        assert_eq!(ta, ts);
+        assert!((ja - js.fixed_view::<6, 4>(0, 0)).abs().max() < 1e-15);
+    }
+}

@@ -1,14 +1,16 @@
 //! `dataset generate` and `dataset import-ros2`.
+use crate::commands::robot::Robot;
+use crate::datasets::chain_csv::write_chain_dataset;
 use crate::datasets::{self, ros2};
 use crate::error::Result;
 use crate::kinematics::ArmChain;
 use crate::robot::load_urdf;
 use std::path::Path;
 
-pub fn generate(urdf: &Path, samples: usize, seed: u64, out: &Path) -> Result<String> {
-    let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
-    let rows = datasets::generate(&chain, samples, seed);
-    datasets::write_dataset(out, &rows)?;
+/// Any robot: joints named as in its URDF (the OpenManipulator-X's are `joint1..joint4`).
+pub fn generate(robot: &Robot, samples: usize, seed: u64, out: &Path) -> Result<String> {
+    let rows = datasets::generate::generate_chain(&robot.chain, samples, seed);
+    write_chain_dataset(out, &robot.joint_names(), &rows)?;
     Ok(format!(
         "wrote {} rows to {} (seed {seed})",
         rows.len(),

@@ -1,10 +1,19 @@
 //! `fk` (joints → 11-column dataset) and `ik` (poses → joints, status and errors).
+use crate::commands::robot::Robot;
+use crate::datasets::chain_csv::{
+    has_joint_columns as has_chain_joint_columns, read_chain_joints, write_chain_dataset,
+};
 use crate::datasets::pose_csv::DatasetCsvRow;
-use crate::datasets::{read_joint_rows, read_pose_rows, write_dataset, DatasetRow};
+use crate::datasets::{read_joint_rows, read_pose_rows};
 use crate::error::{Error, Result};
+use crate::kinematics::Pose;
 use crate::kinematics::{ArmChain, JOINT_FIELDS};
 use crate::robot::load_urdf;
+use crate::solvers::numerical::NumericalConfig;
+use crate::solvers::reference::{ReferenceAnswer, ReferenceIk};
 use crate::solvers::IkSolver;
+use crate::solvers::IkStatus;
+use crate::util::csv_rows::write_table;
 use crate::util::csv_rows::{display, display_opt, write_rows, CsvRow};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -26,17 +35,14 @@ pub fn ik_with_method(
     ik(solver.as_ref(), &chain, input, out)
 }
 
-pub fn fk(urdf: &Path, input: &Path, out: &Path) -> Result<String> {
-    let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
-    let joints = read_joint_rows(input)?;
-    let rows: Vec<DatasetRow> = joints
-        .iter()
-        .map(|q| DatasetRow {
-            pose: chain.fk(q).to_array(),
-            joints: *q,
-        })
+/// Any robot: reads its joint columns (URDF names, or `joint1..jointN`).
+pub fn fk(robot: &Robot, input: &Path, out: &Path) -> Result<String> {
+    let names = robot.joint_names();
+    let rows: Vec<(Pose, Vec<f64>)> = read_chain_joints(input, &names)?
+        .into_iter()
+        .map(|q| (robot.chain.fk(&q), q))
         .collect();
-    write_dataset(out, &rows)?;
+    write_chain_dataset(out, &names, &rows)?;
     Ok(format!("wrote {} poses to {}", rows.len(), out.display()))
 }
 
@@ -135,4 +141,86 @@ pub fn ik(solver: &dyn IkSolver, chain: &ArmChain, input: &Path, out: &Path) -> 
         ));
     }
     Ok(msg)
+}
+
+/// `ik --solver reference` on any robot: the robot's exact solver (closed form where it has
+/// one, else the numerical reference). Columns: the pose, the joints under their URDF names,
+/// `status` (ok | not_converged), `error_mm`, `orientation_error_deg` and, when the input has
+/// joint columns, `joint_error_rad`.
+pub fn ik_reference(robot: &Robot, input: &Path, out: &Path) -> Result<String> {
+    let names = robot.joint_names();
+    let reference = ReferenceIk::new(
+        &robot.model,
+        robot.chain.clone(),
+        NumericalConfig::default(),
+    );
+    let rows = read_pose_rows(input)?;
+    let given = if has_chain_joint_columns(input, &names)? {
+        Some(read_chain_joints(input, &names)?)
+    } else {
+        None
+    };
+    let answers: Vec<ReferenceAnswer> = rows
+        .poses
+        .iter()
+        .map(|p| reference.solve(p, None))
+        .collect();
+    let solved = answers.iter().filter(|a| a.solved).count();
+    let mut errors = Vec::with_capacity(answers.len());
+    let table: Vec<Vec<String>> = rows
+        .poses
+        .iter()
+        .zip(&answers)
+        .enumerate()
+        .map(|(i, (p, a))| {
+            let (dp, dr) = robot.chain.fk(&a.joints).error_to(p);
+            errors.push(dp * 1e3);
+            let status = if a.solved {
+                IkStatus::Ok
+            } else {
+                IkStatus::NotConverged
+            };
+            let joint_error = given.as_ref().map(|g| {
+                let diff = g[i].iter().zip(&a.joints).map(|(x, y)| (x - y).abs());
+                diff.fold(0.0, f64::max).to_string()
+            });
+            let mut cells: Vec<String> = p
+                .to_array()
+                .iter()
+                .chain(&a.joints)
+                .map(|v| format!("{v:?}"))
+                .collect();
+            cells.extend([
+                status.as_str().to_string(),
+                (dp * 1e3).to_string(),
+                dr.to_degrees().to_string(),
+                joint_error.unwrap_or_default(),
+            ]);
+            cells
+        })
+        .collect();
+    let mut header: Vec<String> = crate::kinematics::POSE_FIELDS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    header.extend(names.iter().cloned());
+    header.extend(
+        [
+            "status",
+            "error_mm",
+            "orientation_error_deg",
+            "joint_error_rad",
+        ]
+        .map(String::from),
+    );
+    write_table(out, &header, &table)?;
+    let median = crate::stats::descriptive::median(&errors).unwrap_or(f64::NAN);
+    Ok(format!(
+        "reference IK of {} ({}): {} poses → {solved} ok, {} not converged; median FK error {median:.2e} mm; wrote {}",
+        robot.source.name,
+        reference.method(),
+        answers.len(),
+        answers.len() - solved,
+        out.display()
+    ))
 }

@@ -4,6 +4,7 @@ pub mod dataset;
 pub mod eval;
 pub mod explain;
 pub mod fk_ik;
+pub mod robot;
 pub mod scene;
 pub mod simulate;
 pub mod train;

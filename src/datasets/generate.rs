@@ -1,6 +1,6 @@
 //! Synthetic datasets: joints uniform within the limits (ChaCha seeded), FK → pose.
 use super::pose_csv::DatasetRow;
-use crate::kinematics::{ArmChain, Joints};
+use crate::kinematics::{ArmChain, Joints, Pose, SerialChain};
 use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -9,9 +9,36 @@ use rand_chacha::ChaCha8Rng;
 /// turn from one ChaCha8 stream seeded with `seed`. Every synthetic dataset is drawn here, so
 /// the same seed gives the same joints whichever FK then computes the poses.
 pub fn sample_joints(lower: &Joints, upper: &Joints, samples: usize, seed: u64) -> Vec<Joints> {
+    sample_chain_joints(lower, upper, samples, seed)
+        .into_iter()
+        .map(|q| [q[0], q[1], q[2], q[3]])
+        .collect()
+}
+
+/// [`sample_joints`] for any number of joints (the same stream: a 4-DoF draw is identical).
+pub fn sample_chain_joints(
+    lower: &[f64],
+    upper: &[f64],
+    samples: usize,
+    seed: u64,
+) -> Vec<Vec<f64>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..samples)
-        .map(|_| [0, 1, 2, 3].map(|k| rng.random_range(lower[k]..=upper[k])))
+        .map(|_| {
+            lower
+                .iter()
+                .zip(upper)
+                .map(|(&l, &u)| rng.random_range(l..=u))
+                .collect()
+        })
+        .collect()
+}
+
+/// Joints from [`sample_chain_joints`] within the chain's limits, poses from its FK.
+pub fn generate_chain(chain: &SerialChain, samples: usize, seed: u64) -> Vec<(Pose, Vec<f64>)> {
+    sample_chain_joints(&chain.lower(), &chain.upper(), samples, seed)
+        .into_iter()
+        .map(|q| (chain.fk(&q), q))
         .collect()
 }
 

@@ -1,4 +1,5 @@
 //! Seeded pose–joint datasets and their CSV format, plus the import of ROS 2 recordings.
+pub mod chain_csv;
 pub mod generate;
 pub mod pose_csv;
 pub mod recording;

@@ -73,9 +73,31 @@ fn read_columns<const N: usize>(
     wanted: &[&str; N],
     mut row: impl FnMut(u64, [f64; N]) -> Result<()>,
 ) -> Result<()> {
+    read_numeric_columns(path, wanted, |line, v| {
+        row(line, v.try_into().expect("one value per wanted column"))
+    })
+}
+
+/// The header of a CSV file, trimmed (for callers that choose among column names).
+pub(crate) fn header(path: &Path) -> Result<Vec<String>> {
+    let mut rdr = open(path)?;
+    let headers = rdr.headers().map_err(|e| Error::Csv {
+        path: path.into(),
+        message: format!("header: {e}"),
+    })?;
+    Ok(headers.iter().map(String::from).collect())
+}
+
+/// Reads numeric columns `wanted` from every row; calls `row` with (line number, values).
+pub(crate) fn read_numeric_columns(
+    path: &Path,
+    wanted: &[&str],
+    mut row: impl FnMut(u64, &[f64]) -> Result<()>,
+) -> Result<()> {
     let mut rdr = open(path)?;
     let idx = column_indices(path, &mut rdr, wanted)?;
     let mut record = csv::StringRecord::new();
+    let mut vals = vec![0.0; wanted.len()];
     loop {
         let more = rdr.read_record(&mut record).map_err(|e| Error::Csv {
             path: path.into(),
@@ -85,7 +107,6 @@ fn read_columns<const N: usize>(
             break;
         }
         let line = record.position().map(|p| p.line()).unwrap_or(0);
-        let mut vals = [0.0; N];
         for (k, &c) in idx.iter().enumerate() {
             let field = |message: String| Error::CsvField {
                 path: path.into(),
@@ -102,7 +123,7 @@ fn read_columns<const N: usize>(
             }
             vals[k] = v;
         }
-        row(line, vals)?;
+        row(line, &vals)?;
     }
     Ok(())
 }

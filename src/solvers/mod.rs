@@ -5,8 +5,10 @@ pub mod dls;
 pub mod mc_dropout;
 pub mod neural;
 pub mod numerical;
+pub mod reference;
 pub mod refine;
 pub mod registry;
+pub mod ur_analytic;
 
 pub use analytic::AnalyticIk;
 pub use dls::{DlsConfig, DlsIk};

@@ -154,6 +154,18 @@ pub fn write_rows<T: CsvRow>(path: &Path, rows: &[T]) -> Result<()> {
     })
 }
 
+/// Writes a table whose columns are known only at run time (a chain's joints), atomically.
+pub fn write_table(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result<()> {
+    write_atomically(path, |w| {
+        let mut csv = csv::WriterBuilder::new().has_headers(false).from_writer(w);
+        csv.write_record(header).map_err(|e| csv_error(path, e))?;
+        for r in rows {
+            csv.write_record(r).map_err(|e| csv_error(path, e))?;
+        }
+        csv.flush().map_err(|e| Error::io(path, e))
+    })
+}
+
 /// The rows as CSV text (for callers that embed or hash it).
 pub fn to_csv_string<T: CsvRow>(rows: &[T]) -> Result<String> {
     let mut csv = csv::WriterBuilder::new()

@@ -1,0 +1,34 @@
+//! The robot every command works on: the global `--robot` (a shipped name or a URDF path) and
+//! `--tool-link`, loaded once.
+use crate::error::Result;
+use crate::kinematics::{SerialChain, SideJoints, ToolFrame};
+use crate::robot::{load_urdf, RobotModel, RobotSource};
+
+pub struct Robot {
+    pub source: RobotSource,
+    pub model: RobotModel,
+    pub chain: SerialChain,
+}
+
+impl Robot {
+    /// `tool_link` overrides the shipped robot's tool frame (a user URDF's default is the
+    /// chain's rule, `SerialChain::default_tool`).
+    pub fn load(source: &RobotSource, tool_link: Option<&str>) -> Result<Self> {
+        let model = load_urdf(&source.urdf)?;
+        let tool = match tool_link.or(source.tool_link.as_deref()) {
+            Some(name) => ToolFrame::Link(name.into()),
+            None => ToolFrame::Default,
+        };
+        // Fingers closed, as the 4-DoF chain's datasets have them (they carry no DoF here).
+        let chain = SerialChain::from_model(&model, &tool, SideJoints { opening: 0.0 })?;
+        Ok(Robot {
+            source: source.clone(),
+            model,
+            chain,
+        })
+    }
+
+    pub fn joint_names(&self) -> Vec<String> {
+        self.chain.dofs.iter().map(|d| d.name.clone()).collect()
+    }
+}

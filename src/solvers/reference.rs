@@ -1,0 +1,119 @@
+//! The reference (exact) solver of any chain, under one name: the closed form where the chain
+//! has one — the OpenManipulator-X's, a Universal Robots arm's — else the numerical reference.
+//! Each closed form is chosen only when it reproduces the chain's own FK (see their `new`), and
+//! the numerical reference answers any target the closed form leaves unsolved.
+use super::analytic::AnalyticIk;
+use super::numerical::{NumericalConfig, NumericalIk};
+use super::ur_analytic::{UrAnalytic, UR5_DH};
+use crate::kinematics::{ArmChain, Pose, SerialChain};
+use crate::robot::RobotModel;
+
+#[derive(Debug, Clone)]
+enum ClosedForm {
+    OpenManipulatorX(Box<AnalyticIk>),
+    UniversalRobots(Box<UrAnalytic>),
+}
+
+#[derive(Debug, Clone)]
+pub struct ReferenceIk {
+    closed_form: Option<ClosedForm>,
+    numerical: NumericalIk,
+}
+
+impl ReferenceIk {
+    /// `chain` must have been built from `model`.
+    pub fn new(model: &RobotModel, chain: SerialChain, config: NumericalConfig) -> Self {
+        let closed_form = omx_closed_form(model, &chain)
+            .map(|ik| ClosedForm::OpenManipulatorX(Box::new(ik)))
+            .or_else(|| {
+                UrAnalytic::new(&chain, UR5_DH).map(|ik| ClosedForm::UniversalRobots(Box::new(ik)))
+            });
+        ReferenceIk {
+            closed_form,
+            numerical: NumericalIk::new(chain, config),
+        }
+    }
+
+    pub fn chain(&self) -> &SerialChain {
+        self.numerical.chain()
+    }
+
+    /// What computes the answers (reported beside every number the reference produces).
+    pub fn method(&self) -> &'static str {
+        match self.closed_form {
+            Some(ClosedForm::OpenManipulatorX(_)) => "closed form (OpenManipulator-X, 4 branches)",
+            Some(ClosedForm::UniversalRobots(_)) => "closed form (UR DH, 8 branches)",
+            None => "numerical (multi-start Levenberg-Marquardt)",
+        }
+    }
+
+    /// Every distinct solution within the limits: the closed form's branches, or the numerical
+    /// reference's when there is no closed form or it finds none.
+    pub fn branches(&self, target: &Pose) -> Vec<Vec<f64>> {
+        let closed = self.closed_branches(target);
+        if closed.is_empty() {
+            self.numerical.branches(target)
+        } else {
+            closed
+        }
+    }
+
+    fn closed_branches(&self, target: &Pose) -> Vec<Vec<f64>> {
+        match &self.closed_form {
+            Some(ClosedForm::OpenManipulatorX(ik)) => {
+                ik.solve_all(target).iter().map(|q| q.to_vec()).collect()
+            }
+            Some(ClosedForm::UniversalRobots(ik)) => ik.branches(target),
+            None => vec![],
+        }
+    }
+
+    /// The closed-form branch nearest `hint` (by the largest joint difference; else the first);
+    /// without a closed-form branch, the numerical reference's answer (its best effort, within
+    /// the limits, when it does not converge).
+    pub fn solve(&self, target: &Pose, hint: Option<&[f64]>) -> ReferenceAnswer {
+        let d = |q: &[f64], h: &[f64]| self.numerical.joint_distance(q, h);
+        let nearest = self
+            .closed_branches(target)
+            .into_iter()
+            .min_by(|a, b| match hint {
+                Some(h) => d(a, h).total_cmp(&d(b, h)),
+                None => std::cmp::Ordering::Equal,
+            });
+        if let Some(joints) = nearest {
+            return ReferenceAnswer {
+                joints,
+                solved: true,
+            };
+        }
+        let s = self.numerical.solve(target, hint);
+        ReferenceAnswer {
+            joints: s.joints,
+            solved: s.converged,
+        }
+    }
+}
+
+/// The reference's answer to one target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceAnswer {
+    /// Within the joint limits.
+    pub joints: Vec<f64>,
+    /// Whether it reaches the target (exactly, or within the numerical tolerances).
+    pub solved: bool,
+}
+
+/// The OpenManipulator-X's closed form, when `chain` is a 4-DoF arm it applies to.
+fn omx_closed_form(model: &RobotModel, chain: &SerialChain) -> Option<AnalyticIk> {
+    let arm = ArmChain::from_model(model, 0.0).ok()?;
+    let same_tool = chain.tool_link == crate::kinematics::chain::TOOL_LINK;
+    let same_joints = chain
+        .dofs
+        .iter()
+        .map(|d| &d.name)
+        .eq(arm.joint_names.iter());
+    if !(same_tool && same_joints) {
+        return None;
+    }
+    AnalyticIk::new(arm).ok()
+}

@@ -1,0 +1,183 @@
+//! `--robot` on the command line: every shipped arm through `dataset generate`, `fk` and
+//! `ik --solver reference`; a user's URDF by path; clear errors for bad names and missing columns.
+mod common;
+use common::bin;
+
+fn run(args: &[&str]) -> (bool, String) {
+    let out = bin().args(args).output().unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    (out.status.success(), text)
+}
+
+#[test]
+fn every_shipped_robot_generates_solves_and_round_trips() {
+    let dir = tempfile::tempdir().unwrap();
+    for (robot, first_joint) in [
+        ("omx", "joint1"),
+        ("so101", "shoulder_pan"),
+        ("ur5", "shoulder_pan_joint"),
+        ("panda", "panda_joint1"),
+    ] {
+        let data = dir.path().join(format!("{robot}.csv"));
+        let (d, ik, fk) = (
+            data.to_str().unwrap(),
+            dir.path().join("ik.csv"),
+            dir.path().join("fk.csv"),
+        );
+        let (ok, text) = run(&[
+            "--robot",
+            robot,
+            "dataset",
+            "generate",
+            "--samples",
+            "50",
+            "--out",
+            d,
+        ]);
+        assert!(ok, "{text}");
+        let csv = std::fs::read_to_string(&data).unwrap();
+        assert!(
+            csv.lines()
+                .next()
+                .unwrap()
+                .contains(&format!("qw,{first_joint},")),
+            "{robot}"
+        );
+        let (ok, text) = run(&[
+            "--robot",
+            robot,
+            "ik",
+            "--solver",
+            "reference",
+            "--input",
+            d,
+            "--out",
+            ik.to_str().unwrap(),
+        ]);
+        assert!(ok && text.contains("50 ok"), "{robot}: {text}");
+        let answers = std::fs::read_to_string(&ik).unwrap();
+        let header: Vec<&str> = answers.lines().next().unwrap().split(',').collect();
+        let error_col = header.iter().position(|h| *h == "error_mm").unwrap();
+        for line in answers.lines().skip(1) {
+            let e: f64 = line.split(',').nth(error_col).unwrap().parse().unwrap();
+            assert!(e <= 1e-6, "{robot}: {e} mm");
+        }
+        // FK of the dataset's own joints writes the dataset again, bit for bit.
+        let (ok, text) = run(&[
+            "--robot",
+            robot,
+            "fk",
+            "--input",
+            d,
+            "--out",
+            fk.to_str().unwrap(),
+        ]);
+        assert!(ok, "{text}");
+        assert_eq!(std::fs::read_to_string(&fk).unwrap(), csv, "{robot}");
+    }
+}
+
+#[test]
+fn generic_joint_columns_are_accepted_and_missing_ones_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("q.csv");
+    std::fs::write(
+        &input,
+        "joint1,joint2,joint3,joint4,joint5,joint6\n0.1,-1.0,1.2,0.3,0.4,0.5\n",
+    )
+    .unwrap();
+    let out = dir.path().join("p.csv");
+    let (ok, text) = run(&[
+        "--robot",
+        "ur5",
+        "fk",
+        "--input",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{text}");
+    let (ok, text) = run(&[
+        "--robot",
+        "panda",
+        "fk",
+        "--input",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && text.contains("panda_joint7") && text.contains("joint7") && text.contains("q.csv"),
+        "{text}"
+    );
+    let (ok, text) = run(&[
+        "--robot",
+        "kuka",
+        "fk",
+        "--input",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && text.contains("kuka") && text.contains("omx, so101, ur5, panda"),
+        "{text}"
+    );
+}
+
+#[test]
+fn the_reference_urdfs_load_as_a_users_urdf() {
+    let Some(reference) = common::shared_reference(
+        "the_reference_urdfs_load_as_a_users_urdf",
+        "robots/panda/panda.urdf",
+    ) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    for r in &iknet_bench::robot::SHIPPED {
+        let ours = dir.path().join(format!("{}.csv", r.name));
+        let theirs = dir.path().join(format!("{}-ref.csv", r.name));
+        let urdf = reference.join(r.reference_urdf);
+        let (ok, text) = run(&[
+            "--robot",
+            r.name,
+            "dataset",
+            "generate",
+            "--samples",
+            "200",
+            "--out",
+            ours.to_str().unwrap(),
+        ]);
+        assert!(ok, "{text}");
+        let (ok, text) = run(&[
+            "--robot",
+            urdf.to_str().unwrap(),
+            "--tool-link",
+            r.tool_link,
+            "fk",
+            "--input",
+            ours.to_str().unwrap(),
+            "--out",
+            theirs.to_str().unwrap(),
+        ]);
+        assert!(ok, "{}: {text}", r.name);
+        // Same columns; poses equal to 1e-9 (the UR5's reference writes π/2 to 12 digits).
+        let read = |p: &std::path::Path| -> Vec<Vec<f64>> {
+            std::fs::read_to_string(p)
+                .unwrap()
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+                .collect()
+        };
+        for (a, b) in read(&ours).iter().zip(read(&theirs)) {
+            let gap = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            assert!(gap <= 1e-9, "{}: {gap}", r.name);
+        }
+    }
+}
