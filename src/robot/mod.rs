@@ -3,6 +3,7 @@
 //! simulator's loader); everything downstream speaks these types.
 pub mod model;
 pub mod registry;
+pub mod srdf;
 pub mod urdf_loader;
 
 pub use model::*;

@@ -1,0 +1,106 @@
+//! Self-collision pairs: every non-adjacent pair without an SRDF (adjacency across links without
+//! geometry), the SRDF's disabled pairs removed with one, checked against the vendors' SRDFs.
+mod common;
+use iknet_bench::robot::srdf::{parse_srdf, self_collision_pairs, PairSource};
+use iknet_bench::robot::{load_urdf, RobotModel, SHIPPED};
+use std::path::Path;
+
+fn collision_links(model: &RobotModel) -> Vec<usize> {
+    (0..model.links.len())
+        .filter(|&l| !model.links[l].collisions.is_empty())
+        .collect()
+}
+
+fn names(model: &RobotModel, pairs: &[(usize, usize)]) -> Vec<(String, String)> {
+    pairs
+        .iter()
+        .map(|&(a, b)| (model.links[a].name.clone(), model.links[b].name.clone()))
+        .collect()
+}
+
+#[test]
+fn without_an_srdf_every_non_adjacent_pair_is_checked() {
+    let ur5 = SHIPPED.iter().find(|r| r.name == "ur5").unwrap();
+    let model = load_urdf(&ur5.urdf_path()).unwrap();
+    let links = collision_links(&model);
+    let (pairs, source) = self_collision_pairs(&model, &links, None).unwrap();
+    assert_eq!(source, PairSource::NonAdjacent);
+    // 7 links with geometry in a chain: 21 pairs, 6 of them adjacent.
+    assert_eq!((links.len(), pairs.len()), (7, 15));
+    let named = names(&model, &pairs);
+    assert!(named.contains(&("base_link".into(), "upper_arm_link".into())));
+    assert!(!named.contains(&("base_link".into(), "shoulder_link".into())));
+    // Panda: the hand hangs off link7 through link8, which has no geometry: still adjacent.
+    let panda = SHIPPED.iter().find(|r| r.name == "panda").unwrap();
+    let model = load_urdf(&panda.urdf_path()).unwrap();
+    let (pairs, _) = self_collision_pairs(&model, &collision_links(&model), None).unwrap();
+    let named = names(&model, &pairs);
+    assert!(!named.contains(&("panda_link7".into(), "panda_hand".into())));
+    assert!(named.contains(&("panda_link6".into(), "panda_hand".into())));
+}
+
+#[test]
+fn vendor_srdfs_agree_with_the_adjacency_rule_and_remove_their_pairs() {
+    for r in SHIPPED.iter().filter(|r| r.reference_srdf.is_some()) {
+        let srdf_rel = r.reference_srdf.unwrap();
+        let test = format!("vendor_srdfs_agree_{}", r.name);
+        let Some(reference) = common::shared_reference(&test, srdf_rel) else {
+            continue;
+        };
+        let srdf = iknet_bench::robot::srdf::load_srdf(&reference.join(srdf_rel)).unwrap();
+        let model = load_urdf(&r.urdf_path()).unwrap();
+        let links = collision_links(&model);
+        let (without, _) = self_collision_pairs(&model, &links, None).unwrap();
+        let (with, source) = self_collision_pairs(&model, &links, Some(&srdf)).unwrap();
+        assert!(matches!(source, PairSource::Srdf(_)));
+        // Every pair the rule calls adjacent is one the vendor disabled too.
+        let all = links.len() * (links.len() - 1) / 2;
+        let disabled: Vec<(String, String)> = srdf.disabled.clone();
+        let is_disabled = |a: &str, b: &str| {
+            disabled.iter().any(|(x, y)| (x == a && y == b) || (x == b && y == a))
+        };
+        let adjacent: Vec<(usize, usize)> = (0..links.len())
+            .flat_map(|i| (i + 1..links.len()).map(move |j| (i, j)))
+            .map(|(i, j)| (links[i].min(links[j]), links[i].max(links[j])))
+            .filter(|p| !without.contains(p))
+            .collect();
+        for (a, b) in names(&model, &adjacent) {
+            assert!(is_disabled(&a, &b), "{}: adjacent {a}–{b} not disabled by the SRDF", r.name);
+        }
+        eprintln!(
+            "{}: {} links with geometry, {all} pairs; {} adjacent; SRDF disables {} → {} checked",
+            r.name,
+            links.len(),
+            adjacent.len(),
+            srdf.disabled.len(),
+            with.len()
+        );
+        assert!(with.len() < without.len());
+        for (a, b) in names(&model, &with) {
+            assert!(!is_disabled(&a, &b));
+        }
+    }
+}
+
+#[test]
+fn bad_srdfs_are_errors_naming_the_file() {
+    let e = parse_srdf("<robot><disable_collisions link1=\"a\"/>", Path::new("x.srdf"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("x.srdf") && e.contains("malformed"), "{e}");
+    let e = parse_srdf("<robot><disable_collisions link1=\"a\"/></robot>", Path::new("x.srdf"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("x.srdf") && e.contains("link2"), "{e}");
+    let srdf = parse_srdf(
+        "<robot><disable_collisions link1=\"panda_link0\" link2=\"gripper\"/></robot>",
+        Path::new("y.srdf"),
+    )
+    .unwrap();
+    let panda = SHIPPED.iter().find(|r| r.name == "panda").unwrap();
+    let model = load_urdf(&panda.urdf_path()).unwrap();
+    let e = self_collision_pairs(&model, &collision_links(&model), Some(&srdf))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("y.srdf") && e.contains("`gripper`") && e.contains("panda.urdf"), "{e}");
+}
