@@ -1,6 +1,7 @@
 //! The robot as the project's own data: links, joints, collision primitives, inertias.
 //! urdf-rs types stop at `urdf_loader` (and its parse, kept opaque in `ParsedUrdf` for the
 //! simulator's loader); everything downstream speaks these types.
+pub mod mesh;
 pub mod model;
 pub mod registry;
 pub mod srdf;

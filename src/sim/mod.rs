@@ -6,6 +6,7 @@ pub mod convert;
 pub mod distance;
 pub mod executor;
 pub mod geometry;
+pub mod hulls;
 pub mod measure;
 pub mod obstacles;
 pub mod planner;
