@@ -32,6 +32,7 @@ The reference folder is ../shared/reference beside the repository, or $IKNET_BEN
 `reference` folder itself). Output is deterministic: the same bytes every run.
 """
 import bisect
+import re
 import math
 import os
 import random
@@ -627,6 +628,58 @@ def build(robot, ref_dir):
 
 
 # ----------------------------------------------------------------------------------------------
+# The OpenManipulator-X: its file is hand-written; only its boxes are rewritten here
+# ----------------------------------------------------------------------------------------------
+OMX = {"name": "omx", "out": "robots/open_manipulator_x/open_manipulator_x.urdf",
+       "ref": "open_manipulator_x/open_manipulator_x.urdf"}
+OMX_OLD_HEADER = ("two boxes enclosing every vertex of the reference STL mesh (0.5 mm margin, cut along the axis that\n"
+                  "     minimises total volume); tests/robot_geometry.rs checks containment and reports volume ratios.")
+OMX_NEW_HEADER = ("two boxes enclosing every triangle of the reference STL mesh (0.5 mm margin, cut along the axis that\n"
+                  "     minimises total volume, each box also enclosing the mesh section by the cut), written by\n"
+                  "     scripts/write_robot_urdfs.py; tests/robot_geometry.rs checks containment and reports volume ratios.")
+BOX_LINE = re.compile(r'^(\s*<(visual|collision)><origin xyz=")([^"]*)(" rpy="0 0 0"/><geometry><box size=")([^"]*)("/>.*)$')
+
+
+def rebox_omx(ref_dir):
+    """Rewrites the boxes of the project's OpenManipulator-X URDF in place (every other byte kept)
+    with the triangle-covering boxes of `build`, from the ROBOTIS collision meshes. Returns the
+    per-link geometry for the checks."""
+    ref_path = os.path.join(ref_dir, OMX["ref"])
+    ref_links = {l.get("name"): l for l in ET.parse(ref_path).getroot().findall("link")}
+    out = os.path.join(REPO, OMX["out"])
+    with open(out, encoding="utf-8") as f:
+        text = f.read()
+    if OMX_OLD_HEADER in text:
+        text = text.replace(OMX_OLD_HEADER, OMX_NEW_HEADER)
+    elif OMX_NEW_HEADER not in text:
+        sys.exit(f"{out}: header comment not recognised")
+    geometry, lines, boxes, used = {}, [], None, {}
+    for line in text.split("\n"):
+        m = re.match(r'\s*<link name="([^"]+)">', line)
+        if m:
+            name = m.group(1)
+            sources = link_sources(ref_links[name], os.path.dirname(ref_path), False) if name in ref_links else []
+            boxes = None
+            if sources:
+                points, edges = link_cloud(sources)
+                _, _, a, b = best_split(points, edges)
+                boxes = [outward_box(*a), outward_box(*b)]
+                geometry[name] = sources
+                used = {"visual": 0, "collision": 0}
+        b = BOX_LINE.match(line)
+        if b and boxes is not None:
+            k = used[b.group(2)]
+            used[b.group(2)] += 1
+            c, sz = boxes[k]
+            line = (b.group(1) + " ".join(fmt5(u) for u in c) + b.group(4)
+                    + " ".join(fmt5(u) for u in sz) + b.group(6))
+        lines.append(line)
+    with open(out, "w", encoding="utf-8", newline="\n") as f:
+        f.write("\n".join(lines))
+    return out, geometry
+
+
+# ----------------------------------------------------------------------------------------------
 # Checks
 # ----------------------------------------------------------------------------------------------
 class Urdf:
@@ -887,6 +940,15 @@ def main():
                   f"max {dp:.3e} m, {dr:.3e} rad ({robot['tool']}: {dpt:.3e} m, {drt:.3e} rad)")
         print("  FK/structure vs reference: OK" if not errors else "  FK/structure vs reference: FAILED")
         failures += [f"{robot['name']}: {e}" for e in errors]
+
+    out, geometry = rebox_omx(ref_dir)
+    print(f"== omx: rewrote the boxes of {OMX['out']}")
+    errors, rows = check_containment(out, geometry)
+    for name, tris, mv, bv, ratio in rows:
+        print(f"  {name:<26} {tris:>9} {mv:>10.3e} {bv:>10.3e} {ratio:>6.3f}")
+    print("  containment: every vertex inside one of its link's boxes with the 0.5 mm margin, every triangle inside their union"
+          if not errors else "  containment: FAILED")
+    failures += [f"omx: {e}" for e in errors]
 
     if failures:
         print("\nFAILED:")

@@ -1,8 +1,8 @@
 //! The project's collision primitives enclose the reference meshes: for every shipped robot, every
-//! vertex of each reference STL mesh lies inside the union of its link's boxes, and the volume
-//! ratio (mesh volume / box volume) says how tight the enclosure is. (`scripts/write_robot_urdfs.py`
-//! also checks every triangle for the arms it writes; the OpenManipulator-X's boxes enclose the
-//! vertices but leave gaps at their cut, see docs/findings.md.)
+//! point of each reference STL mesh's surface (its vertices and a grid on each triangle) lies
+//! inside the union of its link's boxes, and the volume ratio (mesh volume / box volume) says how
+//! tight the enclosure is. `scripts/write_robot_urdfs.py` checks every triangle exactly (by
+//! clipping) when it writes the boxes; this is the independent check.
 mod common;
 use iknet_bench::robot::{load_urdf, Geometry, Shape, ShippedRobot, SHIPPED};
 use nalgebra::Point3;
@@ -66,8 +66,8 @@ fn excess(boxes: &[Shape], v: &Point3<f64>) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Every vertex of every reference mesh of `robot` lies inside its link's boxes; returns the
-/// number of links checked.
+/// Every vertex of every reference mesh of `robot`, and a grid of points on every triangle, lies
+/// inside its link's boxes; returns the number of links checked.
 fn check_enclosure(robot: &ShippedRobot) -> Option<usize> {
     let test = format!("boxes_enclose_reference_meshes_{}", robot.name);
     let reference = common::shared_reference(&test, robot.reference_urdf)?;
@@ -99,11 +99,20 @@ fn check_enclosure(robot: &ShippedRobot) -> Option<usize> {
                     shape.origin * Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z)
                 });
                 volume += p[0].coords.dot(&p[1].coords.cross(&p[2].coords)) / 6.0;
-                for v in p {
-                    let e = excess(&mine.collisions, &v);
-                    if e > 1e-9 {
-                        outside += 1;
-                        worst = worst.max(e);
+                // The surface, not only the vertices: a 10-step barycentric grid on every
+                // triangle (a face crossing the cut between two boxes can leave both).
+                const STEPS: usize = 10;
+                for i in 0..=STEPS {
+                    for j in 0..=STEPS - i {
+                        let (a, b) = (i as f64 / STEPS as f64, j as f64 / STEPS as f64);
+                        let v = Point3::from(
+                            p[0].coords * a + p[1].coords * b + p[2].coords * (1.0 - a - b),
+                        );
+                        let e = excess(&mine.collisions, &v);
+                        if e > 1e-9 {
+                            outside += 1;
+                            worst = worst.max(e);
+                        }
                     }
                 }
             }
@@ -128,7 +137,7 @@ fn check_enclosure(robot: &ShippedRobot) -> Option<usize> {
         );
         assert_eq!(
             outside, 0,
-            "{} {}: {outside} vertices outside the boxes (worst {worst:.2e} m)",
+            "{} {}: {outside} surface points outside the boxes (worst {worst:.2e} m)",
             robot.name, link.name
         );
         assert!(

@@ -57,7 +57,9 @@ fn vendor_srdfs_agree_with_the_adjacency_rule_and_remove_their_pairs() {
         let all = links.len() * (links.len() - 1) / 2;
         let disabled: Vec<(String, String)> = srdf.disabled.clone();
         let is_disabled = |a: &str, b: &str| {
-            disabled.iter().any(|(x, y)| (x == a && y == b) || (x == b && y == a))
+            disabled
+                .iter()
+                .any(|(x, y)| (x == a && y == b) || (x == b && y == a))
         };
         let adjacent: Vec<(usize, usize)> = (0..links.len())
             .flat_map(|i| (i + 1..links.len()).map(move |j| (i, j)))
@@ -65,7 +67,11 @@ fn vendor_srdfs_agree_with_the_adjacency_rule_and_remove_their_pairs() {
             .filter(|p| !without.contains(p))
             .collect();
         for (a, b) in names(&model, &adjacent) {
-            assert!(is_disabled(&a, &b), "{}: adjacent {a}–{b} not disabled by the SRDF", r.name);
+            assert!(
+                is_disabled(&a, &b),
+                "{}: adjacent {a}–{b} not disabled by the SRDF",
+                r.name
+            );
         }
         eprintln!(
             "{}: {} links with geometry, {all} pairs; {} adjacent; SRDF disables {} → {} checked",
@@ -84,13 +90,19 @@ fn vendor_srdfs_agree_with_the_adjacency_rule_and_remove_their_pairs() {
 
 #[test]
 fn bad_srdfs_are_errors_naming_the_file() {
-    let e = parse_srdf("<robot><disable_collisions link1=\"a\"/>", Path::new("x.srdf"))
-        .unwrap_err()
-        .to_string();
+    let e = parse_srdf(
+        "<robot><disable_collisions link1=\"a\"/>",
+        Path::new("x.srdf"),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("x.srdf") && e.contains("malformed"), "{e}");
-    let e = parse_srdf("<robot><disable_collisions link1=\"a\"/></robot>", Path::new("x.srdf"))
-        .unwrap_err()
-        .to_string();
+    let e = parse_srdf(
+        "<robot><disable_collisions link1=\"a\"/></robot>",
+        Path::new("x.srdf"),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("x.srdf") && e.contains("link2"), "{e}");
     let srdf = parse_srdf(
         "<robot><disable_collisions link1=\"panda_link0\" link2=\"gripper\"/></robot>",
@@ -102,5 +114,8 @@ fn bad_srdfs_are_errors_naming_the_file() {
     let e = self_collision_pairs(&model, &collision_links(&model), Some(&srdf))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("y.srdf") && e.contains("`gripper`") && e.contains("panda.urdf"), "{e}");
+    assert!(
+        e.contains("y.srdf") && e.contains("`gripper`") && e.contains("panda.urdf"),
+        "{e}"
+    );
 }

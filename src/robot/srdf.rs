@@ -26,11 +26,16 @@ pub fn parse_srdf(text: &str, path: &Path) -> Result<Srdf> {
     };
     let doc = roxmltree::Document::parse(text).map_err(|e| err(format!("malformed SRDF: {e}")))?;
     let mut disabled = Vec::new();
-    for node in doc.descendants().filter(|n| n.has_tag_name("disable_collisions")) {
+    for node in doc
+        .descendants()
+        .filter(|n| n.has_tag_name("disable_collisions"))
+    {
         let attr = |name: &str| {
             node.attribute(name).map(String::from).ok_or_else(|| {
                 let line = doc.text_pos_at(node.range().start).row;
-                err(format!("line {line}: <disable_collisions> without `{name}`"))
+                err(format!(
+                    "line {line}: <disable_collisions> without `{name}`"
+                ))
             })
         };
         disabled.push((attr("link1")?, attr("link2")?));
