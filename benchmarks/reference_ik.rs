@@ -1,7 +1,8 @@
 //! The reference IK of every shipped robot: per target, the robot's reference (`solve`, the
 //! closed form where there is one) and the numerical reference alone, cycling through 256 FK
 //! targets of random joints within the limits. Before timing, it prints each solver's success
-//! rate (≤ 1e-6 mm and 1e-6 mrad) on 10,000 such targets, so the latency is read beside it.
+//! rate (≤ 1e-6 mm and 1e-6 mrad) on 10,000 such targets (100 in the `cargo test` smoke run), so
+//! the latency is read beside it.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use iknet_bench::datasets::generate::sample_chain_joints;
 use iknet_bench::kinematics::{Pose, SerialChain, SideJoints, ToolFrame};
@@ -16,8 +17,18 @@ fn targets(chain: &SerialChain, n: usize) -> Vec<Pose> {
         .collect()
 }
 
+/// 10,000 targets under `cargo bench`; 100 when `cargo test` runs the bench once as a smoke
+/// test (cargo passes `--bench` only to the former).
+fn success_targets() -> usize {
+    if std::env::args().any(|a| a == "--bench") {
+        10_000
+    } else {
+        100
+    }
+}
+
 fn success(chain: &SerialChain, solve: &dyn Fn(&Pose) -> Vec<f64>) -> f64 {
-    let poses = targets(chain, 10_000);
+    let poses = targets(chain, success_targets());
     let ok = poses
         .iter()
         .filter(|p| {
@@ -39,12 +50,13 @@ fn reference_ik(c: &mut Criterion) {
         let by_reference = |p: &Pose| reference.solve(p, None).joints;
         let by_numerical = |p: &Pose| numerical.solve(p, None).joints;
         eprintln!(
-            "{}: {} DoF, reference = {}: success {:.2}% ; numerical reference: success {:.2}% (10,000 FK targets)",
+            "{}: {} DoF, reference = {}: success {:.2}% ; numerical reference: success {:.2}% ({} FK targets)",
             r.name,
             chain.dof(),
             reference.method(),
             100.0 * success(&chain, &by_reference),
             100.0 * success(&chain, &by_numerical),
+            success_targets(),
         );
         let poses = targets(&chain, 256);
         let mut i = 0;
