@@ -123,7 +123,7 @@ fn the_reference_is_the_closed_form_where_there_is_one() {
     use iknet_bench::solvers::reference::ReferenceIk;
     let expected = [
         ("omx", "closed form (OpenManipulator-X"),
-        ("so101", "numerical"),
+        ("so101", "closed form (yaw + planar"),
         ("ur5", "closed form (UR DH"),
         ("panda", "numerical"),
     ];
@@ -148,4 +148,41 @@ fn the_reference_is_the_closed_form_where_there_is_one() {
             assert!(!reference.branches(&target).is_empty());
         }
     }
+}
+
+#[test]
+fn so101_closed_form_seeds_land_next_to_the_solutions() {
+    use iknet_bench::solvers::yaw_planar_roll::YawPlanarRoll;
+    let chain = shipped_chain("so101");
+    let closed = YawPlanarRoll::new(&chain).expect("the SO-101 is yaw + planar 3-link + roll");
+    let numerical = NumericalIk::new(chain.clone(), NumericalConfig::default());
+    let (mut seed_gap, mut branches, mut own) = (0.0f64, 0, 0);
+    for q in targets(&chain, 2000, 13) {
+        let target = chain.fk(&q);
+        let best = closed
+            .seeds(&target)
+            .iter()
+            .map(|s| chain.fk(s).error_to(&target).0)
+            .fold(f64::INFINITY, f64::min);
+        seed_gap = seed_gap.max(best);
+        let found = closed.branches(&target, &numerical);
+        for b in &found {
+            let (dp, dr) = chain.fk(b).error_to(&target);
+            assert!(dp <= 1e-9 && dr <= 1e-9 && chain.within_limits(b, 0.0));
+        }
+        if found.iter().any(|b| numerical.joint_distance(b, &q) < 1e-6) {
+            own += 1;
+        }
+        branches += found.len();
+    }
+    eprintln!(
+        "so101 closed form: seeds within {seed_gap:.1e} m before polishing; {:.2} branches per target; own configuration found in {own}/2000",
+        branches as f64 / 2000.0
+    );
+    // The closed form takes the pitch axes as parallel; the URDF's are parallel to 4e-6 rad
+    // (π/2 written as 1.5708), which near a straight elbow moves a seed by up to ~0.5 mm.
+    assert!(seed_gap < 1e-3, "{seed_gap}");
+    assert!(own >= 1998, "{own}");
+    // Not the structure: the UR5 (6 DoF) and a chain whose pitch axes are not parallel.
+    assert!(YawPlanarRoll::new(&shipped_chain("ur5")).is_none());
 }

@@ -9,6 +9,7 @@ pub mod reference;
 pub mod refine;
 pub mod registry;
 pub mod ur_analytic;
+pub mod yaw_planar_roll;
 
 pub use analytic::AnalyticIk;
 pub use dls::{DlsConfig, DlsIk};

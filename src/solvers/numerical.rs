@@ -113,6 +113,11 @@ impl NumericalIk {
         best.expect("at least one start")
     }
 
+    /// One descent from `start` (a closed form's seed, say), without other starts.
+    pub fn polish(&self, target: &Pose, start: &[f64]) -> NumericalSolution {
+        self.descend(target, start, 0)
+    }
+
     /// Every distinct converged solution the starts reach, in start order.
     pub fn branches(&self, target: &Pose) -> Vec<Vec<f64>> {
         let mut found: Vec<Vec<f64>> = Vec::new();

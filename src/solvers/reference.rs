@@ -1,10 +1,12 @@
 //! The reference (exact) solver of any chain, under one name: the closed form where the chain
-//! has one — the OpenManipulator-X's, a Universal Robots arm's — else the numerical reference.
+//! has one — the OpenManipulator-X's, a Universal Robots arm's, a yaw + planar + roll arm's (the
+//! SO-101) — else the numerical reference.
 //! Each closed form is chosen only when it reproduces the chain's own FK (see their `new`), and
 //! the numerical reference answers any target the closed form leaves unsolved.
 use super::analytic::AnalyticIk;
 use super::numerical::{NumericalConfig, NumericalIk};
 use super::ur_analytic::{UrAnalytic, UR5_DH};
+use super::yaw_planar_roll::YawPlanarRoll;
 use crate::kinematics::{ArmChain, Pose, SerialChain};
 use crate::robot::RobotModel;
 
@@ -12,6 +14,7 @@ use crate::robot::RobotModel;
 enum ClosedForm {
     OpenManipulatorX(Box<AnalyticIk>),
     UniversalRobots(Box<UrAnalytic>),
+    YawPlanarRoll(Box<YawPlanarRoll>),
 }
 
 #[derive(Debug, Clone)]
@@ -27,6 +30,9 @@ impl ReferenceIk {
             .map(|ik| ClosedForm::OpenManipulatorX(Box::new(ik)))
             .or_else(|| {
                 UrAnalytic::new(&chain, UR5_DH).map(|ik| ClosedForm::UniversalRobots(Box::new(ik)))
+            })
+            .or_else(|| {
+                YawPlanarRoll::new(&chain).map(|ik| ClosedForm::YawPlanarRoll(Box::new(ik)))
             });
         ReferenceIk {
             closed_form,
@@ -43,6 +49,9 @@ impl ReferenceIk {
         match self.closed_form {
             Some(ClosedForm::OpenManipulatorX(_)) => "closed form (OpenManipulator-X, 4 branches)",
             Some(ClosedForm::UniversalRobots(_)) => "closed form (UR DH, 8 branches)",
+            Some(ClosedForm::YawPlanarRoll(_)) => {
+                "closed form (yaw + planar 3-link + roll, 4 branches, numerically polished)"
+            }
             None => "numerical (multi-start Levenberg-Marquardt)",
         }
     }
@@ -64,6 +73,7 @@ impl ReferenceIk {
                 ik.solve_all(target).iter().map(|q| q.to_vec()).collect()
             }
             Some(ClosedForm::UniversalRobots(ik)) => ik.branches(target),
+            Some(ClosedForm::YawPlanarRoll(ik)) => ik.branches(target, &self.numerical),
             None => vec![],
         }
     }
