@@ -102,7 +102,7 @@ impl NumericalIk {
             .chain(self.starts.iter().map(Vec::as_slice))
             .enumerate()
         {
-            let s = self.descend(target, start, i);
+            let s = self.descend(target, start, i, self.config.max_iterations);
             if s.converged {
                 return s;
             }
@@ -113,16 +113,17 @@ impl NumericalIk {
         best.expect("at least one start")
     }
 
-    /// One descent from `start` (a closed form's seed, say), without other starts.
-    pub fn polish(&self, target: &Pose, start: &[f64]) -> NumericalSolution {
-        self.descend(target, start, 0)
+    /// One descent of at most `iterations` from `start` (a closed form's seed, say), without
+    /// other starts.
+    pub fn polish(&self, target: &Pose, start: &[f64], iterations: usize) -> NumericalSolution {
+        self.descend(target, start, 0, iterations)
     }
 
     /// Every distinct converged solution the starts reach, in start order.
     pub fn branches(&self, target: &Pose) -> Vec<Vec<f64>> {
         let mut found: Vec<Vec<f64>> = Vec::new();
         for (i, start) in self.starts.iter().enumerate() {
-            let s = self.descend(target, start, i);
+            let s = self.descend(target, start, i, self.config.max_iterations);
             if s.converged
                 && found
                     .iter()
@@ -171,13 +172,19 @@ impl NumericalIk {
         (e, jac)
     }
 
-    fn descend(&self, target: &Pose, start: &[f64], index: usize) -> NumericalSolution {
+    fn descend(
+        &self,
+        target: &Pose,
+        start: &[f64],
+        index: usize,
+        iterations: usize,
+    ) -> NumericalSolution {
         let n = self.chain.dof();
         let mut q = start.to_vec();
         self.project(&mut q);
         let (mut e, mut jac) = self.error(target, &q);
         let mut lambda = 1e-3;
-        for _ in 0..self.config.max_iterations {
+        for _ in 0..iterations {
             if self.within_tolerance(&e) {
                 break;
             }

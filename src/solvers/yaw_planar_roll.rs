@@ -12,6 +12,11 @@ use super::numerical::NumericalIk;
 use crate::kinematics::{Pose, SerialChain};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
+/// LM steps allowed to polish a seed: a seed of an existing branch (≤ ~1 mm off) converges in a
+/// handful; a seed of a branch the target does not have stops here instead of after the
+/// numerical reference's full budget.
+const POLISH_ITERATIONS: usize = 20;
+
 /// How far from parallel (or perpendicular) the axes may be: the sine of the angle.
 const STRUCTURE_TOLERANCE: f64 = 1e-4;
 
@@ -165,7 +170,7 @@ impl YawPlanarRoll {
         for seed in self.seeds(target) {
             let mut s = seed;
             wrap_into_limits(&self.chain, &mut s);
-            let polished = numerical.polish(target, &s);
+            let polished = numerical.polish(target, &s, POLISH_ITERATIONS);
             if polished.converged
                 && found.iter().all(|f| {
                     numerical.joint_distance(f, &polished.joints) > numerical.config().distinct
