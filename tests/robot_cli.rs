@@ -88,38 +88,25 @@ fn generic_joint_columns_are_accepted_and_missing_ones_named() {
     )
     .unwrap();
     let out = dir.path().join("p.csv");
-    let (ok, text) = run(&[
-        "--robot",
-        "ur5",
-        "fk",
-        "--input",
-        input.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let fk = |robot: &str| {
+        run(&[
+            "--robot",
+            robot,
+            "fk",
+            "--input",
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (ok, text) = fk("ur5");
     assert!(ok, "{text}");
-    let (ok, text) = run(&[
-        "--robot",
-        "panda",
-        "fk",
-        "--input",
-        input.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (ok, text) = fk("panda");
     assert!(
         !ok && text.contains("panda_joint7") && text.contains("joint7") && text.contains("q.csv"),
         "{text}"
     );
-    let (ok, text) = run(&[
-        "--robot",
-        "kuka",
-        "fk",
-        "--input",
-        input.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (ok, text) = fk("kuka");
     assert!(
         !ok && text.contains("kuka") && text.contains("omx, so101, ur5, panda"),
         "{text}"
