@@ -186,3 +186,22 @@ fn so101_closed_form_seeds_land_next_to_the_solutions() {
     // Not the structure: the UR5 (6 DoF) and a chain whose pitch axes are not parallel.
     assert!(YawPlanarRoll::new(&shipped_chain("ur5")).is_none());
 }
+
+#[test]
+fn the_spec_reference_names_the_omx_closed_form_in_every_command() {
+    use iknet_bench::kinematics::ArmChain;
+    use iknet_bench::solvers::registry::resolve;
+    let chain = ArmChain::from_model(&iknet_bench::robot::default_robot().unwrap(), 0.0).unwrap();
+    let by_name = resolve("reference", &chain).unwrap();
+    let analytic = resolve("analytic", &chain).unwrap();
+    assert_eq!(by_name.name(), analytic.name());
+    let poses: Vec<_> = iknet_bench::datasets::generate(&chain, 50, 1)
+        .iter()
+        .map(|r| chain.fk(&r.joints))
+        .collect();
+    let (a, b) = (
+        by_name.solve_all(&poses).unwrap(),
+        analytic.solve_all(&poses).unwrap(),
+    );
+    assert!(a.iter().zip(&b).all(|(x, y)| x.joints == y.joints));
+}

@@ -60,7 +60,9 @@ pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
         }));
     }
     match spec {
-        "analytic" => Ok(Box::new(AnalyticIk::new(chain.clone())?)),
+        // On the 4-DoF arm the robot's reference solver is its closed form (any other arm's
+        // reference is `solvers::reference`, through `ik --solver reference`).
+        "analytic" | "reference" => Ok(Box::new(AnalyticIk::new(chain.clone())?)),
         "dls" => Ok(Box::new(DlsIk::new(chain.clone(), DlsConfig::default()))),
         other => {
             if let Some((net, label)) = load_native(other)? {
