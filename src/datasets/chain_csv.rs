@@ -7,38 +7,43 @@ use crate::kinematics::{Pose, POSE_FIELDS};
 use crate::util::csv_rows::write_table;
 use std::path::Path;
 
-/// The column each joint is read from: its URDF name when the header has it, else `joint<k+1>`.
-pub fn joint_columns(path: &Path, joint_names: &[String]) -> Result<Vec<String>> {
-    let head = header(path)?;
+/// The column each joint is read from in `head`: its URDF name when present, else `joint<k+1>`;
+/// `Err((name, generic))` for the first joint with neither.
+fn resolve_columns(
+    head: &[String],
+    joint_names: &[String],
+) -> std::result::Result<Vec<String>, (String, String)> {
     joint_names
         .iter()
         .enumerate()
         .map(|(k, name)| {
             let generic = format!("joint{}", k + 1);
-            if head.iter().any(|h| h == name) {
+            if head.contains(name) {
                 Ok(name.clone())
             } else if head.contains(&generic) {
                 Ok(generic)
             } else {
-                Err(Error::Csv {
-                    path: path.into(),
-                    message: format!(
-                        "missing column `{name}` (or `{generic}`) (header is `{}`)",
-                        head.join(",")
-                    ),
-                })
+                Err((name.clone(), generic))
             }
         })
         .collect()
 }
 
+/// The column each joint is read from: its URDF name when the header has it, else `joint<k+1>`.
+pub fn joint_columns(path: &Path, joint_names: &[String]) -> Result<Vec<String>> {
+    let head = header(path)?;
+    resolve_columns(&head, joint_names).map_err(|(name, generic)| Error::Csv {
+        path: path.into(),
+        message: format!(
+            "missing column `{name}` (or `{generic}`) (header is `{}`)",
+            head.join(",")
+        ),
+    })
+}
+
 /// Whether the header names every joint (by URDF name or `joint<k>`).
 pub fn has_joint_columns(path: &Path, joint_names: &[String]) -> Result<bool> {
-    match joint_columns(path, joint_names) {
-        Ok(_) => Ok(true),
-        Err(Error::Csv { message, .. }) if message.starts_with("missing column") => Ok(false),
-        Err(e) => Err(e),
-    }
+    Ok(resolve_columns(&header(path)?, joint_names).is_ok())
 }
 
 /// One row per line: the joint values of `joint_names`, in chain order.

@@ -123,16 +123,22 @@ impl NumericalIk {
     pub fn branches(&self, target: &Pose) -> Vec<Vec<f64>> {
         let mut found: Vec<Vec<f64>> = Vec::new();
         for (i, start) in self.starts.iter().enumerate() {
-            let s = self.descend(target, start, i, self.config.max_iterations);
-            if s.converged
-                && found
-                    .iter()
-                    .all(|f| self.joint_distance(f, &s.joints) > self.config.distinct)
-            {
-                found.push(s.joints);
-            }
+            self.keep_distinct(
+                &mut found,
+                self.descend(target, start, i, self.config.max_iterations),
+            );
         }
         found
+    }
+
+    /// Adds `s`'s joints to `found` when it converged to a branch not already there.
+    pub fn keep_distinct(&self, found: &mut Vec<Vec<f64>>, s: NumericalSolution) {
+        let new = found
+            .iter()
+            .all(|f| self.joint_distance(f, &s.joints) > self.config.distinct);
+        if s.converged && new {
+            found.push(s.joints);
+        }
     }
 
     /// Largest joint difference, a full turn apart counting as none for continuous joints.
@@ -230,10 +236,21 @@ impl NumericalIk {
     fn project(&self, q: &mut [f64]) {
         for (v, d) in q.iter_mut().zip(&self.chain.dofs) {
             *v = if d.continuous {
-                (*v + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+                wrap_angle(*v)
             } else {
                 v.clamp(d.lower, d.upper)
             };
         }
+    }
+}
+
+/// An angle into (−π, π].
+pub fn wrap_angle(angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let w = (angle + PI).rem_euclid(TAU) - PI;
+    if w <= -PI {
+        w + TAU
+    } else {
+        w
     }
 }

@@ -3,6 +3,7 @@
 //! up/down, elbow up/down. It works in UR's DH frames; [`UrAnalytic::new`] finds the fixed
 //! transforms between those and the chain's base and tool frames, and refuses a chain that the
 //! DH model does not reproduce (to 1e-9) at a set of test configurations.
+use super::numerical::wrap_angle;
 use crate::kinematics::{Pose, SerialChain};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -72,7 +73,7 @@ impl UrDh {
             for theta5 in [c5.acos(), -c5.acos()] {
                 let theta6 = self.wrist_roll(t, theta1, theta5);
                 for (theta2, theta3, theta4) in self.planar(t, theta1, theta5, theta6) {
-                    out.push([theta1, theta2, theta3, theta4, theta5, theta6].map(wrap));
+                    out.push([theta1, theta2, theta3, theta4, theta5, theta6].map(wrap_angle));
                 }
             }
         }
@@ -128,16 +129,6 @@ impl UrDh {
                 (theta2, theta3, sum - theta2 - theta3)
             })
             .collect()
-    }
-}
-
-/// Into (−π, π].
-fn wrap(angle: f64) -> f64 {
-    let w = (angle + PI).rem_euclid(2.0 * PI) - PI;
-    if w <= -PI {
-        w + 2.0 * PI
-    } else {
-        w
     }
 }
 

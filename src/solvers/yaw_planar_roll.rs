@@ -8,7 +8,7 @@
 //! Real descriptions are parallel only to their export precision (the SO-101's Onshape URDF
 //! writes π/2 as 1.5708, so its axes are parallel to 4e-6 rad): each closed-form branch is
 //! therefore polished by the numerical reference from that seed, and kept only when it converges.
-use super::numerical::NumericalIk;
+use super::numerical::{wrap_angle, NumericalIk};
 use crate::kinematics::{Pose, SerialChain};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
@@ -170,14 +170,7 @@ impl YawPlanarRoll {
         for seed in self.seeds(target) {
             let mut s = seed;
             wrap_into_limits(&self.chain, &mut s);
-            let polished = numerical.polish(target, &s, POLISH_ITERATIONS);
-            if polished.converged
-                && found.iter().all(|f| {
-                    numerical.joint_distance(f, &polished.joints) > numerical.config().distinct
-                })
-            {
-                found.push(polished.joints);
-            }
+            numerical.keep_distinct(&mut found, numerical.polish(target, &s, POLISH_ITERATIONS));
         }
         found
     }
@@ -187,7 +180,7 @@ impl YawPlanarRoll {
 fn wrap_into_limits(chain: &SerialChain, q: &mut [f64]) {
     let turn = std::f64::consts::TAU;
     for (v, d) in q.iter_mut().zip(&chain.dofs) {
-        let mut w = (*v + std::f64::consts::PI).rem_euclid(turn) - std::f64::consts::PI;
+        let mut w = wrap_angle(*v);
         if w < d.lower {
             w += turn;
         } else if w > d.upper {
