@@ -4,6 +4,7 @@
 //! cycles over the first 60 scenes of `static` seed 0, every stratum as the suite draws them; the
 //! planner's per-scene times (median of 5 plans each) are printed first, by stratum.
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use iknet_bench::kinematics::Joints;
 use iknet_bench::sim::executor::filter::SafetyFilter;
 use iknet_bench::sim::executor::nullspace::{refine_goal, NullspaceConfig};
 use iknet_bench::sim::executor::planned::PlannedSource;
@@ -13,7 +14,7 @@ use iknet_bench::solvers::{AnalyticIk, IkSolver};
 use std::sync::Arc;
 use std::time::Instant;
 
-fn setup() -> (SimContext, Vec<(Scene, [f64; 4], Observation)>) {
+fn setup() -> (SimContext, Vec<(Scene, Joints, Observation)>) {
     let ctx = SimContext::load(None).expect("default robot");
     let ik = AnalyticIk::new(ctx.chain.clone()).expect("analytic");
     let scenes = (0..60)
@@ -34,7 +35,7 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 /// Per-scene plan times (ms, median of 5 plans each) by stratum, on stderr.
-fn plan_time_distribution(ctx: &SimContext, scenes: &[(Scene, [f64; 4], Observation)]) {
+fn plan_time_distribution(ctx: &SimContext, scenes: &[(Scene, Joints, Observation)]) {
     let geometry = Arc::new(ctx.geometry.clone());
     let cfg = &ctx.config.executor;
     let mut by_stratum: Vec<(String, Vec<f64>)> = Vec::new();

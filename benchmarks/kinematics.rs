@@ -2,16 +2,19 @@
 //! Targets (issue 2): FK ≥ 5 M poses/s, analytic IK ≥ 2 M solves/s.
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use iknet_bench::datasets::generate;
-use iknet_bench::kinematics::{ArmChain, Pose};
+use iknet_bench::kinematics::{ArmChain, Joints, Pose};
 use iknet_bench::robot::default_robot;
 use iknet_bench::solvers::AnalyticIk;
 
 fn kinematics(c: &mut Criterion) {
     let chain = ArmChain::from_model(&default_robot().unwrap(), 0.0).unwrap();
     let rows = generate(&chain, 10_000, 1);
-    let qs: Vec<[f64; 4]> = rows.iter().map(|r| r.joints).collect();
+    let qs: Vec<Joints> = rows.iter().map(|r| r.joints).collect();
     let poses: Vec<Pose> = qs.iter().map(|q| chain.fk(q)).collect();
-    let qs32: Vec<[f32; 4]> = qs.iter().map(|q| q.map(|v| v as f32)).collect();
+    let qs32: Vec<f32> = qs
+        .iter()
+        .flat_map(|q| q.iter().map(|&v| v as f32))
+        .collect();
     let ik = AnalyticIk::new(chain.clone()).unwrap();
 
     let mut g = c.benchmark_group("kinematics");

@@ -1,6 +1,7 @@
 //! One physics step of the arm holding its start joints among a scene's obstacles.
 //! `physics_step_5_obstacles` is the scene `scripts/anchor-physics.sh` also steps in MuJoCo.
 use criterion::{criterion_group, criterion_main, Criterion};
+use iknet_bench::kinematics::Joints;
 use iknet_bench::sim::{measure::EventCollector, SimContext, SimWorld, Suite};
 
 fn step_scene(c: &mut Criterion, name: &str, seed: u64, index: u64) {
@@ -13,7 +14,7 @@ fn step_scene(c: &mut Criterion, name: &str, seed: u64, index: u64) {
     let events = EventCollector::default();
     c.bench_function(name, |b| {
         b.iter(|| {
-            world.command(&scene.start, &[0.0; 4], &ctx.config.servo);
+            world.command(&scene.start, &Joints::zeros(4), &ctx.config.servo);
             world.step(&events);
         })
     });

@@ -28,7 +28,10 @@ fn attribution(c: &mut Criterion) {
     let mut g = c.benchmark_group("xai");
     g.sample_size(10);
     for s in &solvers {
-        let model = SolverModel { solver: s.as_ref() };
+        let model = SolverModel {
+            solver: s.as_ref(),
+            joints: 4,
+        };
         g.bench_function(format!("exact_shapley_20x50/{}", s.name()), |b| {
             b.iter(|| xai::exact_shapley_many(&model, &test, &bg).unwrap())
         });

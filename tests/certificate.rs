@@ -13,8 +13,8 @@ use iknet_bench::sim::{
 };
 use nalgebra::Vector3;
 
-const START: Joints = [-0.8, -0.3, 0.4, 0.3];
-const GOAL: Joints = [0.8, -0.3, 0.4, 0.3];
+const START: Joints = Joints::from_array([-0.8, -0.3, 0.4, 0.3]);
+const GOAL: Joints = Joints::from_array([0.8, -0.3, 0.4, 0.3]);
 
 fn scene(ctx: &SimContext, obstacles: Vec<Obstacle>) -> Scene {
     common::static_scene(&ctx.chain, START, GOAL, obstacles)

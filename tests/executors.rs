@@ -24,8 +24,8 @@ use iknet_bench::solvers::AnalyticIk;
 use iknet_bench::util::csv_rows;
 use nalgebra::{UnitQuaternion, Vector3};
 
-const START: Joints = [-0.8, -0.3, 0.4, 0.3];
-const GOAL: Joints = [0.8, -0.3, 0.4, 0.3];
+const START: Joints = Joints::from_array([-0.8, -0.3, 0.4, 0.3]);
+const GOAL: Joints = Joints::from_array([0.8, -0.3, 0.4, 0.3]);
 
 fn sphere(at: Vector3<f64>, radius: f64, motion: Motion) -> Obstacle {
     Obstacle {
@@ -64,7 +64,7 @@ fn pose_with_pitch(position: Vector3<f64>, yaw: f64, pitch: f64) -> Pose {
 /// A goal whose gripper has an obstacle just above it: tilting the approach pitch moves the
 /// fingers away from or towards it.
 fn pitch_scene(ctx: &SimContext) -> (Scene, Joints) {
-    let goal: Joints = [0.0, 0.2, 0.1, -0.3];
+    let goal: Joints = Joints::from_array([0.0, 0.2, 0.1, -0.3]);
     let frames = ctx.chain.frames(&goal);
     let tool = frames.1.translation.vector;
     let wrist = frames.0[4].translation.vector;
@@ -202,7 +202,7 @@ fn nullspace_refinement_finds_a_kink_between_two_obstacles_to_a_fine_sweep() {
     // Spheres above and below the gripper: the clearest pitch is where both are equally near, a
     // kink of the minimum clearance.
     let ctx = SimContext::load(None).unwrap();
-    let goal: Joints = [0.3, 0.2, 0.1, -0.3];
+    let goal: Joints = Joints::from_array([0.3, 0.2, 0.1, -0.3]);
     let frames = ctx.chain.frames(&goal);
     let (tool, wrist) = (frames.1.translation.vector, frames.0[4].translation.vector);
     let along = wrist + (tool - wrist) * 0.6;
@@ -361,7 +361,7 @@ fn filter_keeps_its_margin_against_an_obstacle_driven_into_the_arm() {
     ctx.config.timeout = 2.5;
     // The arm holds its goal for the whole episode (a settled episode would end at once).
     ctx.config.servo.settle_hold = 10.0;
-    let hold: Joints = [0.0, -0.3, 0.4, 0.3];
+    let hold: Joints = Joints::from_array([0.0, -0.3, 0.4, 0.3]);
     let wrist = ctx.chain.frames(&hold).0[4].translation.vector;
     // From 15 cm to the side straight through the wrist, at 0.1 m/s.
     let scene = common::static_scene(

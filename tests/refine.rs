@@ -3,7 +3,7 @@
 //! resolves the suffix on any spec.
 mod common;
 use iknet_bench::datasets::generate;
-use iknet_bench::kinematics::{ArmChain, Pose};
+use iknet_bench::kinematics::{ArmChain, Joints, Pose};
 use iknet_bench::robot::default_robot;
 use iknet_bench::solvers::refine::{Refined, REFINE_ITERATIONS};
 use iknet_bench::solvers::registry::resolve;
@@ -38,7 +38,7 @@ fn a_seed_tens_of_millimetres_off_is_polished_below_a_micrometre() {
     let chain = chain();
     let poses = interior_poses(&chain, 400);
     assert_eq!(poses.len(), 400);
-    let offset = [0.03, -0.04, 0.05, -0.03];
+    let offset = Joints::from_array([0.03, -0.04, 0.05, -0.03]);
     let seed = common::OffsetIk(AnalyticIk::new(chain.clone()).unwrap(), offset);
     let raw = position_errors_mm(&chain, &poses, &seed.solve_batch(&poses).unwrap());
     let raw_median = iknet_bench::stats::descriptive::median(&raw).unwrap();
@@ -154,7 +154,7 @@ fn upstream_refine_reaches_micrometres_on_the_recording() {
 fn parallel_polish_is_bit_identical_to_serial() {
     let chain = chain();
     let poses = interior_poses(&chain, 300);
-    let offset = [0.03, -0.04, 0.05, -0.03];
+    let offset = Joints::from_array([0.03, -0.04, 0.05, -0.03]);
     let refined = Refined::new(
         Box::new(common::OffsetIk(
             AnalyticIk::new(chain.clone()).unwrap(),
@@ -169,7 +169,9 @@ fn parallel_polish_is_bit_identical_to_serial() {
             .install(|| refined.solve_batch(&poses).unwrap())
     };
     let bits = |s: &[IkSolution]| -> Vec<u64> {
-        s.iter().flat_map(|x| x.joints.map(f64::to_bits)).collect()
+        s.iter()
+            .flat_map(|x| x.joints.iter().map(|v| v.to_bits()))
+            .collect()
     };
     let one = with(1);
     assert_eq!(bits(&one), bits(&with(2)));

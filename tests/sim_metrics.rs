@@ -12,8 +12,8 @@ use iknet_bench::sim::{
 };
 use iknet_bench::solvers::{AnalyticIk, IkSolver};
 
-const START: Joints = [-0.8, 0.0, 0.0, 0.0];
-const GOAL: Joints = [0.8, 0.0, 0.0, 0.0];
+const START: Joints = Joints::from_array([-0.8, 0.0, 0.0, 0.0]);
+const GOAL: Joints = Joints::from_array([0.8, 0.0, 0.0, 0.0]);
 
 fn ctx() -> SimContext {
     let mut c = SimContext::load(None).unwrap();
@@ -92,7 +92,7 @@ fn an_ik_error_is_reported_without_physics_and_sets_the_success_radii() {
     // About 15 mm of base-yaw error at the target; the expected IK error is the FK distance
     // between the turned and the exact goal joints (the analytic answer for this target is GOAL).
     let delta = 0.06;
-    let solver = common::OffsetIk(exact, [delta, 0.0, 0.0, 0.0]);
+    let solver = common::OffsetIk(exact, Joints::from([delta, 0.0, 0.0, 0.0]));
     let (_, row) = episode(&ctx, &scene(&ctx, vec![]), &solver);
     let turned = [GOAL[0] + delta, GOAL[1], GOAL[2], GOAL[3]];
     let chord_mm = (ctx.chain.fk(&turned).position - ctx.chain.fk(&GOAL).position).norm() * 1000.0;

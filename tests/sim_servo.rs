@@ -32,7 +32,7 @@ fn servo_holds_targets_under_gravity_within_1_mrad() {
         worst = worst.max(err);
     }
     println!(
-        "servo gains K = {} N·m/rad, D = {} N·m·s/rad; worst error {:.4} mrad",
+        "servo gains K = {:?} N·m/rad, D = {:?} N·m·s/rad; worst error {:.4} mrad",
         ctx.config.servo.stiffness,
         ctx.config.servo.damping,
         worst * 1e3

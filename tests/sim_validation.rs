@@ -32,8 +32,8 @@ fn run(ctx: &SimContext, scene: &Scene) -> SceneResult {
     run_episode(&ctx.template, &ctx.chain, scene, &sol[0], &ctx.config, None).unwrap()
 }
 
-const START: Joints = [-0.8, 0.0, 0.0, 0.0];
-const GOAL: Joints = [0.8, 0.0, 0.0, 0.0];
+const START: Joints = Joints::from_array([-0.8, 0.0, 0.0, 0.0]);
+const GOAL: Joints = Joints::from_array([0.8, 0.0, 0.0, 0.0]);
 
 /// Midpoint of the straight end-effector path from START to GOAL.
 fn path_midpoint(ctx: &SimContext) -> Vector3<f64> {

@@ -5,13 +5,13 @@ use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-/// `samples` joint vectors, each joint uniform on [lower, upper] (inclusive), drawn joint1..4 in
+/// `samples` joint vectors, each joint uniform on [lower, upper] (inclusive), drawn joint by joint in
 /// turn from one ChaCha8 stream seeded with `seed`. Every synthetic dataset is drawn here, so
 /// the same seed gives the same joints whichever FK then computes the poses.
 pub fn sample_joints(lower: &Joints, upper: &Joints, samples: usize, seed: u64) -> Vec<Joints> {
     sample_chain_joints(lower, upper, samples, seed)
         .into_iter()
-        .map(|q| [q[0], q[1], q[2], q[3]])
+        .map(|q| Joints::from_slice(&q))
         .collect()
 }
 

@@ -155,7 +155,7 @@ pub fn read_pose_rows(path: &Path) -> Result<PoseRows> {
 pub fn read_joint_rows(path: &Path) -> Result<Vec<Joints>> {
     let mut out = Vec::new();
     read_columns(path, &JOINT_FIELDS, |_, v| {
-        out.push(v);
+        out.push(Joints::from(v));
         Ok(())
     })?;
     Ok(out)
@@ -167,7 +167,7 @@ pub fn read_dataset(path: &Path) -> Result<Vec<DatasetRow>> {
     read_columns(path, &HEADER, |_, v| {
         out.push(DatasetRow {
             pose: [v[0], v[1], v[2], v[3], v[4], v[5], v[6]],
-            joints: [v[7], v[8], v[9], v[10]],
+            joints: Joints::from([v[7], v[8], v[9], v[10]]),
         });
         Ok(())
     })?;
@@ -208,7 +208,7 @@ crate::flat_csv_row!(DatasetCsvRow);
 impl DatasetCsvRow {
     pub fn new(pose: &[f64; 7], joints: &Joints) -> Self {
         let [x, y, z, qx, qy, qz, qw] = *pose;
-        let [joint1, joint2, joint3, joint4] = *joints;
+        let [joint1, joint2, joint3, joint4] = joints.as4();
         DatasetCsvRow {
             x,
             y,

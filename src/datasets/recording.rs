@@ -38,5 +38,11 @@ pub fn read_recording(dir: &Path) -> Result<JointsAndPoses> {
             poses.len()
         );
     }
-    Ok((joints, poses))
+    Ok((
+        joints
+            .iter()
+            .map(|q: &crate::kinematics::Joints| q.as4())
+            .collect(),
+        poses,
+    ))
 }

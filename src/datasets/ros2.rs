@@ -5,7 +5,7 @@
 //! a recording that orders its joints differently still imports correctly.
 use super::pose_csv::DatasetRow;
 use crate::error::{Error, Result};
-use crate::kinematics::{CanonicalPose, PoseWarning};
+use crate::kinematics::{CanonicalPose, Joints, PoseWarning};
 use std::path::Path;
 
 #[derive(Debug, Clone, Default)]
@@ -140,8 +140,8 @@ pub fn read_poses(path: &Path) -> Result<Vec<Stamped<[f64; 7]>>> {
 /// the name columns (`nameI` ↔ `positionI`), or `None` for a row that lacks one of the names.
 pub fn read_joint_states(
     path: &Path,
-    joint_names: &[String; 4],
-) -> Result<Vec<Stamped<Option<[f64; 4]>>>> {
+    joint_names: &[String],
+) -> Result<Vec<Stamped<Option<Joints>>>> {
     let name_columns = |h: &csv::StringRecord| -> Result<(csv::StringRecord, Vec<usize>)> {
         let cols = h
             .iter()
@@ -152,7 +152,7 @@ pub fn read_joint_states(
         Ok((h.clone(), cols))
     };
     read_stamped(path, name_columns, |(h, name_cols), rec| {
-        let mut q = [f64::NAN; 4];
+        let mut q = Joints::from_fn(joint_names.len(), |_| f64::NAN);
         for (k, want) in joint_names.iter().enumerate() {
             let Some(slot) = name_cols
                 .iter()
@@ -176,7 +176,7 @@ pub const DEFAULT_PAIR_TOLERANCE_MS: f64 = 5.0;
 pub fn import(
     kinematics_pose: &Path,
     joint_states: &Path,
-    joint_names: &[String; 4],
+    joint_names: &[String],
     tolerance_ns: i128,
 ) -> Result<(Vec<DatasetRow>, ImportReport)> {
     let mut report = ImportReport::default();
@@ -201,7 +201,7 @@ pub fn import(
 
     let raw_joints = read_joint_states(joint_states, joint_names)?;
     report.joint_rows = raw_joints.len();
-    let mut joints: Vec<Stamped<[f64; 4]>> = Vec::new();
+    let mut joints: Vec<Stamped<Joints>> = Vec::new();
     for j in raw_joints {
         match j.value {
             None => report.drop("joint_states row lacks one of the joint names"),

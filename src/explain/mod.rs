@@ -238,7 +238,10 @@ pub fn explain(
     write_points(&out.join("background.csv"), &background)?;
     let mut run = Run {
         solver,
-        model: SolverModel { solver },
+        model: SolverModel {
+            solver,
+            joints: crate::kinematics::N_JOINTS,
+        },
         background,
         test,
         seed: cfg.seed,

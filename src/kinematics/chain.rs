@@ -1,32 +1,39 @@
-//! The 4-DoF arm: a [`SerialChain`] of exactly four revolute joints to `end_effector_link`, held
-//! in fixed-size arrays (and an f32 copy beside the networks) for the hot loops.
-//! Nothing here is hard-coded: all offsets, axes and limits come from the parsed description.
+//! The arm: a [`SerialChain`] of revolute joints to its tool link (4 for the OpenManipulator-X,
+//! up to [`MAX_JOINTS`]), held in fixed-capacity arrays (and an f32 copy beside the networks) for
+//! the hot loops. Nothing here is hard-coded: all offsets, axes and limits come from the parsed
+//! description.
+use super::joints::MAX_JOINTS;
 use super::pose::{canonical_quaternion, Pose};
 use super::serial::{ChainJoint, ChainLink, Dof, SerialChain, SideJoints, ToolFrame};
 use super::{Joints, N_JOINTS};
 use crate::error::{Error, Result};
 use crate::robot::{JointKind, RobotModel};
-use nalgebra::{Isometry3, Matrix6x4, RealField, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix6xX, RealField, Unit, UnitQuaternion, Vector3};
 
-/// Name of the tool link whose pose is the end-effector pose.
+/// Name of the OpenManipulator-X's tool link, whose pose is its end-effector pose.
 pub const TOOL_LINK: &str = "end_effector_link";
+
+/// World frames after each joint's rotation (index 0 = base, k = after joint k); the slots past
+/// the chain's joint count are the identity.
+pub type JointFrames = [Isometry3<f64>; MAX_JOINTS + 1];
 
 /// Transforms in a precision of choice, so the networks' f32 path and the f64 path share one FK.
 #[derive(Debug, Clone)]
 struct ChainConstants<T: RealField + Copy> {
+    n: usize,
     /// origin[k]: frame after joint k−1's rotation (or the root for k = 0) → joint k's frame.
-    origin: [Isometry3<T>; N_JOINTS],
-    axis: [Unit<Vector3<T>>; N_JOINTS],
-    /// Joint 4's frame → tool frame.
+    origin: [Isometry3<T>; MAX_JOINTS],
+    axis: [Unit<Vector3<T>>; MAX_JOINTS],
+    /// The last joint's frame → tool frame.
     tool: Isometry3<T>,
 }
 
 impl<T: RealField + Copy> ChainConstants<T> {
     #[inline]
-    fn joint_frames(&self, q: &[T; N_JOINTS]) -> [Isometry3<T>; N_JOINTS] {
-        let mut frames = [Isometry3::identity(); N_JOINTS];
+    fn joint_frames(&self, q: &[T]) -> [Isometry3<T>; MAX_JOINTS] {
+        let mut frames = [Isometry3::identity(); MAX_JOINTS];
         let mut t = Isometry3::identity();
-        for k in 0..N_JOINTS {
+        for k in 0..self.n {
             t *= self.origin[k];
             t.rotation *= UnitQuaternion::from_axis_angle(&self.axis[k], q[k]);
             frames[k] = t;
@@ -35,9 +42,9 @@ impl<T: RealField + Copy> ChainConstants<T> {
     }
 
     #[inline]
-    fn tool_pose(&self, q: &[T; N_JOINTS]) -> Isometry3<T> {
+    fn tool_pose(&self, q: &[T]) -> Isometry3<T> {
         let mut t = Isometry3::identity();
-        for ((origin, axis), &angle) in self.origin.iter().zip(&self.axis).zip(q) {
+        for ((origin, axis), &angle) in self.origin[..self.n].iter().zip(&self.axis).zip(q) {
             t *= *origin;
             t.rotation *= UnitQuaternion::from_axis_angle(axis, angle);
         }
@@ -47,7 +54,9 @@ impl<T: RealField + Copy> ChainConstants<T> {
 
 #[derive(Debug, Clone)]
 pub struct ArmChain {
-    pub joint_names: [String; N_JOINTS],
+    /// The tool link whose pose the chain's FK gives.
+    pub tool_link: String,
+    pub joint_names: Vec<String>,
     pub lower: Joints,
     pub upper: Joints,
     pub max_velocity: Joints,
@@ -59,17 +68,41 @@ pub struct ArmChain {
 }
 
 impl ArmChain {
-    /// Builds the chain with the gripper fingers held at `gripper_opening` (m, prismatic position).
+    /// The OpenManipulator-X's 4-DoF chain to `end_effector_link`, with the gripper fingers held
+    /// at `gripper_opening` (m, prismatic position).
     pub fn from_model(model: &RobotModel, gripper_opening: f64) -> Result<Self> {
-        let err = |m: String| Error::Kinematics(format!("{}: {m}", model.source.display()));
         let tool = ToolFrame::Link(TOOL_LINK.into());
         let side = SideJoints {
             opening: gripper_opening,
         };
-        let serial = SerialChain::from_model(model, &tool, side)?;
-        let revolute = |j: &ChainJoint| j.kind == JointKind::Revolute && j.multiplier == 1.0;
-        if serial.joints.len() != N_JOINTS
-            || serial.dof() != N_JOINTS
+        let chain = Self::new(model, &tool, side)?;
+        if chain.dof() != N_JOINTS {
+            return Err(Error::Kinematics(format!(
+                "{}: expected exactly {N_JOINTS} revolute joints between the root and `{TOOL_LINK}`, found {}",
+                model.source.display(),
+                chain.dof()
+            )));
+        }
+        Ok(chain)
+    }
+
+    /// The chain of revolute joints from the root to `tool`, side links held as `side`.
+    pub fn new(model: &RobotModel, tool: &ToolFrame, side: SideJoints) -> Result<Self> {
+        let serial = SerialChain::from_model(model, tool, side)?;
+        Self::from_serial(serial)
+            .map_err(|m| Error::Kinematics(format!("{}: {m}", model.source.display())))
+    }
+
+    /// `serial` in fixed-capacity form: every joint on its tool path must be revolute (or
+    /// continuous), not a mimic, and there may be at most [`MAX_JOINTS`].
+    pub fn from_serial(serial: SerialChain) -> std::result::Result<Self, String> {
+        let revolute = |j: &ChainJoint| {
+            matches!(j.kind, JointKind::Revolute | JointKind::Continuous) && j.multiplier == 1.0
+        };
+        let n = serial.dof();
+        if serial.joints.len() != n
+            || n == 0
+            || n > MAX_JOINTS
             || !serial.joints.iter().all(revolute)
         {
             let kinds: Vec<String> = serial
@@ -77,34 +110,53 @@ impl ArmChain {
                 .iter()
                 .map(|j| format!("{}:{:?}", j.name, j.kind))
                 .collect();
-            return Err(err(format!(
-                "expected exactly {N_JOINTS} revolute joints between the root and `{TOOL_LINK}`, found {kinds:?}"
-            )));
+            return Err(format!(
+                "expected 1 to {MAX_JOINTS} revolute joints between the root and `{}`, found {kinds:?}",
+                serial.tool_link
+            ));
         }
-        let origin: [Isometry3<f64>; N_JOINTS] = std::array::from_fn(|k| serial.joints[k].origin);
-        let axis: [Unit<Vector3<f64>>; N_JOINTS] = std::array::from_fn(|k| serial.joints[k].axis);
-        let pick =
-            |f: &dyn Fn(&Dof) -> f64| -> Joints { std::array::from_fn(|k| f(&serial.dofs[k])) };
+        let origin: [Isometry3<f64>; MAX_JOINTS] = std::array::from_fn(|k| {
+            serial
+                .joints
+                .get(k)
+                .map_or(Isometry3::identity(), |j| j.origin)
+        });
+        let axis: [Unit<Vector3<f64>>; MAX_JOINTS] =
+            std::array::from_fn(|k| serial.joints.get(k).map_or(Vector3::z_axis(), |j| j.axis));
+        let pick = |f: &dyn Fn(&Dof) -> f64| Joints::from_fn(n, |k| f(&serial.dofs[k]));
         let f64c = ChainConstants {
+            n,
             origin,
             axis,
             tool: serial.tool,
         };
         let f32c = ChainConstants {
+            n,
             origin: origin.map(|o| o.cast::<f32>()),
             axis: axis.map(|a| Unit::new_normalize(a.into_inner().cast::<f32>())),
             tool: serial.tool.cast::<f32>(),
         };
         Ok(ArmChain {
-            joint_names: std::array::from_fn(|k| serial.dofs[k].name.clone()),
+            joint_names: serial.dofs.iter().map(|d| d.name.clone()).collect(),
             lower: pick(&|d| d.lower),
             upper: pick(&|d| d.upper),
             max_velocity: pick(&|d| d.velocity),
             max_effort: pick(&|d| d.effort),
+            tool_link: serial.tool_link,
             links: serial.links,
             f64c,
             f32c,
         })
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.f64c.n
+    }
+
+    /// `n` zeros, one per joint.
+    pub fn zeros(&self) -> Joints {
+        Joints::zeros(self.dof())
     }
 
     /// Joint k's origin (in the frame after joint k−1) and its axis, for solvers that need the geometry.
@@ -116,12 +168,17 @@ impl ArmChain {
         self.f64c.tool
     }
 
-    pub fn within_limits(&self, q: &Joints, tol: f64) -> bool {
-        (0..N_JOINTS).all(|k| q[k] >= self.lower[k] - tol && q[k] <= self.upper[k] + tol)
+    pub fn within_limits(&self, q: &[f64], tol: f64) -> bool {
+        (0..self.dof()).all(|k| q[k] >= self.lower[k] - tol && q[k] <= self.upper[k] + tol)
+    }
+
+    /// `q` clamped into the joint limits.
+    pub fn clamp(&self, q: &[f64]) -> Joints {
+        Joints::from_fn(self.dof(), |k| q[k].clamp(self.lower[k], self.upper[k]))
     }
 
     /// End-effector pose (tool link) for one configuration.
-    pub fn fk(&self, q: &Joints) -> Pose {
+    pub fn fk(&self, q: &[f64]) -> Pose {
         let t = self.f64c.tool_pose(q);
         Pose {
             position: t.translation.vector,
@@ -135,10 +192,10 @@ impl ArmChain {
         out.extend(qs.iter().map(|q| self.fk(q).to_array()));
     }
 
-    /// The f32 path used next to the networks.
-    pub fn fk_batch_f32(&self, qs: &[[f32; N_JOINTS]], out: &mut Vec<[f32; 7]>) {
+    /// The f32 path used next to the networks: `qs` holds `dof()` values per configuration.
+    pub fn fk_batch_f32(&self, qs: &[f32], out: &mut Vec<[f32; 7]>) {
         out.clear();
-        out.extend(qs.iter().map(|q| {
+        out.extend(qs.chunks_exact(self.dof()).map(|q| {
             let t = self.f32c.tool_pose(q);
             let r = if t.rotation.w < 0.0 {
                 -t.rotation.into_inner()
@@ -151,14 +208,17 @@ impl ArmChain {
     }
 
     /// World frames after each joint's rotation (index 0 = base, k = after joint k) and the tool frame.
-    pub fn frames(&self, q: &Joints) -> ([Isometry3<f64>; N_JOINTS + 1], Isometry3<f64>) {
+    pub fn frames(&self, q: &[f64]) -> (JointFrames, Isometry3<f64>) {
+        let n = self.dof();
+        debug_assert_eq!(q.len(), n);
         let jf = self.f64c.joint_frames(q);
-        let frames = [Isometry3::identity(), jf[0], jf[1], jf[2], jf[3]];
-        (frames, jf[3] * self.f64c.tool)
+        let mut frames = [Isometry3::identity(); MAX_JOINTS + 1];
+        frames[1..=n].copy_from_slice(&jf[..n]);
+        (frames, jf[n - 1] * self.f64c.tool)
     }
 
     /// World pose of every chain link's own frame (collision shapes are placed relative to these).
-    pub fn link_frames(&self, q: &Joints) -> Vec<Isometry3<f64>> {
+    pub fn link_frames(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
         let (frames, _) = self.frames(q);
         self.links
             .iter()
@@ -166,19 +226,21 @@ impl ArmChain {
             .collect()
     }
 
-    /// Geometric Jacobian of the tool frame (rows: linear x, y, z, angular x, y, z) in world axes.
-    pub fn jacobian(&self, q: &Joints) -> Matrix6x4<f64> {
+    /// Geometric Jacobian of the tool frame (rows: linear x, y, z, angular x, y, z; one column
+    /// per joint) in world axes.
+    pub fn jacobian(&self, q: &[f64]) -> Matrix6xX<f64> {
         self.tool_and_jacobian(q).1
     }
 
     /// The tool frame (as `fk`, but the rotation not made canonical) and its Jacobian from one
     /// pass over the joints: a DLS step needs both, and the joint frames are most of the cost.
-    pub fn tool_and_jacobian(&self, q: &Joints) -> (Isometry3<f64>, Matrix6x4<f64>) {
+    pub fn tool_and_jacobian(&self, q: &[f64]) -> (Isometry3<f64>, Matrix6xX<f64>) {
+        let n = self.dof();
         let jf = self.f64c.joint_frames(q);
-        let tool = jf[3] * self.f64c.tool;
+        let tool = jf[n - 1] * self.f64c.tool;
         let tip = tool.translation.vector;
-        let mut j = Matrix6x4::zeros();
-        for (k, (frame, axis)) in jf.iter().zip(&self.f64c.axis).enumerate() {
+        let mut j = Matrix6xX::zeros(n);
+        for (k, (frame, axis)) in jf[..n].iter().zip(&self.f64c.axis).enumerate() {
             let z = frame.rotation * axis.into_inner();
             let lin = z.cross(&(tip - frame.translation.vector));
             j.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);

@@ -349,7 +349,16 @@ fn place_side_links(
     }
 }
 
-/// Where a joint off the tool path is held (see [`SideJoints`]).
+/// Where joint `j`, off the tool path, is held (see [`SideJoints`]): m for a prismatic joint,
+/// rad for a revolute one.
+pub fn side_joint_position(
+    model: &RobotModel,
+    j: &Joint,
+    side: SideJoints,
+) -> std::result::Result<f64, String> {
+    held_position(model, j, side, 0)
+}
+
 fn held_position(
     model: &RobotModel,
     j: &Joint,

@@ -1,8 +1,9 @@
 //! Building the rapier world: the arm from its URDF as one multibody with a fixed base, servo
-//! motors on joint1..4, fingers held open, and obstacles as kinematic position-based bodies.
+//! motors on the chain's joints, side links (fingers, jaws) held, and obstacles as kinematic
+//! position-based bodies.
 use crate::error::{Error, Result};
-use crate::kinematics::chain::TOOL_LINK;
-use crate::kinematics::{Joints, N_JOINTS};
+use crate::kinematics::serial::side_joint_position;
+use crate::kinematics::{ArmChain, Joints, SideJoints};
 use crate::robot::{JointKind, RobotModel};
 use crate::sim::convert::vec_to_rapier;
 use crate::sim::geometry::obstacle_collider_shape;
@@ -26,8 +27,8 @@ pub fn parking(i: usize) -> nalgebra::Vector3<f64> {
 #[derive(Clone)]
 pub struct ArmTemplate {
     robot: UrdfRobot,
-    /// Index into `robot.joints` of joint1..4.
-    arm_joints: [usize; N_JOINTS],
+    /// Index into `robot.joints` of the chain's joints, in chain order.
+    arm_joints: Vec<usize>,
     finger_joints: Vec<usize>,
     /// URDF link names of the model as loaded (before merging); `Owner::Link` indexes this.
     pub link_names: Vec<String>,
@@ -109,15 +110,24 @@ fn urdf_mass_properties(i: &rapier3d_urdf::urdf_rs::Inertial) -> MassProperties 
     )
 }
 
-/// Welds every leaf link hanging from a fixed joint, and every prismatic finger (at the open
-/// position `GRIPPER_OPEN`), onto its parent: the colliders move to the parent body at the pose
-/// they have there, the masses and inertias are summed (parallel-axis) into the parent's, and the
-/// link and its joint leave the multibody. The fingers carry no servo in the benchmark, so this
-/// only removes degrees of freedom that each cost a row and column of the multibody mass matrix.
+/// Welds every leaf link that is not on the chain (fixed tool frames, fingers, jaws) onto its
+/// parent, its joint held where [`SideJoints`] puts it (prismatic fingers at `GRIPPER_OPEN`): the
+/// colliders move to the parent body at the pose they have there, the masses and inertias are
+/// summed (parallel-axis) into the parent's, and the link and its joint leave the multibody. Side
+/// links carry no servo in the benchmark, so this only removes degrees of freedom that each cost
+/// a row and column of the multibody mass matrix.
 ///
 /// Returns, per remaining link and per collider, the index of the URDF link it came from.
-fn weld_leaves(robot: &mut UrdfRobot, urdf: &rapier3d_urdf::urdf_rs::Robot) -> Vec<Vec<usize>> {
+fn weld_leaves(
+    robot: &mut UrdfRobot,
+    model: &RobotModel,
+    chain_joints: &[usize],
+) -> Result<Vec<Vec<usize>>> {
     use rapier3d_urdf::urdf_rs::JointType;
+    let urdf = &model.parsed.0;
+    let side = SideJoints {
+        opening: GRIPPER_OPEN,
+    };
     let n = robot.links.len();
     let mut origin: Vec<Vec<usize>> = (0..n)
         .map(|i| vec![i; robot.links[i].colliders.len()])
@@ -133,26 +143,31 @@ fn weld_leaves(robot: &mut UrdfRobot, urdf: &rapier3d_urdf::urdf_rs::Robot) -> V
         let is_leaf =
             |l: usize, joints: &[rapier3d_urdf::UrdfJoint]| !joints.iter().any(|j| j.link1 == l);
         let Some(ji) = robot.joints.iter().position(|j| {
-            let kind = urdf.joints[j.source_urdf_joint_index()].joint_type.clone();
             let parent_dynamic = robot.links[j.link1].body.is_dynamic();
             parent_dynamic
-                && matches!(kind, JointType::Fixed | JointType::Prismatic)
+                && !chain_joints.contains(&j.source_urdf_joint_index())
                 && is_leaf(j.link2, &robot.joints)
         }) else {
             break;
         };
         let j = robot.joints.remove(ji);
-        let kind = urdf.joints[j.source_urdf_joint_index()].joint_type.clone();
-        let (p, c) = (j.link1, j.link2);
-        let slide = if kind == JointType::Prismatic {
-            GRIPPER_OPEN as f32
-        } else {
-            0.0
+        let source = j.source_urdf_joint_index();
+        let held =
+            side_joint_position(model, &model.joints[source], side).map_err(|m| Error::Urdf {
+                path: model.source.clone(),
+                message: m,
+            })? as f32;
+        // rapier's joint frames put the URDF axis along x.
+        let motion = match urdf.joints[source].joint_type {
+            JointType::Prismatic => Pose::from_translation(Vector::new(held, 0.0, 0.0)),
+            JointType::Revolute | JointType::Continuous => {
+                Pose::from_rotation(Rotation::from_rotation_x(held))
+            }
+            _ => Pose::IDENTITY,
         };
-        // Child pose in the parent frame: frame1 · slide along the joint's x · frame2⁻¹.
-        let rel = j.joint.local_frame1
-            * Pose::from_translation(Vector::new(slide, 0.0, 0.0))
-            * j.joint.local_frame2.inverse();
+        let (p, c) = (j.link1, j.link2);
+        // Child pose in the parent frame: frame1 · the held motion · frame2⁻¹.
+        let rel = j.joint.local_frame1 * motion * j.joint.local_frame2.inverse();
         let moved: Vec<_> = std::mem::take(&mut robot.links[c].colliders);
         for mut co in moved {
             // Not yet attached: the collider's pose is its pose in the link frame.
@@ -190,19 +205,24 @@ fn weld_leaves(robot: &mut UrdfRobot, urdf: &rapier3d_urdf::urdf_rs::Robot) -> V
         j.link1 = new_index[j.link1];
         j.link2 = new_index[j.link2];
     }
-    origin
+    Ok(origin
         .into_iter()
         .zip(welded)
         .filter(|(_, w)| !w)
         .map(|(o, _)| o)
-        .collect()
+        .collect())
 }
 
 impl ArmTemplate {
     /// Builds the rapier multibody from the robot as loaded (its URDF is not read again). The
-    /// servoed joints are the actuated joints on the path from the root to the tool link, in
-    /// chain order, as `ArmChain` takes them; the prismatic joints are the fingers.
-    pub fn load(model: &RobotModel, servo: &ServoConfig, engine: &EngineConfig) -> Result<Self> {
+    /// servoed joints are `chain`'s, in chain order; every other joint is a side joint, welded
+    /// (`FingerModel::Rigid`) or, for prismatic fingers, held by a spring (`Sprung`).
+    pub fn load(
+        model: &RobotModel,
+        chain: &ArmChain,
+        servo: &ServoConfig,
+        engine: &EngineConfig,
+    ) -> Result<Self> {
         let err = |m: String| Error::Urdf {
             path: model.source.clone(),
             message: m,
@@ -226,28 +246,25 @@ impl ArmTemplate {
             .iter()
             .map(|l| urdf_robot.links[l.urdf_link_index].name.clone())
             .collect();
+        // Indices into `model.joints`, which is also the order of `urdf_robot.joints`.
+        let chain_joints = chain
+            .joint_names
+            .iter()
+            .map(|name| {
+                model
+                    .joints
+                    .iter()
+                    .position(|j| &j.name == name)
+                    .ok_or_else(|| err(format!("the chain's joint `{name}` is not in the URDF")))
+            })
+            .collect::<Result<Vec<usize>>>()?;
         let collider_links = match engine.fingers {
-            FingerModel::Rigid => weld_leaves(&mut robot, urdf_robot),
+            FingerModel::Rigid => weld_leaves(&mut robot, model, &chain_joints)?,
             FingerModel::Sprung => (0..robot.links.len())
                 .map(|i| vec![i; robot.links[i].colliders.len()])
                 .collect(),
         };
-        let tool = model
-            .link_index(TOOL_LINK)
-            .ok_or_else(|| err(format!("no link named `{TOOL_LINK}`")))?;
-        // Indices into `model.joints`, which is also the order of `urdf_robot.joints`.
-        let chain_joints: Vec<usize> = model
-            .path_indices_to(tool)
-            .into_iter()
-            .filter(|&i| model.joints[i].kind != JointKind::Fixed)
-            .collect();
-        let revolute = |&i: &usize| model.joints[i].kind == JointKind::Revolute;
-        if chain_joints.len() != N_JOINTS || !chain_joints.iter().all(revolute) {
-            return Err(err(format!(
-                "expected exactly {N_JOINTS} revolute joints between the root and `{TOOL_LINK}`"
-            )));
-        }
-        let mut arm_joints = [usize::MAX; N_JOINTS];
+        let mut arm_joints = vec![usize::MAX; chain_joints.len()];
         let mut finger_joints = Vec::new();
         for (i, j) in robot.joints.iter().enumerate() {
             if let Some(k) = chain_joints.iter().position(|&c| c == j.urdf_joint_index) {
@@ -262,15 +279,15 @@ impl ArmTemplate {
                 model.joints[chain_joints[k]].name
             )));
         }
-        for &i in &arm_joints {
+        for (k, &i) in arm_joints.iter().enumerate() {
             let j = &mut robot.joints[i].joint;
             j.set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
-            j.set_motor_max_force(JointAxis::AngX, servo.max_torque as f32);
+            j.set_motor_max_force(JointAxis::AngX, servo.max_torque[k] as f32);
             j.set_motor_position(
                 JointAxis::AngX,
                 0.0,
-                servo.stiffness as f32,
-                servo.damping as f32,
+                servo.stiffness[k] as f32,
+                servo.damping[k] as f32,
             );
         }
         // Fingers have no servo of their own in the benchmark: hold them at the open position.
@@ -288,6 +305,11 @@ impl ArmTemplate {
             collider_links,
             engine: engine.clone(),
         })
+    }
+
+    /// Number of servoed joints.
+    pub fn dof(&self) -> usize {
+        self.arm_joints.len()
     }
 }
 
@@ -324,7 +346,8 @@ pub struct SimWorld {
     pub multibody_joints: MultibodyJointSet,
     pub soft_bodies: SoftBodySet,
     pub ccd: CCDSolver,
-    pub arm_joints: [MultibodyJointHandle; N_JOINTS],
+    /// The chain's joints, in chain order.
+    pub arm_joints: Vec<MultibodyJointHandle>,
     /// Every collider of the world with its owner, in insertion order.
     pub owners: Vec<(ColliderHandle, Owner)>,
     pub obstacles: Vec<ObstacleBody>,
@@ -345,11 +368,19 @@ impl SimWorld {
             &mut multibody_joints,
             UrdfMultibodyOptions::empty(),
         );
-        let arm_joints = template.arm_joints.map(|i| handles.joints[i].joint);
-        if arm_joints.iter().any(Option::is_none) {
-            return Err(not_one_multibody());
+        let arm_joints = template
+            .arm_joints
+            .iter()
+            .map(|&i| handles.joints[i].joint)
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(not_one_multibody)?;
+        if scene.start.len() != arm_joints.len() {
+            return Err(Error::Invalid(format!(
+                "the scene starts with {} joints, the arm has {}",
+                scene.start.len(),
+                arm_joints.len()
+            )));
         }
-        let arm_joints = arm_joints.map(|h| h.unwrap_or_else(|| unreachable!()));
         let mut owners = Vec::new();
         for (li, l) in handles.links.iter().enumerate() {
             for (ci, c) in l.colliders.iter().enumerate() {
@@ -386,11 +417,12 @@ impl SimWorld {
         })
     }
 
-    /// Joint positions and velocities of joint1..4 (f64 at the edge).
+    /// Joint positions and velocities of the chain's joints (f64 at the edge).
     pub fn joint_state(&self) -> (Joints, Joints) {
-        let mut q = [f64::NAN; N_JOINTS];
-        let mut v = [f64::NAN; N_JOINTS];
-        for k in 0..N_JOINTS {
+        let n = self.arm_joints.len();
+        let mut q = Joints::from_fn(n, |_| f64::NAN);
+        let mut v = q;
+        for k in 0..n {
             if let Some((mb, link)) = self.multibody_joints.get(self.arm_joints[k]) {
                 if let Some(l) = mb.link(link) {
                     q[k] = l.joint().coords()[3] as f64;
@@ -402,16 +434,16 @@ impl SimWorld {
     }
 
     /// Servo set-points: position and feed-forward velocity per joint.
-    pub fn command(&mut self, target: &Joints, velocity: &Joints, servo: &ServoConfig) {
-        for k in 0..N_JOINTS {
+    pub fn command(&mut self, target: &[f64], velocity: &[f64], servo: &ServoConfig) {
+        for k in 0..self.arm_joints.len() {
             if let Some((mb, link)) = self.multibody_joints.get_mut(self.arm_joints[k]) {
                 if let Some(l) = mb.link_mut(link) {
                     l.joint.data.set_motor(
                         JointAxis::AngX,
                         target[k] as f32,
                         velocity[k] as f32,
-                        servo.stiffness as f32,
-                        servo.damping as f32,
+                        servo.stiffness[k] as f32,
+                        servo.damping[k] as f32,
                     );
                 }
             }
@@ -443,7 +475,7 @@ fn not_one_multibody() -> Error {
     Error::Invalid("the arm's joints did not form one multibody".into())
 }
 
-/// Start configuration: generalized coordinates are displaced from zero (joint1..4 to
+/// Start configuration: generalized coordinates are displaced from zero (the chain's joints to
 /// `scene.start`, the fingers to `GRIPPER_OPEN`), then the link poses follow by forward
 /// kinematics. `root` is any joint handle of the arm's multibody.
 fn set_start_configuration(
@@ -458,7 +490,7 @@ fn set_start_configuration(
     let (mb, _) = multibody_joints.get_mut(root).ok_or_else(missing)?;
     let mut disp = vec![0.0f32; mb.ndofs()];
     let dof = |mb: &Multibody, link: usize| mb.link(link).map(|l| l.assembly_id());
-    for k in 0..N_JOINTS {
+    for k in 0..template.arm_joints.len() {
         let h = handles.joints[template.arm_joints[k]]
             .joint
             .ok_or_else(missing)?;

@@ -89,6 +89,7 @@ impl SimContext {
         )));
         let template = ArmTemplate::load(
             simulated.as_ref().unwrap_or(&model),
+            &chain,
             &config.servo,
             &config.engine,
         )?;
@@ -107,6 +108,7 @@ impl SimContext {
     pub fn reload_template(&mut self) -> Result<()> {
         self.template = ArmTemplate::load(
             self.simulated.as_ref().unwrap_or(&self.model),
+            &self.chain,
             &self.config.servo,
             &self.config.engine,
         )?;

@@ -1,6 +1,6 @@
 //! Per-scene measurements: contacts (from rapier's events and contact manifolds), clearance (exact
 //! distances of `sim::distance` every step) and task metrics (end-effector error, smoothness, settling).
-use crate::kinematics::{Joints, N_JOINTS};
+use crate::kinematics::{Joints, MAX_JOINTS};
 use crate::sim::arm::{Owner, SimWorld};
 use crate::sim::convert::{iso_from_rapier, vec_from_rapier};
 use crate::sim::distance::{signed_distance, Shape};
@@ -347,7 +347,7 @@ pub struct TaskMeter {
     history: Vec<Joints>,
     jerk_sq: f64,
     jerk_n: usize,
-    at_limit: [bool; N_JOINTS],
+    at_limit: [bool; MAX_JOINTS],
     pub path_length: f64,
     pub time_to_5mm: Option<f64>,
     /// When the end effector last entered the 5 mm ball around the target (None while outside).
@@ -369,7 +369,7 @@ impl TaskMeter {
             history: Vec::with_capacity(4),
             jerk_sq: 0.0,
             jerk_n: 0,
-            at_limit: [false; N_JOINTS],
+            at_limit: [false; MAX_JOINTS],
             path_length: 0.0,
             time_to_5mm: None,
             within_5mm_since: None,
@@ -401,7 +401,7 @@ impl TaskMeter {
         }
         if self.history.len() == 3 {
             let h = &self.history;
-            for k in 0..N_JOINTS {
+            for k in 0..q.len() {
                 let j = (q[k] - 3.0 * h[2][k] + 3.0 * h[1][k] - h[0][k]) / (dt * dt * dt);
                 self.jerk_sq += j * j;
                 self.jerk_n += 1;
@@ -409,7 +409,7 @@ impl TaskMeter {
             self.history.remove(0);
         }
         self.history.push(*q);
-        for k in 0..N_JOINTS {
+        for k in 0..q.len() {
             let at = q[k] <= lower[k] + LIMIT_BAND || q[k] >= upper[k] - LIMIT_BAND;
             if at && !self.at_limit[k] {
                 self.limit_hits += 1;

@@ -2,7 +2,7 @@
 //! (`rrt` crate). The planner itself is time-blind, so a configuration counts as free only if it
 //! clears every obstacle at every time of the horizon; the certifier then times the path at the
 //! servo speed limit and re-checks it continuously against the obstacles' motion.
-use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints};
 use crate::sim::distance::distance;
 use crate::sim::geometry::ArmGeometry;
 use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
@@ -48,12 +48,12 @@ pub fn plan_path(
     let rng = RefCell::new(ChaCha8Rng::seed_from_u64(seed));
     let sample = || -> Vec<f64> {
         let mut r = rng.borrow_mut();
-        (0..N_JOINTS)
+        (0..chain.dof())
             .map(|k| r.random_range(chain.lower[k]..=chain.upper[k]))
             .collect()
     };
     let is_free = |q: &[f64]| -> bool {
-        let q: Joints = [q[0], q[1], q[2], q[3]];
+        let q = Joints::from_slice(q);
         if !chain.within_limits(&q, 0.0) {
             return false;
         }
@@ -71,7 +71,7 @@ pub fn plan_path(
         cfg.max_tries,
     )
     .ok()?;
-    let mut out: Vec<Joints> = path.iter().map(|q| [q[0], q[1], q[2], q[3]]).collect();
+    let mut out: Vec<Joints> = path.iter().map(|q| Joints::from_slice(q)).collect();
     // The crate's path runs root to root; make sure both ends are exactly ours.
     if out.first() != Some(start) {
         out.insert(0, *start);
@@ -140,11 +140,11 @@ fn segment_clear_always(
     margin: f64,
     horizon: f64,
 ) -> bool {
-    let dq: Joints = [0, 1, 2, 3].map(|k| b[k] - a[k]);
+    let dq = b.sub(a);
     let length = probe.arm_motion_bound(&dq);
     let mut u = 0.0;
     loop {
-        let q = [0, 1, 2, 3].map(|k| a[k] + dq[k] * u);
+        let q = a.zip_map(&dq, |a, d| a + d * u);
         // An infinite cap: no time is skipped above the running minimum, so the value bounds
         // the clearance at every time.
         let c = probe.min_over_time(&q, 0.0, horizon, f64::INFINITY, margin);
@@ -165,7 +165,7 @@ pub fn time_path(path: &[Joints], max_velocity: f64) -> TimedPath {
     for (i, q) in path.iter().enumerate() {
         if i > 0 {
             let p = &path[i - 1];
-            let longest = (0..N_JOINTS)
+            let longest = (0..q.len())
                 .map(|k| (q[k] - p[k]).abs())
                 .fold(0.0, f64::max);
             t += longest / max_velocity;

@@ -2,7 +2,7 @@
 //! every scene in ONE `solve_batch` call (open loop), then simulate the scenes in parallel, one
 //! rapier pipeline per scene, results in scene order.
 use crate::error::{Error, Result};
-use crate::kinematics::{ArmChain, Joints, Pose, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints, Pose};
 use crate::sim::arm::{ArmTemplate, EngineConfig, SimWorld};
 use crate::sim::executor::{
     Commander, EpisodeSetup, ExecutionStats, Executor, ExecutorConfig, Observation,
@@ -368,10 +368,7 @@ impl<'a> Episode<'a> {
         let contacts = ContactMeter::new(&world);
         let clearance = ClearanceMeter::new(&world);
         let task = TaskMeter::new(scene.target.position);
-        let clamp = |q: &Joints| -> Joints {
-            [0, 1, 2, 3].map(|k| q[k].clamp(chain.lower[k], chain.upper[k]))
-        };
-        let targets: Vec<Joints> = solutions.iter().map(|s| clamp(&s.joints)).collect();
+        let targets: Vec<Joints> = solutions.iter().map(|s| chain.clamp(&s.joints)).collect();
         let mut observation = Observation::new(scene);
         observation.sense(scene, 0.0, cfg.dt);
         let commander = Commander::new(
@@ -484,7 +481,7 @@ impl<'a> Episode<'a> {
     fn at_rest(&self, q: &Joints, v: &Joints) -> bool {
         let servo = &self.cfg.servo;
         let last = self.commander.goal();
-        let near = (0..N_JOINTS).all(|k| (q[k] - last[k]).abs() <= servo.settle_tolerance);
+        let near = (0..q.len()).all(|k| (q[k] - last[k]).abs() <= servo.settle_tolerance);
         let slow = v.iter().all(|x| x.abs() <= servo.settle_velocity);
         near && slow
     }

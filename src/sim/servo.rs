@@ -1,15 +1,23 @@
 //! Servo emulation (Dynamixel XM430-W350: ≤ 4.8 rad/s, ≤ 4.1 N·m) and the waypoint follower that
 //! turns an open-loop list of joint targets into rate-limited set-points.
-use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints};
+
+/// Motor torque at which a joint's servo saturates, as a position error (rad): the
+/// OpenManipulator-X's XM430 servos were tuned to 2000 N·m/rad at 4.1 N·m, and every arm's joints
+/// get the same error-to-saturation, so a joint with more torque gets a stiffer servo.
+pub const SATURATION_ERROR: f64 = 4.1 / 2000.0;
+/// Derivative gain over proportional gain (s): 10 N·m·s/rad at 2000 N·m/rad.
+pub const DAMPING_TIME: f64 = 10.0 / 2000.0;
 
 #[derive(Debug, Clone)]
 pub struct ServoConfig {
-    /// PD gains of the force-based motor (N·m/rad, N·m·s/rad).
-    pub stiffness: f64,
-    pub damping: f64,
-    /// Motor torque limit (N·m), from the URDF effort limit.
-    pub max_torque: f64,
-    /// Set-point rate limit (rad/s), from the URDF velocity limit.
+    /// PD gains of each joint's force-based motor (N·m/rad, N·m·s/rad).
+    pub stiffness: Joints,
+    pub damping: Joints,
+    /// Motor torque limit per joint (N·m), from the URDF effort limits.
+    pub max_torque: Joints,
+    /// Set-point rate limit (rad/s), the slowest joint's URDF velocity limit, so a path timed
+    /// by it is followed by every joint.
     pub max_velocity: f64,
     /// Advance to the next waypoint once every joint is this close to the current one (rad)…
     pub waypoint_tolerance: f64,
@@ -30,23 +38,30 @@ pub struct ServoConfig {
 }
 
 impl ServoConfig {
-    /// Gains tuned so an unobstructed arm holds a target within 1 mrad under gravity
-    /// (see `tests/sim_validation.rs`); limits taken from the chain (URDF).
+    /// Per joint, the URDF's effort limit, saturating at [`SATURATION_ERROR`] with derivative
+    /// time [`DAMPING_TIME`]: the OpenManipulator-X holds a target within 1 mrad under gravity
+    /// (see `tests/sim_servo.rs`, which checks every shipped arm); the set-point rate is the
+    /// slowest joint's velocity limit.
     pub fn for_chain(chain: &ArmChain) -> Self {
-        let min = |v: &Joints| v.iter().copied().fold(f64::INFINITY, f64::min);
+        let stiffness = chain.max_effort.map(|e| e / SATURATION_ERROR);
+        let slowest = chain
+            .max_velocity
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
         Self::with_gains_and_limits(
-            2000.0,
-            10.0,
-            min(&chain.max_effort),
-            min(&chain.max_velocity),
+            stiffness,
+            stiffness.map(|k| k * DAMPING_TIME),
+            chain.max_effort,
+            slowest,
         )
     }
 
     /// The given PD gains and motor limits with the tuned follower and settling thresholds.
     pub fn with_gains_and_limits(
-        stiffness: f64,
-        damping: f64,
-        max_torque: f64,
+        stiffness: Joints,
+        damping: Joints,
+        max_torque: Joints,
         max_velocity: f64,
     ) -> Self {
         ServoConfig {
@@ -118,11 +133,11 @@ impl WaypointFollower {
     /// Advances by `dt` given the measured joints; returns the set-point and its velocity.
     pub fn update(&mut self, q: &Joints, dt: f64, cfg: &ServoConfig) -> (Joints, Joints) {
         let Some(&wp) = self.waypoints.get(self.current) else {
-            return (self.setpoint, [0.0; N_JOINTS]);
+            return (self.setpoint, Joints::zeros(q.len()));
         };
         self.time_on_current += dt;
         self.elapsed += dt;
-        let close = (0..N_JOINTS).all(|k| (q[k] - wp[k]).abs() <= cfg.waypoint_tolerance);
+        let close = (0..q.len()).all(|k| (q[k] - wp[k]).abs() <= cfg.waypoint_tolerance);
         if !self.on_last()
             && ((self.setpoint_reached() && close) || self.time_on_current >= self.budget)
         {
@@ -132,14 +147,14 @@ impl WaypointFollower {
         if self.elapsed >= self.deadline {
             self.current = self.waypoints.len() - 1;
         }
-        let lagging = (0..N_JOINTS).any(|k| (q[k] - self.setpoint[k]).abs() > cfg.hold_error);
+        let lagging = (0..q.len()).any(|k| (q[k] - self.setpoint[k]).abs() > cfg.hold_error);
         if lagging {
-            return (self.setpoint, [0.0; N_JOINTS]);
+            return (self.setpoint, Joints::zeros(q.len()));
         }
         let wp = self.waypoints[self.current];
         let step = cfg.max_velocity * dt;
-        let mut vel = [0.0; N_JOINTS];
-        for k in 0..N_JOINTS {
+        let mut vel = Joints::zeros(q.len());
+        for k in 0..q.len() {
             let d = (wp[k] - self.setpoint[k]).clamp(-step, step);
             // Land exactly on the waypoint so "reached" is an equality, not a tolerance.
             self.setpoint[k] = if (wp[k] - self.setpoint[k]).abs() <= step {
@@ -157,19 +172,24 @@ impl WaypointFollower {
 mod tests {
     use super::*;
 
+    fn j(a: [f64; 4]) -> Joints {
+        Joints::from(a)
+    }
+
     fn test_config() -> ServoConfig {
-        ServoConfig::with_gains_and_limits(1.0, 1.0, 1.0, 4.8)
+        let one = Joints::from([1.0; 4]);
+        ServoConfig::with_gains_and_limits(one, one, one, 4.8)
     }
 
     #[test]
     fn setpoint_holds_while_the_arm_lags() {
         let cfg = test_config();
         let dt = 1.0 / 240.0;
-        let mut f = WaypointFollower::new([0.0; 4], vec![[1.0, 0.0, 0.0, 0.0]], 3.0, &cfg);
+        let mut f = WaypointFollower::new(j([0.0; 4]), vec![j([1.0, 0.0, 0.0, 0.0])], 3.0, &cfg);
         // The arm stays blocked at 0: the set-point advances only until it leads by hold_error.
-        let mut sp = [0.0; 4];
+        let mut sp = j([0.0; 4]);
         for _ in 0..240 {
-            sp = f.update(&[0.0; 4], dt, &cfg).0;
+            sp = f.update(&j([0.0; 4]), dt, &cfg).0;
         }
         assert!(sp[0] > cfg.hold_error && sp[0] <= cfg.hold_error + 4.8 * dt + 1e-12);
     }
@@ -179,11 +199,13 @@ mod tests {
         let cfg = test_config();
         let dt = 1.0 / 240.0;
         // 40 waypoints × 0.25 s budget would take 10 s; the arm never moves (fully blocked).
-        let wps: Vec<Joints> = (1..=40).map(|i| [i as f64 * 0.05, 0.0, 0.0, 0.0]).collect();
-        let mut f = WaypointFollower::new([0.0; 4], wps, 3.0, &cfg);
+        let wps: Vec<Joints> = (1..=40)
+            .map(|i| j([i as f64 * 0.05, 0.0, 0.0, 0.0]))
+            .collect();
+        let mut f = WaypointFollower::new(j([0.0; 4]), wps, 3.0, &cfg);
         let mut on_last_at = None;
         for step in 1..=720 {
-            f.update(&[0.0; 4], dt, &cfg);
+            f.update(&j([0.0; 4]), dt, &cfg);
             if f.on_last() && on_last_at.is_none() {
                 on_last_at = Some(step as f64 * dt);
             }
@@ -196,8 +218,8 @@ mod tests {
     fn setpoint_rate_is_limited() {
         let cfg = test_config();
         let dt = 1.0 / 240.0;
-        let mut f = WaypointFollower::new([0.0; 4], vec![[1.0, -1.0, 0.0, 0.5]], 3.0, &cfg);
-        let mut prev = [0.0; 4];
+        let mut f = WaypointFollower::new(j([0.0; 4]), vec![j([1.0, -1.0, 0.0, 0.5])], 3.0, &cfg);
+        let mut prev = j([0.0; 4]);
         for _ in 0..100 {
             let (sp, v) = f.update(&prev, dt, &cfg);
             for k in 0..4 {

@@ -100,7 +100,7 @@ impl PlanarGeometry {
 
     /// All IK branches for a pose, each with a flag telling whether it is exact and inside the limits.
     /// Returns 4 candidates: (yaw facing, yaw reversed) × (elbow a, elbow b); at most two are valid.
-    pub fn candidates(&self, pose: &Pose, lower: &Joints, upper: &Joints) -> [(Joints, bool); 4] {
+    pub fn candidates(&self, pose: &Pose, lower: &[f64], upper: &[f64]) -> [(Joints, bool); 4] {
         let (yaw0, facing_ok) = self.yaws(pose);
         let first = self.branch(pose, yaw0, facing_ok, lower, upper);
         let second = self.branch(pose, wrap(yaw0 + PI), !facing_ok, lower, upper);
@@ -111,8 +111,8 @@ impl PlanarGeometry {
     pub fn consistent_candidates(
         &self,
         pose: &Pose,
-        lower: &Joints,
-        upper: &Joints,
+        lower: &[f64],
+        upper: &[f64],
     ) -> [(Joints, bool); 2] {
         let (yaw0, facing_ok) = self.yaws(pose);
         let yaw = if facing_ok { yaw0 } else { wrap(yaw0 + PI) };
@@ -145,8 +145,8 @@ impl PlanarGeometry {
         pose: &Pose,
         yaw: f64,
         yaw_ok: bool,
-        lower: &Joints,
-        upper: &Joints,
+        lower: &[f64],
+        upper: &[f64],
     ) -> [(Joints, bool); 2] {
         let p = pose.position;
         let x_axis = pose.orientation * Vector3::x();
@@ -162,14 +162,14 @@ impl PlanarGeometry {
         let cos_g = cos_g.clamp(-1.0, 1.0);
         let sin_g = (1.0 - cos_g * cos_g).sqrt();
         let w_angle = w.y.atan2(w.x);
-        let mut out = [([0.0; 4], false); 2];
+        let mut out = [(Joints::zeros(4), false); 2];
         for (ei, sign) in [1.0, -1.0].into_iter().enumerate() {
             let g_sin = sign * sin_g;
             let g = g_sin.atan2(cos_g);
             let alpha = w_angle - (lb * g_sin).atan2(la + lb * cos_g);
             let a = self.upper_arm_angle - alpha;
             let b = self.forearm_angle - alpha - g;
-            let q = [yaw, wrap(a), wrap(b - a), wrap(c - b)];
+            let q = Joints::from([yaw, wrap(a), wrap(b - a), wrap(c - b)]);
             let inside = (0..4)
                 .all(|k| q[k] >= lower[k] - LIMIT_TOLERANCE && q[k] <= upper[k] + LIMIT_TOLERANCE);
             out[ei] = (q, yaw_ok && exact && inside);
@@ -193,7 +193,7 @@ impl AnalyticIk {
         Ok(AnalyticIk {
             chain,
             geometry,
-            preferred: [0.0; 4],
+            preferred: Joints::zeros(4),
         })
     }
 
@@ -250,18 +250,15 @@ impl AnalyticIk {
             None => {
                 // Best effort for an unreachable target: clamp every branch into the limits and keep
                 // the one whose end effector lands nearest the target.
-                let clamp = |q: &Joints| -> Joints {
-                    [0, 1, 2, 3].map(|k| q[k].clamp(self.chain.lower[k], self.chain.upper[k]))
-                };
                 let q = cands
                     .iter()
-                    .map(|(q, _)| clamp(q))
+                    .map(|(q, _)| self.chain.clamp(q))
                     .min_by(|a, b| {
                         let ea = (self.chain.fk(a).position - pose.position).norm();
                         let eb = (self.chain.fk(b).position - pose.position).norm();
                         ea.total_cmp(&eb)
                     })
-                    .unwrap_or([0.0; 4]);
+                    .unwrap_or(Joints::zeros(4));
                 IkSolution {
                     joints: q,
                     status: IkStatus::Unreachable,

@@ -2,11 +2,13 @@
 //! (JᵀJ + λ² I)⁻¹ Jᵀ W e), with e the 6-D pose error (position; orientation as the rotation
 //! vector of R* Rᵀ) weighted by W = diag(1,1,1,w,w,w).
 //! A 4-DoF arm cannot realise arbitrary orientations, so orientation is weighted below position and
-//! convergence asks for the position tolerance and an orientation tolerance.
+//! convergence asks for the position tolerance and an orientation tolerance. Any number of joints:
+//! the step solves an N×N system.
 use super::{IkSolution, IkSolver, IkStatus};
 use crate::error::Result;
 use crate::kinematics::{ArmChain, Joints, Pose};
-use nalgebra::{Matrix4, Vector6};
+use nalgebra::{DMatrix, Vector6};
+use rand::{Rng, SeedableRng};
 
 #[derive(Debug, Clone)]
 pub struct DlsConfig {
@@ -19,7 +21,9 @@ pub struct DlsConfig {
     pub orientation_weight: f64,
     /// Largest joint change per iteration (rad); keeps steps inside the linearisation's validity.
     pub max_step: f64,
-    /// Initial guesses tried in order until one converges (deterministic restarts).
+    /// Initial guesses tried in order until one converges (deterministic restarts). The
+    /// default's are the OpenManipulator-X's; a chain they do not fit gets
+    /// [`DlsConfig::guesses_for`] instead (see [`DlsIk::new`]).
     pub initial_guesses: Vec<Joints>,
 }
 
@@ -33,12 +37,36 @@ impl Default for DlsConfig {
             orientation_weight: 0.2,
             max_step: 0.3,
             initial_guesses: vec![
-                [0.0, 0.0, 0.0, 0.0],
-                [0.0, -0.8, 0.6, 0.5],
-                [0.0, 0.6, -0.4, 0.8],
-                [0.0, 0.3, 0.9, -0.9],
+                Joints::from([0.0, 0.0, 0.0, 0.0]),
+                Joints::from([0.0, -0.8, 0.6, 0.5]),
+                Joints::from([0.0, 0.6, -0.4, 0.8]),
+                Joints::from([0.0, 0.3, 0.9, -0.9]),
             ],
         }
+    }
+}
+
+impl DlsConfig {
+    /// Four guesses for any chain: the middle of the joint ranges, then three seeded draws from
+    /// the middle 60% of each range (ChaCha8, seed 0: the same guesses on every run).
+    pub fn guesses_for(chain: &ArmChain) -> Vec<Joints> {
+        let mid = chain.lower.zip_map(&chain.upper, |l, u| 0.5 * (l + u));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+        let mut guesses = vec![mid];
+        for _ in 0..3 {
+            guesses.push(mid.zip_map(&chain.upper, |m, u| {
+                let half = 0.6 * (u - m);
+                m + half * rng.random_range(-1.0..=1.0)
+            }));
+        }
+        guesses
+    }
+
+    /// Whether every guess has the chain's joint count and lies within its limits.
+    fn fits(&self, chain: &ArmChain) -> bool {
+        self.initial_guesses
+            .iter()
+            .all(|q| q.len() == chain.dof() && chain.within_limits(q, 0.0))
     }
 }
 
@@ -59,7 +87,12 @@ pub struct DlsRun {
 }
 
 impl DlsIk {
-    pub fn new(chain: ArmChain, config: DlsConfig) -> Self {
+    /// `config`'s guesses are replaced by [`DlsConfig::guesses_for`] the chain when they do
+    /// not fit it (another joint count, or outside its limits).
+    pub fn new(chain: ArmChain, mut config: DlsConfig) -> Self {
+        if !config.fits(&chain) {
+            config.initial_guesses = DlsConfig::guesses_for(&chain);
+        }
         DlsIk { chain, config }
     }
 
@@ -102,9 +135,10 @@ impl DlsIk {
             for r in 0..6 {
                 j.row_mut(r).scale_mut(weights[r]);
             }
-            // Jᵀ (J Jᵀ + λ² I)⁻¹ e = (Jᵀ J + λ² I)⁻¹ Jᵀ e: the same step from a 4×4 system
+            // Jᵀ (J Jᵀ + λ² I)⁻¹ e = (Jᵀ J + λ² I)⁻¹ Jᵀ e: the same step from an N×N system
             // instead of a 6×6 one.
-            let jtj = j.transpose() * j + Matrix4::identity() * (c.damping * c.damping);
+            let n = q.len();
+            let jtj = j.transpose() * &j + DMatrix::identity(n, n) * (c.damping * c.damping);
             let Some(chol) = jtj.cholesky() else {
                 return DlsRun {
                     joints: q,
@@ -116,7 +150,7 @@ impl DlsIk {
             };
             let dq = chol.solve(&(j.transpose() * e));
             let scale = (c.max_step / dq.amax()).min(1.0);
-            for k in 0..4 {
+            for k in 0..n {
                 q[k] = (q[k] + dq[k] * scale).clamp(self.chain.lower[k], self.chain.upper[k]);
             }
             it += 1;
@@ -137,7 +171,7 @@ impl DlsIk {
             }
         }
         best.unwrap_or(DlsRun {
-            joints: [0.0; 4],
+            joints: self.chain.zeros(),
             position_error: f64::INFINITY,
             orientation_error: f64::INFINITY,
             iterations: 0,

@@ -106,7 +106,7 @@ mod tests {
         }
         fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
             let one = IkSolution {
-                joints: [0.0; 4],
+                joints: crate::kinematics::Joints::zeros(4),
                 status: IkStatus::Unreachable,
             };
             Ok(vec![one; poses.len().saturating_sub(1)])

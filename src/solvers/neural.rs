@@ -3,7 +3,7 @@
 //! evaluation and the simulator measure.
 use super::{IkSolution, IkSolver, IkStatus};
 use crate::error::{Error, Result};
-use crate::kinematics::{ArmChain, Pose};
+use crate::kinematics::{ArmChain, Joints, Pose};
 use crate::nets::{PoseJacobian, PoseToJoints, TorchFk};
 
 /// A network's forward pass, with input gradients where its runtime has them.
@@ -109,7 +109,7 @@ pub(crate) fn ok_solutions(joints: Vec<[f64; 4]>) -> Vec<IkSolution> {
     joints
         .into_iter()
         .map(|q| IkSolution {
-            joints: q,
+            joints: Joints::from(q),
             status: IkStatus::Ok,
         })
         .collect()

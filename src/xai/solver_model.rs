@@ -1,4 +1,4 @@
-//! Any `IkSolver` as a `BatchModel` f: R⁷ → R⁴. Perturbed rows (coalitions mixing a test pose with
+//! Any `IkSolver` as a `BatchModel` f: R⁷ → Rᴺ (N joints). Perturbed rows (coalitions mixing a test pose with
 //! background poses) generally have non-unit quaternions; like every input in the harness they are
 //! canonicalised before the solver sees them, so attributions describe the deployed pipeline.
 use crate::solvers::IkSolver;
@@ -6,6 +6,8 @@ use crate::xai::BatchModel;
 
 pub struct SolverModel<'a> {
     pub solver: &'a dyn IkSolver,
+    /// The solver's joint count.
+    pub joints: usize,
 }
 
 impl BatchModel for SolverModel<'_> {
@@ -13,7 +15,7 @@ impl BatchModel for SolverModel<'_> {
         7
     }
     fn n_outputs(&self) -> usize {
-        4
+        self.joints
     }
     fn predict(&self, rows: &[f64]) -> crate::Result<Vec<f64>> {
         let raw: Vec<[f64; 7]> = rows
@@ -21,6 +23,14 @@ impl BatchModel for SolverModel<'_> {
             .map(|c| c.try_into().unwrap())
             .collect();
         let sols = self.solver.solve_raw(&raw)?;
-        Ok(sols.iter().flat_map(|s| s.joints).collect())
+        if let Some(s) = sols.iter().find(|s| s.joints.len() != self.joints) {
+            return Err(crate::Error::Invalid(format!(
+                "solver `{}` answered {} joints, expected {}",
+                self.solver.name(),
+                s.joints.len(),
+                self.joints
+            )));
+        }
+        Ok(sols.iter().flat_map(|s| s.joints.iter().copied()).collect())
     }
 }

@@ -13,13 +13,15 @@ pub fn bin() -> std::process::Command {
 }
 
 /// A static scene without obstacles whose arm starts (and is held) at `q`; the target is unused.
-pub fn obstacle_free_scene(q: [f64; 4]) -> iknet_bench::sim::Scene {
+pub fn obstacle_free_scene(
+    q: impl Into<iknet_bench::kinematics::Joints>,
+) -> iknet_bench::sim::Scene {
     use nalgebra::{UnitQuaternion, Vector3};
     iknet_bench::sim::Scene {
         suite: iknet_bench::sim::Suite::Static,
         seed: 0,
         index: 0,
-        start: q,
+        start: q.into(),
         target: iknet_bench::kinematics::Pose {
             position: Vector3::zeros(),
             orientation: UnitQuaternion::identity(),
@@ -68,7 +70,7 @@ impl iknet_bench::solvers::IkSolver for OffsetIk {
             .solve_batch(poses)?
             .into_iter()
             .map(|s| iknet_bench::solvers::IkSolution {
-                joints: [0, 1, 2, 3].map(|k| s.joints[k] + self.1[k]),
+                joints: s.joints.zip_map(&self.1, |a, b| a + b),
                 status: s.status,
             })
             .collect())

@@ -19,7 +19,7 @@ pub fn evaluate(solver: &dyn IkSolver, seed: u64, scenarios: usize) -> Result<Pa
         Ok(solver
             .solve_raw(poses)?
             .into_iter()
-            .map(|s| s.joints)
+            .map(|s| s.joints.as4())
             .collect())
     };
     let ev = paper2d::evaluate(&f, &sc, &EvalConfig::default()).context("paper2d")?;

@@ -120,7 +120,10 @@ pub fn local_balances_at(
         return Ok(Vec::new());
     }
     let (bg, _) = explain_points(chain, background, 1, seed ^ 0x10ca1);
-    let model = SolverModel { solver };
+    let model = SolverModel {
+        solver,
+        joints: crate::kinematics::N_JOINTS,
+    };
     let ex = xai::exact_shapley_many(&model, xs, &bg).context("local attribution")?;
     Ok(ex.iter().map(pose_balance).collect())
 }

@@ -2,7 +2,7 @@
 //! the executed steps where the safety filter modified the command (markers). Empty for
 //! `direct`, so its renders are unchanged.
 use super::projection::View;
-use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints};
 use crate::sim::runner::Trace;
 use nalgebra::Vector3;
 use plotters::style::RGBColor;
@@ -29,14 +29,14 @@ pub(super) fn densify(path: &[Joints], max_step: f64) -> Vec<Joints> {
     let mut out: Vec<Joints> = path.first().copied().into_iter().collect();
     for w in path.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let widest = (0..N_JOINTS).fold(0.0f64, |m, k| m.max((b[k] - a[k]).abs()));
+        let widest = (0..a.len()).fold(0.0f64, |m, k| m.max((b[k] - a[k]).abs()));
         let n = ((widest / max_step).ceil() as usize).max(1);
         for i in 1..=n {
             let u = i as f64 / n as f64;
             out.push(if i == n {
                 b
             } else {
-                std::array::from_fn(|k| a[k] + (b[k] - a[k]) * u)
+                a.zip_map(&b, |a, b| a + (b - a) * u)
             });
         }
     }
@@ -103,7 +103,7 @@ mod tests {
 
     #[test]
     fn densify_keeps_waypoints_and_bounds_the_step() {
-        let path = [[0.0; 4], [0.1, -0.05, 0.0, 0.0], [0.1, -0.05, 0.0, 0.0]];
+        let path = [[0.0; 4], [0.1, -0.05, 0.0, 0.0], [0.1, -0.05, 0.0, 0.0]].map(Joints::from);
         let d = densify(&path, 0.02);
         // 0.1 rad in steps ≤ 0.02 → 5 pieces; the repeated waypoint adds one point.
         assert_eq!(d.len(), 1 + 5 + 1);

@@ -15,6 +15,8 @@
 //! excess), but evaluated in f64 rather than f32, so values agree with the autograd version
 //! to f32 rounding (~1e-6 relative), not bit for bit.
 use crate::error::{bail_as, Result};
+#[cfg(test)]
+use crate::kinematics::Joints;
 use crate::nets::training::loss::{LossConfig, ORIENT_CLAMP_EPS};
 use crate::nets::training::torch_fk::{rpy_to_quat, TorchFk};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -209,13 +211,8 @@ mod tests {
     fn joints(fk: &TorchFk, n: usize, seed: u64, spread: f64) -> Vec<f32> {
         let lo: Vec<f64> = fk.joints().iter().map(|j| j.lower - spread).collect();
         let hi: Vec<f64> = fk.joints().iter().map(|j| j.upper + spread).collect();
-        let q = sample_joints(
-            &[lo[0], lo[1], lo[2], lo[3]],
-            &[hi[0], hi[1], hi[2], hi[3]],
-            n,
-            seed,
-        );
-        q.iter().flatten().map(|&v| v as f32).collect()
+        let q = sample_joints(&Joints::from_slice(&lo), &Joints::from_slice(&hi), n, seed);
+        q.iter().flat_map(|q| q.iter()).map(|&v| v as f32).collect()
     }
 
     /// The old path as truth: tch autograd through `TorchFk` and `loss::pose_loss`, in f64.

@@ -271,7 +271,8 @@ mod tests {
         let chain = ArmChain::from_model(&model, 0.0).unwrap();
         let fk = TorchFk::from_chain(&chain).unwrap();
         let joints = sample_joints(&chain.lower, &chain.upper, 500, 17);
-        let poses = fk.poses_f64(&joints).unwrap();
+        let arrays: Vec<[f64; 4]> = joints.iter().map(|q| q.as4()).collect();
+        let poses = fk.poses_f64(&arrays).unwrap();
         for (q, got) in joints.iter().zip(&poses) {
             // Both canonicalise the quaternion to w ≥ 0, so all seven components compare directly.
             let want = chain.fk(q).to_array();

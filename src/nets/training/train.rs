@@ -366,7 +366,11 @@ pub fn synthetic_dataset(fk: &TorchFk, n: usize, seed: u64) -> Result<PosesAndJo
     let spec = fk.joints();
     let lower = [0, 1, 2, 3].map(|k| spec[k].lower);
     let upper = [0, 1, 2, 3].map(|k| spec[k].upper);
-    let joints = crate::datasets::generate::sample_joints(&lower, &upper, n, seed);
+    let joints: Vec<[f64; 4]> =
+        crate::datasets::generate::sample_joints(&lower.into(), &upper.into(), n, seed)
+            .iter()
+            .map(|q| q.as4())
+            .collect();
     let poses = fk.poses_f64(&joints)?;
     Ok((poses, joints))
 }

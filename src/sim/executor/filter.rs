@@ -11,7 +11,7 @@
 //! (the PD servo tracks it within about a millimetre), the result rate-limited uniformly so
 //! its direction is kept.
 use super::{Observation, SensedObstacle};
-use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints, MAX_JOINTS};
 use crate::sim::distance::{proximity, signed_distance};
 use crate::sim::geometry::{ArmGeometry, ArmShape};
 use nalgebra::{Isometry3, Vector3};
@@ -108,7 +108,7 @@ fn point_jacobian(
     frames: &[Isometry3<f64>],
     link: usize,
     p: &Vector3<f64>,
-) -> [Vector3<f64>; N_JOINTS] {
+) -> [Vector3<f64>; MAX_JOINTS] {
     let after = chain.links[link].attached_after;
     std::array::from_fn(|k| {
         if after > k {
@@ -138,7 +138,7 @@ fn pair_barrier(
     let jac = point_jacobian(chain, frames, shape.chain_link, &witness);
     Some(Barrier {
         distance: contact.distance,
-        gradient: jac.map(|column| n.dot(&column)),
+        gradient: Joints::from_fn(chain.dof(), |k| n.dot(&jac[k])),
         drift: -n.dot(&o.velocity),
     })
 }
@@ -169,7 +169,7 @@ pub fn barriers(
 }
 
 fn dot(a: &Joints, b: &Joints) -> f64 {
-    (0..N_JOINTS).map(|k| a[k] * b[k]).sum()
+    (0..a.len()).map(|k| a[k] * b[k]).sum()
 }
 
 /// The closed-form CBF projection of `desired` onto every barrier's half-space, `sweeps` times.
@@ -242,8 +242,7 @@ impl SafetyFilter {
         max_velocity: f64,
     ) -> (Joints, Joints) {
         let s = self.setpoint;
-        let wanted: Joints =
-            std::array::from_fn(|k| ((desired[k] - s[k]) / dt).clamp(-max_velocity, max_velocity));
+        let wanted = desired.zip_map(&s, |d, s| ((d - s) / dt).clamp(-max_velocity, max_velocity));
         let barriers = barriers(
             &self.chain,
             &self.geometry,
@@ -256,13 +255,13 @@ impl SafetyFilter {
         if fastest > max_velocity {
             v = v.map(|x| x * max_velocity / fastest);
         }
-        let modified = (0..N_JOINTS).any(|k| v[k] != wanted[k]);
-        let reachable = (0..N_JOINTS).all(|k| (desired[k] - s[k]).abs() <= max_velocity * dt);
+        let modified = v != wanted;
+        let reachable = (0..s.len()).all(|k| (desired[k] - s[k]).abs() <= max_velocity * dt);
         self.setpoint = if !modified && reachable {
             // Land exactly on the desired set-point, as the follower lands on its waypoints.
             *desired
         } else {
-            std::array::from_fn(|k| s[k] + v[k] * dt)
+            s.zip_map(&v, |s, v| s + v * dt)
         };
         if modified {
             self.active_time += dt;

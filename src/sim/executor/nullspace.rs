@@ -85,7 +85,7 @@ fn correct_position(chain: &ArmChain, q: &mut Joints, target: &Vector3<f64>) -> 
             return false;
         };
         let dq = pinv * e;
-        for k in 0..N_JOINTS {
+        for k in 0..q.len() {
             q[k] += dq[k];
         }
     }
@@ -110,7 +110,7 @@ pub fn nullspace_step(
     if n > max_step {
         dq *= max_step / n;
     }
-    let mut next: Joints = std::array::from_fn(|k| q[k] + dq[k]);
+    let mut next = Joints::from_fn(q.len(), |k| q[k] + dq[k]);
     correct_position(chain, &mut next, target).then_some(next)
 }
 
@@ -138,7 +138,7 @@ impl<'a> PitchFamily<'a> {
         };
         let error = |f: &PitchFamily| {
             f.unlimited(pitch(goal)).map_or(f64::INFINITY, |q| {
-                (0..N_JOINTS).fold(0.0f64, |m, k| m.max((q[k] - goal[k]).abs()))
+                (0..q.len()).fold(0.0f64, |m, k| m.max((q[k] - goal[k]).abs()))
             })
         };
         let e0 = error(&family);
@@ -157,10 +157,13 @@ impl<'a> PitchFamily<'a> {
             orientation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.goal[0])
                 * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), pitch),
         };
-        let open = ([f64::NEG_INFINITY; N_JOINTS], [f64::INFINITY; N_JOINTS]);
+        let open = (
+            Joints::from([f64::NEG_INFINITY; N_JOINTS]),
+            Joints::from([f64::INFINITY; N_JOINTS]),
+        );
         let (q, exact) = self.planar.consistent_candidates(&pose, &open.0, &open.1)[self.branch];
         let g = &self.goal;
-        exact.then(|| std::array::from_fn(|k| q[k] + ((g[k] - q[k]) / TAU).round() * TAU))
+        exact.then(|| q.zip_map(g, |q, g| q + ((g - q) / TAU).round() * TAU))
     }
 
     /// The family's member at approach pitch `pitch`, if reachable and within the joint limits.

@@ -8,7 +8,7 @@
 //! check the rest of the path against a fresh snapshot at `replan_hz`, and replan from the
 //! current set-point when it is blocked (or hold the set-point until a plan is found).
 use super::{scene_is_dynamic, ExecutorConfig, Observation};
-use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints};
 use crate::sim::geometry::ArmGeometry;
 use crate::sim::planner::{plan_path, time_path, PlannerConfig};
 use crate::sim::scenes::motion::Motion;
@@ -259,14 +259,13 @@ impl PlannedSource {
                 None => self.holding = true,
             }
         }
-        let lagging =
-            (0..N_JOINTS).any(|k| (q[k] - self.setpoint[k]).abs() > self.servo.hold_error);
+        let lagging = (0..q.len()).any(|k| (q[k] - self.setpoint[k]).abs() > self.servo.hold_error);
         if self.holding || lagging {
-            return (self.setpoint, [0.0; N_JOINTS]);
+            return (self.setpoint, Joints::zeros(q.len()));
         }
         self.progress += dt;
         let next = path_at(&self.path, self.progress);
-        let v = std::array::from_fn(|k| (next[k] - self.setpoint[k]) / dt);
+        let v = next.zip_map(&self.setpoint, |n, s| (n - s) / dt);
         self.setpoint = next;
         (self.setpoint, v)
     }

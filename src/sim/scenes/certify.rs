@@ -8,7 +8,7 @@
 //!   analytic solver, timed by the follower) — `straight_path_free` — else an RRT-Connect path
 //!   in joint space to a clear goal branch, timed at the servo speed limit. Both are checked
 //!   continuously against the obstacles' motion at the times the arm gets there.
-use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints};
 use crate::sim::geometry::ArmGeometry;
 use crate::sim::planner::{plan_path, time_path, PlannerConfig};
 use crate::sim::scenes::certificate::{Certificate, ReferencePath, Stratum};
@@ -75,7 +75,7 @@ impl Certifier {
 
     /// When the slowest joint, at the servo speed limit, first gets from `start` to `goal` (s).
     fn earliest_arrival(&self, start: &Joints, goal: &Joints) -> f64 {
-        (0..N_JOINTS)
+        (0..start.len())
             .map(|k| (goal[k] - start[k]).abs())
             .fold(0.0, f64::max)
             / self.config.servo.max_velocity

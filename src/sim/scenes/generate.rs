@@ -96,7 +96,7 @@ impl SceneGenerator {
     }
 
     fn uniform_joints(&self, rng: &mut ChaCha8Rng, shrink: f64) -> Joints {
-        [0, 1, 2, 3].map(|k| {
+        Joints::from_fn(self.chain.dof(), |k| {
             let mid = 0.5 * (self.chain.lower[k] + self.chain.upper[k]);
             let half = 0.5 * (self.chain.upper[k] - self.chain.lower[k]) * shrink;
             rng.random_range(mid - half..=mid + half)

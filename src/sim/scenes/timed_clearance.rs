@@ -3,7 +3,7 @@
 //! and the obstacles move, so after a query with clearance c the next one can wait until the
 //! bounded motion has used up c − floor ("conservative advancement"). Checks never skip more than
 //! that, and never less than `MIN_STEP` (1 mm of link motion, 10 ms of obstacle time).
-use crate::kinematics::{ArmChain, Joints, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints};
 use crate::sim::distance::{signed_distance, Shape};
 use crate::sim::geometry::{obstacle_shape, ArmGeometry};
 use crate::sim::scenes::scene::Scene;
@@ -76,10 +76,10 @@ pub struct ClearanceProbe<'a> {
 /// joint k's origin to any collision shape beyond it, by the triangle inequality along the chain
 /// (configuration-independent).
 pub fn joint_reach(chain: &ArmChain, geometry: &ArmGeometry) -> Joints {
-    let origin_len: Vec<f64> = (0..N_JOINTS)
+    let origin_len: Vec<f64> = (0..chain.dof())
         .map(|k| chain.joint_origin(k).0.translation.vector.norm())
         .collect();
-    let mut reach = [0.0; N_JOINTS];
+    let mut reach = chain.zeros();
     for s in &geometry.shapes {
         let link = &chain.links[s.chain_link];
         let (centre, radius) = s.shape.local_bounding_sphere();
@@ -129,7 +129,7 @@ impl<'a> ClearanceProbe<'a> {
 
     /// Bound on how far any arm point moves when the joints move by `dq` (m).
     pub fn arm_motion_bound(&self, dq: &Joints) -> f64 {
-        (0..N_JOINTS).map(|k| self.reach[k] * dq[k].abs()).sum()
+        (0..dq.len()).map(|k| self.reach[k] * dq[k].abs()).sum()
     }
 
     /// Times at which an obstacle materialises (clearance may drop there without warning).
@@ -297,7 +297,7 @@ impl<'a> ClearanceProbe<'a> {
         let rate: Vec<f64> = path
             .windows(2)
             .map(|w| {
-                let dq: Joints = [0, 1, 2, 3].map(|k| w[1].1[k] - w[0].1[k]);
+                let dq = w[1].1.sub(&w[0].1);
                 self.arm_motion_bound(&dq) + self.fastest_obstacle * (w[1].0 - w[0].0)
             })
             .collect();
@@ -339,7 +339,7 @@ fn interpolate(path: &[(f64, Joints)], j: usize, u: f64) -> (f64, Joints) {
     let (a, b) = (&path[j], &path[j + 1]);
     (
         a.0 + (b.0 - a.0) * u,
-        [0, 1, 2, 3].map(|k| a.1[k] + (b.1[k] - a.1[k]) * u),
+        a.1.zip_map(&b.1, |a, b| a + (b - a) * u),
     )
 }
 
@@ -357,7 +357,7 @@ fn split_at_times(path: &[(f64, Joints)], times: &[f64]) -> TimedPath {
             inside.sort_by(f64::total_cmp);
             for t in inside {
                 let u = (t - a.0) / (p.0 - a.0);
-                out.push((t, [0, 1, 2, 3].map(|k| a.1[k] + (p.1[k] - a.1[k]) * u)));
+                out.push((t, a.1.zip_map(&p.1, |a, b| a + (b - a) * u)));
             }
         }
         out.push(*p);
@@ -371,7 +371,10 @@ mod tests {
 
     #[test]
     fn split_inserts_only_interior_times() {
-        let path = vec![(0.0, [0.0; 4]), (1.0, [1.0, 0.0, 0.0, 0.0])];
+        let path = vec![
+            (0.0, Joints::zeros(4)),
+            (1.0, Joints::from([1.0, 0.0, 0.0, 0.0])),
+        ];
         let out = split_at_times(&path, &[0.25, 1.0, 2.0]);
         assert_eq!(out.len(), 3);
         assert_eq!(out[1].0, 0.25);

@@ -102,7 +102,7 @@ pub fn waypoints_between(
     let poses = (1..k)
         .map(|i| {
             let u = i as f64 / k as f64;
-            chain.fk(&[0, 1, 2, 3].map(|j| start[j] + (goal[j] - start[j]) * u))
+            chain.fk(&start.zip_map(&goal, |s, g| s + (g - s) * u))
         })
         .chain(std::iter::once(*target))
         .collect();
@@ -115,10 +115,7 @@ pub fn exact_targets(ik: &AnalyticIk, waypoints: &[Pose]) -> Vec<Joints> {
     let chain = ik.chain();
     waypoints
         .iter()
-        .map(|p| {
-            let q = ik.solve_one(p).joints;
-            [0, 1, 2, 3].map(|k| q[k].clamp(chain.lower[k], chain.upper[k]))
-        })
+        .map(|p| chain.clamp(&ik.solve_one(p).joints))
         .collect()
 }
 
@@ -131,7 +128,7 @@ pub fn path_at(path: &[(f64, Joints)], t: f64) -> Joints {
         i => {
             let (a, b) = (&path[i - 1], &path[i]);
             let u = (t - a.0) / (b.0 - a.0);
-            [0, 1, 2, 3].map(|k| a.1[k] + (b.1[k] - a.1[k]) * u)
+            a.1.zip_map(&b.1, |a, b| a + (b - a) * u)
         }
     }
 }
