@@ -28,9 +28,9 @@ fn main() -> iknet_bench::Result<()> {
         seed: 0,
     };
     let t = std::time::Instant::now();
-    let a = local_balances(solver.as_ref(), &ctx.chain, &scenes, &plan(small))?;
+    let a = local_balances(solver.as_ref(), &ctx.exact, &scenes, &plan(small))?;
     let small_s = t.elapsed().as_secs_f64();
-    let b = local_balances(solver.as_ref(), &ctx.chain, &scenes, &plan(256))?;
+    let b = local_balances(solver.as_ref(), &ctx.exact, &scenes, &plan(256))?;
     type Col = fn(&iknet_bench::schema::bench_scenes::LocalBalanceColumns) -> f64;
     let cols: [(&str, Col); 2] = [
         ("target-pose entropy", |c| c.local_entropy),

@@ -138,7 +138,7 @@ fn default_suites_are_feasible_with_consistent_strata_and_reachable_waypoints() 
             let s = ctx.generator.generate(suite, 3, i).unwrap();
             let c = &s.certificate;
             *strata.entry(c.stratum.as_str()).or_insert(0) += 1;
-            unreachable += scene_unreachable_waypoints(&ctx.chain, &s, ctx.config.waypoints);
+            unreachable += scene_unreachable_waypoints(&ctx.exact, &s, ctx.config.waypoints);
             // The stratum rule.
             let expected = if !c.feasible {
                 Stratum::Infeasible

@@ -39,8 +39,8 @@ fn run(ctx: &SimContext, scene: &Scene, executor: Executor) -> (SceneResult, Sce
     let mut cfg = ctx.config.clone();
     cfg.executor.kind = executor;
     let ik = AnalyticIk::new(ctx.chain.clone()).unwrap();
-    let sol = solve_scenes(&ik, &ctx.chain, std::slice::from_ref(scene), cfg.waypoints).unwrap();
-    let r = run_episode(&ctx.template, &ctx.chain, scene, &sol[0], &cfg, None).unwrap();
+    let sol = solve_scenes(&ik, &ctx.exact, std::slice::from_ref(scene), cfg.waypoints).unwrap();
+    let r = run_episode(&ctx.template, &ctx.exact, scene, &sol[0], &cfg, None).unwrap();
     let row = SceneRow::new(scene, "analytic", &r, cfg.dt, cfg.waypoints);
     (r, row)
 }
@@ -404,12 +404,12 @@ fn executors_are_identical_for_any_thread_count() {
         .map(|i| ctx.generator.generate(Suite::Dynamic, 7, i).unwrap())
         .collect();
     let ik = AnalyticIk::new(ctx.chain.clone()).unwrap();
-    let sol = solve_scenes(&ik, &ctx.chain, &scenes, ctx.config.waypoints).unwrap();
+    let sol = solve_scenes(&ik, &ctx.exact, &scenes, ctx.config.waypoints).unwrap();
     let run_with = |threads: usize| {
         let pool = iknet_bench::util::pool::pool(Some(threads)).unwrap();
         run_scenes(
             &ctx.template,
-            &ctx.chain,
+            &ctx.exact,
             &scenes,
             &sol,
             &ctx.config,
@@ -444,11 +444,11 @@ fn run_traced(ctx: &SimContext, scene: &Scene, executor: Executor) -> (SceneResu
     let mut cfg = ctx.config.clone();
     cfg.executor.kind = executor;
     let ik = AnalyticIk::new(ctx.chain.clone()).unwrap();
-    let sol = solve_scenes(&ik, &ctx.chain, std::slice::from_ref(scene), cfg.waypoints).unwrap();
+    let sol = solve_scenes(&ik, &ctx.exact, std::slice::from_ref(scene), cfg.waypoints).unwrap();
     let mut trace = Trace::default();
     let r = run_episode(
         &ctx.template,
-        &ctx.chain,
+        &ctx.exact,
         scene,
         &sol[0],
         &cfg,

@@ -28,12 +28,12 @@ fn scene(ctx: &SimContext, obstacles: Vec<Obstacle>) -> Scene {
 fn episode(ctx: &SimContext, scene: &Scene, solver: &dyn IkSolver) -> (SceneResult, SceneRow) {
     let sol = solve_scenes(
         solver,
-        &ctx.chain,
+        &ctx.exact,
         std::slice::from_ref(scene),
         ctx.config.waypoints,
     )
     .unwrap();
-    let r = run_episode(&ctx.template, &ctx.chain, scene, &sol[0], &ctx.config, None).unwrap();
+    let r = run_episode(&ctx.template, &ctx.exact, scene, &sol[0], &ctx.config, None).unwrap();
     let row = SceneRow::new(
         scene,
         &solver.name(),

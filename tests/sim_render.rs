@@ -12,7 +12,7 @@ fn render_writes_an_svg_with_views_arm_polygons_and_the_critical_link() {
     let scene = ctx.generator.generate(Suite::Dynamic, 1, 0).unwrap();
     let sol = solve_scenes(
         &solver,
-        &ctx.chain,
+        &ctx.exact,
         std::slice::from_ref(&scene),
         ctx.config.waypoints,
     )
@@ -20,7 +20,7 @@ fn render_writes_an_svg_with_views_arm_polygons_and_the_critical_link() {
     let mut trace = Trace::default();
     let r = run_episode(
         &ctx.template,
-        &ctx.chain,
+        &ctx.exact,
         &scene,
         &sol[0],
         &ctx.config,

@@ -24,12 +24,12 @@ fn run(ctx: &SimContext, scene: &Scene) -> SceneResult {
     let solver = AnalyticIk::new(ctx.chain.clone()).unwrap();
     let sol = solve_scenes(
         &solver,
-        &ctx.chain,
+        &ctx.exact,
         std::slice::from_ref(scene),
         ctx.config.waypoints,
     )
     .unwrap();
-    run_episode(&ctx.template, &ctx.chain, scene, &sol[0], &ctx.config, None).unwrap()
+    run_episode(&ctx.template, &ctx.exact, scene, &sol[0], &ctx.config, None).unwrap()
 }
 
 const START: Joints = Joints::from_array([-0.8, 0.0, 0.0, 0.0]);
@@ -134,7 +134,7 @@ fn output_is_identical_for_any_thread_count() {
         .map(|i| ctx.generator.generate(Suite::Dynamic, 7, i).unwrap())
         .collect();
     let solver = AnalyticIk::new(ctx.chain.clone()).unwrap();
-    let sol = solve_scenes(&solver, &ctx.chain, &scenes, ctx.config.waypoints).unwrap();
+    let sol = solve_scenes(&solver, &ctx.exact, &scenes, ctx.config.waypoints).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let mut files = Vec::new();
     for threads in [1, 2] {
@@ -144,7 +144,7 @@ fn output_is_identical_for_any_thread_count() {
             .unwrap();
         let res = run_scenes(
             &ctx.template,
-            &ctx.chain,
+            &ctx.exact,
             &scenes,
             &sol,
             &ctx.config,

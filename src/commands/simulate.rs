@@ -122,7 +122,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<String> {
             .map(|i| ctx.generator.generate(suite, a.flags.seed, i))
             .collect::<Result<Vec<_>>>()
     })?;
-    let solutions = solve_scenes(solver.as_ref(), &ctx.chain, &scenes, ctx.config.waypoints)?;
+    let solutions = solve_scenes(solver.as_ref(), &ctx.exact, &scenes, ctx.config.waypoints)?;
     let bar = if a.progress {
         ProgressBar::new(a.scenes)
     } else {

@@ -1,12 +1,14 @@
 //! Everything a simulation run loads once: the kinematic model used for generation and metrics,
 //! and the rapier template of the simulated description.
 use crate::error::Result;
-use crate::kinematics::ArmChain;
+use crate::kinematics::chain::TOOL_LINK;
+use crate::kinematics::{ArmChain, SerialChain, SideJoints, ToolFrame};
 use crate::robot::{default_robot, load_urdf, RobotModel};
 use crate::sim::arm::{ArmTemplate, GRIPPER_OPEN};
 use crate::sim::geometry::ArmGeometry;
 use crate::sim::runner::SimConfig;
 use crate::sim::scenes::generate::{GenConfig, SceneGenerator};
+use crate::solvers::ExactIk;
 use std::path::Path;
 
 pub struct SimContext {
@@ -15,6 +17,8 @@ pub struct SimContext {
     /// The description simulated instead of `model`, if any (e.g. the reference STL URDF).
     pub simulated: Option<RobotModel>,
     pub chain: ArmChain,
+    /// The robot's exact solver (scenes, certificates, the sanity rule's reference).
+    pub exact: ExactIk,
     pub geometry: ArmGeometry,
     pub generator: SceneGenerator,
     pub template: ArmTemplate,
@@ -30,14 +34,14 @@ impl SimContext {
     ) -> Result<(crate::sim::SceneResult, crate::sim::Trace)> {
         let sol = crate::sim::solve_scenes(
             solver,
-            &self.chain,
+            &self.exact,
             std::slice::from_ref(scene),
             self.config.waypoints,
         )?;
         let mut trace = crate::sim::Trace::default();
         let r = crate::sim::run_episode(
             &self.template,
-            &self.chain,
+            &self.exact,
             scene,
             &sol[0],
             &self.config,
@@ -57,7 +61,7 @@ impl SimContext {
     ) -> Result<Vec<crate::sim::SceneResult>> {
         crate::sim::run_scenes(
             &self.template,
-            &self.chain,
+            &self.exact,
             scenes,
             solutions,
             &self.config,
@@ -76,13 +80,44 @@ impl SimContext {
         Self::new(model, None)
     }
 
-    /// `model`: the robot, loaded once by the caller. `simulated`: a description to simulate
-    /// instead (e.g. the reference STL URDF); scenes are always generated with `model`, so a
-    /// scene is the same whichever description is simulated.
+    /// The OpenManipulator-X (or a description of the same arm, tool `end_effector_link`): see
+    /// [`SimContext::with_tool`].
     pub fn new(model: RobotModel, simulated: Option<RobotModel>) -> Result<Self> {
         let chain = ArmChain::from_model(&model, GRIPPER_OPEN)?;
+        let tool = ToolFrame::Link(TOOL_LINK.into());
+        Self::from_chain(model, chain, &tool, simulated)
+    }
+
+    /// `model`: the robot, loaded once by the caller, whose chain ends at `tool`. `simulated`: a
+    /// description to simulate instead (e.g. the reference STL URDF); scenes are always
+    /// generated with `model`, so a scene is the same whichever description is simulated.
+    pub fn with_tool(
+        model: RobotModel,
+        tool: &ToolFrame,
+        simulated: Option<RobotModel>,
+    ) -> Result<Self> {
+        let chain = ArmChain::new(&model, tool, Self::side())?;
+        Self::from_chain(model, chain, tool, simulated)
+    }
+
+    /// Side links held as the simulator holds them: fingers open.
+    fn side() -> SideJoints {
+        SideJoints {
+            opening: GRIPPER_OPEN,
+        }
+    }
+
+    fn from_chain(
+        model: RobotModel,
+        chain: ArmChain,
+        tool: &ToolFrame,
+        simulated: Option<RobotModel>,
+    ) -> Result<Self> {
+        let serial = SerialChain::from_model(&model, tool, Self::side())?;
+        let exact = ExactIk::new(&model, &chain, serial);
         let geometry = ArmGeometry::new(&model, &chain);
-        let generator = SceneGenerator::new(chain.clone(), geometry.clone(), GenConfig::default())?;
+        let gen = GenConfig::for_chain(&chain);
+        let generator = SceneGenerator::new(exact.clone(), geometry.clone(), gen);
         let mut config = SimConfig::new(&chain);
         config.executor.geometry = Some(crate::sim::executor::SharedGeometry(std::sync::Arc::new(
             geometry.clone(),
@@ -97,6 +132,7 @@ impl SimContext {
             model,
             simulated,
             chain,
+            exact,
             geometry,
             generator,
             template,

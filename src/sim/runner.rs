@@ -13,7 +13,7 @@ use crate::sim::measure::{
 use crate::sim::scenes::scene::Scene;
 use crate::sim::scenes::waypoints::{plan_waypoints_with, unreachable_waypoints};
 use crate::sim::servo::ServoConfig;
-use crate::solvers::{AnalyticIk, IkSolution, IkSolver, IkStatus};
+use crate::solvers::{ExactIk, IkSolution, IkSolver, IkStatus};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -171,46 +171,27 @@ impl Trace {
     }
 }
 
-/// The end effector's path from the start pose to the target: K poses a 4-joint arm can take
-/// (position linear, yaw following the azimuth, pitch linear; joint space where that leaves the
-/// workspace, see `waypoints.rs`), the last one exactly the target.
-pub fn plan_waypoints(chain: &ArmChain, scene: &Scene, k: usize) -> Vec<Pose> {
-    match AnalyticIk::new(chain.clone()) {
-        Ok(ik) => plan_waypoints_with(&ik, scene, k).0,
-        // A chain outside the analytic solver's family: a joint-free straight line of positions
-        // at the target orientation.
-        Err(_) => {
-            let from = chain.fk(&scene.start);
-            (1..=k)
-                .map(|i| Pose {
-                    position: from
-                        .position
-                        .lerp(&scene.target.position, i as f64 / k as f64),
-                    orientation: scene.target.orientation,
-                })
-                .collect()
-        }
-    }
+/// The end effector's path from the start pose to the target: K poses the arm can take (see
+/// `scenes/waypoints.rs`), the last one exactly the target.
+pub fn plan_waypoints(exact: &ExactIk, scene: &Scene, k: usize) -> Vec<Pose> {
+    plan_waypoints_with(exact, scene, k).0
 }
 
-/// Waypoints of `scene`'s plan that the exact analytic IK cannot reach (0 when the chain is
-/// outside its family and reachability is unknown).
-pub fn scene_unreachable_waypoints(chain: &ArmChain, scene: &Scene, k: usize) -> usize {
-    AnalyticIk::new(chain.clone())
-        .map(|ik| unreachable_waypoints(&ik, &plan_waypoints_with(&ik, scene, k).0))
-        .unwrap_or(0)
+/// Waypoints of `scene`'s plan that the robot's exact IK cannot reach.
+pub fn scene_unreachable_waypoints(exact: &ExactIk, scene: &Scene, k: usize) -> usize {
+    unreachable_waypoints(exact, &plan_waypoints_with(exact, scene, k).0)
 }
 
 /// Solves the waypoints of many scenes with ONE solver call (a neural solver's overhead is per call).
 pub fn solve_scenes(
     solver: &dyn IkSolver,
-    chain: &ArmChain,
+    exact: &ExactIk,
     scenes: &[Scene],
     k: usize,
 ) -> Result<Vec<Vec<IkSolution>>> {
     let poses: Vec<Pose> = scenes
         .iter()
-        .flat_map(|s| plan_waypoints(chain, s, k))
+        .flat_map(|s| plan_waypoints(exact, s, k))
         .collect();
     let sols = solver.solve_all(&poses)?;
     Ok(sols.chunks(k).map(|c| c.to_vec()).collect())
@@ -220,7 +201,7 @@ pub fn solve_scenes(
 /// diverged scene.
 pub fn run_episode(
     template: &ArmTemplate,
-    chain: &ArmChain,
+    exact: &ExactIk,
     scene: &Scene,
     solutions: &[IkSolution],
     cfg: &SimConfig,
@@ -229,7 +210,7 @@ pub fn run_episode(
     let mut local = Trace::default();
     let want_trace = trace.is_some();
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let mut episode = Episode::new(template, chain, scene, solutions, cfg)?;
+        let mut episode = Episode::new(template, exact, scene, solutions, cfg)?;
         let finish = episode.run(want_trace.then_some(&mut local));
         Ok(episode.result(finish))
     }));
@@ -239,10 +220,10 @@ pub fn run_episode(
     match r {
         Ok(r) => r,
         Err(_) => Ok(diverged_result(
-            chain,
+            exact.chain(),
             scene,
             solutions,
-            scene_unreachable_waypoints(chain, scene, cfg.waypoints),
+            scene_unreachable_waypoints(exact, scene, cfg.waypoints),
             cfg.executor.kind,
         )),
     }
@@ -307,6 +288,7 @@ fn diverged_result(
 /// One episode's world, meters and executor while its steps run.
 struct Episode<'a> {
     template: &'a ArmTemplate,
+    exact: &'a ExactIk,
     chain: &'a ArmChain,
     scene: &'a Scene,
     solutions: &'a [IkSolution],
@@ -358,11 +340,12 @@ impl Settling {
 impl<'a> Episode<'a> {
     fn new(
         template: &'a ArmTemplate,
-        chain: &'a ArmChain,
+        exact: &'a ExactIk,
         scene: &'a Scene,
         solutions: &'a [IkSolution],
         cfg: &'a SimConfig,
     ) -> Result<Self> {
+        let chain = exact.chain();
         let world = SimWorld::build(template, scene, cfg.dt)?;
         let events = EventCollector::default();
         let contacts = ContactMeter::new(&world);
@@ -384,6 +367,7 @@ impl<'a> Episode<'a> {
         )?;
         Ok(Episode {
             template,
+            exact,
             chain,
             scene,
             solutions,
@@ -506,7 +490,7 @@ impl<'a> Episode<'a> {
             steps,
             n_obstacles: scene.obstacles.len(),
             ik_failures: ik_failures(self.solutions),
-            unreachable_waypoints: scene_unreachable_waypoints(chain, scene, cfg.waypoints),
+            unreachable_waypoints: scene_unreachable_waypoints(self.exact, scene, cfg.waypoints),
             final_error_mm: if diverged { f64::NAN } else { mm(pe) },
             final_orientation_error_deg: if diverged { f64::NAN } else { oe.to_degrees() },
             ik_error_mm: ik_error_mm(chain, scene, self.solutions),
@@ -552,7 +536,7 @@ impl<'a> Episode<'a> {
 /// Simulates scenes in parallel on `pool`; results in scene order whatever the thread count.
 pub fn run_scenes(
     template: &ArmTemplate,
-    chain: &ArmChain,
+    exact: &ExactIk,
     scenes: &[Scene],
     solutions: &[Vec<IkSolution>],
     cfg: &SimConfig,
@@ -564,7 +548,7 @@ pub fn run_scenes(
             .par_iter()
             .zip(solutions.par_iter())
             .map(|(s, sol)| {
-                let r = run_episode(template, chain, s, sol, cfg, None);
+                let r = run_episode(template, exact, s, sol, cfg, None);
                 on_done();
                 r
             })

@@ -2,6 +2,7 @@
 //! Every later stage — evaluation, simulation, attribution, bench — takes a `dyn IkSolver`.
 pub mod analytic;
 pub mod dls;
+pub mod exact;
 pub mod mc_dropout;
 pub mod neural;
 pub mod numerical;
@@ -13,6 +14,7 @@ pub mod yaw_planar_roll;
 
 pub use analytic::AnalyticIk;
 pub use dls::{DlsConfig, DlsIk};
+pub use exact::ExactIk;
 
 use crate::error::Result;
 use crate::kinematics::{CanonicalPose, Joints, Pose};

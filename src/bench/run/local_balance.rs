@@ -13,7 +13,7 @@ use crate::kinematics::ArmChain;
 use crate::schema::bench_scenes::{LocalBalanceColumns, SolverKind};
 use crate::sim::runner::plan_waypoints;
 use crate::sim::Scene;
-use crate::solvers::IkSolver;
+use crate::solvers::{ExactIk, IkSolver};
 use crate::xai::PoseBalance;
 use crate::xai::{self, solver_model::SolverModel};
 use rayon::prelude::*;
@@ -44,10 +44,11 @@ pub fn path_indices(k: usize, points: usize) -> Vec<usize> {
 /// Every scene's local balance columns (empty where the plan skips the scene).
 pub fn local_balances(
     solver: &dyn IkSolver,
-    chain: &ArmChain,
+    exact: &ExactIk,
     scenes: &[Scene],
     plan: &LocalPlan,
 ) -> Result<Vec<LocalBalanceColumns>> {
+    let chain = exact.chain();
     let baseline = SolverKind::of(&solver.name()).is_baseline();
     let (stride, path_points) = if baseline {
         (plan.baseline_stride, 0)
@@ -66,7 +67,7 @@ pub fn local_balances(
             if idx.is_empty() {
                 return s.target.to_array().to_vec();
             }
-            let wp = plan_waypoints(chain, s, plan.sim_waypoints);
+            let wp = plan_waypoints(exact, s, plan.sim_waypoints);
             let mut v: Vec<f64> = idx.iter().flat_map(|&i| wp[i].to_array()).collect();
             // The plan's last waypoint is the target; use it exactly.
             let n = v.len();

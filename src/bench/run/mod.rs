@@ -245,14 +245,14 @@ impl Runner<'_> {
     fn solve<'s>(&self, solver: &dyn IkSolver, scenes: &'s [Scene]) -> Result<SolvedScenes<'s>> {
         let ctx = &self.ctx;
         let t = Instant::now();
-        let solutions = solve_scenes(solver, &ctx.chain, scenes, ctx.config.waypoints)?;
+        let solutions = solve_scenes(solver, &ctx.exact, scenes, ctx.config.waypoints)?;
         let ik_seconds = t.elapsed().as_secs_f64();
         // Local attributions depend on the solver only: computed once for all executors.
         let t = Instant::now();
         let plan = self.cfg.local_plan(ctx.config.waypoints);
         let balances = self
             .pool
-            .install(|| local_balances(solver, &ctx.chain, scenes, &plan))?;
+            .install(|| local_balances(solver, &ctx.exact, scenes, &plan))?;
         Ok(SolvedScenes {
             scenes,
             solutions,
@@ -279,7 +279,7 @@ impl Runner<'_> {
         let t = Instant::now();
         let results = run_scenes(
             &self.ctx.template,
-            &self.ctx.chain,
+            &self.ctx.exact,
             scenes,
             &solved.solutions,
             &sim,

@@ -16,7 +16,7 @@ use crate::sim::scenes::scene::Scene;
 use crate::sim::scenes::timed_clearance::ClearanceProbe;
 use crate::sim::scenes::waypoints::{exact_targets, executor_path, plan_waypoints_with};
 use crate::sim::servo::ServoConfig;
-use crate::solvers::AnalyticIk;
+use crate::solvers::ExactIk;
 
 /// Which path certifies that the goal can be reached.
 #[derive(Debug, Clone)]
@@ -58,19 +58,19 @@ const EXACT_BELOW: f64 = 0.05;
 pub struct Certifier {
     pub chain: ArmChain,
     pub geometry: ArmGeometry,
-    pub ik: AnalyticIk,
+    pub ik: ExactIk,
     pub config: CertConfig,
 }
 
 impl Certifier {
-    pub fn new(chain: ArmChain, geometry: ArmGeometry, config: CertConfig) -> crate::Result<Self> {
-        let ik = AnalyticIk::new(chain.clone())?;
-        Ok(Certifier {
-            chain,
+    /// `ik`: the robot's exact solver (its chain is the certifier's).
+    pub fn new(ik: ExactIk, geometry: ArmGeometry, config: CertConfig) -> Self {
+        Certifier {
+            chain: ik.chain().clone(),
             geometry,
             ik,
             config,
-        })
+        }
     }
 
     /// When the slowest joint, at the servo speed limit, first gets from `start` to `goal` (s).

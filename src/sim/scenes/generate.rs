@@ -1,4 +1,5 @@
-//! Scene generation (the paper's Algorithm 9, scaled to the OpenManipulator-X, reach ≈ 0.38 m).
+//! Scene generation (the paper's Algorithm 9, scaled to the OpenManipulator-X, reach 0.45 m;
+//! every length scales with another arm's reach, so its scenes are the same scenes enlarged).
 //! A scene is a pure function of (suite, master seed, index): its random stream is
 //! `rng_for(seed, suite stream label, index)`, so any scene can be regenerated alone.
 //!
@@ -18,7 +19,7 @@ use crate::sim::scenes::motion::{Glide, Motion};
 use crate::sim::scenes::scene::{Obstacle, ObstacleShape, Scene, Suite};
 use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath};
 use crate::sim::scenes::waypoints::{exact_targets, executor_path, path_at, waypoints_between};
-use crate::solvers::{AnalyticIk, IkStatus};
+use crate::solvers::{ExactIk, IkStatus};
 use crate::util::seed::rng_for;
 use nalgebra::{Isometry3, Vector3};
 use rand::Rng;
@@ -45,6 +46,54 @@ pub struct GenConfig {
     pub passage_min_gap: f64,
     /// Default suites: candidates drawn per scene before giving up.
     pub max_draws: u32,
+    /// The arm's reach over the OpenManipulator-X's ([`reach`] / [`OMX_REACH`]): the lengths
+    /// above are already scaled by it; the generator scales its own placement constants by it.
+    pub scale: f64,
+}
+
+/// The OpenManipulator-X's [`reach`] (m), at which every length here was tuned (a test checks
+/// the value against the shipped URDF).
+pub const OMX_REACH: f64 = 0.4503941146056696;
+
+/// Samples of [`reach`].
+const REACH_SAMPLES: u64 = 4096;
+
+/// The arm's reach (m): the largest distance of the tool point from the base origin over
+/// `REACH_SAMPLES` configurations drawn uniformly within the limits (ChaCha8, seed 0).
+pub fn reach(chain: &ArmChain) -> f64 {
+    let mut rng = rand::SeedableRng::seed_from_u64(0);
+    let rng: &mut ChaCha8Rng = &mut rng;
+    (0..REACH_SAMPLES)
+        .map(|_| {
+            let q = Joints::from_fn(chain.dof(), |k| {
+                rng.random_range(chain.lower[k]..=chain.upper[k])
+            });
+            chain.fk(&q).position.norm()
+        })
+        .fold(0.0, f64::max)
+}
+
+impl GenConfig {
+    /// The defaults with every length multiplied by `scale`.
+    pub fn scaled(scale: f64) -> Self {
+        let d = GenConfig::default();
+        let s = |(a, b): (f64, f64)| (a * scale, b * scale);
+        GenConfig {
+            radius: s(d.radius),
+            min_axis_distance: d.min_axis_distance * scale,
+            target_distance: s(d.target_distance),
+            target_margin: d.target_margin * scale,
+            start_margin: d.start_margin * scale,
+            passage_min_gap: d.passage_min_gap * scale,
+            scale,
+            ..d
+        }
+    }
+
+    /// The defaults scaled to `chain`'s reach.
+    pub fn for_chain(chain: &ArmChain) -> Self {
+        Self::scaled(reach(chain) / OMX_REACH)
+    }
 }
 
 impl Default for GenConfig {
@@ -59,6 +108,7 @@ impl Default for GenConfig {
             horizon: 3.0,
             passage_min_gap: 0.063,
             max_draws: 200,
+            scale: 1.0,
         }
     }
 }
@@ -66,7 +116,7 @@ impl Default for GenConfig {
 pub struct SceneGenerator {
     pub chain: ArmChain,
     pub geometry: ArmGeometry,
-    ik: AnalyticIk,
+    ik: ExactIk,
     pub config: GenConfig,
     pub certifier: Certifier,
 }
@@ -81,18 +131,27 @@ struct AvoidableChecks {
 const MAX_ATTEMPTS: usize = 2000;
 
 impl SceneGenerator {
-    pub fn new(chain: ArmChain, geometry: ArmGeometry, config: GenConfig) -> Result<Self> {
-        let ik = AnalyticIk::new(chain.clone())?;
+    /// `ik`: the robot's exact solver (its chain is the generator's).
+    pub fn new(ik: ExactIk, geometry: ArmGeometry, config: GenConfig) -> Self {
+        let chain = ik.chain().clone();
         let mut cert = CertConfig::for_chain(&chain);
         cert.horizon = config.horizon;
-        let certifier = Certifier::new(chain.clone(), geometry.clone(), cert)?;
-        Ok(SceneGenerator {
+        cert.goal_margin *= config.scale;
+        cert.path_margin *= config.scale;
+        cert.narrow_below *= config.scale;
+        let certifier = Certifier::new(ik.clone(), geometry.clone(), cert);
+        SceneGenerator {
             chain,
             geometry,
             ik,
             config,
             certifier,
-        })
+        }
+    }
+
+    /// The robot's exact solver, which decides reachability and certifies scenes.
+    pub fn exact(&self) -> &ExactIk {
+        &self.ik
     }
 
     fn uniform_joints(&self, rng: &mut ChaCha8Rng, shrink: f64) -> Joints {
@@ -105,12 +164,13 @@ impl SceneGenerator {
 
     fn sample_target(&self, rng: &mut ChaCha8Rng) -> Option<Pose> {
         let (lo, hi) = self.config.target_distance;
+        let c = self.config.scale;
         for _ in 0..MAX_ATTEMPTS {
             let q = self.uniform_joints(rng, 1.0);
             let pose = self.chain.fk(&q);
             let r = pose.position.norm();
             // Above the table plane, inside the distance band, and reachable by the reference solver.
-            if pose.position.z < 0.02 || r < lo || r > hi {
+            if pose.position.z < 0.02 * c || r < lo || r > hi {
                 continue;
             }
             if self.ik.solve_one(&pose).status == IkStatus::Ok {
@@ -121,14 +181,15 @@ impl SceneGenerator {
     }
 
     fn sample_start(&self, rng: &mut ChaCha8Rng) -> Option<(Joints, Vec<Isometry3<f64>>)> {
+        let c = self.config.scale;
         for _ in 0..MAX_ATTEMPTS {
             let q = self.uniform_joints(rng, 0.6);
             let ee = self.chain.fk(&q).position;
-            if ee.z < 0.05 || ee.norm() < 0.12 {
+            if ee.z < 0.05 * c || ee.norm() < 0.12 * c {
                 continue;
             }
             let poses = self.geometry.shape_poses(&self.chain, &q);
-            if self.geometry.self_clearance(&poses) > 0.003 {
+            if self.geometry.self_clearance(&poses) > 0.003 * c {
                 return Some((q, poses));
             }
         }
@@ -169,9 +230,14 @@ impl SceneGenerator {
     }
 
     fn in_workspace(&self, rng: &mut ChaCha8Rng) -> Vector3<f64> {
-        let r = rng.random_range(self.config.min_axis_distance..=0.34);
+        let c = self.config.scale;
+        let r = rng.random_range(self.config.min_axis_distance..=0.34 * c);
         let a = rng.random_range(-PI..PI);
-        Vector3::new(r * a.cos(), r * a.sin(), rng.random_range(0.02..=0.32))
+        Vector3::new(
+            r * a.cos(),
+            r * a.sin(),
+            rng.random_range(0.02 * c..=0.32 * c),
+        )
     }
 
     fn motion(
@@ -180,10 +246,11 @@ impl SceneGenerator {
         base: &Vector3<f64>,
         path: (&Vector3<f64>, &Vector3<f64>),
     ) -> Motion {
+        let c = self.config.scale;
         let towards_axis = {
             let h = Vector3::new(base.x, base.y, 0.0);
             let n = h.norm().max(1e-9);
-            base - h / n * rng.random_range(0.03..=0.08)
+            base - h / n * rng.random_range(0.03 * c..=0.08 * c)
         };
         match rng.random_range(0..5) {
             0 => Motion::Approach(Glide {
@@ -195,12 +262,12 @@ impl SceneGenerator {
                 at: rng.random_range(0.2..=1.0),
             },
             2 => Motion::Perturb {
-                amplitude: rng.random_range(0.003..=0.012),
+                amplitude: rng.random_range(0.003 * c..=0.012 * c),
                 frequency: [0, 1, 2].map(|_| rng.random_range(0.3..=1.5)),
                 phase: [0, 1, 2].map(|_| rng.random_range(0.0..TAU)),
             },
             3 => {
-                let d = (path.1 - path.0).normalize() * rng.random_range(0.04..=0.10);
+                let d = (path.1 - path.0).normalize() * rng.random_range(0.04 * c..=0.10 * c);
                 Motion::LinearPatrol {
                     to: base + d,
                     period: rng.random_range(1.0..=3.0),
@@ -208,7 +275,7 @@ impl SceneGenerator {
                 }
             }
             _ => Motion::CircularPatrol {
-                radius: rng.random_range(0.02..=0.05),
+                radius: rng.random_range(0.02 * c..=0.05 * c),
                 period: rng.random_range(1.5..=4.0),
                 phase: rng.random_range(0.0..1.0),
             },
@@ -274,7 +341,7 @@ impl SceneGenerator {
         for i in 0..=steps {
             let t = i as f64 * 0.05;
             let Some(p) = o.position(t) else { continue };
-            if (p.x * p.x + p.y * p.y).sqrt() < c.min_axis_distance || p.z < -0.01 {
+            if (p.x * p.x + p.y * p.y).sqrt() < c.min_axis_distance || p.z < -0.01 * c.scale {
                 return false;
             }
             if o.shape.signed_distance(&p, target) < c.target_margin {
@@ -326,6 +393,7 @@ impl SceneGenerator {
     /// One candidate scene (uncertified). For the unfiltered suites this is exactly the original
     /// generator, random draw for random draw.
     fn draw(&self, suite: Suite, seed: u64, index: u64, rng: &mut ChaCha8Rng) -> Result<Scene> {
+        let c = self.config.scale;
         let dynamic = suite.is_dynamic();
         let avoidable = suite.feasible_only();
         let fail = |what: &str| {
@@ -352,7 +420,7 @@ impl SceneGenerator {
                 // Half of the obstacles are put near the path, the rest anywhere in the workspace.
                 let near = rng.random_bool(0.5);
                 let base = if near {
-                    self.near_path(rng, &ee0, &target.position, 0.06)
+                    self.near_path(rng, &ee0, &target.position, 0.06 * c)
                 } else {
                     self.in_workspace(rng)
                 };
@@ -366,13 +434,13 @@ impl SceneGenerator {
                     } else {
                         Vector3::x()
                     };
-                    let gap = rng.random_range(0.08..=0.14);
+                    let gap = rng.random_range(0.08 * c..=0.14 * c);
                     // Originally the passage could close to 0–40 mm, narrower than the links.
                     let closed = if avoidable {
                         let half = 0.5 * self.config.passage_min_gap;
-                        rng.random_range(half..=half + 0.02)
+                        rng.random_range(half..=half + 0.02 * c)
                     } else {
-                        rng.random_range(0.0..=0.02)
+                        rng.random_range(0.0..=0.02 * c)
                     };
                     let (start_t, dur) = (rng.random_range(0.0..=0.6), rng.random_range(0.6..=1.5));
                     let pair = [1.0, -1.0].map(|s: f64| Obstacle {
@@ -424,5 +492,22 @@ impl SceneGenerator {
             }
         }
         Err(fail("place the obstacles"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The constant every length was scaled from is the shipped arm's measured reach, so the
+    /// OpenManipulator-X's scale is exactly 1 (and its scenes are the unscaled ones).
+    #[test]
+    fn omx_reach_constant_is_the_shipped_arms_reach() {
+        let model = crate::robot::default_robot().unwrap();
+        let chain = ArmChain::from_model(&model, crate::sim::arm::GRIPPER_OPEN).unwrap();
+        let r = reach(&chain);
+        println!("OpenManipulator-X reach {r:?} m");
+        assert_eq!(r, OMX_REACH);
+        assert_eq!(GenConfig::for_chain(&chain).scale, 1.0);
     }
 }

@@ -1,24 +1,28 @@
-//! The end effector's path from the start pose to the target, as poses a 4-joint arm can take,
-//! and the timing the executor gives it when an exact IK solves every waypoint.
+//! The end effector's path from the start pose to the target, as poses the arm can take, and the
+//! timing the executor gives it when an exact IK solves every waypoint.
 //!
-//! A 4-DoF arm's orientation is a yaw about the base axis times a pitch in the arm's plane, so a
+//! An arm with a full-pose workspace (6 or more joints) takes the straight line: position linear,
+//! orientation slerped. The 4-DoF OpenManipulator-X cannot:
+//! its orientation is a yaw about the base axis times a pitch in the arm's plane, so a
 //! slerp between two of them leaves that family (it rolls) and its waypoints are unreachable.
 //! Waypoints instead move the position linearly, turn the yaw with the waypoint's azimuth and the
 //! pitch linearly; when even that leaves the workspace (a waypoint out of reach, or start and
 //! target on opposite yaw branches) the path falls back to joint-space interpolation towards the
-//! analytic solution of the target, whose forward kinematics is reachable by construction.
+//! analytic solution of the target, whose forward kinematics is reachable by construction. Any
+//! arm falls back to that joint-space line when its exact IK cannot reach a waypoint.
 use crate::kinematics::{canonical_quaternion, ArmChain, Joints, Pose};
 use crate::sim::scenes::scene::Scene;
 use crate::sim::scenes::timed_clearance::TimedPath;
 use crate::sim::servo::{ServoConfig, WaypointFollower};
-use crate::solvers::{AnalyticIk, IkStatus};
+use crate::solvers::{ExactIk, IkStatus};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 
 /// How the waypoints were interpolated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WaypointPlan {
-    /// Position linear, yaw following the azimuth, pitch linear.
+    /// Position linear; the orientation slerped, or for the 4-DoF arm the yaw following the
+    /// azimuth and the pitch linear.
     Cartesian,
     /// Forward kinematics of a joint-space line to the target's analytic solution.
     JointSpace,
@@ -78,22 +82,40 @@ fn cartesian_waypoints(chain: &ArmChain, from: &Pose, to: &Pose, k: usize) -> Op
     Some(poses)
 }
 
+/// Position linear and orientation slerped: the line of an arm that can take any orientation.
+fn slerp_waypoints(from: &Pose, to: &Pose, k: usize) -> Vec<Pose> {
+    (1..k)
+        .map(|i| {
+            let u = i as f64 / k as f64;
+            Pose {
+                position: from.position.lerp(&to.position, u),
+                orientation: canonical_quaternion(from.orientation.slerp(&to.orientation, u)),
+            }
+        })
+        .chain(std::iter::once(*to))
+        .collect()
+}
+
 /// K waypoints from the start pose to the target, the last one exactly the target, and how they
 /// were made. `ik` is the exact solver that decides reachability.
-pub fn plan_waypoints_with(ik: &AnalyticIk, scene: &Scene, k: usize) -> (Vec<Pose>, WaypointPlan) {
+pub fn plan_waypoints_with(ik: &ExactIk, scene: &Scene, k: usize) -> (Vec<Pose>, WaypointPlan) {
     waypoints_between(ik, &scene.start, &scene.target, k)
 }
 
 /// `plan_waypoints_with` for a start configuration and target not (yet) in a scene.
 pub fn waypoints_between(
-    ik: &AnalyticIk,
+    ik: &ExactIk,
     start: &Joints,
     target: &Pose,
     k: usize,
 ) -> (Vec<Pose>, WaypointPlan) {
     let chain = ik.chain();
     let from = chain.fk(start);
-    if let Some(poses) = cartesian_waypoints(chain, &from, target, k) {
+    let line = match ik.analytic() {
+        Some(_) => cartesian_waypoints(chain, &from, target, k),
+        None => Some(slerp_waypoints(&from, target, k)),
+    };
+    if let Some(poses) = line {
         if poses.iter().all(|p| ik.solve_one(p).status == IkStatus::Ok) {
             return (poses, WaypointPlan::Cartesian);
         }
@@ -111,7 +133,7 @@ pub fn waypoints_between(
 
 /// The joint targets an exact IK gives the executor for `waypoints` (clamped into the limits,
 /// as the runner clamps every solver's output).
-pub fn exact_targets(ik: &AnalyticIk, waypoints: &[Pose]) -> Vec<Joints> {
+pub fn exact_targets(ik: &ExactIk, waypoints: &[Pose]) -> Vec<Joints> {
     let chain = ik.chain();
     waypoints
         .iter()
@@ -133,8 +155,8 @@ pub fn path_at(path: &[(f64, Joints)], t: f64) -> Joints {
     }
 }
 
-/// Waypoints the exact analytic IK cannot reach (within the joint limits).
-pub fn unreachable_waypoints(ik: &AnalyticIk, waypoints: &[Pose]) -> usize {
+/// Waypoints the exact IK cannot reach (within the joint limits).
+pub fn unreachable_waypoints(ik: &ExactIk, waypoints: &[Pose]) -> usize {
     waypoints
         .iter()
         .filter(|p| ik.solve_one(p).status != IkStatus::Ok)
