@@ -119,3 +119,80 @@ fn bad_srdfs_are_errors_naming_the_file() {
         "{e}"
     );
 }
+
+/// The project's own SRDFs (`cargo run --release --example write_srdf`, MoveIt's rule on the
+/// reference meshes) load against the project's URDFs, and where they disagree with the vendors'
+/// SRDFs the reference meshes say why: every pair the vendor disables but we check does collide
+/// in some configuration, found here by a fresh seeded search on the meshes themselves.
+#[test]
+fn shipped_srdfs_load_and_their_disagreements_with_the_vendors_are_real_contacts() {
+    use iknet_bench::kinematics::{ArmChain, Joints, SideJoints, ToolFrame};
+    use iknet_bench::robot::mesh::mesh_in_link_frame;
+    use iknet_bench::sim::distance::{intersects, Shape};
+    use iknet_bench::sim::geometry::ArmGeometry;
+    use rand::{Rng, SeedableRng};
+    for robot in SHIPPED.iter().filter(|r| r.name != "omx") {
+        let model = load_urdf(&robot.urdf_path()).unwrap();
+        let tool = ToolFrame::Link(robot.tool_link.into());
+        let chain = ArmChain::new(&model, &tool, SideJoints { opening: 0.0 }).unwrap();
+        let geometry = ArmGeometry::new(&model, &chain).unwrap();
+        assert!(
+            matches!(geometry.pair_source, PairSource::Srdf(_)),
+            "{}: no SRDF beside the URDF",
+            robot.name
+        );
+        let Some(srdf) = robot.reference_srdf else {
+            continue;
+        };
+        let Some(dir) = common::shared_reference("shipped_srdfs", srdf) else {
+            return;
+        };
+        let vendor = iknet_bench::robot::srdf::load_srdf(&dir.join(srdf)).unwrap();
+        let disabled_by_vendor = |a: &str, b: &str| {
+            vendor
+                .disabled
+                .iter()
+                .any(|(x, y)| (x == a && y == b) || (x == b && y == a))
+        };
+        let ours = geometry.checked_names();
+        let disputed: Vec<&(String, String)> = ours
+            .iter()
+            .filter(|(a, b)| disabled_by_vendor(a, b))
+            .collect();
+        println!(
+            "{}: {} pairs checked, {} of them disabled by the vendor: {disputed:?}",
+            robot.name,
+            ours.len(),
+            disputed.len()
+        );
+        let reference = load_urdf(&dir.join(robot.reference_urdf)).unwrap();
+        let rchain = ArmChain::new(&reference, &tool, SideJoints { opening: 0.0 }).unwrap();
+        let meshes = |name: &str| -> (usize, Vec<Shape>) {
+            let i = rchain.links.iter().position(|l| l.name == name).unwrap();
+            let link = &reference.links[rchain.links[i].link];
+            let shapes = link
+                .collisions
+                .iter()
+                .filter_map(mesh_in_link_frame)
+                .filter_map(|m| Shape::trimesh(&m.unwrap()))
+                .collect();
+            (i, shapes)
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
+        for (a, b) in disputed {
+            let ((ia, sa), (ib, sb)) = (meshes(a), meshes(b));
+            let witness = (0..20_000).find_map(|_| {
+                let q = Joints::from_fn(rchain.dof(), |k| {
+                    rng.random_range(rchain.lower[k]..=rchain.upper[k])
+                });
+                let f = rchain.link_frames(&q);
+                let touch = sa
+                    .iter()
+                    .any(|x| sb.iter().any(|y| intersects(&f[ia], x, &f[ib], y)));
+                touch.then_some(q)
+            });
+            println!("  {a} × {b}: the meshes touch at {witness:?}");
+            assert!(witness.is_some(), "{a} × {b} never touch on the meshes");
+        }
+    }
+}

@@ -232,3 +232,46 @@ fn the_4dof_chain_computes_the_same_bits_as_the_serial_chain() {
         assert!((ja - js.fixed_view::<6, 4>(0, 0)).abs().max() < 1e-15);
     }
 }
+
+/// Gravity torques against an independent computation: minus the finite-difference gradient of
+/// the potential energy Σ m g z of the link masses, on every shipped arm.
+#[test]
+fn gravity_torques_are_minus_the_potential_energy_gradient() {
+    use iknet_bench::kinematics::{ArmChain, Joints};
+    use rand::Rng;
+    for robot in iknet_bench::robot::SHIPPED.iter() {
+        let model = iknet_bench::robot::load_urdf(&robot.urdf_path()).unwrap();
+        let tool = ToolFrame::Link(robot.tool_link.into());
+        let chain = ArmChain::new(&model, &tool, SideJoints { opening: 0.01 }).unwrap();
+        let energy = |q: &Joints| -> f64 {
+            let (frames, _) = chain.frames(q);
+            chain
+                .masses
+                .iter()
+                .map(|m| {
+                    9.81 * m.mass * (frames[m.attached_after] * nalgebra::Point3::from(m.com)).z
+                })
+                .sum()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let h = 1e-6;
+        for _ in 0..50 {
+            let q = Joints::from_fn(chain.dof(), |k| {
+                rng.random_range(chain.lower[k]..=chain.upper[k])
+            });
+            let tau = chain.gravity_torques(&q);
+            for k in 0..chain.dof() {
+                let (mut qp, mut qm) = (q, q);
+                qp[k] += h;
+                qm[k] -= h;
+                let fd = -(energy(&qp) - energy(&qm)) / (2.0 * h);
+                assert!(
+                    (tau[k] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                    "{}: joint {k}: {} vs {fd}",
+                    robot.name,
+                    tau[k]
+                );
+            }
+        }
+    }
+}

@@ -4,7 +4,7 @@
 //! description.
 use super::joints::MAX_JOINTS;
 use super::pose::{canonical_quaternion, Pose};
-use super::serial::{ChainJoint, ChainLink, Dof, SerialChain, SideJoints, ToolFrame};
+use super::serial::{ChainJoint, ChainLink, ChainMass, Dof, SerialChain, SideJoints, ToolFrame};
 use super::{Joints, N_JOINTS};
 use crate::error::{Error, Result};
 use crate::robot::{JointKind, RobotModel};
@@ -63,6 +63,8 @@ pub struct ArmChain {
     pub max_effort: Joints,
     /// Every link with collision geometry that belongs to the arm, placed on the chain.
     pub links: Vec<ChainLink>,
+    /// Every link with mass that moves with the arm, placed on the chain.
+    pub masses: Vec<ChainMass>,
     f64c: ChainConstants<f64>,
     f32c: ChainConstants<f32>,
 }
@@ -144,6 +146,7 @@ impl ArmChain {
             max_effort: pick(&|d| d.effort),
             tool_link: serial.tool_link,
             links: serial.links,
+            masses: serial.masses,
             f64c,
             f32c,
         })
@@ -224,6 +227,26 @@ impl ArmChain {
             .iter()
             .map(|l| frames[l.attached_after] * l.offset)
             .collect()
+    }
+
+    /// The torque gravity (9.81 m/s² along −z) exerts about each joint at `q` (N·m): for joint k,
+    /// Σ over the masses it carries of (z_k × (c − o_k)) · m g.
+    pub fn gravity_torques(&self, q: &[f64]) -> Joints {
+        let (frames, _) = self.frames(q);
+        let g = Vector3::new(0.0, 0.0, -9.81);
+        Joints::from_fn(self.dof(), |k| {
+            let f = &frames[k + 1];
+            let z = f.rotation * self.f64c.axis[k].into_inner();
+            self.masses
+                .iter()
+                .filter(|m| m.attached_after > k)
+                .map(|m| {
+                    let c = frames[m.attached_after] * nalgebra::Point3::from(m.com);
+                    z.cross(&(c.coords - f.translation.vector))
+                        .dot(&(g * m.mass))
+                })
+                .sum()
+        })
     }
 
     /// Geometric Jacobian of the tool frame (rows: linear x, y, z, angular x, y, z; one column

@@ -17,6 +17,15 @@ pub struct ChainLink {
     pub offset: Isometry3<f64>,
 }
 
+/// A point mass that moves with the chain: a link's mass at its centre of mass, placed as
+/// [`ChainLink`]s are (`com` in the frame after chain joint `attached_after − 1`).
+#[derive(Debug, Clone)]
+pub struct ChainMass {
+    pub attached_after: usize,
+    pub com: Vector3<f64>,
+    pub mass: f64,
+}
+
 /// One moving joint on the tool path; its position is `multiplier · q[dof] + offset`.
 #[derive(Debug, Clone)]
 pub struct ChainJoint {
@@ -67,6 +76,8 @@ pub struct SerialChain {
     pub tool: Isometry3<f64>,
     /// Every link with collision geometry that belongs to the arm, placed on the chain.
     pub links: Vec<ChainLink>,
+    /// Every link with mass that moves with the arm (side links included), placed on the chain.
+    pub masses: Vec<ChainMass>,
 }
 
 impl SerialChain {
@@ -113,6 +124,19 @@ impl SerialChain {
                 })
             })
             .collect();
+        let masses = model
+            .links
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.inertial.mass > 0.0)
+            .filter_map(|(i, l)| {
+                placement[i].map(|(after, offset)| ChainMass {
+                    attached_after: after,
+                    com: (offset * l.inertial.origin).translation.vector,
+                    mass: l.inertial.mass,
+                })
+            })
+            .collect();
         Ok(SerialChain {
             robot: model.name.clone(),
             tool_link: model.links[tool_index].name.clone(),
@@ -120,6 +144,7 @@ impl SerialChain {
             dofs,
             tool: pending,
             links,
+            masses,
         })
     }
 

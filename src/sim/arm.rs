@@ -4,14 +4,17 @@
 use crate::error::{Error, Result};
 use crate::kinematics::serial::side_joint_position;
 use crate::kinematics::{ArmChain, Joints, SideJoints};
+use crate::robot::srdf::PairSource;
 use crate::robot::{JointKind, RobotModel};
 use crate::sim::convert::vec_to_rapier;
-use crate::sim::geometry::obstacle_collider_shape;
+use crate::sim::geometry::{obstacle_collider_shape, ArmGeometry};
 use crate::sim::scenes::scene::Scene;
 use crate::sim::servo::ServoConfig;
 use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot, UrdfRobotHandles};
+use std::collections::BTreeSet;
 use std::path::Path;
+use std::sync::Arc;
 
 /// Finger opening (m): the prismatic gripper joints sit at their upper limit.
 pub const GRIPPER_OPEN: f64 = 0.019;
@@ -34,6 +37,10 @@ pub struct ArmTemplate {
     pub link_names: Vec<String>,
     /// Per `robot.links` (after merging), per collider: its index into `link_names`.
     collider_links: Vec<Vec<usize>>,
+    /// The link pairs (indices into `link_names`, smaller first) whose contacts are computed,
+    /// when the robot's SRDF disables pairs rapier would otherwise collide; `None`: every pair
+    /// of links not joined by a joint collides.
+    checked_pairs: Option<Arc<BTreeSet<(usize, usize)>>>,
     pub engine: EngineConfig,
 }
 
@@ -220,6 +227,7 @@ impl ArmTemplate {
     pub fn load(
         model: &RobotModel,
         chain: &ArmChain,
+        geometry: &ArmGeometry,
         servo: &ServoConfig,
         engine: &EngineConfig,
     ) -> Result<Self> {
@@ -297,12 +305,24 @@ impl ArmTemplate {
             j.set_motor_max_force(JointAxis::LinX, 10.0);
             j.set_motor_position(JointAxis::LinX, GRIPPER_OPEN as f32, 2000.0, 5.0);
         }
+        let checked_pairs = match geometry.pair_source {
+            PairSource::NonAdjacent => None,
+            PairSource::Srdf(_) => {
+                let index = |name: &str| link_names.iter().position(|n| n == name);
+                let pairs = geometry.checked_names().into_iter().filter_map(|(a, b)| {
+                    let (a, b) = (index(&a)?, index(&b)?);
+                    Some((a.min(b), a.max(b)))
+                });
+                Some(Arc::new(pairs.collect()))
+            }
+        };
         Ok(ArmTemplate {
             robot,
             arm_joints,
             finger_joints,
             link_names,
             collider_links,
+            checked_pairs,
             engine: engine.clone(),
         })
     }
@@ -353,6 +373,39 @@ pub struct SimWorld {
     pub obstacles: Vec<ObstacleBody>,
     /// The time of the last `place_obstacles` call (s).
     pub obstacles_placed_at: f64,
+    /// Drops the self-contacts of link pairs the robot's SRDF disables.
+    self_filter: Option<SelfCollisionFilter>,
+}
+
+/// rapier's contact-pair filter for the arm's own links: a pair of arm colliders collides only
+/// when their links are a checked pair. Arm colliders carry their link's index + 1 in
+/// `user_data` (obstacles 0).
+struct SelfCollisionFilter {
+    checked: Arc<BTreeSet<(usize, usize)>>,
+}
+
+impl PhysicsHooks for SelfCollisionFilter {
+    fn filter_contact_pair(&self, c: &PairFilterContext) -> Option<SolverFlags> {
+        let link = |h: ColliderHandle| {
+            let d = c.colliders.get(h)?.user_data;
+            (d > 0).then(|| d as usize - 1)
+        };
+        if let (Some(a), Some(b)) = (link(c.collider1), link(c.collider2)) {
+            if !self.checked.contains(&(a.min(b), a.max(b))) {
+                return None;
+            }
+        }
+        // The default filter's rule: impulses only when a dynamic body takes part.
+        let dynamic = |b: Option<RigidBodyHandle>| {
+            b.and_then(|b| c.bodies.get(b))
+                .is_some_and(|b| b.is_dynamic())
+        };
+        Some(if dynamic(c.rigid_body1) || dynamic(c.rigid_body2) {
+            SolverFlags::COMPUTE_RIGID_IMPULSES
+        } else {
+            SolverFlags::empty()
+        })
+    }
 }
 
 impl SimWorld {
@@ -396,6 +449,17 @@ impl SimWorld {
             &mut multibody_joints,
             &mut bodies,
         )?;
+        let self_filter = template.checked_pairs.as_ref().map(|checked| {
+            for &(h, owner) in &owners {
+                if let (Owner::Link(l), Some(c)) = (owner, colliders.get_mut(h)) {
+                    c.user_data = l as u128 + 1;
+                    c.set_active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS);
+                }
+            }
+            SelfCollisionFilter {
+                checked: checked.clone(),
+            }
+        });
         let obstacles = insert_obstacles(scene, &mut bodies, &mut colliders, &mut owners);
         Ok(SimWorld {
             gravity: Vector::new(0.0, 0.0, -9.81),
@@ -414,6 +478,7 @@ impl SimWorld {
             owners,
             obstacles,
             obstacles_placed_at: 0.0,
+            self_filter,
         })
     }
 
@@ -453,6 +518,10 @@ impl SimWorld {
     /// Advances the world by one step of `params.dt`, reporting collision and contact-force
     /// events to `events`.
     pub fn step<E: EventHandler>(&mut self, events: &E) {
+        let hooks: &dyn PhysicsHooks = match &self.self_filter {
+            Some(f) => f,
+            None => &(),
+        };
         self.pipeline.step(
             self.gravity,
             &self.params,
@@ -465,7 +534,7 @@ impl SimWorld {
             &mut self.multibody_joints,
             &mut self.soft_bodies,
             &mut self.ccd,
-            &(),
+            hooks,
             events,
         );
     }

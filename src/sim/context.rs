@@ -115,7 +115,7 @@ impl SimContext {
     ) -> Result<Self> {
         let serial = SerialChain::from_model(&model, tool, Self::side())?;
         let exact = ExactIk::new(&model, &chain, serial);
-        let geometry = ArmGeometry::new(&model, &chain);
+        let geometry = ArmGeometry::new(&model, &chain)?;
         let gen = GenConfig::for_chain(&chain);
         let generator = SceneGenerator::new(exact.clone(), geometry.clone(), gen);
         let mut config = SimConfig::new(&chain);
@@ -125,6 +125,7 @@ impl SimContext {
         let template = ArmTemplate::load(
             simulated.as_ref().unwrap_or(&model),
             &chain,
+            &geometry,
             &config.servo,
             &config.engine,
         )?;
@@ -145,6 +146,7 @@ impl SimContext {
         self.template = ArmTemplate::load(
             self.simulated.as_ref().unwrap_or(&self.model),
             &self.chain,
+            &self.geometry,
             &self.config.servo,
             &self.config.engine,
         )?;

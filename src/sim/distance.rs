@@ -96,6 +96,22 @@ impl Shape {
         }
     }
 
+    /// A convex polyhedron (a mesh's hull, `sim::hulls`).
+    pub fn convex(hull: parry3d_f64::shape::ConvexPolyhedron) -> Self {
+        Self::new(SharedShape::new(hull))
+    }
+
+    /// A triangle mesh's surface (for intersection tests; distances need convex shapes).
+    pub fn trimesh(mesh: &crate::robot::mesh::TriMesh) -> Option<Self> {
+        let vertices = mesh
+            .vertices
+            .iter()
+            .map(|v| Vector::new(v.x, v.y, v.z))
+            .collect();
+        let shape = parry3d_f64::shape::TriMesh::new(vertices, mesh.triangles.clone()).ok()?;
+        Some(Self::new(SharedShape::new(shape)))
+    }
+
     /// A box with half extents `half` along the frame's axes.
     pub fn cuboid(half: Vector3<f64>) -> Self {
         Self::new(SharedShape::cuboid(half.x, half.y, half.z))
@@ -362,6 +378,18 @@ pub fn signed_distance(p1: &Isometry3<f64>, s1: &Shape, p2: &Isometry3<f64>, s2:
         },
         |c| c.distance,
     )
+}
+
+/// Whether two shapes touch or overlap (parry's intersection test; for meshes, whether their
+/// surfaces do).
+pub fn intersects(p1: &Isometry3<f64>, s1: &Shape, p2: &Isometry3<f64>, s2: &Shape) -> bool {
+    query::intersection_test(
+        &pose_to(p1),
+        s1.shape.as_ref(),
+        &pose_to(p2),
+        s2.shape.as_ref(),
+    )
+    .is_ok_and(|i| i.intersecting)
 }
 
 /// Distance, 0 when touching or overlapping (m).

@@ -1,6 +1,8 @@
 //! The arm's collision geometry placed by the kinematic chain, outside the physics engine: used to
 //! check generated start configurations, and to draw and colour links in renders.
+use crate::error::Result;
 use crate::kinematics::{ArmChain, Joints};
+use crate::robot::srdf::{load_srdf, self_collision_pairs, PairSource, Srdf};
 use crate::robot::{Geometry, RobotModel};
 use crate::sim::distance::{distance, signed_distance, Shape};
 use crate::sim::scenes::scene::ObstacleShape;
@@ -22,8 +24,17 @@ pub struct ArmShape {
 pub struct ArmGeometry {
     pub link_names: Vec<String>,
     pub shapes: Vec<ArmShape>,
-    /// Pairs of chain links joined by a joint (their contacts are not checked, as in the simulator).
-    pub adjacent: Vec<(usize, usize)>,
+    /// Pairs of chain links checked for self-collision (smaller index first, sorted): every pair
+    /// not joined by a joint, less the pairs the robot's SRDF disables (`robot::srdf`).
+    pub checked: Vec<(usize, usize)>,
+    /// Where `checked` came from.
+    pub pair_source: PairSource,
+}
+
+/// The SRDF beside a URDF (same folder and stem), the robot's self-collision rules when it exists.
+pub fn sibling_srdf(model: &RobotModel) -> Option<std::path::PathBuf> {
+    let path = model.source.with_extension("srdf");
+    path.is_file().then_some(path)
 }
 
 /// URDF primitive → distance shape and its pose in the geometry's frame. Meshes have no
@@ -76,7 +87,15 @@ pub fn obstacle_collider_shape(s: &ObstacleShape) -> SharedShape {
 }
 
 impl ArmGeometry {
-    pub fn new(model: &RobotModel, chain: &ArmChain) -> Self {
+    /// The chain's collision primitives; self-collision pairs from the SRDF beside the URDF when
+    /// there is one (a malformed one is an error naming it).
+    pub fn new(model: &RobotModel, chain: &ArmChain) -> Result<Self> {
+        let srdf = sibling_srdf(model).map(|p| load_srdf(&p)).transpose()?;
+        Self::with_srdf(model, chain, srdf.as_ref())
+    }
+
+    /// As [`ArmGeometry::new`] with the pairs `srdf` leaves (every non-adjacent pair for `None`).
+    pub fn with_srdf(model: &RobotModel, chain: &ArmChain, srdf: Option<&Srdf>) -> Result<Self> {
         let mut shapes = Vec::new();
         for (ci, cl) in chain.links.iter().enumerate() {
             for s in &model.links[cl.link].collisions {
@@ -90,17 +109,23 @@ impl ArmGeometry {
                 }
             }
         }
+        let model_links: Vec<usize> = chain.links.iter().map(|l| l.link).collect();
+        let (pairs, pair_source) = self_collision_pairs(model, &model_links, srdf)?;
         let chain_index = |link: usize| chain.links.iter().position(|l| l.link == link);
-        let adjacent = model
-            .joints
+        let mut checked: Vec<(usize, usize)> = pairs
             .iter()
-            .filter_map(|j| Some((chain_index(j.parent)?, chain_index(j.child)?)))
+            .filter_map(|&(a, b)| {
+                let (a, b) = (chain_index(a)?, chain_index(b)?);
+                Some((a.min(b), a.max(b)))
+            })
             .collect();
-        ArmGeometry {
+        checked.sort_unstable();
+        Ok(ArmGeometry {
             link_names: chain.links.iter().map(|l| l.name.clone()).collect(),
             shapes,
-            adjacent,
-        }
+            checked,
+            pair_source,
+        })
     }
 
     /// World poses of every shape at configuration `q`.
@@ -121,23 +146,26 @@ impl ArmGeometry {
             .collect()
     }
 
-    /// Whether chain links `a` and `b` are the same link or joined by a joint (their contacts
-    /// are not checked).
-    pub fn adjacent(&self, a: usize, b: usize) -> bool {
-        a == b
-            || self
-                .adjacent
-                .iter()
-                .any(|&(x, y)| (x == a && y == b) || (x == b && y == a))
+    /// Whether chain links `a` and `b` are checked against each other for self-collision.
+    pub fn checks(&self, a: usize, b: usize) -> bool {
+        self.checked.binary_search(&(a.min(b), a.max(b))).is_ok()
     }
 
-    /// Smallest distance between shapes of non-adjacent links (0 when touching or overlapping).
+    /// The checked pairs by link name.
+    pub fn checked_names(&self) -> Vec<(String, String)> {
+        self.checked
+            .iter()
+            .map(|&(a, b)| (self.link_names[a].clone(), self.link_names[b].clone()))
+            .collect()
+    }
+
+    /// Smallest distance between shapes of checked link pairs (0 when touching or overlapping).
     pub fn self_clearance(&self, poses: &[Isometry3<f64>]) -> f64 {
         let mut best = f64::INFINITY;
         for i in 0..self.shapes.len() {
             for j in i + 1..self.shapes.len() {
                 let (a, b) = (&self.shapes[i], &self.shapes[j]);
-                if self.adjacent(a.chain_link, b.chain_link) {
+                if !self.checks(a.chain_link, b.chain_link) {
                     continue;
                 }
                 let d = distance(&poses[i], &a.shape, &poses[j], &b.shape);

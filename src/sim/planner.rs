@@ -82,14 +82,14 @@ pub fn plan_path(
     Some(shortcut(probe, out, margin, horizon))
 }
 
-/// Whether non-adjacent links of the arm stay `margin` apart: `ArmGeometry::self_clearance` with
+/// Whether the checked link pairs of the arm stay `margin` apart: `ArmGeometry::self_clearance` with
 /// the exact query only for pairs whose bounding spheres come that close (most never do).
 fn self_clear(geometry: &ArmGeometry, poses: &[nalgebra::Isometry3<f64>], margin: f64) -> bool {
     let spheres = geometry.shape_spheres(poses);
     for i in 0..geometry.shapes.len() {
         for j in i + 1..geometry.shapes.len() {
             let (a, b) = (&geometry.shapes[i], &geometry.shapes[j]);
-            if geometry.adjacent(a.chain_link, b.chain_link) {
+            if !geometry.checks(a.chain_link, b.chain_link) {
                 continue;
             }
             let lower = (spheres[i].0 - spheres[j].0).norm() - spheres[i].1 - spheres[j].1;

@@ -8,6 +8,27 @@ use crate::kinematics::{ArmChain, Joints};
 pub const SATURATION_ERROR: f64 = 4.1 / 2000.0;
 /// Derivative gain over proportional gain (s): 10 N·m·s/rad at 2000 N·m/rad.
 pub const DAMPING_TIME: f64 = 10.0 / 2000.0;
+/// The steady-state error a servo may leave under the largest gravity torque on its joint
+/// (rad): a joint whose torque limit saturates too softly for that gets a stiffer servo.
+pub const GRAVITY_HOLD_ERROR: f64 = 0.9e-3;
+/// Configurations sampled for each joint's largest gravity torque.
+const GRAVITY_SAMPLES: u64 = 4096;
+
+/// Per joint, the largest gravity torque over `GRAVITY_SAMPLES` configurations drawn uniformly
+/// within the limits (ChaCha8, seed 0).
+pub fn max_gravity_torques(chain: &ArmChain) -> Joints {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+    let mut worst = chain.zeros();
+    for _ in 0..GRAVITY_SAMPLES {
+        let q = Joints::from_fn(chain.dof(), |k| {
+            rng.random_range(chain.lower[k]..=chain.upper[k])
+        });
+        let tau = chain.gravity_torques(&q);
+        worst = worst.zip_map(&tau, |w, t| w.max(t.abs()));
+    }
+    worst
+}
 
 #[derive(Debug, Clone)]
 pub struct ServoConfig {
@@ -38,12 +59,16 @@ pub struct ServoConfig {
 }
 
 impl ServoConfig {
-    /// Per joint, the URDF's effort limit, saturating at [`SATURATION_ERROR`] with derivative
-    /// time [`DAMPING_TIME`]: the OpenManipulator-X holds a target within 1 mrad under gravity
-    /// (see `tests/sim_servo.rs`, which checks every shipped arm); the set-point rate is the
-    /// slowest joint's velocity limit.
+    /// Per joint, the URDF's effort limit, saturating at [`SATURATION_ERROR`] — or stiffer, so
+    /// that the joint's largest gravity torque leaves at most [`GRAVITY_HOLD_ERROR`] — with
+    /// derivative time [`DAMPING_TIME`] (`tests/sim_servo.rs` checks every shipped arm holds
+    /// within 1 mrad; the OpenManipulator-X's gains are the saturation rule's); the set-point
+    /// rate is the slowest joint's velocity limit.
     pub fn for_chain(chain: &ArmChain) -> Self {
-        let stiffness = chain.max_effort.map(|e| e / SATURATION_ERROR);
+        let gravity = max_gravity_torques(chain);
+        let stiffness = chain.max_effort.zip_map(&gravity, |e, g| {
+            (e / SATURATION_ERROR).max(g / GRAVITY_HOLD_ERROR)
+        });
         let slowest = chain
             .max_velocity
             .iter()

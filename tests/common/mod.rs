@@ -76,3 +76,11 @@ impl iknet_bench::solvers::IkSolver for OffsetIk {
             .collect())
     }
 }
+
+/// The simulation context of a shipped robot, built as `--robot NAME` builds it.
+pub fn shipped_context(name: &str) -> iknet_bench::sim::SimContext {
+    let r = iknet_bench::robot::registry::shipped(name).expect("a shipped robot");
+    let model = iknet_bench::robot::load_urdf(&r.urdf_path()).unwrap();
+    let tool = iknet_bench::kinematics::ToolFrame::Link(r.tool_link.into());
+    iknet_bench::sim::SimContext::with_tool(model, &tool, None).unwrap()
+}
