@@ -2,8 +2,10 @@
 //! setup-assistant rule, computed here on the reference collision meshes rather than copied. A pair of links is disabled when it is adjacent (joined by a joint through
 //! links without geometry), in collision at the zero configuration (clamped into the limits:
 //! `Default`), in collision in every sample (`Always`), or in none of `SAMPLES` seeded uniform
-//! configurations (`Never`). Our box geometry encloses the meshes, so a pair the meshes never
-//! bring into contact only collides as an artefact of the boxes.
+//! configurations above the table (`Never`; a configuration counts when every moving link's mesh
+//! stays above the base plane z = 0, since below it the arm hits the table first). Our box
+//! geometry encloses the meshes, so a pair the meshes never bring into contact only collides as
+//! an artefact of the boxes.
 //!
 //! Run: `cargo run --release --example write_srdf` (needs the shared reference folder).
 use iknet_bench::kinematics::{ArmChain, Joints, SideJoints, ToolFrame};
@@ -16,6 +18,19 @@ use rand::{Rng, SeedableRng};
 use std::fmt::Write;
 
 const SAMPLES: usize = 10_000;
+
+/// Whether every link that moves (attached after a joint) stays above the base plane z = 0.
+pub fn above_table(chain: &ArmChain, meshes: &[Vec<Shape>], q: &Joints) -> bool {
+    let frames = chain.link_frames(q);
+    chain
+        .links
+        .iter()
+        .zip(meshes)
+        .zip(&frames)
+        .all(|((link, shapes), f)| {
+            link.attached_after == 0 || shapes.iter().all(|s| s.lowest_z(f) >= 0.0)
+        })
+}
 
 fn main() -> iknet_bench::Result<()> {
     for name in ["so101", "ur5", "panda"] {
@@ -49,10 +64,17 @@ fn main() -> iknet_bench::Result<()> {
         let zero = chain.clamp(&chain.zeros());
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
         let mut counts = vec![0usize; pairs.len()];
+        let mut drawn = 0;
         for _ in 0..SAMPLES {
-            let q = Joints::from_fn(chain.dof(), |k| {
-                rng.random_range(chain.lower[k]..=chain.upper[k])
-            });
+            let q = loop {
+                drawn += 1;
+                let q = Joints::from_fn(chain.dof(), |k| {
+                    rng.random_range(chain.lower[k]..=chain.upper[k])
+                });
+                if above_table(&chain, &hulls, &q) {
+                    break q;
+                }
+            };
             for (c, &p) in counts.iter_mut().zip(&pairs) {
                 *c += collide(&q, p) as usize;
             }
@@ -98,7 +120,7 @@ fn main() -> iknet_bench::Result<()> {
             .with_extension("srdf");
         std::fs::write(&path, out).map_err(|e| iknet_bench::Error::io(&path, e))?;
         println!(
-            "{}: {disabled} pairs disabled, {checked} checked",
+            "{}: {disabled} pairs disabled, {checked} checked ({SAMPLES} of {drawn} draws above the table)",
             path.display()
         );
     }

@@ -201,6 +201,10 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
     };
     let robot = || commands::robot::Robot::load(&source, cli.tool_link.as_deref());
     let urdf = source.urdf.clone();
+    let tool = match cli.tool_link.as_deref().or(source.tool_link.as_deref()) {
+        Some(name) => iknet_bench::kinematics::ToolFrame::Link(name.into()),
+        None => iknet_bench::kinematics::ToolFrame::Default,
+    };
     match cli.command {
         Command::Dataset {
             action: DatasetAction::Generate { samples, seed, out },
@@ -287,6 +291,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             flags,
             scenes,
             urdf,
+            tool,
             out,
             progress: !quiet,
         }),
@@ -300,6 +305,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
                 flags,
                 scenes: 1,
                 urdf,
+                tool,
                 out: PathBuf::new(),
                 progress: false,
             },

@@ -123,3 +123,159 @@ fn full_torque_into_a_static_box_penetrates_le_2mm_with_force_torque_over_lever(
         "contact force {f:.2} N vs τ/lever {expected:.2} N (±20 %)"
     );
 }
+
+/// Seeds of the configurations `push_into_a_box` tries.
+const PUSH_SEEDS: [u64; 4] = [5, 6, 7, 11];
+
+/// The contact check for any shipped arm: its first joint (vertical in all four) pushes the arm
+/// at full torque into a box placed beside it, as above. The configuration: among draws (seeded
+/// by `seed`) free of self-collision and above the table, the one whose tool point lies farthest
+/// from the first joint's axis. Returns what failed.
+fn push_into_a_box(
+    ctx: &iknet_bench::sim::SimContext,
+    name: &str,
+    seed: u64,
+) -> Result<(), String> {
+    use iknet_bench::kinematics::Joints;
+    use rand::{Rng, SeedableRng};
+    {
+        let (c, dt) = (&ctx.chain, ctx.config.dt);
+        let (frames, _) = c.frames(&c.zeros());
+        let axis_point = frames[1].translation.vector;
+        let axis = frames[1].rotation * c.joint_origin(0).1.into_inner();
+        assert!(axis.z.abs() > 1.0 - 1e-9, "{name}: joint 1 is not vertical");
+        let radial = |p: Vector3<f64>| {
+            let d = p - axis_point;
+            (d - axis * d.dot(&axis)).norm()
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let start = (0..400)
+            .map(|_| Joints::from_fn(c.dof(), |k| rng.random_range(c.lower[k]..=c.upper[k])))
+            .map(|q| Joints::from_fn(c.dof(), |k| if k == 0 { 0.0 } else { q[k] }))
+            .filter(|q| {
+                let poses = ctx.geometry.shape_poses(c, q);
+                let moving =
+                    |i: usize| c.links[ctx.geometry.shapes[i].chain_link].attached_after > 0;
+                let high = 0.02 * ctx.generator.config.scale;
+                (0..poses.len()).all(|i| !moving(i) || poses[i].translation.z > high)
+                    && ctx.geometry.self_clearance(&poses) > 0.003
+            })
+            .max_by(|a, b| radial(c.fk(a).position).total_cmp(&radial(c.fk(b).position)))
+            .unwrap_or_else(|| panic!("{name}: no start above the table free of self-collision"));
+        // The box: beside the tool point, 0.3 rad further round joint 1's axis.
+        let tip = c.fk(&start).position;
+        let turn = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), 0.3);
+        let centre = axis_point + turn * (tip - axis_point);
+        let s = ctx.generator.config.scale;
+        let mut scene = common::obstacle_free_scene(start);
+        scene.obstacles.push(Obstacle {
+            shape: ObstacleShape::Box {
+                half_extents: [0.02 * s, 0.02 * s, 0.04 * s],
+            },
+            base: centre,
+            motion: Motion::Static,
+        });
+        let mut w = SimWorld::build(&ctx.template, &scene, dt).unwrap();
+        let ev = EventCollector::default();
+        let mut clearance = ClearanceMeter::new(&w);
+        let mut push = start;
+        push[0] = 1.2;
+        let still = c.zeros();
+        let mut worst_pen: f64 = 0.0;
+        for i in 0..(2.0 / dt) as usize {
+            w.command(&push, &still, &ctx.config.servo);
+            w.place_obstacles(&scene, (i + 1) as f64 * dt);
+            w.step(&ev);
+            if let Some((d, _, _)) = clearance.measure(&w) {
+                worst_pen = worst_pen.max(-d);
+            }
+        }
+        let (q, v) = w.joint_state();
+        if !(q[0] > 0.0 && q[0] < 0.3) {
+            return Err(format!(
+                "{name} (seed {seed}): joint 1 did not stop at the box: {q:?}"
+            ));
+        }
+        if v[0].abs() >= 0.01 {
+            return Err(format!("{name} (seed {seed}): joint 1 still moving: {v:?}"));
+        }
+        // The moment of the contact forces about joint 1's axis balances its torque limit.
+        let box_handle = w.obstacles[0].collider;
+        let mut moment = 0.0;
+        let mut force = Vector3::zeros();
+        let moving = |l: usize| {
+            let name = &ctx.template.link_names[l];
+            c.links
+                .iter()
+                .any(|cl| &cl.name == name && cl.attached_after > 0)
+        };
+        for &(h, owner) in &w.owners {
+            // Forces on the base act on the table, not on the arm joint 1 turns.
+            if !matches!(owner, Owner::Link(l) if moving(l)) {
+                continue;
+            }
+            let Some(pair) = w.narrow_phase.contact_pair(h, box_handle) else {
+                continue;
+            };
+            let c1 = &w.colliders[pair.collider1];
+            // The manifold normal points from collider 1 to 2; the force on the arm opposes it
+            // when the arm is collider 1.
+            let sign = if pair.collider1 == h { -1.0 } else { 1.0 };
+            for m in pair.solver_manifolds() {
+                let n = m.data.normal;
+                let n = Vector3::new(n.x as f64, n.y as f64, n.z as f64) * sign;
+                for p in &m.points {
+                    let f = n * (p.data.impulse as f64 / dt);
+                    let wp = c1.position() * p.local_p1;
+                    let wp = Vector3::new(wp.x as f64, wp.y as f64, wp.z as f64);
+                    moment += (wp - axis_point).cross(&f).dot(&axis);
+                    force += f;
+                }
+            }
+        }
+        let tau = c.max_effort[0];
+        println!(
+            "{name} (seed {seed}): start {start:?}, stopped at q1 = {:.3} rad; |F| = {:.1} N, moment {moment:.2} N·m vs τ1 {tau} N·m; penetration {:.3} mm",
+            q[0],
+            force.norm(),
+            worst_pen * 1e3
+        );
+        if worst_pen > 0.002 {
+            return Err(format!(
+                "{name} (seed {seed}): penetration {:.2} mm > 2 mm",
+                worst_pen * 1e3
+            ));
+        }
+        if (moment.abs() - tau).abs() > 0.2 * tau {
+            return Err(format!(
+                "{name} (seed {seed}): contact moment {moment:.2} N·m vs torque limit {tau} N·m (±20 %)"
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn check_pushes(names: &[&str]) {
+    let mut failures = Vec::new();
+    for name in names {
+        let ctx = common::shipped_context(name);
+        failures.extend(
+            PUSH_SEEDS
+                .iter()
+                .filter_map(|&s| push_into_a_box(&ctx, name, s).err()),
+        );
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn omx_and_ur5_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_lever() {
+    check_pushes(&["omx", "ur5"]);
+}
+
+/// Fails today: see docs/robots.md ("Contacts").
+#[test]
+#[ignore = "issue 22: the SO-101 sinks 8.3 mm into the box (seed 7); the Panda's contact moment is 47% over its torque limit (seed 5) and it does not stop at the box (seeds 7, 11)"]
+fn so101_and_panda_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_lever() {
+    check_pushes(&["so101", "panda"]);
+}

@@ -18,7 +18,7 @@ pub fn scene(
     let suite = Suite::parse(&a.flags.suite)?;
     let mut ctx = load_context(a)?;
     configure(&mut ctx, a)?;
-    let solver = solver_by_name(&a.flags.solver, &ctx.chain)?;
+    let solver = solver_by_name(&a.flags.solver, &ctx.exact)?;
     let scene = ctx.generator.generate(suite, a.flags.seed, index)?;
     if let Some(out) = json_to {
         let text = serde_json::to_string_pretty(&scene_json(&scene))

@@ -1,11 +1,11 @@
 //! `simulate`: generate a suite's scenes, solve all their waypoints in one solver call, simulate
 //! them in parallel and write one CSV row per scene.
 use crate::error::{Error, Result};
-use crate::kinematics::ArmChain;
+use crate::kinematics::ToolFrame;
 use crate::robot::load_urdf;
 use crate::schema::scenes;
 use crate::sim::{solve_scenes, Executor, SimContext, Suite};
-use crate::solvers::IkSolver;
+use crate::solvers::{ExactIk, IkSolver};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -66,15 +66,18 @@ impl SimFlags {
 pub struct SimulateArgs {
     pub flags: SimFlags,
     pub scenes: u64,
-    /// The robot (the global `--urdf`): scenes are generated, solved and measured with it.
+    /// The robot (the global `--robot`): scenes are generated, solved and measured with it.
     pub urdf: PathBuf,
+    /// Its tool frame (the shipped robot's TCP, `--tool-link`, or the default rule).
+    pub tool: ToolFrame,
     pub out: PathBuf,
     pub progress: bool,
 }
 
-/// The shared solver registry (classical, trained models, upstream, TorchScript).
-pub fn solver_by_name(name: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
-    crate::solvers::registry::resolve(name, chain)
+/// The shared solver registry (the robot's exact solver, classical, trained models, upstream,
+/// TorchScript, ONNX).
+pub fn solver_by_name(name: &str, exact: &ExactIk) -> Result<Box<dyn IkSolver>> {
+    crate::solvers::registry::resolve_on(name, exact)
 }
 
 pub use crate::util::pool::pool;
@@ -82,7 +85,7 @@ pub use crate::util::pool::pool;
 /// The simulation context of `a`'s robot and simulated description, each loaded once here.
 pub fn load_context(a: &SimulateArgs) -> Result<SimContext> {
     let simulated = a.flags.sim_urdf.as_deref().map(load_urdf).transpose()?;
-    SimContext::new(load_urdf(&a.urdf)?, simulated)
+    SimContext::with_tool(load_urdf(&a.urdf)?, &a.tool, simulated)
 }
 
 pub fn configure(ctx: &mut SimContext, a: &SimulateArgs) -> Result<()> {
@@ -113,7 +116,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<String> {
     }
     let mut ctx = load_context(a)?;
     configure(&mut ctx, a)?;
-    let solver = solver_by_name(&a.flags.solver, &ctx.chain)?;
+    let solver = solver_by_name(&a.flags.solver, &ctx.exact)?;
     let pool = pool(a.flags.threads)?;
     let started = std::time::Instant::now();
     let scenes = pool.install(|| {

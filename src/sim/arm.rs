@@ -243,6 +243,10 @@ impl ArmTemplate {
                 .density(0.0)
                 .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS),
             rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
+            // A URDF's meshes collide as their convex hulls, as the f64 geometry measures them
+            // (`sim::geometry::distance_shape`); triangle meshes would make every contact a
+            // thin-shell one and cost ~100× per step.
+            mesh_converter: Some(MeshConverter::ConvexHull),
             ..UrdfLoaderOptions::default()
         };
         let urdf_robot = &model.parsed.0;

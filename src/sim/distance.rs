@@ -112,6 +112,11 @@ impl Shape {
         Some(Self::new(SharedShape::new(shape)))
     }
 
+    /// The lowest world z of the shape placed at `pose` (its bounding box's floor).
+    pub fn lowest_z(&self, pose: &Isometry3<f64>) -> f64 {
+        self.shape.compute_aabb(&pose_to(pose)).mins.z
+    }
+
     /// A box with half extents `half` along the frame's axes.
     pub fn cuboid(half: Vector3<f64>) -> Self {
         Self::new(SharedShape::cuboid(half.x, half.y, half.z))

@@ -37,9 +37,9 @@ pub fn sibling_srdf(model: &RobotModel) -> Option<std::path::PathBuf> {
     path.is_file().then_some(path)
 }
 
-/// URDF primitive → distance shape and its pose in the geometry's frame. Meshes have no
-/// primitive and are left out (the reference STL description is only simulated, never used for
-/// generation checks).
+/// URDF geometry → distance shape and its pose in the geometry's frame: primitives as given, a
+/// mesh as its convex hull (as rapier collides it, `sim::arm`); `None` for a mesh file that
+/// cannot be read or has no volume.
 pub fn distance_shape(g: &Geometry) -> Option<(Shape, Isometry3<f64>)> {
     Some(match g {
         Geometry::Box { size } => (Shape::cuboid(size / 2.0), Isometry3::identity()),
@@ -56,7 +56,14 @@ pub fn distance_shape(g: &Geometry) -> Option<(Shape, Isometry3<f64>)> {
                 UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
             ),
         ),
-        Geometry::Mesh { .. } => return None,
+        Geometry::Mesh { path, scale } => {
+            let mut mesh = crate::robot::mesh::read_stl(path).ok()?;
+            for v in &mut mesh.vertices {
+                *v = nalgebra::Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z);
+            }
+            let hull = crate::sim::hulls::convex_hull(&mesh)?;
+            (Shape::convex(hull), Isometry3::identity())
+        }
     })
 }
 

@@ -194,6 +194,14 @@ pub fn solve_scenes(
         .flat_map(|s| plan_waypoints(exact, s, k))
         .collect();
     let sols = solver.solve_all(&poses)?;
+    let dof = exact.chain().dof();
+    if let Some(s) = sols.iter().find(|s| s.joints.len() != dof) {
+        return Err(Error::Invalid(format!(
+            "solver `{}` answers {} joints; the robot has {dof}",
+            solver.name(),
+            s.joints.len()
+        )));
+    }
     Ok(sols.chunks(k).map(|c| c.to_vec()).collect())
 }
 

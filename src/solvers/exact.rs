@@ -106,6 +106,9 @@ impl IkSolver for ExactIk {
 
     fn solve_batch(&self, poses: &[Pose]) -> Result<Vec<IkSolution>> {
         use rayon::prelude::*;
-        Ok(poses.par_iter().map(|p| self.solve_one(p)).collect())
+        match self {
+            ExactIk::Analytic(ik) => ik.solve_batch(poses),
+            ExactIk::Reference { .. } => Ok(poses.par_iter().map(|p| self.solve_one(p)).collect()),
+        }
     }
 }

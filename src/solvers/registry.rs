@@ -9,7 +9,7 @@
 use super::mc_dropout::{McDropout, MC_DROPOUT_SEED};
 use super::neural::NeuralSolver;
 use super::refine::{Refined, REFINE_ITERATIONS};
-use super::{AnalyticIk, DlsConfig, DlsIk, IkSolver};
+use super::{AnalyticIk, DlsConfig, DlsIk, ExactIk, IkSolver};
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::nets::IkNet;
@@ -22,6 +22,28 @@ const SPECS: &str = "analytic, dls, upstream, a model folder, a .safetensors che
 /// The upstream IKNet weights in the reference folder (see [`crate::util::reference`]), if present.
 pub fn default_upstream_path() -> PathBuf {
     crate::util::reference::upstream_dir().join("iknet.pth")
+}
+
+/// Resolves a solver specification on a robot whose exact solver is `exact`: `reference` names
+/// it (the OpenManipulator-X's closed form keeps the name `analytic`), `+refine` polishes on its
+/// chain, and every other spec resolves as [`resolve`] does.
+pub fn resolve_on(spec: &str, exact: &ExactIk) -> Result<Box<dyn IkSolver>> {
+    if let Some(seed) = spec.strip_suffix("+refine") {
+        let seed = resolve_on(seed, exact)?;
+        return Ok(Box::new(Refined::new(
+            seed,
+            exact.chain().clone(),
+            REFINE_ITERATIONS,
+        )));
+    }
+    match (spec, exact) {
+        ("reference", _) => Ok(Box::new(exact.clone())),
+        ("analytic", ExactIk::Reference { .. }) => Err(Error::Invalid(format!(
+            "`analytic` is the OpenManipulator-X's closed form; this robot's exact solver is `reference` ({})",
+            exact.inference_path()
+        ))),
+        _ => resolve(spec, exact.chain()),
+    }
 }
 
 /// Resolves a solver specification. `chain` is the arm the classical solvers work on.
