@@ -182,6 +182,28 @@ impl ArmGeometry {
         best
     }
 
+    /// Whether the checked link pairs stay `margin` apart: [`ArmGeometry::self_clearance`] with
+    /// the exact query only for pairs whose bounding spheres come that close (most never do).
+    pub fn self_clear(&self, poses: &[Isometry3<f64>], margin: f64) -> bool {
+        let spheres = self.shape_spheres(poses);
+        for i in 0..self.shapes.len() {
+            for j in i + 1..self.shapes.len() {
+                let (a, b) = (&self.shapes[i], &self.shapes[j]);
+                if !self.checks(a.chain_link, b.chain_link) {
+                    continue;
+                }
+                let lower = (spheres[i].0 - spheres[j].0).norm() - spheres[i].1 - spheres[j].1;
+                if lower >= margin {
+                    continue;
+                }
+                if distance(&poses[i], &a.shape, &poses[j], &b.shape) < margin {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
     /// Per-chain-link distance to an obstacle (negative when penetrating).
     pub fn link_clearances(
         &self,

@@ -3,7 +3,6 @@
 //! clears every obstacle at every time of the horizon; the certifier then times the path at the
 //! servo speed limit and re-checks it continuously against the obstacles' motion.
 use crate::kinematics::{ArmChain, Joints};
-use crate::sim::distance::distance;
 use crate::sim::geometry::ArmGeometry;
 use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
 use rand::Rng;
@@ -60,7 +59,7 @@ pub fn plan_path(
         if !probe.clear_at_all_times(&q, 0.0, horizon, margin) {
             return false;
         }
-        self_clear(geometry, &geometry.shape_poses(chain, &q), cfg.self_margin)
+        geometry.self_clear(&geometry.shape_poses(chain, &q), cfg.self_margin)
     };
     let path = rrt::dual_rrt_connect(
         start,
@@ -80,28 +79,6 @@ pub fn plan_path(
         out.push(*goal);
     }
     Some(shortcut(probe, out, margin, horizon))
-}
-
-/// Whether the checked link pairs of the arm stay `margin` apart: `ArmGeometry::self_clearance` with
-/// the exact query only for pairs whose bounding spheres come that close (most never do).
-fn self_clear(geometry: &ArmGeometry, poses: &[nalgebra::Isometry3<f64>], margin: f64) -> bool {
-    let spheres = geometry.shape_spheres(poses);
-    for i in 0..geometry.shapes.len() {
-        for j in i + 1..geometry.shapes.len() {
-            let (a, b) = (&geometry.shapes[i], &geometry.shapes[j]);
-            if !geometry.checks(a.chain_link, b.chain_link) {
-                continue;
-            }
-            let lower = (spheres[i].0 - spheres[j].0).norm() - spheres[i].1 - spheres[j].1;
-            if lower >= margin {
-                continue;
-            }
-            if distance(&poses[i], &a.shape, &poses[j], &b.shape) < margin {
-                return false;
-            }
-        }
-    }
-    true
 }
 
 /// Greedy deterministic shortcutting: from each kept vertex jump to the farthest of a few later

@@ -113,7 +113,15 @@ impl Certifier {
         } else {
             f64::NEG_INFINITY
         };
-        let straight_path_free = straight_goal_ok && straight_clearance >= c.path_margin;
+        // The arm must also clear itself along the path (the planner checks the same).
+        let self_free = || {
+            path.iter().all(|(_, q)| {
+                self.geometry
+                    .self_clear(&self.geometry.shape_poses(&self.chain, q), 0.0)
+            })
+        };
+        let straight_path_free =
+            straight_goal_ok && straight_clearance >= c.path_margin && self_free();
 
         let (reference_path, reference_clearance) = if straight_path_free {
             (ReferencePath::Straight, straight_clearance)
