@@ -168,3 +168,65 @@ fn the_reference_urdfs_load_as_a_users_urdf() {
         }
     }
 }
+
+/// `simulate` end to end on every shipped arm and on the UR5's reference URDF as a user would
+/// bring it (STL meshes, no SRDF beside it): the exact solver's episodes run, one row each, none
+/// diverged; naming the OpenManipulator-X's closed form on another arm is a clear error.
+#[test]
+fn simulate_runs_on_every_arm_and_on_a_users_mesh_urdf() {
+    let dir = tempfile::tempdir().unwrap();
+    let simulate = |robot: &str, solver: &str| {
+        let out = dir.path().join("rows.csv");
+        let _ = std::fs::remove_file(&out);
+        let (ok, text) = run(&[
+            "--robot",
+            robot,
+            "simulate",
+            "--scenes",
+            "3",
+            "--solver",
+            solver,
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let rows = std::fs::read_to_string(&out).map_or(0, |t| t.lines().count().saturating_sub(1));
+        (ok, text, rows)
+    };
+    for robot in ["so101", "ur5", "panda"] {
+        let (ok, text, rows) = simulate(robot, "reference");
+        assert!(ok, "{robot}: {text}");
+        assert_eq!(rows, 3, "{robot}: {text}");
+        assert!(text.contains("0 diverged"), "{robot}: {text}");
+        let (ok, text, rows) = simulate(robot, "analytic");
+        assert!(
+            !ok && rows == 0,
+            "{robot}: analytic should be refused: {text}"
+        );
+        assert!(text.contains("`reference`"), "{robot}: {text}");
+    }
+    let Some(reference) = common::shared_reference(
+        "simulate_runs_on_every_arm_and_on_a_users_mesh_urdf",
+        "robots/ur5/ur5_robot.urdf",
+    ) else {
+        return;
+    };
+    let urdf = reference.join("robots/ur5/ur5_robot.urdf");
+    let out = dir.path().join("ur5-ref.csv");
+    let (ok, text) = run(&[
+        "--robot",
+        urdf.to_str().unwrap(),
+        "--tool-link",
+        "tool0",
+        "simulate",
+        "--scenes",
+        "3",
+        "--solver",
+        "reference",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{text}");
+    assert!(text.contains("0 diverged"), "{text}");
+}
