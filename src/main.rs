@@ -270,18 +270,22 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             damping,
             iterations,
             tolerance,
-        } => commands::fk_ik::ik_with_method(
-            &urdf,
-            &solver,
-            DlsConfig {
+        } => {
+            let dls = DlsConfig {
                 damping,
                 max_iterations: iterations,
                 position_tolerance: tolerance,
                 ..DlsConfig::default()
-            },
-            &input,
-            &out,
-        ),
+            };
+            // The OpenManipulator-X keeps its dataset-format output; any other arm gets its
+            // URDF's joint columns.
+            let robot = robot()?;
+            if robot.chain.tool_link == iknet_bench::kinematics::chain::TOOL_LINK {
+                commands::fk_ik::ik_with_method(&urdf, &solver, dls, &input, &out)
+            } else {
+                commands::fk_ik::ik_chain(&robot, &solver, dls, &input, &out)
+            }
+        }
         Command::Simulate {
             flags,
             scenes,

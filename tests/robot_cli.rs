@@ -230,3 +230,71 @@ fn simulate_runs_on_every_arm_and_on_a_users_mesh_urdf() {
     assert!(ok, "{text}");
     assert!(text.contains("0 diverged"), "{text}");
 }
+
+/// DLS and `+refine` on N joints: on 300 FK targets of each new arm, DLS (4 deterministic
+/// restarts) converges on most, and the written joints reproduce the targets (the error column
+/// is recomputed here from the shipped chain's FK, independently of the solver's status).
+#[test]
+fn dls_and_refine_solve_the_new_arms() {
+    use iknet_bench::kinematics::{SerialChain, SideJoints, ToolFrame};
+    let dir = tempfile::tempdir().unwrap();
+    for robot in ["so101", "ur5", "panda"] {
+        let r = iknet_bench::robot::registry::shipped(robot).unwrap();
+        let data = dir.path().join("targets.csv");
+        let (ok, text) = run(&[
+            "--robot",
+            robot,
+            "dataset",
+            "generate",
+            "--samples",
+            "300",
+            "--seed",
+            "4",
+            "--out",
+            data.to_str().unwrap(),
+        ]);
+        assert!(ok, "{text}");
+        let model = iknet_bench::robot::load_urdf(&r.urdf_path()).unwrap();
+        let tool = ToolFrame::Link(r.tool_link.into());
+        let chain = SerialChain::from_model(&model, &tool, SideJoints { opening: 0.0 }).unwrap();
+        for solver in ["dls", "dls+refine"] {
+            let out = dir.path().join("ik.csv");
+            let (ok, text) = run(&[
+                "--robot",
+                robot,
+                "ik",
+                "--solver",
+                solver,
+                "--input",
+                data.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert!(ok, "{robot} {solver}: {text}");
+            let table = std::fs::read_to_string(&out).unwrap();
+            let mut lines = table.lines();
+            let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+            let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+            let (status, n) = (col("status"), chain.dof());
+            let (mut ok_rows, mut total) = (0, 0);
+            for line in lines {
+                let cells: Vec<&str> = line.split(',').collect();
+                let v = |i: usize| cells[i].parse::<f64>().unwrap();
+                let target = nalgebra::Vector3::new(v(0), v(1), v(2));
+                let q: Vec<f64> = (7..7 + n).map(v).collect();
+                total += 1;
+                if cells[status] == "ok" {
+                    ok_rows += 1;
+                    let miss = (chain.fk(&q).position - target).norm();
+                    assert!(
+                        miss < 1e-5,
+                        "{robot} {solver}: an ok row misses by {miss} m"
+                    );
+                }
+            }
+            let rate = ok_rows as f64 / total as f64;
+            println!("{robot} {solver}: {ok_rows}/{total} converged");
+            assert!(rate >= 0.75, "{robot} {solver}: {rate}");
+        }
+    }
+}

@@ -144,50 +144,102 @@ pub fn ik(solver: &dyn IkSolver, chain: &ArmChain, input: &Path, out: &Path) -> 
 }
 
 /// `ik --solver reference` on any robot: the robot's exact solver (closed form where it has
-/// one, else the numerical reference). Columns: the pose, the joints under their URDF names,
-/// `status` (ok | not_converged), `error_mm`, `orientation_error_deg` and, when the input has
-/// joint columns, `joint_error_rad`.
+/// one, else the numerical reference). Columns as [`write_chain_ik`] writes them; `status` is ok
+/// or not_converged.
 pub fn ik_reference(robot: &Robot, input: &Path, out: &Path) -> Result<String> {
-    let names = robot.joint_names();
     let reference = ReferenceIk::new(
         &robot.model,
         robot.chain.clone(),
         NumericalConfig::default(),
     );
     let rows = read_pose_rows(input)?;
-    let given = if has_chain_joint_columns(input, &names)? {
-        Some(read_chain_joints(input, &names)?)
-    } else {
-        None
-    };
-    let answers: Vec<ReferenceAnswer> = rows
+    let answers: Vec<(Vec<f64>, IkStatus)> = rows
         .poses
         .iter()
-        .map(|p| reference.solve(p, None))
-        .collect();
-    let solved = answers.iter().filter(|a| a.solved).count();
-    let mut errors = Vec::with_capacity(answers.len());
-    let table: Vec<Vec<String>> = rows
-        .poses
-        .iter()
-        .zip(&answers)
-        .enumerate()
-        .map(|(i, (p, a))| {
-            let (dp, dr) = robot.chain.fk(&a.joints).error_to(p);
-            errors.push(dp * 1e3);
+        .map(|p| {
+            let a: ReferenceAnswer = reference.solve(p, None);
             let status = if a.solved {
                 IkStatus::Ok
             } else {
                 IkStatus::NotConverged
             };
+            (a.joints, status)
+        })
+        .collect();
+    let label = format!(
+        "reference IK of {} ({})",
+        robot.source.name,
+        reference.method()
+    );
+    write_chain_ik(robot, &label, input, &rows.poses, &answers, out)
+}
+
+/// `ik --solver SPEC` on an arm other than the OpenManipulator-X: `dls` (with the flags'
+/// settings), any registry spec (`+refine` polishes on this chain), columns as
+/// [`write_chain_ik`] writes them.
+pub fn ik_chain(
+    robot: &Robot,
+    spec: &str,
+    dls: crate::solvers::DlsConfig,
+    input: &Path,
+    out: &Path,
+) -> Result<String> {
+    let chain = ArmChain::from_serial(robot.chain.clone())
+        .map_err(|m| Error::Kinematics(format!("{}: {m}", robot.model.source.display())))?;
+    let solver: Box<dyn IkSolver> = match spec {
+        "dls" => Box::new(crate::solvers::DlsIk::new(chain.clone(), dls)),
+        spec => crate::solvers::registry::resolve(spec, &chain)?,
+    };
+    let rows = read_pose_rows(input)?;
+    let sols = solver.solve_all(&rows.poses)?;
+    if let Some(s) = sols.iter().find(|s| s.joints.len() != chain.dof()) {
+        return Err(Error::Invalid(format!(
+            "solver `{}` answers {} joints; {} has {}",
+            solver.name(),
+            s.joints.len(),
+            robot.source.name,
+            chain.dof()
+        )));
+    }
+    let answers: Vec<(Vec<f64>, IkStatus)> =
+        sols.iter().map(|s| (s.joints.to_vec(), s.status)).collect();
+    write_chain_ik(robot, &solver.name(), input, &rows.poses, &answers, out)
+}
+
+/// Writes one row per pose: the pose, the joints under their URDF names, `status`, `error_mm`,
+/// `orientation_error_deg` and, when the input has joint columns, `joint_error_rad`.
+fn write_chain_ik(
+    robot: &Robot,
+    label: &str,
+    input: &Path,
+    poses: &[Pose],
+    answers: &[(Vec<f64>, IkStatus)],
+    out: &Path,
+) -> Result<String> {
+    let names = robot.joint_names();
+    let given = if has_chain_joint_columns(input, &names)? {
+        Some(read_chain_joints(input, &names)?)
+    } else {
+        None
+    };
+    let mut errors = Vec::with_capacity(answers.len());
+    let mut counts = [0usize; 3];
+    let table: Vec<Vec<String>> = poses
+        .iter()
+        .zip(answers)
+        .enumerate()
+        .map(|(i, (p, (joints, status)))| {
+            counts[*status as usize] += 1;
+            let (dp, dr) = robot.chain.fk(joints).error_to(p);
+            errors.push(dp * 1e3);
             let joint_error = given.as_ref().map(|g| {
-                let diff = g[i].iter().zip(&a.joints).map(|(x, y)| (x - y).abs());
+                let diff = g[i].iter().zip(joints).map(|(x, y)| (x - y).abs());
                 diff.fold(0.0, f64::max).to_string()
             });
             let mut cells: Vec<String> = p
                 .to_array()
                 .iter()
-                .chain(&a.joints)
+                .chain(joints)
                 .map(|v| format!("{v:?}"))
                 .collect();
             cells.extend([
@@ -216,11 +268,11 @@ pub fn ik_reference(robot: &Robot, input: &Path, out: &Path) -> Result<String> {
     write_table(out, &header, &table)?;
     let median = crate::stats::descriptive::median(&errors).unwrap_or(f64::NAN);
     Ok(format!(
-        "reference IK of {} ({}): {} poses → {solved} ok, {} not converged; median FK error {median:.2e} mm; wrote {}",
-        robot.source.name,
-        reference.method(),
+        "{label}: {} poses → {} ok, {} unreachable, {} not converged; median FK error {median:.2e} mm; wrote {}",
         answers.len(),
-        answers.len() - solved,
+        counts[0],
+        counts[1],
+        counts[2],
         out.display()
     ))
 }
