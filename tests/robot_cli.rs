@@ -10,6 +10,24 @@ fn run(args: &[&str]) -> (bool, String) {
     (out.status.success(), text)
 }
 
+/// `dataset generate` for `robot` with `samples` and `seed` into `out`; panics with the output on
+/// failure.
+fn generate(robot: &str, samples: &str, seed: &str, out: &std::path::Path) {
+    let (ok, text) = run(&[
+        "--robot",
+        robot,
+        "dataset",
+        "generate",
+        "--samples",
+        samples,
+        "--seed",
+        seed,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{robot}: {text}");
+}
+
 #[test]
 fn every_shipped_robot_generates_solves_and_round_trips() {
     let dir = tempfile::tempdir().unwrap();
@@ -25,17 +43,7 @@ fn every_shipped_robot_generates_solves_and_round_trips() {
             dir.path().join("ik.csv"),
             dir.path().join("fk.csv"),
         );
-        let (ok, text) = run(&[
-            "--robot",
-            robot,
-            "dataset",
-            "generate",
-            "--samples",
-            "50",
-            "--out",
-            d,
-        ]);
-        assert!(ok, "{text}");
+        generate(robot, "50", "0", &data);
         let csv = std::fs::read_to_string(&data).unwrap();
         assert!(
             csv.lines()
@@ -126,17 +134,7 @@ fn the_reference_urdfs_load_as_a_users_urdf() {
         let ours = dir.path().join(format!("{}.csv", r.name));
         let theirs = dir.path().join(format!("{}-ref.csv", r.name));
         let urdf = reference.join(r.reference_urdf);
-        let (ok, text) = run(&[
-            "--robot",
-            r.name,
-            "dataset",
-            "generate",
-            "--samples",
-            "200",
-            "--out",
-            ours.to_str().unwrap(),
-        ]);
-        assert!(ok, "{text}");
+        generate(r.name, "200", "0", &ours);
         let (ok, text) = run(&[
             "--robot",
             urdf.to_str().unwrap(),
@@ -175,30 +173,25 @@ fn the_reference_urdfs_load_as_a_users_urdf() {
 #[test]
 fn simulate_runs_on_every_arm_and_on_a_users_mesh_urdf() {
     let dir = tempfile::tempdir().unwrap();
-    let simulate = |robot: &str, solver: &str| {
+    // `robot`: the global flags naming the arm; returns success, output and rows written.
+    let simulate = |robot: &[&str], solver: &str| {
         let out = dir.path().join("rows.csv");
         let _ = std::fs::remove_file(&out);
-        let (ok, text) = run(&[
-            "--robot",
-            robot,
-            "simulate",
-            "--scenes",
-            "3",
-            "--solver",
-            solver,
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
+        let mut args = robot.to_vec();
+        let out_arg = out.to_str().unwrap();
+        args.extend([
+            "simulate", "--scenes", "3", "--solver", solver, "--quiet", "--out", out_arg,
         ]);
+        let (ok, text) = run(&args);
         let rows = std::fs::read_to_string(&out).map_or(0, |t| t.lines().count().saturating_sub(1));
         (ok, text, rows)
     };
     for robot in ["so101", "ur5", "panda"] {
-        let (ok, text, rows) = simulate(robot, "reference");
+        let (ok, text, rows) = simulate(&["--robot", robot], "reference");
         assert!(ok, "{robot}: {text}");
         assert_eq!(rows, 3, "{robot}: {text}");
         assert!(text.contains("0 diverged"), "{robot}: {text}");
-        let (ok, text, rows) = simulate(robot, "analytic");
+        let (ok, text, rows) = simulate(&["--robot", robot], "analytic");
         assert!(
             !ok && rows == 0,
             "{robot}: analytic should be refused: {text}"
@@ -212,22 +205,9 @@ fn simulate_runs_on_every_arm_and_on_a_users_mesh_urdf() {
         return;
     };
     let urdf = reference.join("robots/ur5/ur5_robot.urdf");
-    let out = dir.path().join("ur5-ref.csv");
-    let (ok, text) = run(&[
-        "--robot",
-        urdf.to_str().unwrap(),
-        "--tool-link",
-        "tool0",
-        "simulate",
-        "--scenes",
-        "3",
-        "--solver",
-        "reference",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(ok, "{text}");
+    let by_path = ["--robot", urdf.to_str().unwrap(), "--tool-link", "tool0"];
+    let (ok, text, rows) = simulate(&by_path, "reference");
+    assert!(ok && rows == 3, "{text}");
     assert!(text.contains("0 diverged"), "{text}");
 }
 
@@ -241,19 +221,7 @@ fn dls_and_refine_solve_the_new_arms() {
     for robot in ["so101", "ur5", "panda"] {
         let r = iknet_bench::robot::registry::shipped(robot).unwrap();
         let data = dir.path().join("targets.csv");
-        let (ok, text) = run(&[
-            "--robot",
-            robot,
-            "dataset",
-            "generate",
-            "--samples",
-            "300",
-            "--seed",
-            "4",
-            "--out",
-            data.to_str().unwrap(),
-        ]);
-        assert!(ok, "{text}");
+        generate(robot, "300", "4", &data);
         let model = iknet_bench::robot::load_urdf(&r.urdf_path()).unwrap();
         let tool = ToolFrame::Link(r.tool_link.into());
         let chain = SerialChain::from_model(&model, &tool, SideJoints { opening: 0.0 }).unwrap();
