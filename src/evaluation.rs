@@ -2,7 +2,7 @@
 //! position error through FK, orientation error, joint-limit violations, failures, latency.
 use crate::datasets::DatasetRow;
 use crate::error::{Error, Result};
-use crate::kinematics::ArmChain;
+use crate::kinematics::{ArmChain, Joints};
 use crate::solvers::{canonical_poses, IkSolver, IkStatus};
 use serde::Serialize;
 use std::time::Instant;
@@ -31,7 +31,8 @@ impl ErrorSummary {
 pub struct EvalReport {
     pub solver: String,
     pub rows: usize,
-    pub joint_mae_rad: [f64; 4],
+    /// Mean absolute error per joint against the dataset's joints (one per chain joint).
+    pub joint_mae_rad: Joints,
     pub position_error_mm: ErrorSummary,
     pub orientation_error_deg: ErrorSummary,
     /// Share of predictions with at least one joint outside its limits (%).
@@ -55,7 +56,7 @@ pub fn evaluate(
     let t0 = Instant::now();
     let sols = solver.solve_all(&poses)?;
     let elapsed = t0.elapsed().as_secs_f64();
-    let mut mae = [0.0; 4];
+    let mut mae = Joints::zeros(chain.dof());
     let mut pos = Vec::with_capacity(rows.len());
     let mut ori = Vec::with_capacity(rows.len());
     let mut violations = 0;
@@ -85,13 +86,14 @@ pub fn evaluate(
 impl EvalReport {
     pub fn to_text(&self, label: &str) -> String {
         format!(
-            "{label}: {} on {} rows\n  joint MAE (rad): {:.4} {:.4} {:.4} {:.4}\n  position error (mm): mean {:.3}, median {:.3}, p95 {:.3}, max {:.3}\n  orientation error (deg): mean {:.3}, median {:.3}, p95 {:.3}, max {:.3}\n  joint-limit violations: {:.2}%   failures: {}   latency: {:.3} µs/pose (batched)",
+            "{label}: {} on {} rows\n  joint MAE (rad): {}\n  position error (mm): mean {:.3}, median {:.3}, p95 {:.3}, max {:.3}\n  orientation error (deg): mean {:.3}, median {:.3}, p95 {:.3}, max {:.3}\n  joint-limit violations: {:.2}%   failures: {}   latency: {:.3} µs/pose (batched)",
             self.solver,
             self.rows,
-            self.joint_mae_rad[0],
-            self.joint_mae_rad[1],
-            self.joint_mae_rad[2],
-            self.joint_mae_rad[3],
+            self.joint_mae_rad
+                .iter()
+                .map(|m| format!("{m:.4}"))
+                .collect::<Vec<_>>()
+                .join(" "),
             self.position_error_mm.mean,
             self.position_error_mm.median,
             self.position_error_mm.p95,

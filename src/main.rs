@@ -251,7 +251,9 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
             commands::eval::eval_spec(&urdf, &solver, &data, json.as_deref())
         }
         Command::Merge { shards, out } => commands::bench::merge(&shards, &out),
-        Command::Bench(a) => commands::bench::bench(&urdf, &a),
+        Command::Bench(a) => {
+            commands::bench::bench(cli.robot.as_deref(), cli.tool_link.as_deref(), &a)
+        }
         Command::Correlate {
             scenes,
             bootstrap,

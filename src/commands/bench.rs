@@ -1,7 +1,9 @@
 //! `bench` and `merge`: configuration from file/flags → the bench pipeline → its printed summary.
 use crate::bench::{self, run::Shard, BenchConfig, BenchOverrides};
 use crate::error::Result;
-use crate::robot::load_urdf;
+use crate::bench::run::pipeline::BenchRobot;
+use crate::kinematics::ToolFrame;
+use crate::robot::{load_urdf, resolve_robot, DEFAULT_ROBOT};
 use std::path::{Path, PathBuf};
 
 /// The `bench` flags that override configuration fields (None = keep the configured value).
@@ -55,7 +57,9 @@ pub struct BenchArgs {
     pub retrain: bool,
 }
 
-pub fn bench(urdf: &Path, a: &BenchArgs) -> Result<String> {
+/// `robot`: the global `--robot` (else the configuration's `robot`, else the OMX); `tool_link`:
+/// the global `--tool-link`.
+pub fn bench(robot: Option<&str>, tool_link: Option<&str>, a: &BenchArgs) -> Result<String> {
     let o = &a.overrides;
     let overrides = BenchOverrides {
         suites: o.suites.clone(),
@@ -67,12 +71,24 @@ pub fn bench(urdf: &Path, a: &BenchArgs) -> Result<String> {
         out: o.out.clone(),
         executors: a.executor.clone(),
     };
-    let cfg = BenchConfig::load(a.config.as_deref(), a.quick)?.with_overrides(&overrides);
+    let mut cfg = BenchConfig::load(a.config.as_deref(), a.quick)?.with_overrides(&overrides);
+    let spec = robot.map(str::to_string).or(cfg.robot.clone());
+    let source = resolve_robot(spec.as_deref().unwrap_or(DEFAULT_ROBOT))?;
+    // The OMX is recorded as absent, so its configuration hashes as before robots were data.
+    cfg.robot = spec.filter(|_| source.name != DEFAULT_ROBOT);
+    let tool = match tool_link.or(source.tool_link.as_deref()) {
+        Some(name) => ToolFrame::Link(name.into()),
+        None => ToolFrame::Default,
+    };
+    let robot = BenchRobot {
+        model: load_urdf(&source.urdf)?,
+        tool,
+    };
     let shard = match &a.shard {
         Some(s) => Shard::parse(s)?,
         None => Shard::ALL,
     };
-    bench::run::pipeline::bench(&cfg, &load_urdf(urdf)?, shard, a.resume, true, a.retrain)
+    bench::run::pipeline::bench(&cfg, &robot, shard, a.resume, true, a.retrain)
 }
 
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<String> {

@@ -20,7 +20,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-pub use crate::xai::{FEATURE_NAMES as FEATURES, OUTPUT_NAMES as JOINTS};
+pub use crate::xai::FEATURE_NAMES as FEATURES;
 pub const ALL_METHODS: [&str; 6] = ["exact", "kernel", "permutation", "pdp", "interaction", "ig"];
 
 #[derive(Debug, Clone)]
@@ -101,6 +101,8 @@ struct Run<'a> {
     test: Vec<f64>,
     seed: u64,
     out: &'a Path,
+    /// The chain's joint names: the output labels of every file and figure.
+    joints: Vec<String>,
     labels: FigureLabels,
     summary: ExplainSummary,
 }
@@ -140,9 +142,9 @@ fn top_per_joint(m: &ImportanceMatrix) -> Vec<String> {
         .collect()
 }
 
-/// Every (joint, feature) pair in the files' order: joint-major.
-fn joint_feature_pairs() -> impl Iterator<Item = (usize, usize)> {
-    (0..JOINTS.len()).flat_map(|j| (0..FEATURES.len()).map(move |i| (j, i)))
+/// Every (joint, feature) pair of `joints` joints in the files' order: joint-major.
+fn joint_feature_pairs(joints: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..joints).flat_map(|j| (0..FEATURES.len()).map(move |i| (j, i)))
 }
 
 /// Background and test poses: disjoint seeded samples of the synthetic (uniform-joint) distribution.
@@ -240,13 +242,14 @@ pub fn explain(
         solver,
         model: SolverModel {
             solver,
-            joints: crate::kinematics::N_JOINTS,
+            joints: chain.dof(),
         },
         background,
         test,
         seed: cfg.seed,
         out,
-        labels: FigureLabels::default(),
+        joints: chain.joint_names.clone(),
+        labels: FigureLabels::for_joints(&chain.joint_names),
         summary: ExplainSummary {
             solver: solver.name(),
             shap_importance: None,
@@ -290,13 +293,14 @@ fn exact_shapley(run: &mut Run) -> Result<(Vec<ShapleyExplanation>, ImportanceMa
     let ex = xai::exact_shapley_many(&run.model, &run.test, &run.background).map_err(xerr)?;
     run.timed("exact", t);
     let imp = xai::mean_abs_shap(&ex).map_err(xerr)?;
+    let joints = &run.joints;
     let points: Vec<ShapPointRow> = ex
         .iter()
         .enumerate()
         .flat_map(|(p, e)| {
-            joint_feature_pairs().map(move |(j, i)| ShapPointRow {
+            joint_feature_pairs(joints.len()).map(move |(j, i)| ShapPointRow {
                 point: p,
-                joint: JOINTS[j].into(),
+                joint: joints[j].clone(),
                 feature: FEATURES[i].into(),
                 phi: e.phi(i, j),
                 base_value: e.base_value[j],
@@ -306,9 +310,9 @@ fn exact_shapley(run: &mut Run) -> Result<(Vec<ShapleyExplanation>, ImportanceMa
         .collect();
     run.csv("shap_exact_points.csv", &points)?;
     let norm = xai::normalise_importance(&imp, xai::Normalisation::ModelMax).map_err(xerr)?;
-    let importance: Vec<ShapImportanceRow> = joint_feature_pairs()
+    let importance: Vec<ShapImportanceRow> = joint_feature_pairs(run.joints.len())
         .map(|(j, i)| ShapImportanceRow {
-            joint: JOINTS[j].into(),
+            joint: run.joints[j].clone(),
             feature: FEATURES[i].into(),
             mean_abs_shap: imp.get(j, i),
             normalised: norm.get(j, i),
@@ -324,9 +328,10 @@ fn exact_shapley(run: &mut Run) -> Result<(Vec<ShapleyExplanation>, ImportanceMa
         |l, t| figures::importance_heatmap_svg(&norm, l, t),
     )?;
     let bal = xai::balance_matrix(&imp).map_err(xerr)?;
-    let balance: Vec<BalanceRow> = JOINTS
+    let balance: Vec<BalanceRow> = run
+        .joints
         .iter()
-        .map(|n| n.to_string())
+        .cloned()
         .zip(&bal.per_row)
         .chain([("overall".to_string(), &bal.overall)])
         .map(|(scope, b)| BalanceRow {
@@ -351,14 +356,15 @@ fn kernel_shap(run: &mut Run, exact: &[ShapleyExplanation]) -> Result<()> {
     let cfg = xai::KernelShapConfig::auto(7, run.seed);
     let ks = xai::kernel_shap_many(&run.model, &run.test, &run.background, &cfg).map_err(xerr)?;
     run.timed("kernel", t);
+    let joints = &run.joints;
     let rows: Vec<KernelPointRow> = ks
         .iter()
         .zip(exact)
         .enumerate()
         .flat_map(|(p, (k, e))| {
-            joint_feature_pairs().map(move |(j, i)| KernelPointRow {
+            joint_feature_pairs(joints.len()).map(move |(j, i)| KernelPointRow {
                 point: p,
-                joint: JOINTS[j].into(),
+                joint: joints[j].clone(),
                 feature: FEATURES[i].into(),
                 phi_kernel: k.explanation.phi(i, j),
                 phi_exact: e.phi(i, j),
@@ -389,9 +395,9 @@ fn permutation(run: &mut Run) -> Result<()> {
     )
     .map_err(xerr)?;
     run.timed("permutation", t);
-    let rows: Vec<PermutationRow> = joint_feature_pairs()
+    let rows: Vec<PermutationRow> = joint_feature_pairs(run.joints.len())
         .map(|(j, i)| PermutationRow {
-            joint: JOINTS[j].into(),
+            joint: run.joints[j].clone(),
             feature: FEATURES[i].into(),
             mean: pi.mean(i, j),
             std: pi.std(i, j),
@@ -414,7 +420,7 @@ fn partial_dependence(run: &mut Run) -> Result<()> {
     let mut rows = Vec::new();
     for (i, feature) in FEATURES.iter().enumerate() {
         for (k, v) in pd.grid_of(i).iter().enumerate() {
-            for (j, joint) in JOINTS.iter().enumerate() {
+            for (j, joint) in run.joints.iter().enumerate() {
                 rows.push(PdpRow {
                     feature: feature.to_string(),
                     value: *v,
@@ -444,7 +450,7 @@ fn interactions(run: &mut Run, importance: &ImportanceMatrix) -> Result<()> {
     let mut rows = Vec::new();
     for (j, pairs) in ia.pairs.iter().enumerate() {
         rows.extend(pairs.iter().map(|p| InteractionRow {
-            joint: JOINTS[j].into(),
+            joint: run.joints[j].clone(),
             feature_i: FEATURES[p.feature_i].into(),
             feature_j: FEATURES[p.feature_j].into(),
             strength_eq9: p.strength,
@@ -456,9 +462,9 @@ fn interactions(run: &mut Run, importance: &ImportanceMatrix) -> Result<()> {
         {
             let name = format!(
                 "interaction_{}_{}_{}.svg",
-                JOINTS[j], FEATURES[strongest.feature_i], FEATURES[strongest.feature_j]
+                run.joints[j], FEATURES[strongest.feature_i], FEATURES[strongest.feature_j]
             );
-            run.figure(&name, JOINTS[j], |l, t| {
+            run.figure(&name, &run.joints[j], |l, t| {
                 figures::interaction_heatmap_svg(strongest, l, t)
             })?;
         }
@@ -499,13 +505,14 @@ fn integrated_gradients(run: &mut Run) -> Result<()> {
         .map(|i| (0..n_bg).map(|r| bg[r * 7 + i]).sum::<f64>() / n_bg as f64)
         .collect();
     let mut rows = Vec::new();
+    let n_joints = run.joints.len();
     for (p, x) in run.test.chunks_exact(7).enumerate() {
-        let a = xai::integrated_gradients(grad, x, &baseline, 32, 4).map_err(xerr)?;
-        rows.extend(joint_feature_pairs().map(|(j, i)| IgRow {
+        let a = xai::integrated_gradients(grad, x, &baseline, 32, n_joints).map_err(xerr)?;
+        rows.extend(joint_feature_pairs(run.joints.len()).map(|(j, i)| IgRow {
             point: p,
-            joint: JOINTS[j].into(),
+            joint: run.joints[j].clone(),
             feature: FEATURES[i].into(),
-            ig: a[i * 4 + j],
+            ig: a[i * n_joints + j],
         }));
     }
     run.timed("ig", t);

@@ -8,7 +8,7 @@ pub mod srdf;
 pub mod urdf_loader;
 
 pub use model::*;
-pub use registry::{resolve_robot, RobotSource, ShippedRobot, SHIPPED};
+pub use registry::{resolve_robot, RobotSource, ShippedRobot, DEFAULT_ROBOT, SHIPPED};
 pub use urdf_loader::load_urdf;
 
 use std::path::PathBuf;

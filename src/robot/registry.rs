@@ -19,6 +19,9 @@ pub struct ShippedRobot {
     pub reference_srdf: Option<&'static str>,
 }
 
+/// The robot when none is named: the paper's arm.
+pub const DEFAULT_ROBOT: &str = "omx";
+
 pub const SHIPPED: [ShippedRobot; 4] = [
     ShippedRobot {
         name: "omx",

@@ -90,9 +90,12 @@ impl LocalBalanceColumns {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SolverKind {
-    /// The exact (closed-form) solver: the benchmark's reference.
+    /// The OpenManipulator-X's closed form: the benchmark's reference on that arm.
     #[default]
     Analytic,
+    /// Any other arm's exact solver (its closed form, or the numerical multi-start reference):
+    /// the benchmark's reference on that arm.
+    Reference,
     /// Damped least squares from a seed configuration.
     Numerical,
     /// A learned model (a zoo member, the upstream IKNet or a user's model).
@@ -104,12 +107,13 @@ impl SolverKind {
     pub fn of(name: &str) -> SolverKind {
         match name {
             "analytic" => SolverKind::Analytic,
+            "reference" => SolverKind::Reference,
             "dls" => SolverKind::Numerical,
             _ => SolverKind::Network,
         }
     }
 
-    /// Reference solvers of the balance study (no learned attributions): analytic and DLS.
+    /// Reference solvers of the balance study (no learned attributions): the exact solver and DLS.
     pub fn is_baseline(self) -> bool {
         self != SolverKind::Network
     }

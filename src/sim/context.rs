@@ -11,6 +11,7 @@ use crate::sim::scenes::generate::{GenConfig, SceneGenerator};
 use crate::solvers::ExactIk;
 use std::path::Path;
 
+#[derive(Clone)]
 pub struct SimContext {
     /// The robot: scenes are generated, solved and measured with its kinematics and geometry.
     pub model: RobotModel,

@@ -25,8 +25,17 @@ const ARCHITECTURE_COLUMNS: &str =
 pub const RANK_GROUP_ALPHA: f64 = 0.05;
 /// The strata of the feasibility certificate reported per solver.
 pub const STRATA: [Stratum; 3] = [Stratum::Straight, Stratum::Detour, Stratum::Narrow];
-/// The reference every solver is compared with (the sanity rule: the exact solver).
-pub const REFERENCE_SOLVER: &str = "analytic";
+/// The reference every solver is compared with (the sanity rule: the robot's exact solver):
+/// `analytic` on the OpenManipulator-X, `reference` on every other arm.
+pub const REFERENCE_SOLVERS: [&str; 2] = ["analytic", "reference"];
+
+/// The exact solver's name among `solvers`, if it ran.
+pub fn reference_solver<S: AsRef<str>>(solvers: &[S]) -> Option<&str> {
+    solvers
+        .iter()
+        .map(AsRef::as_ref)
+        .find(|s| REFERENCE_SOLVERS.contains(s))
+}
 
 /// Success and collision of one solver on the scenes of one stratum.
 #[derive(Debug, Clone, Copy)]
@@ -214,7 +223,8 @@ pub fn compute(
     };
 
     // Paired difference to the reference, bootstrapped over the common scenes.
-    if let Some(r) = solvers.iter().position(|s| s == REFERENCE_SOLVER) {
+    let reference = reference_solver(&solvers).map(str::to_string);
+    if let Some(r) = solvers.iter().position(|s| Some(s) == reference.as_ref()) {
         for (i, e) in entries.iter_mut().enumerate() {
             let (x, y) = paired(&rows[i], &by_key[r]);
             let diffs: Vec<f64> = x
@@ -299,6 +309,9 @@ fn ci_cell(v: f64, lo: f64, hi: f64) -> String {
 
 /// The leaderboard and the per-architecture summary as report blocks (`leaderboard.md`).
 pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<Block> {
+    let names: Vec<&str> = entries.iter().map(|e| e.solver.as_str()).collect();
+    let reference = reference_solver(&names).unwrap_or(REFERENCE_SOLVERS[0]);
+    let delta_header = format!("Δ success vs {reference} pp [CI]");
     let mut header = vec![
         "rank (group)",
         "solver",
@@ -306,7 +319,7 @@ pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<
         "success 5 mm % [95% CI]",
         "10 mm %",
         "20 mm %",
-        "Δ success vs analytic pp [CI]",
+        delta_header.as_str(),
         "collision % [CI]",
         "final err mm median / p95",
         "IK err mm median",
@@ -373,7 +386,7 @@ pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<
         Block::Paragraph(format!(
             "Ranked by success (final error ≤ 5 mm and no contact). Solvers in one rank group do \
              not differ significantly in success on the same scenes (exact McNemar, Holm-corrected \
-             over all pairs, α = {RANK_GROUP_ALPHA}). Δ vs analytic: paired difference in success, \
+             over all pairs, α = {RANK_GROUP_ALPHA}). Δ vs {reference}: paired difference in success, \
              95% scene-bootstrap CI."
         )),
         Block::Table(t),

@@ -32,20 +32,23 @@ pub struct EvalSet {
 const RECORDING_PAIR_TOLERANCE_NS: i128 = (ros2::DEFAULT_PAIR_TOLERANCE_MS * 1e6) as i128;
 
 /// The synthetic test set (seeded, drawn from a stream no training set uses) and, when its two
-/// files are in `recording_dir`, the recording split into rows within the limits and all rows.
-/// `recording_required`: the folder was configured explicitly, so its absence is an error
-/// rather than a notice.
+/// files are in `recording_dir`, the recording split into rows within the limits and all rows
+/// (`None`: a robot without a recording). `recording_required`: the folder was configured
+/// explicitly, so its absence is an error rather than a notice.
 pub fn eval_sets(
     chain: &ArmChain,
     seed: u64,
     synthetic_rows: usize,
-    recording_dir: &Path,
+    recording_dir: Option<&Path>,
     recording_required: bool,
 ) -> Result<Vec<EvalSet>> {
     let mut sets = vec![EvalSet {
         name: "synthetic test".into(),
         rows: generate(chain, synthetic_rows, derive_seed(seed, "accuracy-test", 0)),
     }];
+    let Some(recording_dir) = recording_dir else {
+        return Ok(sets);
+    };
     let (kp, js) = (
         recording_dir.join("kinematics_pose.csv"),
         recording_dir.join("joint_states.csv"),
@@ -97,7 +100,7 @@ pub fn specs_with_variants(specs: &[String]) -> Vec<String> {
     let mut out = Vec::new();
     for s in specs {
         out.push(s.clone());
-        if s == "analytic" || s == "dls" || s.contains('+') {
+        if s == "analytic" || s == "reference" || s == "dls" || s.contains('+') {
             continue;
         }
         if is_native_network(s) {
@@ -140,19 +143,22 @@ pub fn rows(table: &AccuracyTable) -> Vec<AccuracyRow> {
     for (set, reports) in table {
         let base = analytic_median(reports);
         for r in reports {
-            let (p, o, m) = (
-                &r.position_error_mm,
-                &r.orientation_error_deg,
-                &r.joint_mae_rad,
-            );
+            let (p, o) = (&r.position_error_mm, &r.orientation_error_deg);
+            // Per-joint columns for 4-joint arms only: on a 5–7-joint arm the dataset's joints
+            // are one of several exact branches, so a joint error measures which branch a
+            // solver picked, not how accurate it is (the pose errors are the measure there).
+            let mae4 = match r.joint_mae_rad.len() {
+                4 => r.joint_mae_rad.as4(),
+                _ => [f64::NAN; 4],
+            };
             out.push(AccuracyRow {
                 set: set.clone(),
                 solver: r.solver.clone(),
                 rows: r.rows,
-                joint_mae_rad_1: m[0],
-                joint_mae_rad_2: m[1],
-                joint_mae_rad_3: m[2],
-                joint_mae_rad_4: m[3],
+                joint_mae_rad_1: mae4[0],
+                joint_mae_rad_2: mae4[1],
+                joint_mae_rad_3: mae4[2],
+                joint_mae_rad_4: mae4[3],
                 position_error_mm_mean: p.mean,
                 position_error_mm_median: p.median,
                 position_error_mm_p95: p.p95,
@@ -255,7 +261,7 @@ mod tests {
     fn analytic_is_exact_and_its_gap_is_zero_on_the_synthetic_set() {
         let chain = chain();
         let missing = tempfile::tempdir().unwrap();
-        let sets = eval_sets(&chain, 7, 300, missing.path(), false).unwrap();
+        let sets = eval_sets(&chain, 7, 300, Some(missing.path()), false).unwrap();
         assert_eq!(sets.len(), 1, "no recording in an empty folder");
         let solvers = vec![
             resolve("analytic", &chain).unwrap(),
@@ -274,12 +280,12 @@ mod tests {
         let dls_gap: f64 = lines[2].rsplit(',').next().unwrap().parse().unwrap();
         assert!(dls_gap >= 0.0 && dls_gap.is_finite());
         // Same seed, same rows; another seed, other rows.
-        let again = eval_sets(&chain, 7, 300, missing.path(), false).unwrap();
+        let again = eval_sets(&chain, 7, 300, Some(missing.path()), false).unwrap();
         assert_eq!(again[0].rows[5].joints, sets[0].rows[5].joints);
-        let other = eval_sets(&chain, 8, 300, missing.path(), false).unwrap();
+        let other = eval_sets(&chain, 8, 300, Some(missing.path()), false).unwrap();
         assert_ne!(other[0].rows[5].joints, sets[0].rows[5].joints);
         assert!(to_markdown(&table).contains("## synthetic test (300 rows)"));
-        let e = eval_sets(&chain, 7, 10, missing.path(), true)
+        let e = eval_sets(&chain, 7, 10, Some(missing.path()), true)
             .err()
             .expect("an explicit recording_dir must exist")
             .to_string();
@@ -295,7 +301,7 @@ mod tests {
             return;
         };
         let chain = chain();
-        let sets = eval_sets(&chain, 0, 10, &dir, true).unwrap();
+        let sets = eval_sets(&chain, 0, 10, Some(&dir), true).unwrap();
         assert_eq!(sets.len(), 3);
         let (within, all) = (&sets[1].rows, &sets[2].rows);
         // 8,758 recorded rows, 7,843 of them inside the URDF limits.

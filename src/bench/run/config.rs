@@ -7,6 +7,11 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BenchConfig {
+    /// The robot (a shipped name or a URDF path; the global `--robot` overrides it). Absent =
+    /// the OpenManipulator-X, so its configuration (and `summary.json`) reads as before robots
+    /// were data.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robot: Option<String>,
     pub suites: Vec<String>,
     pub scenes: u64,
     pub seed: u64,
@@ -70,6 +75,7 @@ pub struct BenchOverrides {
 impl Default for BenchConfig {
     fn default() -> Self {
         BenchConfig {
+            robot: None,
             suites: vec!["static".into(), "dynamic".into()],
             scenes: 1000,
             seed: 0,
@@ -158,6 +164,17 @@ impl BenchConfig {
         self.threads = o.threads.or(self.threads);
         self.upstream = o.upstream.clone().or(self.upstream);
         self.out = o.out.clone().unwrap_or(self.out);
+        self
+    }
+
+    /// This configuration on a robot whose exact solver is named `exact` (`reference` where the
+    /// OMX closed form `analytic` does not apply): the executor list names it instead.
+    pub fn with_exact_solver(mut self, exact: &str) -> Self {
+        for s in &mut self.executor_solvers {
+            if s == "analytic" {
+                *s = exact.to_string();
+            }
+        }
         self
     }
 

@@ -123,7 +123,7 @@ pub fn local_balances_at(
     let (bg, _) = explain_points(chain, background, 1, seed ^ 0x10ca1);
     let model = SolverModel {
         solver,
-        joints: crate::kinematics::N_JOINTS,
+        joints: chain.dof(),
     };
     let ex = xai::exact_shapley_many(&model, xs, &bg).context("local attribution")?;
     Ok(ex.iter().map(pose_balance).collect())

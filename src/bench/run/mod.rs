@@ -12,7 +12,7 @@ pub mod pipeline;
 use crate::bench::run::local_balance::local_balances;
 use crate::bench::BenchConfig;
 use crate::error::{Error, Result};
-use crate::schema::bench_scenes::{self, BenchSceneRow, SolverIdentity};
+use crate::schema::bench_scenes::{self, BenchSceneRow, LocalBalanceColumns, SolverIdentity};
 use crate::schema::scenes::SceneRow;
 use crate::schema::timings::SolverTiming;
 use crate::sim::executor::planned::PlanStatus;
@@ -25,6 +25,22 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// Whether `ctx`'s robot is the paper's arm: the OpenManipulator-X closed form applies, so the
+/// zoo, the upstream IKNet, the real-robot recording and the planar paper protocol are its.
+pub fn is_paper_arm(ctx: &SimContext) -> bool {
+    matches!(ctx.exact, crate::solvers::ExactIk::Analytic(_))
+}
+
+/// Whether `solver`'s attributions (local and global) are computed on `ctx`'s robot: every
+/// solver's on the OpenManipulator-X; on the other arms every solver's but the exact one's. Its
+/// Shapley coalitions mix features of different poses into targets such an arm mostly cannot
+/// reach, where the exact solver's answer is the numerical reference's full multi-start search
+/// (about 14 ms a pose on the SO-101, so hours for a bench's attributions); and it is a
+/// reference of the balance study, not a subject.
+pub fn attributed(ctx: &SimContext, solver: &str) -> bool {
+    is_paper_arm(ctx) || solver != ctx.exact.name()
+}
 
 /// A deterministic slice of the scenes: index ≡ `index` (mod `count`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -93,7 +109,7 @@ fn run_identity(cfg: &BenchConfig, solvers: &[String], shard: Shard) -> String {
     serde_json::json!({
         "suites": cfg.suites, "scenes": cfg.scenes, "seed": cfg.seed, "solvers": solvers,
         "executors": cfg.executors, "executor_solvers": cfg.executor_solvers,
-        "local_background": cfg.local_background, "local_plan": format!("{:?}", cfg.local_plan(0)), "shard": shard, "version": env!("CARGO_PKG_VERSION"),
+        "robot": cfg.robot, "local_background": cfg.local_background, "local_plan": format!("{:?}", cfg.local_plan(0)), "shard": shard, "version": env!("CARGO_PKG_VERSION"),
     })
     .to_string()
 }
@@ -150,7 +166,7 @@ fn progress_bar(progress: bool, total: u64) -> ProgressBar {
 /// What every unit of a run shares.
 struct Runner<'a> {
     cfg: &'a BenchConfig,
-    ctx: SimContext,
+    ctx: &'a SimContext,
     pool: rayon::ThreadPool,
     bar: ProgressBar,
     partial: PathBuf,
@@ -181,7 +197,7 @@ struct SolvedScenes<'a> {
     scenes: &'a [Scene],
     solutions: Vec<Vec<IkSolution>>,
     ik_seconds: f64,
-    balances: Vec<crate::schema::bench_scenes::LocalBalanceColumns>,
+    balances: Vec<LocalBalanceColumns>,
     attribution_seconds: f64,
 }
 
@@ -243,16 +259,19 @@ impl Runner<'_> {
     }
 
     fn solve<'s>(&self, solver: &dyn IkSolver, scenes: &'s [Scene]) -> Result<SolvedScenes<'s>> {
-        let ctx = &self.ctx;
+        let ctx = self.ctx;
         let t = Instant::now();
         let solutions = solve_scenes(solver, &ctx.exact, scenes, ctx.config.waypoints)?;
         let ik_seconds = t.elapsed().as_secs_f64();
         // Local attributions depend on the solver only: computed once for all executors.
         let t = Instant::now();
         let plan = self.cfg.local_plan(ctx.config.waypoints);
-        let balances = self
-            .pool
-            .install(|| local_balances(solver, &ctx.exact, scenes, &plan))?;
+        let balances = match attributed(ctx, &solver.name()) {
+            true => self
+                .pool
+                .install(|| local_balances(solver, &ctx.exact, scenes, &plan))?,
+            false => vec![LocalBalanceColumns::empty(); scenes.len()],
+        };
         Ok(SolvedScenes {
             scenes,
             solutions,
@@ -330,11 +349,11 @@ impl Runner<'_> {
     }
 }
 
-/// Simulates every (suite, solver × executor) unit into `out` (`scenes.csv`, `timings.csv`,
-/// `partial/`); `identities[i]` is `solvers[i]`'s identity columns.
+/// Simulates every (suite, solver × executor) unit of `ctx`'s robot into `out` (`scenes.csv`,
+/// `timings.csv`, `partial/`); `identities[i]` is `solvers[i]`'s identity columns.
 pub fn run(
     cfg: &BenchConfig,
-    robot: &crate::robot::RobotModel,
+    ctx: &SimContext,
     solvers: &[Box<dyn IkSolver>],
     identities: &[SolverIdentity],
     out: &Path,
@@ -361,7 +380,7 @@ pub fn run(
     let total = (cfg.suites.len() * episodes_per_suite * indices.len()) as u64;
     let runner = Runner {
         cfg,
-        ctx: SimContext::new(robot.clone(), None)?,
+        ctx,
         pool: crate::util::pool::pool(cfg.threads)?,
         bar: progress_bar(options.progress, total),
         partial,

@@ -4,19 +4,19 @@
 use crate::bench::report::paper2d_table;
 use crate::bench::report::{self, StageTimes};
 use crate::bench::run::accuracy;
-use crate::bench::run::{self, Shard};
+use crate::bench::run::{self, is_paper_arm, Shard};
 use crate::bench::zoo::table;
 use crate::bench::zoo::ZooArm;
 use crate::bench::{zoo, BenchConfig};
 use crate::error::{Context, Error, Result};
 use crate::explain::{explain, ExplainConfig};
-use crate::kinematics::ArmChain;
+use crate::kinematics::{ArmChain, ToolFrame};
 use crate::robot::RobotModel;
 use crate::schema::bench_scenes::SolverIdentity;
 use crate::schema::zoo::ZooRow;
-use crate::sim::Suite;
-use crate::solvers::registry::{default_upstream_path, resolve};
-use crate::solvers::IkSolver;
+use crate::sim::{SimContext, Suite};
+use crate::solvers::registry::{default_upstream_path, resolve_on};
+use crate::solvers::{ExactIk, IkSolver};
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows;
 use crate::util::messages::note;
@@ -25,8 +25,27 @@ use std::time::Instant;
 
 /// The solver specs of a run: the configured list (where the entry `zoo` stands for every zoo
 /// member, trained on demand, or anew when `retrain`), else analytic, DLS, the upstream IKNet
-/// (when its weights are there) and the zoo.
-pub fn solver_specs(cfg: &BenchConfig, arm: ZooArm, retrain: bool) -> Result<Vec<String>> {
+/// (when its weights are there) and the zoo. `arm` is `None` on a robot without a zoo (any arm
+/// but the OpenManipulator-X, until its networks exist): there the default is its exact solver
+/// `exact` and DLS, and `zoo` is refused.
+pub fn solver_specs(
+    cfg: &BenchConfig,
+    arm: Option<ZooArm>,
+    exact: &str,
+    retrain: bool,
+) -> Result<Vec<String>> {
+    let Some(arm) = arm else {
+        if cfg.solvers.iter().any(|s| s == "zoo") {
+            return Err(Error::Invalid(format!(
+                "solver `zoo`: this robot has no zoo yet (the zoo is the OpenManipulator-X's); \
+                 pass {exact}, dls or your own model files"
+            )));
+        }
+        return Ok(match cfg.solvers.is_empty() {
+            true => vec![exact.to_string(), "dls".to_string()],
+            false => cfg.solvers.clone(),
+        });
+    };
     if !cfg.solvers.is_empty() {
         let mut specs = Vec::new();
         for s in &cfg.solvers {
@@ -80,14 +99,20 @@ pub(crate) fn check_writable(out: &Path) -> Result<()> {
     std::fs::remove_file(out.join(".write-test")).map_err(|e| Error::io(out, e))
 }
 
-/// What the bench has settled before it simulates: solver specs and solvers, the chain, and the
-/// stage times so far.
+/// What the bench has settled before it simulates: solver specs and solvers, and the stage
+/// times so far.
 struct Setup {
     specs: Vec<String>,
     solvers: Vec<Box<dyn IkSolver>>,
     identities: Vec<SolverIdentity>,
-    chain: ArmChain,
     times: StageTimes,
+}
+
+/// The robot of a bench run: its description and the tool frame IK solves for.
+#[derive(Debug, Clone)]
+pub struct BenchRobot {
+    pub model: RobotModel,
+    pub tool: ToolFrame,
 }
 
 /// Each solver's identity columns: zoo members (the rows of `zoo.csv`) with their architecture
@@ -110,7 +135,7 @@ fn identities(solvers: &[Box<dyn IkSolver>], zoo_rows: &[ZooRow]) -> Vec<SolverI
 /// `retrain` trains the configured zoo members anew (`bench --retrain`).
 pub fn bench(
     cfg: &BenchConfig,
-    robot: &RobotModel,
+    robot: &BenchRobot,
     shard: Shard,
     resume: bool,
     progress: bool,
@@ -122,6 +147,9 @@ pub fn bench(
         Suite::parse(suite)?;
     }
     cfg.executor_kinds()?;
+    let ctx = SimContext::with_tool(robot.model.clone(), &robot.tool, None)?;
+    let cfg = &cfg.clone().with_exact_solver(&ctx.exact.name());
+    let paper_arm = is_paper_arm(&ctx);
     // A folder this run creates is removed again if the setup fails (an unknown solver, a zoo
     // member that does not match its manifest, a bad recording path): no output is left behind.
     // Once the simulation has started, partial results stay for `--resume`.
@@ -130,23 +158,22 @@ pub fn bench(
     let setup = || -> Result<Setup> {
         // libtorch inside rayon workers: one intra-op thread each, so 2 workers use 2 cores.
         crate::nets::configure_for_rayon_workers().context("libtorch threads")?;
-        let chain = ArmChain::from_model(robot, 0.0)?;
-        let arm = ZooArm {
-            chain: &chain,
-            urdf: &robot.source,
-        };
-        let specs = solver_specs(cfg, arm, retrain)?;
+        let arm = paper_arm.then_some(ZooArm {
+            chain: &ctx.chain,
+            urdf: &robot.model.source,
+        });
+        let specs = solver_specs(cfg, arm, &ctx.exact.name(), retrain)?;
         let zoo_rows = table::rows(&cfg.zoo_dir, &specs)?;
         csv_rows::write_rows(&out.join("zoo.csv"), &zoo_rows)?;
         let solvers: Vec<Box<dyn IkSolver>> = specs
             .iter()
-            .map(|s| resolve(s, &chain))
+            .map(|s| resolve_on(s, &ctx.exact))
             .collect::<Result<_>>()?;
         let identities = identities(&solvers, &zoo_rows);
         let setup_and_zoo = started.elapsed().as_secs_f64();
         // Accuracy first: it takes seconds, and a bad recording path fails before the simulation.
         let t = Instant::now();
-        accuracy_stage(cfg, &chain, &specs, out)?;
+        accuracy_stage(cfg, &ctx.exact, &specs, paper_arm, out)?;
         let times = StageTimes {
             setup_and_zoo,
             accuracy: t.elapsed().as_secs_f64(),
@@ -156,7 +183,6 @@ pub fn bench(
             specs,
             solvers,
             identities,
-            chain,
             times,
         })
     };
@@ -164,7 +190,6 @@ pub fn bench(
         specs,
         solvers,
         identities,
-        chain,
         mut times,
     } = setup().inspect_err(|_| {
         if created {
@@ -179,16 +204,22 @@ pub fn bench(
         resume,
         progress,
     };
-    run::run(cfg, robot, &solvers, &identities, out, options)?;
+    run::run(cfg, &ctx, &solvers, &identities, out, options)?;
     times.simulation_and_local_attribution = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let explains = global_attribution(cfg, &chain, &solvers, out)?;
+    let attributed: Vec<&dyn IkSolver> = solvers
+        .iter()
+        .map(|s| s.as_ref())
+        .filter(|s| run::attributed(&ctx, &s.name()))
+        .collect();
+    let explains = global_attribution(cfg, &ctx.chain, &attributed, out)?;
     times.global_attribution = t.elapsed().as_secs_f64();
 
+    // The planar paper protocol is the OpenManipulator-X's (its 4 joints drive the 2-D arm).
     let t = Instant::now();
     let mut p2 = Vec::new();
-    for &n in &cfg.paper2d_scenarios {
+    for &n in cfg.paper2d_scenarios.iter().filter(|_| paper_arm) {
         for s in &solvers {
             p2.push(paper2d_table::evaluate(s.as_ref(), cfg.seed, n)?);
         }
@@ -198,16 +229,23 @@ pub fn bench(
     times.paper2d = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    render_scenes(cfg, robot, &solvers, &identities, out)?;
+    render_scenes(cfg, &ctx, &solvers, &identities, out)?;
     times.renders = t.elapsed().as_secs_f64();
 
     report::report(cfg, out, &specs, shard, &times.to_json(), started)
 }
 
-fn accuracy_stage(cfg: &BenchConfig, chain: &ArmChain, specs: &[String], out: &Path) -> Result<()> {
+/// Accuracy on the seeded synthetic set, and on the real-robot recording of the paper's arm.
+fn accuracy_stage(
+    cfg: &BenchConfig,
+    exact: &ExactIk,
+    specs: &[String],
+    paper_arm: bool,
+    out: &Path,
+) -> Result<()> {
     let solvers: Vec<Box<dyn IkSolver>> = accuracy::specs_with_variants(specs)
         .iter()
-        .map(|s| resolve(s, chain))
+        .map(|s| resolve_on(s, exact))
         .collect::<Result<_>>()?;
     let recording_dir = cfg.recording_dir.clone().unwrap_or_else(|| {
         default_upstream_path()
@@ -215,11 +253,16 @@ fn accuracy_stage(cfg: &BenchConfig, chain: &ArmChain, specs: &[String], out: &P
             .map(Path::to_path_buf)
             .unwrap_or_default()
     });
+    let recording = match paper_arm {
+        true => Some(recording_dir.as_path()),
+        false => None,
+    };
+    let chain = exact.chain();
     let sets = accuracy::eval_sets(
         chain,
         cfg.seed,
         cfg.accuracy_test_rows,
-        &recording_dir,
+        recording,
         cfg.recording_dir.is_some(),
     )?;
     let table = accuracy::evaluate_all(&solvers, chain, &sets)?;
@@ -233,7 +276,7 @@ fn accuracy_stage(cfg: &BenchConfig, chain: &ArmChain, specs: &[String], out: &P
 fn global_attribution(
     cfg: &BenchConfig,
     chain: &ArmChain,
-    solvers: &[Box<dyn IkSolver>],
+    solvers: &[&dyn IkSolver],
     out: &Path,
 ) -> Result<Vec<(String, crate::explain::ExplainSummary)>> {
     let ecfg = ExplainConfig {
@@ -248,7 +291,7 @@ fn global_attribution(
         .iter()
         .map(|s| {
             let dir = out.join("xai").join(s.name());
-            Ok((s.name(), explain(s.as_ref(), chain, &ecfg, &dir)?))
+            Ok((s.name(), explain(*s, chain, &ecfg, &dir)?))
         })
         .collect()
 }
@@ -259,21 +302,21 @@ fn global_attribution(
 /// filter's interventions drawn), named by its leaderboard row.
 fn render_scenes(
     cfg: &BenchConfig,
-    robot: &RobotModel,
+    direct: &SimContext,
     solvers: &[Box<dyn IkSolver>],
     identities: &[SolverIdentity],
     out: &Path,
 ) -> Result<()> {
     use crate::figures::scene_render;
-    use crate::sim::{Executor, SimContext, Suite};
-    let direct = SimContext::new(robot.clone(), None)?;
-    let mut guarded = SimContext::new(robot.clone(), None)?;
+    use crate::sim::Executor;
+    let mut guarded = direct.clone();
     guarded.config.executor.kind = Executor::PlannedFiltered;
     let dir = out.join("renders");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let first_seed = cfg.zoo_seeds.first().copied();
+    let exact = direct.exact.name();
     let wanted = |name: &str, id: &SolverIdentity| {
-        name == "analytic"
+        name == exact
             || name == "upstream"
             || id.training_seed.is_some_and(|s| Some(s) == first_seed)
     };
@@ -285,8 +328,8 @@ fn render_scenes(
             .zip(identities)
             .filter(|(s, id)| wanted(&s.name(), id))
         {
-            let mut runs = vec![(&direct, Executor::Direct)];
-            if s.name() == "analytic" {
+            let mut runs = vec![(direct, Executor::Direct)];
+            if s.name() == exact {
                 runs.push((&guarded, Executor::PlannedFiltered));
             }
             for (ctx, executor) in runs {

@@ -33,6 +33,14 @@ impl Default for FigureLabels {
 }
 
 impl FigureLabels {
+    /// The 7 pose features and the chain's joint names (`joint1`..`joint4` on the OMX).
+    pub fn for_joints(joints: &[String]) -> Self {
+        Self {
+            outputs: joints.to_vec(),
+            ..Self::default()
+        }
+    }
+
     pub fn feature(&self, i: usize) -> String {
         self.features
             .get(i)

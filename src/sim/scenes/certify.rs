@@ -55,6 +55,7 @@ impl CertConfig {
 /// Minimum clearances are exact below this (m); above, any value ≥ it may be reported.
 const EXACT_BELOW: f64 = 0.05;
 
+#[derive(Clone)]
 pub struct Certifier {
     pub chain: ArmChain,
     pub geometry: ArmGeometry,

@@ -113,6 +113,7 @@ impl Default for GenConfig {
     }
 }
 
+#[derive(Clone)]
 pub struct SceneGenerator {
     pub chain: ArmChain,
     pub geometry: ArmGeometry,
