@@ -117,7 +117,7 @@ impl SimContext {
         let serial = SerialChain::from_model(&model, tool, Self::side())?;
         let exact = ExactIk::new(&model, &chain, serial);
         let geometry = ArmGeometry::new(&model, &chain)?;
-        let gen = GenConfig::for_chain(&chain);
+        let gen = GenConfig::for_chain(&chain, &exact);
         let generator = SceneGenerator::new(exact.clone(), geometry.clone(), gen);
         let mut config = SimConfig::new(&chain);
         config.executor.geometry = Some(crate::sim::executor::SharedGeometry(std::sync::Arc::new(

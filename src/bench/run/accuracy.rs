@@ -6,6 +6,7 @@
 //! `accuracy_latency.csv`, see [`latency`], and `timings.csv`).
 pub mod latency;
 
+use crate::bench::analysis::leaderboard::reference_solver;
 use crate::bench::report::document::{self, Block, Table};
 use crate::datasets::{generate, ros2, rows_within_limits, DatasetRow};
 use crate::error::Result;
@@ -130,11 +131,14 @@ pub fn evaluate_all(
     Ok(out)
 }
 
-/// Median position error of the analytic solver in this set, if it was evaluated.
+/// Median position error of the robot's exact solver (analytic or reference) in this set, if
+/// it was evaluated.
 fn analytic_median(reports: &[EvalReport]) -> Option<f64> {
+    let names: Vec<&str> = reports.iter().map(|r| r.solver.as_str()).collect();
+    let exact = reference_solver(&names)?;
     reports
         .iter()
-        .find(|r| r.solver == "analytic")
+        .find(|r| r.solver == exact)
         .map(|r| r.position_error_mm.median)
 }
 
@@ -182,13 +186,15 @@ pub fn to_csv(table: &AccuracyTable) -> Result<String> {
 
 /// `accuracy.md` as report blocks, from the rows of `accuracy.csv` alone.
 pub fn blocks(rows: &[AccuracyRow]) -> Vec<Block> {
+    let names: Vec<&str> = rows.iter().map(|r| r.solver.as_str()).collect();
+    let exact = reference_solver(&names).unwrap_or("analytic");
     let mut blocks = vec![
         Block::Heading(1, "IK accuracy".into()),
         Block::Paragraph(
             "End-effector error through FK of each solver's joints. The recording is the \
 real-robot evaluation data (never trained on); \"within limits\" keeps the rows whose recorded \
 joints are inside the URDF limits. Gap = median position error minus the analytic solver's."
-                .into(),
+                .replace("analytic", exact),
         ),
     ];
     let mut sets: Vec<&str> = Vec::new();
@@ -201,7 +207,8 @@ joints are inside the URDF limits. Gap = median position error minus the analyti
         let of_set: Vec<&AccuracyRow> = rows.iter().filter(|r| r.set == set).collect();
         let n = of_set.first().map_or(0, |r| r.rows);
         blocks.push(Block::Heading(2, format!("{set} ({n} rows)")));
-        let t = Table::with_columns(ACCURACY_COLUMNS).with_rows(of_set, |r| {
+        let columns = ACCURACY_COLUMNS.replace("gap to analytic", &format!("gap to {exact}"));
+        let t = Table::with_columns(&columns).with_rows(of_set, |r| {
             vec![
                 r.solver.clone(),
                 format!("{:.2}", r.position_error_mm_median),

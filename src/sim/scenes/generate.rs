@@ -49,6 +49,9 @@ pub struct GenConfig {
     /// The arm's reach over the OpenManipulator-X's ([`reach`] / [`OMX_REACH`]): the lengths
     /// above are already scaled by it; the generator scales its own placement constants by it.
     pub scale: f64,
+    /// A target is drawn only when the exact solver's goal keeps the start's self-clearance
+    /// margin. Off for the OpenManipulator-X (see [`GenConfig::for_chain`]).
+    pub goal_self_clearance: bool,
 }
 
 /// The OpenManipulator-X's [`reach`] (m), at which every length here was tuned (a test checks
@@ -90,9 +93,15 @@ impl GenConfig {
         }
     }
 
-    /// The defaults scaled to `chain`'s reach.
-    pub fn for_chain(chain: &ArmChain) -> Self {
-        Self::scaled(reach(chain) / OMX_REACH)
+    /// The defaults scaled to `chain`'s reach, for a robot whose exact solver is `exact`. The
+    /// OpenManipulator-X's scenes (its closed form) keep the goals they had before the goal's
+    /// self-clearance was checked, so `results/reference/` stays reproducible: 51 of its first
+    /// 1,000 static scenes would change (docs/findings.md, "Goals touching the arm itself").
+    pub fn for_chain(chain: &ArmChain, exact: &ExactIk) -> Self {
+        GenConfig {
+            goal_self_clearance: !matches!(exact, ExactIk::Analytic(_)),
+            ..Self::scaled(reach(chain) / OMX_REACH)
+        }
     }
 }
 
@@ -109,6 +118,7 @@ impl Default for GenConfig {
             passage_min_gap: 0.063,
             max_draws: 200,
             scale: 1.0,
+            goal_self_clearance: true,
         }
     }
 }
@@ -170,15 +180,25 @@ impl SceneGenerator {
             let q = self.uniform_joints(rng, 1.0);
             let pose = self.chain.fk(&q);
             let r = pose.position.norm();
-            // Above the table plane, inside the distance band, and reachable by the reference solver.
+            // Above the table plane, inside the distance band, and reachable by the reference
+            // solver in a configuration clear of itself (the goal the executor ends in: on an
+            // arm with several branches, the one it picks may touch itself where `q` does not).
             if pose.position.z < 0.02 * c || r < lo || r > hi {
                 continue;
             }
-            if self.ik.solve_one(&pose).status == IkStatus::Ok {
+            let goal = self.ik.solve_one(&pose);
+            let clear = !self.config.goal_self_clearance || self.self_clear(&goal.joints);
+            if goal.status == IkStatus::Ok && clear {
                 return Some(pose);
             }
         }
         None
+    }
+
+    /// Whether the arm at `q` keeps the start's self-clearance margin (3 mm at the OMX's scale).
+    fn self_clear(&self, q: &Joints) -> bool {
+        let poses = self.geometry.shape_poses(&self.chain, q);
+        self.geometry.self_clearance(&poses) > 0.003 * self.config.scale
     }
 
     fn sample_start(&self, rng: &mut ChaCha8Rng) -> Option<(Joints, Vec<Isometry3<f64>>)> {
@@ -509,6 +529,8 @@ mod tests {
         let r = reach(&chain);
         println!("OpenManipulator-X reach {r:?} m");
         assert_eq!(r, OMX_REACH);
-        assert_eq!(GenConfig::for_chain(&chain).scale, 1.0);
+        let ctx = crate::sim::SimContext::new(model, None).unwrap();
+        assert_eq!(ctx.generator.config.scale, 1.0);
+        assert!(!ctx.generator.config.goal_self_clearance);
     }
 }
