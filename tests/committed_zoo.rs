@@ -92,8 +92,14 @@ fn committed_zoo_reproduces_the_reference_accuracy_rows() {
         .collect();
     // The reference run's settings: seed 0 and the default synthetic test size.
     let cfg = BenchConfig::default();
-    let sets =
-        accuracy::eval_sets(&chain, cfg.seed, cfg.accuracy_test_rows, Some(&upstream), true).unwrap();
+    let sets = accuracy::eval_sets(
+        &chain,
+        cfg.seed,
+        cfg.accuracy_test_rows,
+        Some(&upstream),
+        true,
+    )
+    .unwrap();
     assert_eq!(sets.len(), 3, "synthetic test and both recording sets");
     let table = accuracy::evaluate_all(&solvers, &chain, &sets).unwrap();
     let got = accuracy::rows(&table);

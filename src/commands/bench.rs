@@ -1,7 +1,7 @@
 //! `bench` and `merge`: configuration from file/flags → the bench pipeline → its printed summary.
+use crate::bench::run::pipeline::BenchRobot;
 use crate::bench::{self, run::Shard, BenchConfig, BenchOverrides};
 use crate::error::Result;
-use crate::bench::run::pipeline::BenchRobot;
 use crate::kinematics::ToolFrame;
 use crate::robot::{load_urdf, resolve_robot, DEFAULT_ROBOT};
 use std::path::{Path, PathBuf};
