@@ -191,3 +191,59 @@ fn sanity_rule_panda() {
 fn sanity_rule_ur5() {
     sanity_rule("ur5");
 }
+
+#[test]
+fn bench_robots_writes_one_folder_per_robot_and_the_cross_robot_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = tiny_config(dir.path());
+    let out = dir.path().join("robots");
+    let (ok, text) = run(&[
+        "bench",
+        "--robots",
+        "omx,so101",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--solvers",
+        "reference,dls",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{text}");
+    let robot_of = |name: &str| {
+        let s: serde_json::Value =
+            serde_json::from_str(&read(&out.join(name).join("summary.json"))).unwrap();
+        s["config"]["robot"].clone()
+    };
+    assert_eq!(robot_of("omx"), serde_json::Value::Null);
+    assert_eq!(robot_of("so101"), "so101");
+    let mut rdr = csv::Reader::from_path(out.join("robots.csv")).unwrap();
+    let header = rdr.headers().unwrap().clone();
+    let rows: Vec<csv::StringRecord> = rdr.records().map(Result::unwrap).collect();
+    let cell = |r: &csv::StringRecord, name: &str| {
+        r[header.iter().position(|h| h == name).unwrap()].to_string()
+    };
+    assert_eq!(rows.len(), 2);
+    assert_eq!(cell(&rows[0], "exact_solver"), "analytic");
+    assert_eq!(cell(&rows[1], "exact_solver"), "reference");
+    assert_eq!(cell(&rows[1], "dof"), "5");
+    // The straight share, recomputed from the robot's own scenes.csv.
+    let scenes = read(&out.join("so101/scenes.csv"));
+    let mut srdr = csv::Reader::from_reader(scenes.as_bytes());
+    let sh = srdr.headers().unwrap().clone();
+    let at = |name: &str| sh.iter().position(|h| h == name).unwrap();
+    let exact: Vec<csv::StringRecord> = srdr
+        .records()
+        .map(Result::unwrap)
+        .filter(|r| &r[at("solver")] == "reference")
+        .collect();
+    let straight = exact
+        .iter()
+        .filter(|r| &r[at("stratum")] == "straight")
+        .count() as f64;
+    let expected = 100.0 * straight / exact.len() as f64;
+    let written: f64 = cell(&rows[1], "straight_pct").parse().unwrap();
+    assert!((written - expected).abs() < 0.01, "{written} vs {expected}");
+    assert!(read(&out.join("robots.md")).contains("sanity rule"));
+    let (ok, text) = run(&["--robot", "ur5", "bench", "--robots", "omx", "--out", "x"]);
+    assert!(!ok && text.contains("--robots"), "{text}");
+}

@@ -2,7 +2,8 @@
 use crate::bench::run::pipeline::BenchRobot;
 use crate::bench::{self, run::Shard, BenchConfig, BenchOverrides};
 use crate::error::Result;
-use crate::kinematics::ToolFrame;
+use crate::error::Error;
+use crate::kinematics::{ArmChain, SideJoints, ToolFrame};
 use crate::robot::{load_urdf, resolve_robot, DEFAULT_ROBOT};
 use std::path::{Path, PathBuf};
 
@@ -55,10 +56,14 @@ pub struct BenchArgs {
     /// instead of using the committed or cached checkpoints.
     #[arg(long)]
     pub retrain: bool,
+    /// Comma-separated robots (omx, so101, ur5, panda or URDF paths): one bench per robot into
+    /// OUT/<robot>/, then the cross-robot table OUT/robots.md and robots.csv.
+    #[arg(long, value_name = "R1,R2,…", conflicts_with = "shard")]
+    pub robots: Option<String>,
 }
 
 /// `robot`: the global `--robot` (else the configuration's `robot`, else the OMX); `tool_link`:
-/// the global `--tool-link`.
+/// the global `--tool-link`. With `--robots`, one bench per robot and the cross-robot table.
 pub fn bench(robot: Option<&str>, tool_link: Option<&str>, a: &BenchArgs) -> Result<String> {
     let o = &a.overrides;
     let overrides = BenchOverrides {
@@ -71,11 +76,51 @@ pub fn bench(robot: Option<&str>, tool_link: Option<&str>, a: &BenchArgs) -> Res
         out: o.out.clone(),
         executors: a.executor.clone(),
     };
-    let mut cfg = BenchConfig::load(a.config.as_deref(), a.quick)?.with_overrides(&overrides);
-    let spec = robot.map(str::to_string).or(cfg.robot.clone());
-    let source = resolve_robot(spec.as_deref().unwrap_or(DEFAULT_ROBOT))?;
-    // The OMX is recorded as absent, so its configuration hashes as before robots were data.
-    cfg.robot = spec.filter(|_| source.name != DEFAULT_ROBOT);
+    let cfg = BenchConfig::load(a.config.as_deref(), a.quick)?.with_overrides(&overrides);
+    let shard = match &a.shard {
+        Some(s) => Shard::parse(s)?,
+        None => Shard::ALL,
+    };
+    let Some(list) = &a.robots else {
+        let spec = robot.map(str::to_string).or(cfg.robot.clone());
+        let (cfg, robot) = for_robot(cfg, spec.as_deref(), tool_link)?;
+        return bench::run::pipeline::bench(&cfg, &robot, shard, a.resume, true, a.retrain);
+    };
+    if robot.is_some() || tool_link.is_some() {
+        return Err(Error::Invalid(
+            "--robots runs each robot with its own tool frame: drop --robot / --tool-link".into(),
+        ));
+    }
+    let root = cfg.out.clone();
+    let mut rows = Vec::new();
+    let mut printed = String::new();
+    for spec in list.split(',').map(str::trim) {
+        let (mut one, robot) = for_robot(cfg.clone(), Some(spec), None)?;
+        let name = resolve_robot(spec)?.name;
+        one.out = root.join(&name);
+        printed += &format!("# {name}\n");
+        printed += &bench::run::pipeline::bench(&one, &robot, shard, a.resume, true, a.retrain)?;
+        let dof = ArmChain::new(&robot.model, &robot.tool, SideJoints { opening: 0.0 })?.dof();
+        rows.push(bench::report::robots::row(&name, dof, &one.out)?);
+    }
+    let table = bench::report::robots::write(&root, &rows)?;
+    Ok(format!(
+        "{printed}\n{table}\ncross-robot table written to {}",
+        root.join("robots.md").display()
+    ))
+}
+
+/// `cfg` on the robot `spec` (default the OMX, recorded as absent so its configuration hashes
+/// as before robots were data) and that robot's description and tool frame.
+fn for_robot(
+    mut cfg: BenchConfig,
+    spec: Option<&str>,
+    tool_link: Option<&str>,
+) -> Result<(BenchConfig, BenchRobot)> {
+    let source = resolve_robot(spec.unwrap_or(DEFAULT_ROBOT))?;
+    cfg.robot = spec
+        .filter(|_| source.name != DEFAULT_ROBOT)
+        .map(str::to_string);
     let tool = match tool_link.or(source.tool_link.as_deref()) {
         Some(name) => ToolFrame::Link(name.into()),
         None => ToolFrame::Default,
@@ -84,11 +129,7 @@ pub fn bench(robot: Option<&str>, tool_link: Option<&str>, a: &BenchArgs) -> Res
         model: load_urdf(&source.urdf)?,
         tool,
     };
-    let shard = match &a.shard {
-        Some(s) => Shard::parse(s)?,
-        None => Shard::ALL,
-    };
-    bench::run::pipeline::bench(&cfg, &robot, shard, a.resume, true, a.retrain)
+    Ok((cfg, robot))
 }
 
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<String> {

@@ -8,6 +8,7 @@ pub mod estimate_columns;
 pub mod failure_attribution;
 pub mod leaderboard;
 pub mod paper2d;
+pub mod robots;
 pub mod scenes;
 pub mod timings;
 pub mod zoo;

@@ -6,6 +6,7 @@ pub mod document;
 pub mod leaderboard_figures;
 pub mod merge;
 pub mod paper2d_table;
+pub mod robots;
 use crate::bench::analysis::balance_analysis;
 use crate::bench::analysis::leaderboard;
 use crate::bench::report::document::{Block, Table};
