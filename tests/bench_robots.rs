@@ -84,7 +84,9 @@ fn bench_runs_on_every_new_arm_with_its_exact_solver_and_records_the_robot() {
         // The paper's planar protocol and the zoo are the OpenManipulator-X's: header only.
         assert_eq!(read(&out.join("paper2d.csv")).lines().count(), 1, "{robot}");
         assert_eq!(read(&out.join("zoo.csv")).lines().count(), 1, "{robot}");
-        assert!(read(&out.join("report.html")).contains("reference+planned"));
+        let html = read(&out.join("report.html"));
+        assert!(html.contains(&format!("<h1>iknet-bench report: {robot}</h1>")));
+        assert!(html.contains("reference+planned"));
     }
 }
 
@@ -130,9 +132,9 @@ fn the_exact_solvers_goal_is_clear_of_the_arm_itself() {
     }
 }
 
-/// The sanity rule on `robot`: on 200 static scenes the exact solver, executed `direct`,
+/// The sanity rule on `robot`: on 200 scenes of `suite` the exact solver, executed `direct`,
 /// succeeds on ≥ 95% of the `straight` stratum with ≤ 1% collisions.
-fn sanity_rule(robot: &str) {
+fn sanity_rule(robot: &str, suite: &str) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("static.csv");
     let (ok, text) = run(&[
@@ -140,7 +142,7 @@ fn sanity_rule(robot: &str) {
         robot,
         "simulate",
         "--suite",
-        "static",
+        suite,
         "--scenes",
         "200",
         "--solver",
@@ -163,7 +165,7 @@ fn sanity_rule(robot: &str) {
     let share = |c: usize| straight.iter().filter(|r| &r[c] == "true").count() as f64 / n;
     let (ok_share, hit_share) = (share(success), share(collided));
     eprintln!(
-        "{robot}: straight stratum n = {n}, success {:.1}%, collisions {:.1}%",
+        "{robot} {suite}: straight stratum n = {n}, success {:.1}%, collisions {:.1}%",
         100.0 * ok_share,
         100.0 * hit_share
     );
@@ -173,8 +175,16 @@ fn sanity_rule(robot: &str) {
 }
 
 #[test]
-fn sanity_rule_so101() {
-    sanity_rule("so101");
+fn sanity_rule_so101_static() {
+    sanity_rule("so101", "static");
+}
+
+#[test]
+#[ignore = "fails: collisions 1.9% of 688 straight dynamic scenes in results/reference-so101, all \
+            with obstacles that appear where the certificate's timed path did not put the arm \
+            (docs/robots.md, \"The sanity rule per arm\")"]
+fn sanity_rule_so101_dynamic() {
+    sanity_rule("so101", "dynamic");
 }
 
 #[test]
@@ -182,14 +192,14 @@ fn sanity_rule_so101() {
             on its own, so consecutive answers jump along the Panda's self-motion and the arm \
             touches itself (docs/robots.md, \"The sanity rule per arm\")"]
 fn sanity_rule_panda() {
-    sanity_rule("panda");
+    sanity_rule("panda", "static");
 }
 
 #[test]
 #[ignore = "fails: 12.5% straight-stratum success; the UR5's two-box forearm and wrist touch \
-            in most configurations (docs/robots.md, \"The UR5's self-collision\")"]
+            in most configurations (docs/robots.md, \"The sanity rule per arm\")"]
 fn sanity_rule_ur5() {
-    sanity_rule("ur5");
+    sanity_rule("ur5", "static");
 }
 
 #[test]

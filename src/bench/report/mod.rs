@@ -152,7 +152,11 @@ pub fn report(
             latency,
         ),
     ];
-    write_html(out, &sections, &report_figures(out, &entries))?;
+    let title = match &cfg.robot {
+        Some(robot) => format!("iknet-bench report: {robot}"),
+        None => "iknet-bench report".to_string(),
+    };
+    write_html(out, &title, &sections, &report_figures(out, &entries))?;
     let summary = serde_json::json!({
         "crate_version": env!("CARGO_PKG_VERSION"),
         "git_commit": env!("IKNET_BENCH_BUILD_COMMIT"),
@@ -262,11 +266,13 @@ figcaption{font-size:13px;color:#444}";
 /// files or scripts). Every figure scales to the page width.
 fn write_html(
     out: &Path,
+    title: &str,
     sections: &[(&str, Vec<Block>)],
     figures: &[(String, PathBuf)],
 ) -> Result<()> {
+    let title = document::escape_html(title);
     let mut html = format!(
-        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width\"><title>iknet-bench report</title><style>{STYLE}</style></head><body><h1>iknet-bench report</h1>\n"
+        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width\"><title>{title}</title><style>{STYLE}</style></head><body><h1>{title}</h1>\n"
     );
     for (title, blocks) in sections {
         html.push_str(&document::section_html(title, blocks));
