@@ -1,8 +1,8 @@
 //! `bench` and `merge`: configuration from file/flags → the bench pipeline → its printed summary.
 use crate::bench::run::pipeline::BenchRobot;
 use crate::bench::{self, run::Shard, BenchConfig, BenchOverrides};
-use crate::error::Result;
 use crate::error::Error;
+use crate::error::Result;
 use crate::kinematics::{ArmChain, SideJoints, ToolFrame};
 use crate::robot::{load_urdf, resolve_robot, DEFAULT_ROBOT};
 use std::path::{Path, PathBuf};

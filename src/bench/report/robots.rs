@@ -42,9 +42,8 @@ pub fn row(robot: &str, dof: usize, dir: &Path) -> Result<RobotRow> {
     let scenes = bench_scenes::read(&dir.join("scenes.csv"))?;
     let exact_rows = bench_scenes::of_solver(&scenes, &exact);
     let n = exact_rows.len().max(1) as f64;
-    let share = |s: Stratum| {
-        100.0 * exact_rows.iter().filter(|r| r.scene.stratum == s).count() as f64 / n
-    };
+    let share =
+        |s: Stratum| 100.0 * exact_rows.iter().filter(|r| r.scene.stratum == s).count() as f64 / n;
     let redraws = exact_rows
         .iter()
         .map(|r| r.scene.redraws as f64)
@@ -94,7 +93,12 @@ pub fn blocks(rows: &[RobotRow]) -> Vec<Block> {
                 "{:.1} / {:.1}",
                 r.exact_straight_success_pct, r.exact_straight_collision_pct
             ),
-            if r.sanity_rule_holds { "holds" } else { "fails" }.to_string(),
+            if r.sanity_rule_holds {
+                "holds"
+            } else {
+                "fails"
+            }
+            .to_string(),
             pct(r.dls_success_pct),
             pct(r.dls_collision_pct),
             format!(
