@@ -3,7 +3,7 @@
 //! the paper arm's protocols out; the scenes give the exact solver a goal clear of the arm itself;
 //! and the sanity rule (the exact solver succeeds on the `straight` stratum) per arm.
 mod common;
-use common::bin;
+use common::run;
 use iknet_bench::kinematics::ToolFrame;
 use iknet_bench::robot::{load_urdf, registry::shipped};
 use iknet_bench::sim::{SimContext, Suite};
@@ -15,13 +15,6 @@ fn context(robot: &str) -> SimContext {
     let r = shipped(robot).unwrap();
     let model = load_urdf(&r.urdf_path()).unwrap();
     SimContext::with_tool(model, &ToolFrame::Link(r.tool_link.into()), None).unwrap()
-}
-
-fn run(args: &[&str]) -> (bool, String) {
-    let out = bin().args(args).output().unwrap();
-    let text =
-        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
-    (out.status.success(), text)
 }
 
 fn read(path: &Path) -> String {

@@ -1,14 +1,7 @@
 //! `--robot` on the command line: every shipped arm through `dataset generate`, `fk` and
 //! `ik --solver reference`; a user's URDF by path; clear errors for bad names and missing columns.
 mod common;
-use common::bin;
-
-fn run(args: &[&str]) -> (bool, String) {
-    let out = bin().args(args).output().unwrap();
-    let text =
-        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
-    (out.status.success(), text)
-}
+use common::run;
 
 /// `dataset generate` for `robot` with `samples` and `seed` into `out`; panics with the output on
 /// failure.

@@ -12,6 +12,14 @@ pub fn bin() -> std::process::Command {
     std::process::Command::new(env!("CARGO_BIN_EXE_iknet-bench"))
 }
 
+/// Runs the binary with `args`: whether it succeeded, and its stdout followed by its stderr.
+pub fn run(args: &[&str]) -> (bool, String) {
+    let out = bin().args(args).output().unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    (out.status.success(), text)
+}
+
 /// A static scene without obstacles whose arm starts (and is held) at `q`; the target is unused.
 pub fn obstacle_free_scene(
     q: impl Into<iknet_bench::kinematics::Joints>,
