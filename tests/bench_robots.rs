@@ -250,3 +250,52 @@ fn bench_robots_writes_one_folder_per_robot_and_the_cross_robot_table() {
     let (ok, text) = run(&["--robot", "ur5", "bench", "--robots", "omx", "--out", "x"]);
     assert!(!ok && text.contains("--robots"), "{text}");
 }
+
+/// A certificate on hand-built scenes per new arm: a generated scene's start and target with
+/// (a) no obstacle: the straight path is free; (b) a sphere on the target: no branch of the goal
+/// is clear, so the scene is infeasible; (c) a sphere on the tool's path halfway: the straight
+/// path is not free, the goal is.
+#[test]
+fn certificates_on_hand_built_scenes_of_every_new_arm() {
+    use iknet_bench::sim::runner::plan_waypoints;
+    use iknet_bench::sim::scenes::motion::Motion;
+    use iknet_bench::sim::{Obstacle, ObstacleShape, Stratum};
+    for robot in NEW_ARMS {
+        let ctx = context(robot);
+        let scale = ctx.generator.config.scale;
+        let certify = |obstacles: Vec<Obstacle>| {
+            let mut scene = ctx.generator.generate(Suite::Static, 0, 3).unwrap();
+            scene.obstacles = obstacles;
+            ctx.generator.certifier.certify(&scene, 0)
+        };
+        let sphere = |at: nalgebra::Vector3<f64>| Obstacle {
+            shape: ObstacleShape::Sphere {
+                radius: 0.02 * scale,
+            },
+            base: at,
+            motion: Motion::Static,
+        };
+        let free = certify(vec![]);
+        assert!(
+            free.feasible && free.straight_path_free,
+            "{robot}: {free:?}"
+        );
+        assert_eq!(free.stratum, Stratum::Straight, "{robot}");
+        let scene = ctx.generator.generate(Suite::Static, 0, 3).unwrap();
+        let blocked_goal = certify(vec![sphere(scene.target.position)]);
+        assert!(!blocked_goal.feasible, "{robot}: {blocked_goal:?}");
+        assert!(blocked_goal.goal_clearance_mm <= 0.0, "{robot}");
+        let k = ctx.config.waypoints;
+        let halfway = plan_waypoints(&ctx.exact, &scene, k)[k / 2].position;
+        let blocked_path = certify(vec![sphere(halfway)]);
+        assert!(
+            !blocked_path.straight_path_free,
+            "{robot}: {blocked_path:?}"
+        );
+        assert!(
+            blocked_path.goal_clearance_mm > 0.0,
+            "{robot}: {blocked_path:?}"
+        );
+        assert_ne!(blocked_path.stratum, Stratum::Straight, "{robot}");
+    }
+}
