@@ -10,12 +10,12 @@ use std::path::PathBuf;
 #[command(
     name = "iknet-bench",
     version,
-    about = "Physics-backed benchmark harness for neural inverse kinematics (OpenManipulator-X)"
+    about = "Physics-backed benchmark harness for neural inverse kinematics (OpenManipulator-X, SO-101, UR5, Panda, your URDF)"
 )]
 struct Cli {
     /// The robot: omx | so101 | ur5 | panda (shipped in robots/) or any URDF file (alias
-    /// --urdf). Default: omx. `dataset generate`, `fk` and `ik --solver reference` work for
-    /// any serial chain; the other commands need a 4-DoF arm with an `end_effector_link` so far.
+    /// --urdf). Default: omx. `dataset generate`, `fk`, `ik`, `simulate`, `scene` and `bench`
+    /// work for any serial chain; `train`, `eval` and `explain` need the 4-DoF OMX so far.
     #[arg(long, global = true, alias = "urdf", value_name = "NAME|PATH.urdf")]
     robot: Option<String>,
     /// The link whose pose IK solves for (default: the shipped robot's TCP frame; for a user URDF,

@@ -22,7 +22,8 @@ pub struct OverrideArgs {
     /// Worker threads (default: every core); results are byte-identical for any count.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo).
+    /// Comma-separated solver specs (default: analytic, dls, upstream, the zoo; on another arm
+    /// reference, dls). `reference` names the robot's exact solver on every arm.
     #[arg(long)]
     pub solvers: Option<String>,
     /// Upstream IKNet weights (.pth); default ../shared/reference/iknet_upstream/iknet.pth.

@@ -19,9 +19,10 @@ pub struct SimFlags {
     /// Master seed: scene i is a pure function of (suite, seed, i).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Any solver spec: analytic | dls | upstream | model folder | .safetensors | .pth |
-    /// TorchScript | .onnx, optionally +mc<N> and/or +refine
-    #[arg(long, default_value = "analytic")]
+    /// Any solver spec: reference (the robot's exact solver) | analytic (the OMX's) | dls |
+    /// upstream | model folder | .safetensors | .pth | TorchScript | .onnx, optionally +mc<N>
+    /// and/or +refine
+    #[arg(long, default_value = "reference")]
     pub solver: String,
     /// Worker threads (default: all cores).
     #[arg(long)]
