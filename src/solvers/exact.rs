@@ -75,6 +75,12 @@ impl ExactIk {
         }
     }
 
+    /// Whether this is the OpenManipulator-X's closed form (the paper's arm): the arm whose
+    /// zoo, recording, planar protocol and pre-existing scenes the harness keeps.
+    pub fn is_paper_arm(&self) -> bool {
+        matches!(self, ExactIk::Analytic(_))
+    }
+
     /// Distinct solutions within the limits (at most [`MAX_BRANCHES`] for a redundant arm).
     pub fn solve_all(&self, pose: &Pose) -> Vec<Joints> {
         match self {

@@ -6,7 +6,7 @@
 //! `accuracy_latency.csv`, see [`latency`], and `timings.csv`).
 pub mod latency;
 
-use crate::bench::analysis::leaderboard::reference_solver;
+use crate::bench::analysis::leaderboard::{reference_solver, REFERENCE_SOLVERS};
 use crate::bench::report::document::{self, Block, Table};
 use crate::datasets::{generate, ros2, rows_within_limits, DatasetRow};
 use crate::error::Result;
@@ -101,7 +101,7 @@ pub fn specs_with_variants(specs: &[String]) -> Vec<String> {
     let mut out = Vec::new();
     for s in specs {
         out.push(s.clone());
-        if s == "analytic" || s == "reference" || s == "dls" || s.contains('+') {
+        if REFERENCE_SOLVERS.contains(&s.as_str()) || s == "dls" || s.contains('+') {
             continue;
         }
         if is_native_network(s) {
@@ -133,7 +133,7 @@ pub fn evaluate_all(
 
 /// Median position error of the robot's exact solver (analytic or reference) in this set, if
 /// it was evaluated.
-fn analytic_median(reports: &[EvalReport]) -> Option<f64> {
+fn exact_median(reports: &[EvalReport]) -> Option<f64> {
     let names: Vec<&str> = reports.iter().map(|r| r.solver.as_str()).collect();
     let exact = reference_solver(&names)?;
     reports
@@ -145,7 +145,7 @@ fn analytic_median(reports: &[EvalReport]) -> Option<f64> {
 pub fn rows(table: &AccuracyTable) -> Vec<AccuracyRow> {
     let mut out = Vec::new();
     for (set, reports) in table {
-        let base = analytic_median(reports);
+        let base = exact_median(reports);
         for r in reports {
             let (p, o) = (&r.position_error_mm, &r.orientation_error_deg);
             // Per-joint columns for 4-joint arms only: on a 5–7-joint arm the dataset's joints

@@ -26,12 +26,6 @@ use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Whether `ctx`'s robot is the paper's arm: the OpenManipulator-X closed form applies, so the
-/// zoo, the upstream IKNet, the real-robot recording and the planar paper protocol are its.
-pub fn is_paper_arm(ctx: &SimContext) -> bool {
-    matches!(ctx.exact, crate::solvers::ExactIk::Analytic(_))
-}
-
 /// Whether `solver`'s attributions (local and global) are computed on `ctx`'s robot: every
 /// solver's on the OpenManipulator-X; on the other arms every solver's but the exact one's. Its
 /// Shapley coalitions mix features of different poses into targets such an arm mostly cannot
@@ -39,7 +33,7 @@ pub fn is_paper_arm(ctx: &SimContext) -> bool {
 /// (about 14 ms a pose on the SO-101, so hours for a bench's attributions); and it is a
 /// reference of the balance study, not a subject.
 pub fn attributed(ctx: &SimContext, solver: &str) -> bool {
-    is_paper_arm(ctx) || solver != ctx.exact.name()
+    ctx.exact.is_paper_arm() || solver != ctx.exact.name()
 }
 
 /// A deterministic slice of the scenes: index ≡ `index` (mod `count`).

@@ -4,7 +4,7 @@
 use crate::bench::report::paper2d_table;
 use crate::bench::report::{self, StageTimes};
 use crate::bench::run::accuracy;
-use crate::bench::run::{self, is_paper_arm, Shard};
+use crate::bench::run::{self, Shard};
 use crate::bench::zoo::table;
 use crate::bench::zoo::ZooArm;
 use crate::bench::{zoo, BenchConfig};
@@ -149,7 +149,8 @@ pub fn bench(
     cfg.executor_kinds()?;
     let ctx = SimContext::with_tool(robot.model.clone(), &robot.tool, None)?;
     let cfg = &cfg.clone().with_exact_solver(&ctx.exact.name());
-    let paper_arm = is_paper_arm(&ctx);
+    // The paper's arm: the zoo, upstream IKNet, recording and planar protocol are its.
+    let paper_arm = ctx.exact.is_paper_arm();
     // A folder this run creates is removed again if the setup fails (an unknown solver, a zoo
     // member that does not match its manifest, a bad recording path): no output is left behind.
     // Once the simulation has started, partial results stay for `--resume`.

@@ -99,7 +99,7 @@ impl GenConfig {
     /// 1,000 static scenes would change (docs/findings.md, "Goals touching the arm itself").
     pub fn for_chain(chain: &ArmChain, exact: &ExactIk) -> Self {
         GenConfig {
-            goal_self_clearance: !matches!(exact, ExactIk::Analytic(_)),
+            goal_self_clearance: !exact.is_paper_arm(),
             ..Self::scaled(reach(chain) / OMX_REACH)
         }
     }
