@@ -196,3 +196,57 @@ fn shipped_srdfs_load_and_their_disagreements_with_the_vendors_are_real_contacts
         }
     }
 }
+
+/// A two-link URDF named `robot` (a geometry-less world link, so the loader has a root).
+fn two_link_urdf(robot: &str) -> String {
+    format!(
+        r#"<robot name="{robot}">
+  <link name="a"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="b"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.2"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>
+"#
+    )
+}
+
+fn srdf_naming(robot: &str) -> String {
+    format!("<robot name=\"{robot}\"><disable_collisions link1=\"a\" link2=\"b\"/></robot>\n")
+}
+
+/// The SRDF beside a URDF: the same stem first, else the folder's only SRDF naming the URDF's
+/// robot (`ur5.srdf` beside `ur5_robot.urdf`, as the vendor folder has it); none when two match
+/// or the name differs.
+#[test]
+fn the_srdf_beside_a_urdf_is_found_by_stem_or_by_robot_name() {
+    use iknet_bench::robot::srdf::sibling_srdf;
+    let dir = std::env::temp_dir().join(format!("iknet_srdf_lookup_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("arm_robot.urdf");
+    std::fs::write(&urdf, two_link_urdf("arm")).unwrap();
+    let model = load_urdf(&urdf).unwrap();
+    assert_eq!(sibling_srdf(&model), None, "no SRDF yet");
+    std::fs::write(dir.join("other.srdf"), srdf_naming("other")).unwrap();
+    assert_eq!(sibling_srdf(&model), None, "an SRDF of another robot");
+    std::fs::write(dir.join("arm.srdf"), srdf_naming("arm")).unwrap();
+    assert_eq!(sibling_srdf(&model), Some(dir.join("arm.srdf")), "by robot name");
+    std::fs::write(dir.join("arm_copy.srdf"), srdf_naming("arm")).unwrap();
+    assert_eq!(sibling_srdf(&model), None, "two SRDFs name the robot");
+    std::fs::write(dir.join("arm_robot.srdf"), srdf_naming("whatever")).unwrap();
+    assert_eq!(sibling_srdf(&model), Some(dir.join("arm_robot.srdf")), "by stem");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The vendor UR5 folder as a user brings it: its `ur5.srdf` is used.
+#[test]
+fn the_reference_ur5_urdf_picks_up_its_vendor_srdf() {
+    let ur5 = SHIPPED.iter().find(|r| r.name == "ur5").unwrap();
+    let test = "the_reference_ur5_urdf_picks_up_its_vendor_srdf";
+    let Some(reference) = common::shared_reference(test, ur5.reference_urdf) else {
+        return;
+    };
+    let model = load_urdf(&reference.join(ur5.reference_urdf)).unwrap();
+    let found = iknet_bench::robot::srdf::sibling_srdf(&model).expect("ur5.srdf is found");
+    assert_eq!(found.file_name().unwrap(), "ur5.srdf");
+}

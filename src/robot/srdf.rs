@@ -46,6 +46,34 @@ pub fn parse_srdf(text: &str, path: &Path) -> Result<Srdf> {
     })
 }
 
+/// The robot's SRDF beside its URDF: the one with the same stem, else the folder's only SRDF
+/// whose `<robot name>` is the URDF's (MoveIt configurations and vendor folders name it after the
+/// robot, as `ur5.srdf` beside `ur5_robot.urdf`). An unreadable candidate is not a match.
+pub fn sibling_srdf(model: &RobotModel) -> Option<PathBuf> {
+    let same_stem = model.source.with_extension("srdf");
+    if same_stem.is_file() {
+        return Some(same_stem);
+    }
+    let folder = model.source.parent()?;
+    let mut named: Vec<PathBuf> = std::fs::read_dir(folder)
+        .ok()?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "srdf"))
+        .filter(|p| srdf_robot_name(p).as_deref() == Some(model.name.as_str()))
+        .collect();
+    (named.len() == 1).then(|| named.remove(0))
+}
+
+/// The `name` of an SRDF's root `<robot>` element, `None` when the file is not such a document.
+fn srdf_robot_name(path: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let doc = roxmltree::Document::parse(&text).ok()?;
+    let root = doc.root_element();
+    root.has_tag_name("robot")
+        .then(|| root.attribute("name").map(String::from))
+        .flatten()
+}
+
 /// Where the self-collision pairs came from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PairSource {

@@ -2,7 +2,7 @@
 //! check generated start configurations, and to draw and colour links in renders.
 use crate::error::Result;
 use crate::kinematics::{ArmChain, Joints};
-use crate::robot::srdf::{load_srdf, self_collision_pairs, PairSource, Srdf};
+use crate::robot::srdf::{load_srdf, self_collision_pairs, sibling_srdf, PairSource, Srdf};
 use crate::robot::{Geometry, RobotModel};
 use crate::sim::distance::{distance, signed_distance, Shape};
 use crate::sim::scenes::scene::ObstacleShape;
@@ -29,12 +29,6 @@ pub struct ArmGeometry {
     pub checked: Vec<(usize, usize)>,
     /// Where `checked` came from.
     pub pair_source: PairSource,
-}
-
-/// The SRDF beside a URDF (same folder and stem), the robot's self-collision rules when it exists.
-pub fn sibling_srdf(model: &RobotModel) -> Option<std::path::PathBuf> {
-    let path = model.source.with_extension("srdf");
-    path.is_file().then_some(path)
 }
 
 /// URDF geometry → distance shape and its pose in the geometry's frame: primitives as given, a
