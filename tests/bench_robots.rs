@@ -173,19 +173,21 @@ fn sanity_rule_so101_static() {
 }
 
 #[test]
-#[ignore = "fails: collisions 1.9% of 688 straight dynamic scenes in results/reference-so101, all \
-            with obstacles that appear where the certificate's timed path did not put the arm \
-            (docs/robots.md, \"The sanity rule per arm\")"]
 fn sanity_rule_so101_dynamic() {
     sanity_rule("so101", "dynamic");
 }
 
 #[test]
-#[ignore = "fails: 73% straight-stratum success; the numerical reference answers each waypoint \
-            on its own, so consecutive answers jump along the Panda's self-motion and the arm \
-            touches itself (docs/robots.md, \"The sanity rule per arm\")"]
-fn sanity_rule_panda() {
+fn sanity_rule_panda_static() {
     sanity_rule("panda", "static");
+}
+
+#[test]
+#[ignore = "fails narrowly: 97.8% success but 1 collision in 92 straight dynamic scenes (1.1%; \
+            scene 77: the arm swings on joint 2 before a patrol reaches it), docs/robots.md, \
+            \"The sanity rule per arm\""]
+fn sanity_rule_panda_dynamic() {
+    sanity_rule("panda", "dynamic");
 }
 
 #[test]
@@ -263,11 +265,17 @@ fn certificates_on_hand_built_scenes_of_every_new_arm() {
     for robot in NEW_ARMS {
         let ctx = context(robot);
         let scale = ctx.generator.config.scale;
-        let certify = |obstacles: Vec<Obstacle>| {
-            let mut scene = ctx.generator.generate(Suite::Static, 0, 3).unwrap();
+        // The first (start, target) pair whose path without obstacles is straight (on the UR5
+        // many paths come too close to the arm itself to be).
+        let with_obstacles = |index: u64, obstacles: Vec<Obstacle>| {
+            let mut scene = ctx.generator.generate(Suite::Static, 0, index).unwrap();
             scene.obstacles = obstacles;
             ctx.generator.certifier.certify(&scene, 0)
         };
+        let index = (0..40)
+            .find(|&i| with_obstacles(i, vec![]).stratum == Stratum::Straight)
+            .unwrap_or_else(|| panic!("{robot}: no straight path among 40 scenes"));
+        let certify = |obstacles: Vec<Obstacle>| with_obstacles(index, obstacles);
         let sphere = |at: nalgebra::Vector3<f64>| Obstacle {
             shape: ObstacleShape::Sphere {
                 radius: 0.02 * scale,
@@ -281,7 +289,7 @@ fn certificates_on_hand_built_scenes_of_every_new_arm() {
             "{robot}: {free:?}"
         );
         assert_eq!(free.stratum, Stratum::Straight, "{robot}");
-        let scene = ctx.generator.generate(Suite::Static, 0, 3).unwrap();
+        let scene = ctx.generator.generate(Suite::Static, 0, index).unwrap();
         let blocked_goal = certify(vec![sphere(scene.target.position)]);
         assert!(!blocked_goal.feasible, "{robot}: {blocked_goal:?}");
         assert!(blocked_goal.goal_clearance_mm <= 0.0, "{robot}");

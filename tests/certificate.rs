@@ -33,7 +33,13 @@ fn executor_midpoint(ctx: &SimContext, s: &Scene) -> Vector3<f64> {
     let c = &ctx.generator.certifier.config;
     let ik = &ctx.generator.certifier.ik;
     let (wps, _) = plan_waypoints_with(ik, s, c.waypoints);
-    let (path, arrives) = executor_path(s.start, exact_targets(ik, &wps), &c.servo, c.dt, 3.0);
+    let (path, arrives) = executor_path(
+        s.start,
+        exact_targets(ik, &s.start, &wps),
+        &c.servo,
+        c.dt,
+        3.0,
+    );
     assert!(arrives);
     let t_mid = 0.5 * path.last().unwrap().0;
     ctx.chain.fk(&path_at(&path, t_mid)).position
@@ -110,7 +116,13 @@ fn continuous_path_check_agrees_with_dense_sampling() {
     let c = &ctx.generator.certifier.config;
     let ik = &ctx.generator.certifier.ik;
     let (wps, _) = plan_waypoints_with(ik, &s, c.waypoints);
-    let (path, _) = executor_path(s.start, exact_targets(ik, &wps), &c.servo, c.dt, 3.0);
+    let (path, _) = executor_path(
+        s.start,
+        exact_targets(ik, &s.start, &wps),
+        &c.servo,
+        c.dt,
+        3.0,
+    );
     let fast = probe.path_min_clearance(&path, 0.05, f64::NEG_INFINITY);
     let end = path.last().unwrap().0;
     let dense = (0..=20_000)

@@ -308,7 +308,13 @@ fn detour_scene(ctx: &SimContext) -> Scene {
     let c = &ctx.generator.certifier.config;
     let ik = &ctx.generator.certifier.ik;
     let (wps, _) = plan_waypoints_with(ik, &empty, c.waypoints);
-    let (path, _) = executor_path(empty.start, exact_targets(ik, &wps), &c.servo, c.dt, 3.0);
+    let (path, _) = executor_path(
+        empty.start,
+        exact_targets(ik, &empty.start, &wps),
+        &c.servo,
+        c.dt,
+        3.0,
+    );
     let mid = ctx
         .chain
         .fk(&path_at(&path, 0.5 * path.last().unwrap().0))

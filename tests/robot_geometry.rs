@@ -1,7 +1,7 @@
 //! The project's collision primitives enclose the reference meshes: for every shipped robot, every
 //! point of each reference STL mesh's surface (its vertices and a grid on each triangle) lies
-//! inside the union of its link's boxes, and the volume ratio (mesh volume / box volume) says how
-//! tight the enclosure is. `scripts/write_robot_urdfs.py` checks every triangle exactly (by
+//! inside the union of its link's boxes (cylinders too, on the UR5), and the volume ratio (mesh
+//! volume / primitive volume) says how tight the enclosure is. `scripts/write_robot_urdfs.py` checks every triangle exactly (by
 //! clipping) when it writes the boxes; this is the independent check.
 mod common;
 use iknet_bench::robot::{load_urdf, Geometry, Shape, ShippedRobot, SHIPPED};
@@ -50,20 +50,32 @@ fn reference_meshes(link: &iknet_bench::robot::Link) -> Vec<&Shape> {
     }
 }
 
-/// How far `v` lies outside the nearest of `boxes` (≤ 0 when inside one).
-fn excess(boxes: &[Shape], v: &Point3<f64>) -> f64 {
-    boxes
+/// How far `v` lies outside the nearest of `parts` (boxes or cylinders; ≤ 0 when inside one).
+fn excess(parts: &[Shape], v: &Point3<f64>) -> f64 {
+    parts
         .iter()
         .map(|s| {
-            let Geometry::Box { size } = s.geometry else {
-                panic!("expected boxes")
-            };
             let local = s.origin.inverse_transform_point(v);
-            (0..3)
-                .map(|k| local[k].abs() - size[k] / 2.0)
-                .fold(f64::NEG_INFINITY, f64::max)
+            match s.geometry {
+                Geometry::Box { size } => (0..3)
+                    .map(|k| local[k].abs() - size[k] / 2.0)
+                    .fold(f64::NEG_INFINITY, f64::max),
+                // URDF cylinders run along their frame's z.
+                Geometry::Cylinder { radius, length } => {
+                    (local.x.hypot(local.y) - radius).max(local.z.abs() - length / 2.0)
+                }
+                _ => panic!("expected boxes or cylinders"),
+            }
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+fn volume(part: &Shape) -> f64 {
+    match part.geometry {
+        Geometry::Box { size } => size.x * size.y * size.z,
+        Geometry::Cylinder { radius, length } => std::f64::consts::PI * radius * radius * length,
+        _ => unreachable!(),
+    }
 }
 
 /// Every vertex of every reference mesh of `robot`, and a grid of points on every triangle, lies
@@ -118,30 +130,23 @@ fn check_enclosure(robot: &ShippedRobot) -> Option<usize> {
             }
             mesh_volume += f64::abs(volume);
         }
-        let box_volume: f64 = mine
-            .collisions
-            .iter()
-            .map(|s| match s.geometry {
-                Geometry::Box { size } => size.x * size.y * size.z,
-                _ => unreachable!(),
-            })
-            .sum();
+        let primitive_volume: f64 = mine.collisions.iter().map(volume).sum();
         eprintln!(
-            "{:<6} {:<26} {:>7} triangles, mesh volume {:.3e} m³, boxes {:.3e} m³, ratio {:.3}",
+            "{:<6} {:<26} {:>7} triangles, mesh volume {:.3e} m³, primitives {:.3e} m³, ratio {:.3}",
             robot.name,
             link.name,
             triangles,
             mesh_volume,
-            box_volume,
-            mesh_volume / box_volume
+            primitive_volume,
+            mesh_volume / primitive_volume
         );
         assert_eq!(
             outside, 0,
-            "{} {}: {outside} surface points outside the boxes (worst {worst:.2e} m)",
+            "{} {}: {outside} surface points outside the primitives (worst {worst:.2e} m)",
             robot.name, link.name
         );
         assert!(
-            mesh_volume / box_volume > 0.1,
+            mesh_volume / primitive_volume > 0.1,
             "{} {}: enclosure implausibly loose",
             robot.name,
             link.name

@@ -230,11 +230,19 @@ fn the_srdf_beside_a_urdf_is_found_by_stem_or_by_robot_name() {
     std::fs::write(dir.join("other.srdf"), srdf_naming("other")).unwrap();
     assert_eq!(sibling_srdf(&model), None, "an SRDF of another robot");
     std::fs::write(dir.join("arm.srdf"), srdf_naming("arm")).unwrap();
-    assert_eq!(sibling_srdf(&model), Some(dir.join("arm.srdf")), "by robot name");
+    assert_eq!(
+        sibling_srdf(&model),
+        Some(dir.join("arm.srdf")),
+        "by robot name"
+    );
     std::fs::write(dir.join("arm_copy.srdf"), srdf_naming("arm")).unwrap();
     assert_eq!(sibling_srdf(&model), None, "two SRDFs name the robot");
     std::fs::write(dir.join("arm_robot.srdf"), srdf_naming("whatever")).unwrap();
-    assert_eq!(sibling_srdf(&model), Some(dir.join("arm_robot.srdf")), "by stem");
+    assert_eq!(
+        sibling_srdf(&model),
+        Some(dir.join("arm_robot.srdf")),
+        "by stem"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -189,11 +189,20 @@ pub fn solve_scenes(
     scenes: &[Scene],
     k: usize,
 ) -> Result<Vec<Vec<IkSolution>>> {
-    let poses: Vec<Pose> = scenes
-        .iter()
-        .flat_map(|s| plan_waypoints(exact, s, k))
-        .collect();
-    let sols = solver.solve_all(&poses)?;
+    let sols: Vec<IkSolution> = if solver.follows_path() {
+        use rayon::prelude::*;
+        let per_scene: Vec<Vec<IkSolution>> = scenes
+            .par_iter()
+            .map(|s| solver.solve_path(&s.start, &plan_waypoints(exact, s, k)))
+            .collect::<Result<_>>()?;
+        per_scene.into_iter().flatten().collect()
+    } else {
+        let poses: Vec<Pose> = scenes
+            .iter()
+            .flat_map(|s| plan_waypoints(exact, s, k))
+            .collect();
+        solver.solve_all(&poses)?
+    };
     let dof = exact.chain().dof();
     if let Some(s) = sols.iter().find(|s| s.joints.len() != dof) {
         return Err(Error::Invalid(format!(

@@ -75,6 +75,36 @@ impl ExactIk {
         }
     }
 
+    /// The answers along a path of `poses` the arm starts at `start` for: on the
+    /// OpenManipulator-X each pose's own answer (as [`ExactIk::solve_one`], its preferred
+    /// branch); on any other arm each pose's answer nearest the previous one (the start for the
+    /// first), so the path stays on one branch (see [`ReferenceIk::solve_near`]). Every executor
+    /// path of the exact solver (certificates, scene checks and its episodes) comes from here.
+    pub fn solve_path(&self, start: &Joints, poses: &[Pose]) -> Vec<IkSolution> {
+        match self {
+            ExactIk::Analytic(ik) => poses.iter().map(|p| ik.solve_one(p)).collect(),
+            ExactIk::Reference { ik, chain, .. } => {
+                let mut seed = chain.clamp(start);
+                poses
+                    .iter()
+                    .map(|p| {
+                        let a = ik.solve_near(p, &seed[..]);
+                        let joints = Joints::from_slice(&a.joints);
+                        seed = joints;
+                        IkSolution {
+                            joints,
+                            status: if a.solved {
+                                IkStatus::Ok
+                            } else {
+                                IkStatus::Unreachable
+                            },
+                        }
+                    })
+                    .collect()
+            }
+        }
+    }
+
     /// Whether this is the OpenManipulator-X's closed form (the paper's arm): the arm whose
     /// zoo, recording, planar protocol and pre-existing scenes the harness keeps.
     pub fn is_paper_arm(&self) -> bool {
@@ -116,5 +146,13 @@ impl IkSolver for ExactIk {
             ExactIk::Analytic(ik) => ik.solve_batch(poses),
             ExactIk::Reference { .. } => Ok(poses.par_iter().map(|p| self.solve_one(p)).collect()),
         }
+    }
+
+    fn follows_path(&self) -> bool {
+        !self.is_paper_arm()
+    }
+
+    fn solve_path(&self, start: &Joints, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+        Ok(ExactIk::solve_path(self, start, poses))
     }
 }

@@ -64,6 +64,20 @@ pub trait IkSolver: Send + Sync {
         Ok(sols)
     }
 
+    /// Whether the solver answers an episode's waypoints from the arm's start configuration
+    /// ([`IkSolver::solve_path`]) rather than each pose on its own: the exact solver on every arm
+    /// but the OpenManipulator-X (whose closed form keeps its preferred branch). Networks, DLS
+    /// and user models are stateless: a pose in, joints out.
+    fn follows_path(&self) -> bool {
+        false
+    }
+
+    /// One episode's waypoint answers, the arm starting at `start`; by default each pose on its
+    /// own (`solve_all`).
+    fn solve_path(&self, _start: &Joints, poses: &[Pose]) -> Result<Vec<IkSolution>> {
+        self.solve_all(poses)
+    }
+
     /// Which code computes the solutions (reported with every timing, since latency depends
     /// on it): e.g. `f64 closed form`, `folded f32 (avx512)`, `libtorch eval mode`.
     fn inference_path(&self) -> String {

@@ -113,6 +113,32 @@ impl NumericalIk {
         best.expect("at least one start")
     }
 
+    /// The converged solution nearest `seed`: the descent from the seed when it converges, else
+    /// the nearest of every branch the seeded starts reach (largest joint difference); when none
+    /// converges, the end point with the smallest error.
+    pub fn solve_nearest(&self, target: &Pose, seed: &[f64]) -> NumericalSolution {
+        let first = self.descend(target, seed, 0, self.config.max_iterations);
+        if first.converged {
+            return first;
+        }
+        let mut best: Option<NumericalSolution> = None;
+        let mut fallback = first;
+        for (i, start) in self.starts.iter().enumerate() {
+            let s = self.descend(target, start, i + 1, self.config.max_iterations);
+            if s.converged {
+                let nearer = best.as_ref().is_none_or(|b| {
+                    self.joint_distance(&s.joints, seed) < self.joint_distance(&b.joints, seed)
+                });
+                if nearer {
+                    best = Some(s);
+                }
+            } else if self.cost(&s) < self.cost(&fallback) {
+                fallback = s;
+            }
+        }
+        best.unwrap_or(fallback)
+    }
+
     /// One descent of at most `iterations` from `start` (a closed form's seed, say), without
     /// other starts.
     pub fn polish(&self, target: &Pose, start: &[f64], iterations: usize) -> NumericalSolution {

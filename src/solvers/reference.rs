@@ -104,6 +104,52 @@ impl ReferenceIk {
     }
 }
 
+impl ReferenceIk {
+    /// The answer nearest `seed` (the arm's configuration before this target, as an IK inside a
+    /// controller is seeded): each closed-form branch with every joint moved by whole turns, within
+    /// its limits, nearest the seed, and of those the nearest branch (largest joint difference);
+    /// without a closed-form branch, the numerical reference's solution nearest the seed (its
+    /// descent from the seed when that converges), so consecutive targets of a path stay on one
+    /// branch and, on a redundant arm, move little along its self-motion.
+    pub fn solve_near(&self, target: &Pose, seed: &[f64]) -> ReferenceAnswer {
+        let turned: Vec<Vec<f64>> = self
+            .closed_branches(target)
+            .iter()
+            .map(|q| self.turned_near(q, seed))
+            .collect();
+        let d = |q: &[f64]| self.numerical.joint_distance(q, seed);
+        if let Some(joints) = turned.into_iter().min_by(|a, b| d(a).total_cmp(&d(b))) {
+            return ReferenceAnswer {
+                joints,
+                solved: true,
+            };
+        }
+        let s = self.numerical.solve_nearest(target, seed);
+        ReferenceAnswer {
+            joints: s.joints,
+            solved: s.converged,
+        }
+    }
+
+    /// `q` with each angle moved by whole turns, staying within its joint's limits, nearest `seed`.
+    fn turned_near(&self, q: &[f64], seed: &[f64]) -> Vec<f64> {
+        let turn = std::f64::consts::TAU;
+        q.iter()
+            .zip(seed)
+            .zip(&self.chain().dofs)
+            .map(|((&v, &s), dof)| {
+                let k = ((s - v) / turn).round();
+                [k - 1.0, k, k + 1.0]
+                    .into_iter()
+                    .map(|k| v + k * turn)
+                    .filter(|c| *c >= dof.lower && *c <= dof.upper)
+                    .min_by(|a, b| (a - s).abs().total_cmp(&(b - s).abs()))
+                    .unwrap_or(v)
+            })
+            .collect()
+    }
+}
+
 /// The reference's answer to one target.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReferenceAnswer {

@@ -34,6 +34,13 @@ pub struct CertConfig {
     pub dt: f64,
     pub servo: ServoConfig,
     pub planner: PlannerConfig,
+    /// Self-clearance the straight path must keep (m), so that the servos' lag behind it does
+    /// not bring the arm into itself. `None` on the OpenManipulator-X: its scenes were certified
+    /// with a check that could not fail (a distance is never below 0), and stay as they are.
+    pub self_margin: Option<f64>,
+    /// The straight path must arrive this long before the horizon (s), for the servos' lag
+    /// (0 on the OpenManipulator-X, as its scenes were certified).
+    pub arrival_slack: f64,
 }
 
 impl CertConfig {
@@ -48,6 +55,8 @@ impl CertConfig {
             dt: 1.0 / 240.0,
             servo: ServoConfig::for_chain(chain),
             planner: PlannerConfig::default(),
+            self_margin: None,
+            arrival_slack: 0.0,
         }
     }
 }
@@ -104,21 +113,28 @@ impl Certifier {
 
         // The executor's path with an exact IK.
         let (waypoints, _) = plan_waypoints_with(&self.ik, scene, c.waypoints);
-        let targets = exact_targets(&self.ik, &waypoints);
+        let targets = exact_targets(&self.ik, &scene.start, &waypoints);
         let straight_goal = *targets.last().expect("at least one waypoint");
         let (path, arrives) = executor_path(scene.start, targets, &c.servo, c.dt, c.horizon);
-        let straight_goal_ok =
-            arrives && self.goal_clearance(&probe, &scene.start, &straight_goal) >= c.goal_margin;
+        let in_time = path
+            .last()
+            .is_some_and(|(t, _)| *t <= c.horizon - c.arrival_slack);
+        let straight_goal_ok = arrives
+            && in_time
+            && self.goal_clearance(&probe, &scene.start, &straight_goal) >= c.goal_margin;
         let straight_clearance = if straight_goal_ok {
             probe.path_min_clearance(&path, EXACT_BELOW, c.path_margin)
         } else {
             f64::NEG_INFINITY
         };
-        // The arm must also clear itself along the path (the planner checks the same).
+        // The arm must also clear itself along the path, by `self_margin` (the planner checks
+        // the same); without one (the OpenManipulator-X) the path is not checked against itself.
         let self_free = || {
-            path.iter().all(|(_, q)| {
-                self.geometry
-                    .self_clear(&self.geometry.shape_poses(&self.chain, q), 0.0)
+            c.self_margin.is_none_or(|margin| {
+                path.iter().all(|(_, q)| {
+                    self.geometry
+                        .self_clear(&self.geometry.shape_poses(&self.chain, q), margin)
+                })
             })
         };
         let straight_path_free =

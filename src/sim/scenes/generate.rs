@@ -49,9 +49,12 @@ pub struct GenConfig {
     /// The arm's reach over the OpenManipulator-X's ([`reach`] / [`OMX_REACH`]): the lengths
     /// above are already scaled by it; the generator scales its own placement constants by it.
     pub scale: f64,
-    /// A target is drawn only when the exact solver's goal keeps the start's self-clearance
-    /// margin. Off for the OpenManipulator-X (see [`GenConfig::for_chain`]).
-    pub goal_self_clearance: bool,
+    /// The checks added after the OpenManipulator-X's reference scenes were drawn (off for it,
+    /// so `results/reference/` stays reproducible; see [`GenConfig::for_chain`]): a target only
+    /// when the exact solver's goal keeps the start's self-clearance margin; a straight path only
+    /// when it keeps that margin too and arrives 2 × [`LAG_WINDOW`] before the horizon; an appearing obstacle only where the arm is clear of it over
+    /// the [`LAG_WINDOW`] of the exact path before it appears (the servos lag that path).
+    pub strict: bool,
 }
 
 /// The OpenManipulator-X's [`reach`] (m), at which every length here was tuned (a test checks
@@ -99,7 +102,7 @@ impl GenConfig {
     /// 1,000 static scenes would change (docs/findings.md, "Goals touching the arm itself").
     pub fn for_chain(chain: &ArmChain, exact: &ExactIk) -> Self {
         GenConfig {
-            goal_self_clearance: !exact.is_paper_arm(),
+            strict: !exact.is_paper_arm(),
             ..Self::scaled(reach(chain) / OMX_REACH)
         }
     }
@@ -118,7 +121,7 @@ impl Default for GenConfig {
             passage_min_gap: 0.063,
             max_draws: 200,
             scale: 1.0,
-            goal_self_clearance: true,
+            strict: true,
         }
     }
 }
@@ -141,6 +144,15 @@ struct AvoidableChecks {
 
 const MAX_ATTEMPTS: usize = 2000;
 
+/// How far the arm may lag the exact path when an obstacle appears (s): the follower's waypoint
+/// budget. Checked at `LAG_STEPS` + 1 evenly spaced times.
+pub const LAG_WINDOW: f64 = 0.25;
+const LAG_STEPS: usize = 10;
+
+/// The arm's clearance from itself at the start (and, off the OpenManipulator-X, at the goal and
+/// along a straight path), at the OpenManipulator-X's scale (m).
+const SELF_MARGIN: f64 = 0.003;
+
 impl SceneGenerator {
     /// `ik`: the robot's exact solver (its chain is the generator's).
     pub fn new(ik: ExactIk, geometry: ArmGeometry, config: GenConfig) -> Self {
@@ -150,6 +162,10 @@ impl SceneGenerator {
         cert.goal_margin *= config.scale;
         cert.path_margin *= config.scale;
         cert.narrow_below *= config.scale;
+        cert.self_margin = config.strict.then_some(SELF_MARGIN * config.scale);
+        if config.strict {
+            cert.arrival_slack = 2.0 * LAG_WINDOW;
+        }
         let certifier = Certifier::new(ik.clone(), geometry.clone(), cert);
         SceneGenerator {
             chain,
@@ -187,7 +203,7 @@ impl SceneGenerator {
                 continue;
             }
             let goal = self.ik.solve_one(&pose);
-            let clear = !self.config.goal_self_clearance || self.self_clear(&goal.joints);
+            let clear = !self.config.strict || self.self_clear(&goal.joints);
             if goal.status == IkStatus::Ok && clear {
                 return Some(pose);
             }
@@ -195,10 +211,10 @@ impl SceneGenerator {
         None
     }
 
-    /// Whether the arm at `q` keeps the start's self-clearance margin (3 mm at the OMX's scale).
+    /// Whether the arm at `q` keeps the start's self-clearance margin.
     fn self_clear(&self, q: &Joints) -> bool {
         let poses = self.geometry.shape_poses(&self.chain, q);
-        self.geometry.self_clearance(&poses) > 0.003 * self.config.scale
+        self.geometry.self_clearance(&poses) > SELF_MARGIN * self.config.scale
     }
 
     fn sample_start(&self, rng: &mut ChaCha8Rng) -> Option<(Joints, Vec<Isometry3<f64>>)> {
@@ -210,7 +226,7 @@ impl SceneGenerator {
                 continue;
             }
             let poses = self.geometry.shape_poses(&self.chain, &q);
-            if self.geometry.self_clearance(&poses) > 0.003 * c {
+            if self.geometry.self_clearance(&poses) > SELF_MARGIN * c {
                 return Some((q, poses));
             }
         }
@@ -339,8 +355,13 @@ impl SceneGenerator {
         {
             return false;
         }
+        let clear_at = |t: f64, at: f64| probe.clearance(&path_at(&checks.path, t), at);
         match o.motion.appears_at() {
-            Some(at) => probe.clearance(&path_at(&checks.path, at), at) >= cert.path_margin,
+            Some(at) if self.config.strict => (0..=LAG_STEPS).all(|i| {
+                let t = (at - LAG_WINDOW * i as f64 / LAG_STEPS as f64).max(0.0);
+                clear_at(t, at) >= cert.path_margin
+            }),
+            Some(at) => clear_at(at, at) >= cert.path_margin,
             None => true,
         }
     }
@@ -405,7 +426,7 @@ impl SceneGenerator {
     fn avoidable_checks(&self, start: &Joints, target: &Pose) -> AvoidableChecks {
         let cert = &self.certifier.config;
         let (waypoints, _) = waypoints_between(&self.ik, start, target, cert.waypoints);
-        let targets = exact_targets(&self.ik, &waypoints);
+        let targets = exact_targets(&self.ik, start, &waypoints);
         let goal = *targets.last().expect("at least one waypoint");
         let (path, _) = executor_path(*start, targets, &cert.servo, cert.dt, cert.horizon);
         AvoidableChecks { goal, path }
@@ -531,6 +552,6 @@ mod tests {
         assert_eq!(r, OMX_REACH);
         let ctx = crate::sim::SimContext::new(model, None).unwrap();
         assert_eq!(ctx.generator.config.scale, 1.0);
-        assert!(!ctx.generator.config.goal_self_clearance);
+        assert!(!ctx.generator.config.strict);
     }
 }

@@ -131,13 +131,13 @@ pub fn waypoints_between(
     (poses, WaypointPlan::JointSpace)
 }
 
-/// The joint targets an exact IK gives the executor for `waypoints` (clamped into the limits,
-/// as the runner clamps every solver's output).
-pub fn exact_targets(ik: &ExactIk, waypoints: &[Pose]) -> Vec<Joints> {
+/// The joint targets an exact IK gives the executor for `waypoints` from `start` (clamped into
+/// the limits, as the runner clamps every solver's output; see [`ExactIk::solve_path`]).
+pub fn exact_targets(ik: &ExactIk, start: &Joints, waypoints: &[Pose]) -> Vec<Joints> {
     let chain = ik.chain();
-    waypoints
+    ik.solve_path(start, waypoints)
         .iter()
-        .map(|p| chain.clamp(&ik.solve_one(p).joints))
+        .map(|s| chain.clamp(&s.joints))
         .collect()
 }
 
