@@ -7,7 +7,14 @@
 //! geometry encloses the meshes, so a pair the meshes never bring into contact only collides as
 //! an artefact of the boxes.
 //!
-//! Run: `cargo run --release --example write_srdf` (needs the shared reference folder).
+//!
+//! One exception, [`VENDOR_PHANTOMS`]: pairs the arm's vendor SRDF disables that our enclosing
+//! boxes bring into contact far more often than the meshes do (the UR5's forearm against wrist 2
+//! and wrist 3: the boxes' corners reach around the wrist housings). They are disabled with
+//! reason `Vendor`; the counts this example prints say how often the meshes touch.
+//!
+//! Run: `cargo run --release --example write_srdf [ROBOT…]` (needs the shared reference
+//! folder; all three arms without arguments).
 use iknet_bench::kinematics::{ArmChain, Joints, SideJoints, ToolFrame};
 use iknet_bench::robot::mesh::mesh_in_link_frame;
 use iknet_bench::robot::srdf::self_collision_pairs;
@@ -18,6 +25,14 @@ use rand::{Rng, SeedableRng};
 use std::fmt::Write;
 
 const SAMPLES: usize = 10_000;
+
+/// (robot, link, link) pairs disabled as the vendor's SRDF (ROS-Industrial's UR5 MoveIt
+/// configuration, `ur5.srdf` of the shared reference) disables them: within 6.9 mm (the UR5's
+/// start margin) in 87% of start-like configurations with our boxes, 8.5% with the meshes.
+const VENDOR_PHANTOMS: [(&str, &str, &str); 2] = [
+    ("ur5", "forearm_link", "wrist_2_link"),
+    ("ur5", "forearm_link", "wrist_3_link"),
+];
 
 /// Whether every link that moves (attached after a joint) stays above the base plane z = 0.
 pub fn above_table(chain: &ArmChain, meshes: &[Vec<Shape>], q: &Joints) -> bool {
@@ -33,7 +48,11 @@ pub fn above_table(chain: &ArmChain, meshes: &[Vec<Shape>], q: &Joints) -> bool 
 }
 
 fn main() -> iknet_bench::Result<()> {
+    let asked: Vec<String> = std::env::args().skip(1).collect();
     for name in ["so101", "ur5", "panda"] {
+        if !asked.is_empty() && !asked.iter().any(|a| a == name) {
+            continue;
+        }
         let shipped = registry::shipped(name).expect("a shipped robot");
         let reference = load_urdf(&reference_dir().join(shipped.reference_urdf))?;
         let tool = ToolFrame::Link(shipped.tool_link.into());
@@ -92,14 +111,31 @@ fn main() -> iknet_bench::Result<()> {
             .flat_map(|a| (a + 1..chain.links.len()).map(move |b| (a, b)))
             .collect();
         let (mut checked, mut disabled) = (0, 0);
+        let phantom = |a: usize, b: usize| {
+            VENDOR_PHANTOMS
+                .iter()
+                .any(|&(r, x, y)| r == name && x == link_name(a) && y == link_name(b))
+        };
         for (a, b) in all {
             let reason = match pairs.iter().position(|&p| p == (a, b)) {
                 None => Some("Adjacent"),
                 Some(_) if collide(&zero, (a, b)) => Some("Default"),
                 Some(i) if counts[i] == SAMPLES => Some("Always"),
                 Some(i) if counts[i] == 0 => Some("Never"),
+                Some(_) if phantom(a, b) => Some("Vendor"),
                 Some(_) => None,
             };
+            if let Some(i) = pairs.iter().position(|&p| p == (a, b)) {
+                if counts[i] > 0 && counts[i] < SAMPLES {
+                    println!(
+                        "{name}: {} x {}: meshes in contact in {} of {SAMPLES} samples{}",
+                        link_name(a),
+                        link_name(b),
+                        counts[i],
+                        reason.map_or(String::new(), |r| format!(" (disabled: {r})"))
+                    );
+                }
+            }
             match reason {
                 Some(r) => {
                     disabled += 1;

@@ -191,10 +191,16 @@ fn sanity_rule_panda_dynamic() {
 }
 
 #[test]
-#[ignore = "fails: 12.5% straight-stratum success; the UR5's two-box forearm and wrist touch \
-            in most configurations (docs/robots.md, \"The sanity rule per arm\")"]
-fn sanity_rule_ur5() {
+fn sanity_rule_ur5_static() {
     sanity_rule("ur5", "static");
+}
+
+#[test]
+#[ignore = "fails: 93.9% success with 4.1% collisions on 98 straight dynamic scenes; the UR5 runs \
+            up to 0.5 s behind the set-point path its certificate assumes it tracks (scene 17 \
+            arrives at 1.0 s, certified at 0.49 s), docs/robots.md, \"The sanity rule per arm\""]
+fn sanity_rule_ur5_dynamic() {
+    sanity_rule("ur5", "dynamic");
 }
 
 #[test]
