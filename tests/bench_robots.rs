@@ -183,8 +183,9 @@ fn sanity_rule_panda_static() {
 }
 
 #[test]
-#[ignore = "fails narrowly: 97.8% success but 1 collision in 92 straight dynamic scenes (1.1%; \
-            scene 77: the arm swings on joint 2 before a patrol reaches it), docs/robots.md, \
+#[ignore = "fails narrowly at 200 scenes: 97.8% success, 1 collision in 92 straight scenes (1.1%; \
+            scene 77); the 1,000-scene results/reference-panda holds (98.0% / 0.7% on 444), \
+            docs/robots.md, \
             \"The sanity rule per arm\""]
 fn sanity_rule_panda_dynamic() {
     sanity_rule("panda", "dynamic");
