@@ -128,22 +128,30 @@ fn the_exact_solvers_goal_is_clear_of_the_arm_itself() {
 /// The sanity rule on `robot`: on 200 scenes of `suite` the exact solver, executed `direct`,
 /// succeeds on ≥ 95% of the `straight` stratum with ≤ 1% collisions.
 fn sanity_rule(robot: &str, suite: &str) {
+    sanity_rule_on(&["--robot", robot], robot, suite);
+}
+
+/// The sanity rule for the robot `robot_args` select (`--robot …`, `--tool-link …`).
+fn sanity_rule_on(robot_args: &[&str], robot: &str, suite: &str) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("static.csv");
-    let (ok, text) = run(&[
-        "--robot",
-        robot,
-        "simulate",
-        "--suite",
-        suite,
-        "--scenes",
-        "200",
-        "--solver",
-        "reference",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let args = [
+        robot_args,
+        &[
+            "simulate",
+            "--suite",
+            suite,
+            "--scenes",
+            "200",
+            "--solver",
+            "reference",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    ]
+    .concat();
+    let (ok, text) = run(&args);
     assert!(ok, "{robot}: {text}");
     let mut rdr = csv::Reader::from_path(&out).unwrap();
     let header = rdr.headers().unwrap().clone();
@@ -194,6 +202,20 @@ fn sanity_rule_panda_dynamic() {
 #[test]
 fn sanity_rule_ur5_static() {
     sanity_rule("ur5", "static");
+}
+
+/// The vendor's UR5 as a user brings it: its URDF with STL meshes (convex hulls) and its SRDF
+/// found beside it by robot name (measured: 50 straight scenes, 98.0% success, no collisions).
+#[test]
+fn sanity_rule_reference_ur5_urdf_as_a_users_urdf() {
+    let ur5 = shipped("ur5").unwrap();
+    let test = "sanity_rule_reference_ur5_urdf_as_a_users_urdf";
+    let Some(reference) = common::shared_reference(test, ur5.reference_urdf) else {
+        return;
+    };
+    let urdf = reference.join(ur5.reference_urdf);
+    let args = ["--robot", urdf.to_str().unwrap(), "--tool-link", "tool0"];
+    sanity_rule_on(&args, "reference ur5", "static");
 }
 
 #[test]
