@@ -117,7 +117,8 @@ fn main() -> iknet_bench::Result<()> {
                 .any(|&(r, x, y)| r == name && x == link_name(a) && y == link_name(b))
         };
         for (a, b) in all {
-            let reason = match pairs.iter().position(|&p| p == (a, b)) {
+            let pair = pairs.iter().position(|&p| p == (a, b));
+            let reason = match pair {
                 None => Some("Adjacent"),
                 Some(_) if collide(&zero, (a, b)) => Some("Default"),
                 Some(i) if counts[i] == SAMPLES => Some("Always"),
@@ -125,7 +126,7 @@ fn main() -> iknet_bench::Result<()> {
                 Some(_) if phantom(a, b) => Some("Vendor"),
                 Some(_) => None,
             };
-            if let Some(i) = pairs.iter().position(|&p| p == (a, b)) {
+            if let Some(i) = pair {
                 if counts[i] > 0 && counts[i] < SAMPLES {
                     println!(
                         "{name}: {} x {}: meshes in contact in {} of {SAMPLES} samples{}",

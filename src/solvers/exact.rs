@@ -4,7 +4,7 @@
 //! (results keep its name, `analytic`), else the robot's [`ReferenceIk`].
 use super::analytic::AnalyticIk;
 use super::numerical::NumericalConfig;
-use super::reference::ReferenceIk;
+use super::reference::{ReferenceAnswer, ReferenceIk};
 use super::{IkSolution, IkSolver, IkStatus};
 use crate::error::Result;
 use crate::kinematics::{ArmChain, Joints, Pose, SerialChain};
@@ -62,15 +62,7 @@ impl ExactIk {
         match self {
             ExactIk::Analytic(ik) => ik.solve_one(pose),
             ExactIk::Reference { ik, preferred, .. } => {
-                let a = ik.solve(pose, Some(&preferred[..]));
-                IkSolution {
-                    joints: Joints::from_slice(&a.joints),
-                    status: if a.solved {
-                        IkStatus::Ok
-                    } else {
-                        IkStatus::Unreachable
-                    },
-                }
+                solution(&ik.solve(pose, Some(&preferred[..])))
             }
         }
     }
@@ -88,17 +80,9 @@ impl ExactIk {
                 poses
                     .iter()
                     .map(|p| {
-                        let a = ik.solve_near(p, &seed[..]);
-                        let joints = Joints::from_slice(&a.joints);
-                        seed = joints;
-                        IkSolution {
-                            joints,
-                            status: if a.solved {
-                                IkStatus::Ok
-                            } else {
-                                IkStatus::Unreachable
-                            },
-                        }
+                        let s = solution(&ik.solve_near(p, &seed[..]));
+                        seed = s.joints;
+                        s
                     })
                     .collect()
             }
@@ -122,6 +106,18 @@ impl ExactIk {
                 .map(|q| Joints::from_slice(q))
                 .collect(),
         }
+    }
+}
+
+/// The reference's answer as a solver's: `Ok` when it reaches the target, else `Unreachable`.
+fn solution(a: &ReferenceAnswer) -> IkSolution {
+    IkSolution {
+        joints: Joints::from_slice(&a.joints),
+        status: if a.solved {
+            IkStatus::Ok
+        } else {
+            IkStatus::Unreachable
+        },
     }
 }
 

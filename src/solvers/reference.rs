@@ -102,9 +102,7 @@ impl ReferenceIk {
             solved: s.converged,
         }
     }
-}
 
-impl ReferenceIk {
     /// The answer nearest `seed` (the arm's configuration before this target, as an IK inside a
     /// controller is seeded): each closed-form branch with every joint moved by whole turns, within
     /// its limits, nearest the seed, and of those the nearest branch (largest joint difference);

@@ -52,8 +52,9 @@ pub struct GenConfig {
     /// The checks added after the OpenManipulator-X's reference scenes were drawn (off for it,
     /// so `results/reference/` stays reproducible; see [`GenConfig::for_chain`]): a target only
     /// when the exact solver's goal keeps the start's self-clearance margin; a straight path only
-    /// when it keeps that margin too and arrives 2 × [`LAG_WINDOW`] before the horizon; an appearing obstacle only where the arm is clear of it over
-    /// the [`LAG_WINDOW`] of the exact path before it appears (the servos lag that path).
+    /// when it keeps that margin too and arrives 2 × [`LAG_WINDOW`] before the horizon; an
+    /// appearing obstacle only where the arm is clear of it over the [`LAG_WINDOW`] of the exact
+    /// path before it appears (the servos lag that path).
     pub strict: bool,
 }
 
@@ -162,8 +163,8 @@ impl SceneGenerator {
         cert.goal_margin *= config.scale;
         cert.path_margin *= config.scale;
         cert.narrow_below *= config.scale;
-        cert.self_margin = config.strict.then_some(SELF_MARGIN * config.scale);
         if config.strict {
+            cert.self_margin = Some(SELF_MARGIN * config.scale);
             cert.arrival_slack = 2.0 * LAG_WINDOW;
         }
         let certifier = Certifier::new(ik.clone(), geometry.clone(), cert);
