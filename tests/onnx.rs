@@ -20,17 +20,34 @@ fn fixture(name: &str) -> PathBuf {
         .join(name)
 }
 
-/// The fixtures' map: joints_j = Σ_i pose_i · (i+1)(j+1)/100 + j/10.
-fn affine_by_hand(p: &[f64; 7]) -> [f64; 4] {
-    let mut q = [0.0; 4];
-    for (j, qj) in q.iter_mut().enumerate() {
-        *qj = j as f64 / 10.0
-            + p.iter()
-                .enumerate()
-                .map(|(i, v)| v * ((i + 1) * (j + 1)) as f64 / 100.0)
-                .sum::<f64>();
-    }
-    q
+/// The fixtures' map: joints_j = Σ_i pose_i · (i+1)(j+1)/100 + j/10, for `n` joints.
+fn affine_by_hand_n(p: &[f64; 7], n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|j| {
+            j as f64 / 10.0
+                + p.iter()
+                    .enumerate()
+                    .map(|(i, v)| v * ((i + 1) * (j + 1)) as f64 / 100.0)
+                    .sum::<f64>()
+        })
+        .collect()
+}
+
+fn affine_by_hand(p: &[f64; 7]) -> Vec<f64> {
+    affine_by_hand_n(p, 4)
+}
+
+/// A shipped robot's chain, as `--robot NAME` builds it.
+fn shipped_chain(name: &str) -> ArmChain {
+    let r = iknet_bench::robot::registry::shipped(name).unwrap();
+    let model = iknet_bench::robot::load_urdf(&r.urdf_path()).unwrap();
+    let tool = iknet_bench::kinematics::ToolFrame::Link(r.tool_link.into());
+    ArmChain::new(
+        &model,
+        &tool,
+        iknet_bench::kinematics::SideJoints { opening: 0.0 },
+    )
+    .unwrap()
 }
 
 fn poses() -> Vec<[f64; 7]> {
@@ -66,6 +83,45 @@ fn affine_fixture_matches_the_hand_computed_map_batched_and_pose_by_pose() {
     assert!((sols[2].joints[3] - affine_by_hand(&poses[2])[3]).abs() < 1e-5);
 }
 
+#[test]
+fn models_for_six_and_seven_joints_answer_the_ur5_and_the_panda() {
+    let poses = poses();
+    for (file, robot, joints) in [
+        ("affine6.onnx", "ur5", 6),
+        ("affine7_batch4.onnx", "panda", 7),
+    ] {
+        let net = OnnxNet::load(&fixture(file)).unwrap();
+        assert_eq!(net.outputs(), joints, "{file}");
+        // Through the registry, checked against the robot's joint count.
+        let solver = resolve(fixture(file).to_str().unwrap(), &shipped_chain(robot)).unwrap();
+        // 37 poses: more than one fixed batch, the last one padded.
+        let sols = solver.solve_raw(&poses).unwrap();
+        assert_eq!(sols.len(), poses.len());
+        for (p, s) in poses.iter().zip(&sols) {
+            let want = affine_by_hand_n(p, joints);
+            assert_eq!(s.joints.len(), joints, "{file}");
+            for j in 0..joints {
+                assert!(
+                    (s.joints[j] - want[j]).abs() < 1e-5,
+                    "{file}: {s:?} vs {want:?}"
+                );
+            }
+        }
+        // The same model on a robot with another joint count is refused, naming both counts.
+        let e = resolve(fixture(file).to_str().unwrap(), &chain())
+            .err()
+            .unwrap();
+        let text = e.to_string();
+        assert!(matches!(e, Error::ModelFile { .. }), "{e:?}");
+        assert!(
+            text.contains(&format!(
+                "answers {joints} joints per pose; this robot has 4"
+            )),
+            "{text}"
+        );
+    }
+}
+
 fn load_error(path: &Path) -> String {
     let e = resolve(path.to_str().unwrap(), &chain())
         .err()
@@ -80,8 +136,15 @@ fn load_error(path: &Path) -> String {
 fn bad_onnx_models_give_a_typed_error_naming_the_file() {
     let wrong = load_error(&fixture("wrong_shape.onnx"));
     assert!(
-        wrong.contains("expected poses [N,7] to joints [N,4]"),
+        wrong.contains(
+            "answers 3 joints per pose; this robot has 4 (joint1, joint2, joint3, joint4)"
+        ),
         "{wrong}"
+    );
+    let too_many = load_error(&fixture("too_many_joints.onnx"));
+    assert!(
+        too_many.contains("expected poses [N,7] to joints [N,J] with 1 to 8 joints"),
+        "{too_many}"
     );
     let unsupported = load_error(&fixture("unsupported_op.onnx"));
     assert!(unsupported.contains("Frobnicate"), "{unsupported}");

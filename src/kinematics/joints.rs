@@ -96,6 +96,12 @@ impl Deref for Joints {
     }
 }
 
+impl AsRef<[f64]> for Joints {
+    fn as_ref(&self) -> &[f64] {
+        self
+    }
+}
+
 impl DerefMut for Joints {
     fn deref_mut(&mut self) -> &mut [f64] {
         &mut self.values[..self.len as usize]

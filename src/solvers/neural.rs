@@ -46,8 +46,11 @@ impl<'a> NeuralSolver<'a> {
 pub struct NetRef<'a>(pub &'a crate::nets::IkNet);
 
 impl crate::nets::PoseToJoints for NetRef<'_> {
-    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
+    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
         self.0.predict(poses)
+    }
+    fn outputs(&self) -> usize {
+        crate::nets::PoseToJoints::outputs(self.0)
     }
     fn name(&self) -> String {
         crate::nets::PoseToJoints::name(self.0)
@@ -105,11 +108,11 @@ fn solve_with(net: &dyn PoseToJoints, label: &str, poses: &[Pose]) -> Result<Vec
 }
 
 /// A network's joints as solutions: networks output joints only, so every status is `ok`.
-pub(crate) fn ok_solutions(joints: Vec<[f64; 4]>) -> Vec<IkSolution> {
+pub(crate) fn ok_solutions(joints: Vec<Joints>) -> Vec<IkSolution> {
     joints
         .into_iter()
-        .map(|q| IkSolution {
-            joints: Joints::from(q),
+        .map(|joints| IkSolution {
+            joints,
             status: IkStatus::Ok,
         })
         .collect()

@@ -3,7 +3,8 @@
 //! - `upstream` (the original IKNet weights `iknet_upstream/iknet.pth` in the reference folder) or
 //!   any `.pth` state_dict of that architecture;
 //! - a model folder written by `train` (`…/model.safetensors` + `model.json`), or a `.safetensors` file;
-//! - a TorchScript file (`.pt`, `.ts`, `.jit`) or an ONNX model (`.onnx`) mapping [N,7] → [N,4];
+//! - a TorchScript file (`.pt`, `.ts`, `.jit`) or an ONNX model (`.onnx`) mapping [N,7] → [N,J],
+//!   J the robot's joint count;
 //! - a native network followed by `+mc<N>`: MC-dropout, the mean of N seeded dropout masks;
 //! - any of these followed by `+refine`: its joints seed a few DLS steps on the exact FK.
 use super::mc_dropout::{McDropout, MC_DROPOUT_SEED};
@@ -12,7 +13,7 @@ use super::refine::{Refined, REFINE_ITERATIONS};
 use super::{AnalyticIk, DlsConfig, DlsIk, ExactIk, IkSolver};
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
-use crate::nets::IkNet;
+use crate::nets::{IkNet, PoseToJoints};
 use std::path::{Path, PathBuf};
 
 pub const MODEL_FILE: &str = "model.safetensors";
@@ -68,6 +69,7 @@ pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
                 "MC-dropout needs a native network (upstream, a model folder, .safetensors or .pth)"
                     .into(),
         })?;
+        check_outputs(&net, chain, Path::new(spec))?;
         if net.spec().dropout <= 0.0 {
             return Err(Error::ModelFile {
                 path: PathBuf::from(spec),
@@ -88,11 +90,28 @@ pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
         "dls" => Ok(Box::new(DlsIk::new(chain.clone(), DlsConfig::default()))),
         other => {
             if let Some((net, label)) = load_native(other)? {
+                check_outputs(&net, chain, Path::new(other))?;
                 return Ok(Box::new(NeuralSolver::new(net, label)));
             }
-            resolve_file(Path::new(other))
+            resolve_file(Path::new(other), chain)
         }
     }
+}
+
+/// A network must answer as many joints as the robot has.
+fn check_outputs(net: &dyn PoseToJoints, chain: &ArmChain, path: &Path) -> Result<()> {
+    if net.outputs() == chain.dof() {
+        return Ok(());
+    }
+    Err(Error::ModelFile {
+        path: path.into(),
+        message: format!(
+            "answers {} joints per pose; this robot has {} ({})",
+            net.outputs(),
+            chain.dof(),
+            chain.joint_names.join(", ")
+        ),
+    })
 }
 
 fn neural_err(path: &Path, e: impl Into<Error>) -> Error {
@@ -149,7 +168,7 @@ fn load_native(spec: &str) -> Result<Option<(IkNet, String)>> {
 }
 
 /// The file formats without a native network: TorchScript and ONNX.
-fn resolve_file(path: &Path) -> Result<Box<dyn IkSolver>> {
+fn resolve_file(path: &Path, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
     let label = path
         .file_stem()
         .and_then(|s| s.to_str())
@@ -164,10 +183,12 @@ fn resolve_file(path: &Path) -> Result<Box<dyn IkSolver>> {
         Some("pt") | Some("ts") | Some("jit") => {
             let net = crate::nets::import::torchscript::TorchScriptSolver::load(path)
                 .map_err(|e| neural_err(path, e))?;
+            check_outputs(&net, chain, path)?;
             Ok(Box::new(NeuralSolver::new(net, label)))
         }
         Some("onnx") => {
             let net = crate::nets::import::onnx::OnnxNet::load(path)?;
+            check_outputs(&net, chain, path)?;
             Ok(Box::new(NeuralSolver::forward_only(net, label)))
         }
         _ => Err(Error::ModelFile {

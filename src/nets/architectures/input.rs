@@ -1,6 +1,6 @@
 //! Conversion of f64 interface data to f32 tensors, with validation that names the bad value.
 use crate::error::{bail_as, Result};
-use crate::kinematics::{JOINT_FIELDS, POSE_FIELDS};
+use crate::kinematics::{Joints, JOINT_FIELDS, MAX_JOINTS, POSE_FIELDS};
 use tch::Tensor;
 
 /// Poses [N][7] → f32 tensor [N,7]; rejects NaN/∞ naming the row and field.
@@ -42,11 +42,24 @@ pub fn tensor_to_joints(t: &Tensor) -> Result<Vec<[f64; 4]>> {
             "expected network output of shape [N, 4], got {size:?}"
         );
     }
-    let n = size[0] as usize;
-    let flat: Vec<f32> = Vec::<f32>::try_from(t.to_kind(tch::Kind::Float).contiguous().view([-1]))?;
-    let mut out = Vec::with_capacity(n);
-    for c in flat.chunks_exact(4) {
-        out.push([c[0] as f64, c[1] as f64, c[2] as f64, c[3] as f64]);
+    Ok(tensor_to_configurations(t)?
+        .iter()
+        .map(|q| q.as4())
+        .collect())
+}
+
+/// f32/f64 tensor [N,J] → one configuration of J joints per row, 1 ≤ J ≤ [`MAX_JOINTS`].
+pub fn tensor_to_configurations(t: &Tensor) -> Result<Vec<Joints>> {
+    let size = t.size();
+    if size.len() != 2 || !(1..=MAX_JOINTS as i64).contains(&size[1]) {
+        bail_as!(
+            Model,
+            "expected network output of shape [N, joints] with 1 to {MAX_JOINTS} joints, got {size:?}"
+        );
     }
-    Ok(out)
+    let flat: Vec<f32> = Vec::<f32>::try_from(t.to_kind(tch::Kind::Float).contiguous().view([-1]))?;
+    Ok(flat
+        .chunks_exact(size[1] as usize)
+        .map(|c| Joints::from_fn(c.len(), |k| c[k] as f64))
+        .collect())
 }

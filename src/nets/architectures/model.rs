@@ -1,6 +1,7 @@
 //! A native IK network: architecture + normalisation + weights, and the common inference
 //! interface.
 use crate::error::{bail_as, Result};
+use crate::kinematics::Joints;
 use crate::nets::architectures::arch::ArchSpec;
 use crate::nets::architectures::input::{poses_to_tensor, tensor_to_joints};
 use crate::nets::architectures::normalization::Normalization;
@@ -10,8 +11,11 @@ use tch::{nn, Kind, Tensor};
 /// Common inference interface of every solver (native nets, upstream import, TorchScript).
 /// `Sync` so that one solver can be shared by rayon workers.
 pub trait PoseToJoints: Send + Sync {
-    /// Poses (x, y, z, qx, qy, qz, qw) → joints (rad). Non-finite input is an error.
-    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>>;
+    /// Poses (x, y, z, qx, qy, qz, qw) → joints (rad), [`Self::outputs`] per pose. Non-finite
+    /// input is an error.
+    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>>;
+    /// How many joints it answers per pose (checked against the robot's when resolved).
+    fn outputs(&self) -> usize;
     fn name(&self) -> String;
     /// Which code computes `predict` (reported beside every timing).
     fn inference_path(&self) -> String {
@@ -21,8 +25,8 @@ pub trait PoseToJoints: Send + Sync {
 
 /// Input gradients for attribution methods (integrated gradients).
 pub trait PoseJacobian: PoseToJoints {
-    /// d joint_j / d input_i for every pose, row-major [N × 4 × 7], in raw (un-normalised)
-    /// input and output units.
+    /// d joint_j / d input_i for every pose, row-major [N × outputs × 7], in raw
+    /// (un-normalised) input and output units.
     fn jacobian(&self, poses: &[[f64; 7]]) -> Result<Vec<f64>>;
 }
 
@@ -252,12 +256,17 @@ impl IkNet {
 }
 
 impl PoseToJoints for IkNet {
-    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
-        if self.folded.is_some() {
+    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
+        let joints = if self.folded.is_some() {
             self.predict_folded(poses)
         } else {
             self.predict_tch(poses)
-        }
+        }?;
+        Ok(joints.into_iter().map(Joints::from).collect())
+    }
+    /// The native architectures answer the OpenManipulator-X's four joints.
+    fn outputs(&self) -> usize {
+        4
     }
     fn name(&self) -> String {
         self.name.clone()
@@ -289,20 +298,22 @@ pub fn jacobian_of(poses: &[[f64; 7]], f: impl Fn(&Tensor) -> Result<Tensor>) ->
     }
     let x = poses_to_tensor(poses)?.set_requires_grad(true);
     let y = f(&x)?;
-    if y.size() != [n as i64, 4] {
+    let size = y.size();
+    if size.len() != 2 || size[0] != n as i64 || size[1] < 1 {
         bail_as!(
             Model,
-            "jacobian: expected output [{n}, 4], got {:?}",
-            y.size()
+            "jacobian: expected output [{n}, joints], got {:?}",
+            size
         );
     }
-    let mut rows: Vec<Tensor> = Vec::with_capacity(4);
-    for j in 0..4 {
+    let outputs = size[1];
+    let mut rows: Vec<Tensor> = Vec::with_capacity(outputs as usize);
+    for j in 0..outputs {
         let s = y.select(1, j).sum(Kind::Float);
-        let g = Tensor::f_run_backward(&[s], &[&x], j < 3, false)?;
+        let g = Tensor::f_run_backward(&[s], &[&x], j + 1 < outputs, false)?;
         rows.push(g.into_iter().next().expect("one input, one gradient"));
     }
-    // [4, N, 7] → [N, 4, 7]
+    // [outputs, N, 7] → [N, outputs, 7]
     let jac = Tensor::stack(&rows, 0)
         .permute([1, 0, 2])
         .contiguous()

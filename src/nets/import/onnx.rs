@@ -1,10 +1,12 @@
 //! ONNX models as IK networks, run by tract (pure Rust, no libtorch). Any model with one f32
-//! input and one output mapping poses [N,7] → joints [N,4] is accepted; a model exported for a
-//! single pose ([7] → [4], as the upstream `iknet.onnx`) or for a fixed batch ([B,7] → [B,4]) is
-//! first re-typed with a symbolic batch, and run pose by pose (or B at a time) only when its
-//! graph cannot take one. Every failure — unreadable bytes, an unsupported operator, other
+//! input and one output mapping poses [N,7] → joints [N,J] (1 ≤ J ≤ [`MAX_JOINTS`]; the solver
+//! registry checks J against the robot) is accepted; a model exported for a single pose
+//! ([7] → [J], as the upstream `iknet.onnx`) or for a fixed batch ([B,7] → [B,J]) is first
+//! re-typed with a symbolic batch, and run pose by pose (or B at a time) only when its graph
+//! cannot take one. Every failure — unreadable bytes, an unsupported operator, other
 //! shapes — is an [`Error::ModelFile`] naming the file.
 use crate::error::{Error, Result};
+use crate::kinematics::{Joints, MAX_JOINTS};
 use crate::nets::architectures::model::PoseToJoints;
 use std::path::{Path, PathBuf};
 use tract_onnx::prelude::*;
@@ -26,6 +28,8 @@ pub enum Batching {
 pub struct OnnxNet {
     plan: Plan,
     batching: Batching,
+    /// Joints per pose.
+    outputs: usize,
     name: String,
     path: PathBuf,
 }
@@ -49,8 +53,14 @@ fn shape_text(fact: &TypedFact) -> String {
     )
 }
 
-/// The model typed with input f32 [N,7] for a symbolic N, if its graph then maps to [N,4].
-fn with_symbolic_batch(model: &InferenceModel) -> Option<TypedModel> {
+/// A joint count the harness can hold.
+fn joint_count(d: Option<usize>) -> Option<usize> {
+    d.filter(|j| (1..=MAX_JOINTS).contains(j))
+}
+
+/// The model typed with input f32 [N,7] for a symbolic N, and its joint count J, if its graph
+/// then maps to [N,J].
+fn with_symbolic_batch(model: &InferenceModel) -> Option<(TypedModel, usize)> {
     let n = model.sym("N");
     let fact = f32::fact([n.to_dim(), 7.to_dim()]);
     let typed = model
@@ -60,7 +70,13 @@ fn with_symbolic_batch(model: &InferenceModel) -> Option<TypedModel> {
         .ok()?;
     let out = typed.output_fact(0).ok()?;
     let dims: Vec<TDim> = out.shape.iter().cloned().collect();
-    (dims == [n.to_dim(), 4.to_dim()]).then_some(typed)
+    match dims.as_slice() {
+        [batch, j] if *batch == n.to_dim() => {
+            let j = joint_count(j.to_usize().ok())?;
+            Some((typed, j))
+        }
+        _ => None,
+    }
 }
 
 impl OnnxNet {
@@ -79,8 +95,8 @@ impl OnnxNet {
                 format!("has {n_in} inputs and {n_out} outputs; expected one pose input and one joint output"),
             ));
         }
-        let (plan_model, batching) = match with_symbolic_batch(&model) {
-            Some(typed) => (typed, Batching::Symbolic),
+        let (plan_model, batching, outputs) = match with_symbolic_batch(&model) {
+            Some((typed, j)) => (typed, Batching::Symbolic, j),
             None => {
                 let typed = model.into_optimized().map_err(|e| {
                     model_error(
@@ -94,16 +110,19 @@ impl OnnxNet {
                     f.cloned().map_err(|e| model_error(path, format!("{e:#}")))
                 };
                 let (i, o) = (fact(typed.input_fact(0))?, fact(typed.output_fact(0))?);
-                let batching = match (concrete_dims(&i).as_slice(), concrete_dims(&o).as_slice()) {
-                    ([Some(7)], [Some(4)]) => Batching::Single,
-                    ([Some(b), Some(7)], [Some(b2), Some(4)]) if b == b2 && *b > 0 => {
-                        Batching::Fixed(*b)
+                let shapes = (concrete_dims(&i), concrete_dims(&o));
+                let (batching, j) = match (shapes.0.as_slice(), shapes.1.as_slice()) {
+                    ([Some(7)], [j]) if joint_count(*j).is_some() => (Batching::Single, *j),
+                    ([Some(b), Some(7)], [Some(b2), j])
+                        if b == b2 && *b > 0 && joint_count(*j).is_some() =>
+                    {
+                        (Batching::Fixed(*b), *j)
                     }
                     _ => {
                         return Err(model_error(
                             path,
                             format!(
-                                "maps {} to {}; expected poses [N,7] to joints [N,4]",
+                                "maps {} to {}; expected poses [N,7] to joints [N,J] with 1 to {MAX_JOINTS} joints",
                                 shape_text(&i),
                                 shape_text(&o)
                             ),
@@ -116,7 +135,7 @@ impl OnnxNet {
                         format!("input is {:?}; expected f32", i.datum_type),
                     ));
                 }
-                (typed, batching)
+                (typed, batching, j.expect("checked by joint_count"))
             }
         };
         let plan = plan_model
@@ -125,6 +144,7 @@ impl OnnxNet {
         let net = Self {
             plan,
             batching,
+            outputs,
             name: format!(
                 "onnx:{}",
                 path.file_stem()
@@ -151,7 +171,7 @@ impl OnnxNet {
         &self.path
     }
 
-    /// One run of the plan on `rows` poses, input shaped `shape`; returns rows × 4 values.
+    /// One run of the plan on `rows` poses, input shaped `shape`; returns rows × J values.
     fn run(&self, flat: Vec<f32>, shape: &[usize], rows: usize) -> Result<Vec<f32>> {
         let input = Tensor::from_shape(shape, &flat)
             .map_err(|e| model_error(&self.path, format!("input tensor: {e:#}")))?;
@@ -163,13 +183,13 @@ impl OnnxNet {
             .to_array_view::<f32>()
             .map_err(|e| model_error(&self.path, format!("output is not f32: {e:#}")))?;
         let values: Vec<f32> = view.iter().copied().collect();
-        if values.len() != rows * 4 {
+        if values.len() != rows * self.outputs {
             return Err(model_error(
                 &self.path,
                 format!(
                     "gave {} values for {rows} poses; expected {}",
                     values.len(),
-                    rows * 4
+                    rows * self.outputs
                 ),
             ));
         }
@@ -178,7 +198,7 @@ impl OnnxNet {
 }
 
 impl PoseToJoints for OnnxNet {
-    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
+    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
         for (i, p) in poses.iter().enumerate() {
             if let Some(k) = p.iter().position(|v| !v.is_finite()) {
                 return Err(model_error(
@@ -196,27 +216,31 @@ impl PoseToJoints for OnnxNet {
             _ if poses.is_empty() => Vec::new(),
             Batching::Symbolic => self.run(flat(poses), &[poses.len(), 7], poses.len())?,
             Batching::Single => {
-                let mut v = Vec::with_capacity(poses.len() * 4);
+                let mut v = Vec::with_capacity(poses.len() * self.outputs);
                 for p in poses {
                     v.extend(self.run(flat(std::slice::from_ref(p)), &[7], 1)?);
                 }
                 v
             }
             Batching::Fixed(b) => {
-                let mut v = Vec::with_capacity(poses.len() * 4);
+                let mut v = Vec::with_capacity(poses.len() * self.outputs);
                 for chunk in poses.chunks(b) {
                     let mut padded = chunk.to_vec();
                     padded.resize(b, *chunk.last().expect("chunks are non-empty"));
                     let out = self.run(flat(&padded), &[b, 7], b)?;
-                    v.extend_from_slice(&out[..chunk.len() * 4]);
+                    v.extend_from_slice(&out[..chunk.len() * self.outputs]);
                 }
                 v
             }
         };
         Ok(values
-            .chunks_exact(4)
-            .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64, c[3] as f64])
+            .chunks_exact(self.outputs)
+            .map(|c| Joints::from_fn(c.len(), |k| c[k] as f64))
             .collect())
+    }
+
+    fn outputs(&self) -> usize {
+        self.outputs
     }
 
     fn name(&self) -> String {

@@ -1,19 +1,23 @@
-//! TorchScript solvers: a `tch::CModule` mapping f32 poses [N,7] → joints [N,4], plus export
+//! TorchScript solvers: a `tch::CModule` mapping f32 poses [N,7] → joints [N,J], plus export
 //! of a native network to TorchScript by tracing (no Python needed).
 use crate::error::{bail_as, Context, Result};
-use crate::nets::architectures::input::{poses_to_tensor, tensor_to_joints};
+use crate::kinematics::{Joints, MAX_JOINTS};
+use crate::nets::architectures::input::{poses_to_tensor, tensor_to_configurations};
 use crate::nets::architectures::model::{jacobian_of, IkNet, PoseJacobian, PoseToJoints};
 use std::path::{Path, PathBuf};
 use tch::{CModule, Tensor};
 
 pub struct TorchScriptSolver {
     module: CModule,
+    /// Joints per pose, as the probe found.
+    outputs: usize,
     name: String,
     path: PathBuf,
 }
 
 impl TorchScriptSolver {
-    /// Loads a TorchScript file and checks, with one probe pose, that it maps [1,7] → [1,4].
+    /// Loads a TorchScript file and checks, with one probe pose, that it maps [1,7] → [1,J]
+    /// for 1 ≤ J ≤ [`MAX_JOINTS`].
     pub fn load(path: &Path) -> Result<Self> {
         if !path.is_file() {
             bail_as!(Import, "TorchScript file {} does not exist", path.display());
@@ -27,8 +31,9 @@ impl TorchScriptSolver {
                 .map(|s| s.to_string_lossy())
                 .unwrap_or_default()
         );
-        let solver = Self {
+        let mut solver = Self {
             module,
+            outputs: 0,
             name,
             path: path.to_path_buf(),
         };
@@ -36,13 +41,14 @@ impl TorchScriptSolver {
         let out = solver
             .forward(&probe)
             .with_context(|| format!("probing {}", path.display()))?;
-        if out.size() != [1, 4] {
-            bail_as!(
+        match out.size()[..] {
+            [1, j] if (1..=MAX_JOINTS as i64).contains(&j) => solver.outputs = j as usize,
+            _ => bail_as!(
                 Import,
-                "{}: maps [1,7] to {:?}, expected [1,4]",
+                "{}: maps [1,7] to {:?}, expected [1,J] with 1 to {MAX_JOINTS} joints",
                 path.display(),
                 out.size()
-            );
+            ),
         }
         Ok(solver)
     }
@@ -61,10 +67,10 @@ impl TorchScriptSolver {
 }
 
 impl PoseToJoints for TorchScriptSolver {
-    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
+    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
         let x = poses_to_tensor(poses)?;
         let y = tch::no_grad(|| self.forward(&x))?;
-        if y.size() != [poses.len() as i64, 4] {
+        if y.size() != [poses.len() as i64, self.outputs as i64] {
             bail_as!(
                 Import,
                 "{}: output shape {:?} for {} poses",
@@ -73,7 +79,10 @@ impl PoseToJoints for TorchScriptSolver {
                 poses.len()
             );
         }
-        tensor_to_joints(&y)
+        tensor_to_configurations(&y)
+    }
+    fn outputs(&self) -> usize {
+        self.outputs
     }
     fn inference_path(&self) -> String {
         "TorchScript (libtorch)".into()

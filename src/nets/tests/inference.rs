@@ -1,6 +1,7 @@
 //! Inference paths: the folded fast path against libtorch at every batch size, parallel
 //! batches, input checks and the Jacobian.
 use super::{all_architectures, max_joint_diff, random_net};
+use crate::kinematics::Joints;
 use crate::nets::architectures::arch::ArchSpec;
 use crate::nets::architectures::model::{IkNet, PoseJacobian, PoseToJoints};
 use crate::nets::training::torch_fk::open_manipulator_x;
@@ -75,7 +76,7 @@ fn parallel_batches_are_bit_identical_to_serial() {
     };
     let (one, two) = (on(1), on(2));
     assert_eq!(one, two);
-    let chunked: Vec<[f64; 4]> = poses
+    let chunked: Vec<Joints> = poses
         .chunks(96)
         .flat_map(|c| net.predict(c).unwrap())
         .collect();

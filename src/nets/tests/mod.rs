@@ -23,8 +23,8 @@ pub(super) fn shared(test: &str) -> Option<PathBuf> {
 }
 
 /// The torch FK of joint rows: flat positions `[3N]` and quaternions `[4N]`, as f64.
-fn torch_fk_poses(joints: &[[f64; 4]]) -> (Vec<f64>, Vec<f64>) {
-    let flat: Vec<f64> = joints.iter().flatten().copied().collect();
+fn torch_fk_poses<J: AsRef<[f64]>>(joints: &[J]) -> (Vec<f64>, Vec<f64>) {
+    let flat: Vec<f64> = joints.iter().flat_map(|q| q.as_ref()).copied().collect();
     let (pos, quat) = open_manipulator_x()
         .forward(&tch::Tensor::from_slice(&flat).view([-1, 4]))
         .unwrap();
@@ -54,8 +54,13 @@ fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Largest absolute difference of two batches of joint vectors.
-fn max_joint_diff(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
-    max_abs_diff(a.as_flattened(), b.as_flattened())
+/// Largest joint difference between two answers of equal shape (configurations or arrays).
+fn max_joint_diff<A: AsRef<[f64]>, B: AsRef<[f64]>>(a: &[A], b: &[B]) -> f64 {
+    assert_eq!(a.len(), b.len(), "answers of different lengths");
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| max_abs_diff(p.as_ref(), q.as_ref()))
+        .fold(0.0, f64::max)
 }
 
 /// An untrained network of `spec` with BN running statistics from a few training-mode passes.
