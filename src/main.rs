@@ -14,8 +14,9 @@ use std::path::PathBuf;
 )]
 struct Cli {
     /// The robot: omx | so101 | ur5 | panda (shipped in robots/) or any URDF file (alias
-    /// --urdf). Default: omx. `dataset generate`, `fk`, `ik`, `simulate`, `scene` and `bench`
-    /// work for any serial chain; `train`, `eval` and `explain` need the 4-DoF OMX so far.
+    /// --urdf). Default: omx. `dataset generate`, `fk`, `ik`, `eval`, `simulate`, `scene` and
+    /// `bench` work for any serial chain (with any model answering its joints); `train` and
+    /// `explain` need the 4-DoF OMX so far.
     #[arg(long, global = true, alias = "urdf", value_name = "NAME|PATH.urdf")]
     robot: Option<String>,
     /// The link whose pose IK solves for (default: the shipped robot's TCP frame; for a user URDF,
@@ -248,7 +249,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
         ),
         Command::Train { args, out } => commands::train::train(&urdf, &args, &out),
         Command::Eval { solver, data, json } => {
-            commands::eval::eval_spec(&urdf, &solver, &data, json.as_deref())
+            commands::eval::eval_spec(&robot()?, &solver, &data, json.as_deref())
         }
         Command::Merge { shards, out } => commands::bench::merge(&shards, &out),
         Command::Bench(a) => {

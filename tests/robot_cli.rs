@@ -259,3 +259,54 @@ fn dls_and_refine_solve_the_new_arms() {
         }
     }
 }
+
+/// `eval` on every new arm: the exact solver's FK error on its own dataset (read by URDF joint
+/// names) is nil in the JSON report, and a model answering the OMX's four joints is refused with
+/// the arm's joint count.
+#[test]
+fn eval_measures_a_solver_on_any_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    for (robot, dof) in [("so101", 5), ("ur5", 6), ("panda", 7)] {
+        let data = dir.path().join(format!("{robot}.csv"));
+        let json = dir.path().join(format!("{robot}.json"));
+        generate(robot, "200", "9", &data);
+        let (d, j) = (data.to_str().unwrap(), json.to_str().unwrap());
+        let (ok, text) = run(&[
+            "--robot",
+            robot,
+            "eval",
+            "--model",
+            "reference",
+            "--data",
+            d,
+            "--json",
+            j,
+        ]);
+        assert!(ok, "{robot}: {text}");
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let all = &report["all_rows"];
+        assert_eq!(all["rows"], 200, "{robot}");
+        assert_eq!(
+            all["joint_mae_rad"].as_array().unwrap().len(),
+            dof,
+            "{robot}"
+        );
+        let worst = all["position_error_mm"]["max"].as_f64().unwrap();
+        assert!(worst < 1e-6, "{robot}: worst position error {worst} mm");
+        let (ok, text) = run(&[
+            "--robot",
+            robot,
+            "eval",
+            "--model",
+            "models/zoo/improved-s2",
+            "--data",
+            d,
+        ]);
+        assert!(!ok, "{robot}: a 4-joint model was accepted");
+        assert!(
+            text.contains(&format!("answers 4 joints per pose; this robot has {dof}")),
+            "{robot}: {text}"
+        );
+    }
+}

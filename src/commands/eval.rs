@@ -1,9 +1,10 @@
 //! `eval`: accuracy of any solver on a dataset file, for all rows and for rows within the limits.
-use crate::datasets::pose_csv::read_dataset;
+use crate::commands::robot::Robot;
+use crate::datasets::chain_csv::read_chain_dataset;
 use crate::error::Result;
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
-use crate::solvers::IkSolver;
+use crate::solvers::{ExactIk, IkSolver};
 use crate::util::atomic_file::write_bytes_atomically;
 use std::path::Path;
 
@@ -13,7 +14,7 @@ pub fn eval(
     data: &Path,
     json: Option<&Path>,
 ) -> Result<String> {
-    let rows = read_dataset(data)?;
+    let rows = read_chain_dataset(data, &chain.joint_names)?;
     let inside = crate::datasets::rows_within_limits(&rows, chain);
     let all = evaluate(solver, chain, &rows)?;
     let within = if inside.is_empty() {
@@ -43,9 +44,10 @@ pub fn eval(
     Ok(msg)
 }
 
-/// `eval --model SPEC`: the solver resolved from its spec on the robot at `urdf`.
-pub fn eval_spec(urdf: &Path, spec: &str, data: &Path, json: Option<&Path>) -> Result<String> {
-    let chain = ArmChain::from_model(&crate::robot::load_urdf(urdf)?, 0.0)?;
-    let solver = crate::solvers::registry::resolve(spec, &chain)?;
+/// `eval --model SPEC`: the solver resolved from its spec on `robot` (any arm).
+pub fn eval_spec(robot: &Robot, spec: &str, data: &Path, json: Option<&Path>) -> Result<String> {
+    let chain = robot.arm_chain()?;
+    let exact = ExactIk::new(&robot.model, &chain, robot.chain.clone());
+    let solver = crate::solvers::registry::resolve_on(spec, &exact)?;
     eval(solver.as_ref(), &chain, data, json)
 }

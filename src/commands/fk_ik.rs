@@ -184,8 +184,7 @@ pub fn ik_chain(
     input: &Path,
     out: &Path,
 ) -> Result<String> {
-    let chain = ArmChain::from_serial(robot.chain.clone())
-        .map_err(|m| Error::Kinematics(format!("{}: {m}", robot.model.source.display())))?;
+    let chain = robot.arm_chain()?;
     let solver: Box<dyn IkSolver> = match spec {
         "dls" => Box::new(crate::solvers::DlsIk::new(chain.clone(), dls)),
         spec => crate::solvers::registry::resolve(spec, &chain)?,

@@ -1,7 +1,7 @@
 //! The robot every command works on: the global `--robot` (a shipped name or a URDF path) and
 //! `--tool-link`, loaded once.
-use crate::error::Result;
-use crate::kinematics::{SerialChain, SideJoints, ToolFrame};
+use crate::error::{Error, Result};
+use crate::kinematics::{ArmChain, SerialChain, SideJoints, ToolFrame};
 use crate::robot::{load_urdf, RobotModel, RobotSource};
 
 pub struct Robot {
@@ -26,6 +26,12 @@ impl Robot {
             model,
             chain,
         })
+    }
+
+    /// The chain in the solvers' fixed-capacity form (revolute joints only, at most 8).
+    pub fn arm_chain(&self) -> Result<ArmChain> {
+        ArmChain::from_serial(self.chain.clone())
+            .map_err(|m| Error::Kinematics(format!("{}: {m}", self.model.source.display())))
     }
 
     pub fn joint_names(&self) -> Vec<String> {

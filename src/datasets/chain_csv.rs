@@ -1,9 +1,9 @@
 //! Datasets of any chain: the pose columns `x,y,z,qx,qy,qz,qw`, then one column per degree of
 //! freedom named as in the URDF. Readers also accept `joint1..jointN` for a joint whose URDF name
 //! is not in the header, so a 4-DoF file reads the same on every arm that has those columns.
-use super::pose_csv::{header, read_numeric_columns};
+use super::pose_csv::{header, read_numeric_columns, DatasetRow};
 use crate::error::{Error, Result};
-use crate::kinematics::{Pose, POSE_FIELDS};
+use crate::kinematics::{Joints, Pose, POSE_FIELDS};
 use crate::util::csv_rows::write_table;
 use std::path::Path;
 
@@ -53,6 +53,27 @@ pub fn read_chain_joints(path: &Path, joint_names: &[String]) -> Result<Vec<Vec<
     let mut out = Vec::new();
     read_numeric_columns(path, &wanted, |_, v| {
         out.push(v.to_vec());
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Full rows (pose, then the joints of `joint_names` in chain order); poses as written (the
+/// evaluation canonicalises them).
+pub fn read_chain_dataset(path: &Path, joint_names: &[String]) -> Result<Vec<DatasetRow>> {
+    let columns = joint_columns(path, joint_names)?;
+    let wanted: Vec<&str> = POSE_FIELDS
+        .iter()
+        .copied()
+        .chain(columns.iter().map(String::as_str))
+        .collect();
+    let mut out = Vec::new();
+    read_numeric_columns(path, &wanted, |_, v| {
+        let (pose, joints) = v.split_at(POSE_FIELDS.len());
+        out.push(DatasetRow {
+            pose: pose.try_into().expect("seven pose columns"),
+            joints: Joints::from_slice(joints),
+        });
         Ok(())
     })?;
     Ok(out)
