@@ -80,7 +80,50 @@ fn bench_runs_on_every_new_arm_with_its_exact_solver_and_records_the_robot() {
         let html = read(&out.join("report.html"));
         assert!(html.contains(&format!("<h1>iknet-bench report: {robot}</h1>")));
         assert!(html.contains("reference+planned"));
+        // Without networks the balance study is one line, not a table of undefined effects.
+        let no_networks = "No networks in this bench (solvers: reference, dls)";
+        let study = read(&out.join("balance_study.md"));
+        assert!(study.contains(no_networks), "{robot}: {study}");
+        assert!(!study.contains("| design |"), "{robot}: {study}");
+        assert!(html.contains(no_networks), "{robot}");
+        assert!(!out.join("balance_forest.svg").exists(), "{robot}");
     }
+}
+
+/// A user's model for a 6-joint arm runs through the whole bench: its rows are a network's, the
+/// balance study runs on it, and the report names it.
+#[test]
+fn a_users_six_joint_onnx_model_benches_on_the_ur5() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = tiny_config(dir.path());
+    let out = dir.path().join("out");
+    let model = "tests/fixtures/onnx/affine6.onnx";
+    let (ok, text) = run(&[
+        "--robot",
+        "ur5",
+        "bench",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--solvers",
+        &format!("reference,{model}"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{text}");
+    let scenes = read(&out.join("scenes.csv"));
+    let rows: Vec<&str> = scenes
+        .lines()
+        .filter(|l| l.split(',').nth(3) == Some("affine6"))
+        .collect();
+    assert_eq!(rows.len(), 8, "one direct row per scene");
+    assert!(
+        rows.iter().all(|l| l.contains(",affine6,network,")),
+        "{rows:?}"
+    );
+    let study = read(&out.join("balance_study.md"));
+    assert!(!study.contains("No networks"), "{study}");
+    assert!(study.contains("| design |"), "{study}");
+    assert!(read(&out.join("report.html")).contains("affine6"));
 }
 
 #[test]

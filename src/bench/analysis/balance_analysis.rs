@@ -46,12 +46,23 @@ pub fn balance_analysis(
     let table = &direct[..];
     let rows = balance_study::study(table, n_boot, n_perm, seed);
     csv_rows::write_rows(&out.join("correlation.csv"), &rows)?;
-    let blocks = balance_study::blocks(&rows);
+    let has_networks = table.iter().any(|r| !r.identity.is_baseline());
+    let solvers = bench_scenes::first_appearance(table, |r| r.scene.solver.as_str());
+    let blocks = if has_networks {
+        balance_study::blocks(&rows)
+    } else {
+        balance_study::no_networks_blocks(&solvers)
+    };
     write_bytes_atomically(
         &out.join("balance_study.md"),
         document::to_markdown(&blocks).as_bytes(),
     )?;
-    write_forest(&rows, out)?;
+    if has_networks {
+        write_forest(&rows, out)?;
+    } else {
+        // Every effect is undefined without networks; a forest from an earlier run must not stay.
+        let _ = std::fs::remove_file(out.join("balance_forest.svg"));
+    }
     let (failures, profiles) = failure_attribution::failure_attribution(table, n_boot, seed);
     csv_rows::write_rows(&out.join("failure_attribution.csv"), &failures)?;
     if let Ok(svg) = failure_profile_svg(&profiles) {
@@ -63,12 +74,16 @@ pub fn balance_analysis(
         .iter()
         .map(|p| (p.mean_local_entropy, p.mean_min_clearance_mm))
         .unzip();
-    let text = format!(
-        "Within-scene, between-model: {}\nAcross architectures: {}\nall solvers, {}",
-        balance_study::design_sentence(&rows, Design::WithinScene, "networks"),
-        balance_study::design_sentence(&rows, Design::AcrossArchitectures, "architectures"),
-        across_models_sentence(&x, &y, n_boot, n_perm, seed),
-    );
+    let text = if has_networks {
+        format!(
+            "Within-scene, between-model: {}\nAcross architectures: {}\nall solvers, {}",
+            balance_study::design_sentence(&rows, Design::WithinScene, "networks"),
+            balance_study::design_sentence(&rows, Design::AcrossArchitectures, "architectures"),
+            across_models_sentence(&x, &y, n_boot, n_perm, seed),
+        )
+    } else {
+        balance_study::no_networks_sentence(&solvers)
+    };
     write_scatter(&x, &y, out)?;
     Ok(StudyOutput {
         summary: text,

@@ -316,6 +316,23 @@ pub fn design_sentence(rows: &[StudyRow], design: Design, scope: &str) -> String
     )
 }
 
+/// The one line a bench without networks gets instead of the study: it has no learned
+/// attributions to compare (`solvers` are the ones it ran).
+pub fn no_networks_sentence(solvers: &[String]) -> String {
+    format!(
+        "No networks in this bench (solvers: {}): the study compares networks' attributions, and the exact solver and DLS have none to compare. Add a model to --solvers (a zoo member, ONNX, TorchScript, .safetensors or .pth) to run it.",
+        solvers.join(", ")
+    )
+}
+
+/// `balance_study.md` for a bench without networks: the title and [`no_networks_sentence`].
+pub fn no_networks_blocks(solvers: &[String]) -> Vec<Block> {
+    vec![
+        Block::Heading(1, "Balance ↔ safety study".into()),
+        Block::Paragraph(no_networks_sentence(solvers)),
+    ]
+}
+
 /// `balance_study.md` blocks: the verdict per design, the method, and the full table.
 pub fn blocks(rows: &[StudyRow]) -> Vec<Block> {
     let balance = rows.first().map_or("local_entropy", |r| r.balance.as_str());
