@@ -90,8 +90,8 @@ fn bench_runs_on_every_new_arm_with_its_exact_solver_and_records_the_robot() {
     }
 }
 
-/// A user's model for a 6-joint arm runs through the whole bench: its rows are a network's, the
-/// balance study runs on it, and the report names it.
+/// A user's model for a 6-joint arm runs through the whole bench: its rows are a network's under
+/// every configured executor, the balance study runs on it, and the report names it.
 #[test]
 fn a_users_six_joint_onnx_model_benches_on_the_ur5() {
     let dir = tempfile::tempdir().unwrap();
@@ -111,15 +111,18 @@ fn a_users_six_joint_onnx_model_benches_on_the_ur5() {
     ]);
     assert!(ok, "{text}");
     let scenes = read(&out.join("scenes.csv"));
-    let rows: Vec<&str> = scenes
-        .lines()
-        .filter(|l| l.split(',').nth(3) == Some("affine6"))
-        .collect();
-    assert_eq!(rows.len(), 8, "one direct row per scene");
-    assert!(
-        rows.iter().all(|l| l.contains(",affine6,network,")),
-        "{rows:?}"
-    );
+    // A user's model runs every configured executor although `executor_solvers` does not list it.
+    for label in ["affine6", "affine6+planned"] {
+        let rows: Vec<&str> = scenes
+            .lines()
+            .filter(|l| l.split(',').nth(3) == Some(label))
+            .collect();
+        assert_eq!(rows.len(), 8, "{label}: one row per scene");
+        assert!(
+            rows.iter().all(|l| l.contains(",affine6,network,")),
+            "{rows:?}"
+        );
+    }
     let study = read(&out.join("balance_study.md"));
     assert!(!study.contains("No networks"), "{study}");
     assert!(study.contains("| design |"), "{study}");

@@ -149,6 +149,14 @@ impl SolverIdentity {
         self.solver_kind.is_baseline()
     }
 
+    /// A model the user brought (a file or folder that is neither a zoo member nor the upstream
+    /// IKNet): it runs every configured executor, whatever `executor_solvers` lists.
+    pub fn is_users_model(&self) -> bool {
+        self.solver_kind == SolverKind::Network
+            && self.architecture.is_none()
+            && self.base_solver != "upstream"
+    }
+
     /// The group a model's seeds share: a zoo member's architecture, else the solver itself.
     pub fn architecture_group(&self) -> &str {
         self.architecture.map_or(&self.base_solver, |a| a.as_str())

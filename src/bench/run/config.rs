@@ -1,6 +1,7 @@
 //! Bench configuration: defaults, overridable by `--config bench.toml` and by flags.
 use crate::error::{Error, Result};
 use crate::nets::Architecture;
+use crate::schema::bench_scenes::SolverIdentity;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -49,7 +50,8 @@ pub struct BenchConfig {
     /// Executors every solver of `executor_solvers` runs under (`direct` runs for every solver
     /// and is always included): direct | nullspace | planned | filtered | planned+filtered.
     pub executors: Vec<String>,
-    /// Solvers that run the executors other than `direct` (empty = every solver). The default
+    /// Solvers that run the executors other than `direct` (empty = every solver; a user's model
+    /// always does). The default
     /// trims the grid to analytic, DLS, the upstream IKNet and one seed of each zoo architecture
     /// (the gain per executor for every IKNet architecture) to keep the bench's time budget.
     pub executor_solvers: Vec<String>,
@@ -191,11 +193,13 @@ impl BenchConfig {
         Ok(kinds)
     }
 
-    /// Whether `solver` runs `executor`.
-    pub fn runs_executor(&self, solver: &str, executor: crate::sim::Executor) -> bool {
+    /// Whether the solver of `identity` runs `executor`: every solver runs `direct`; the others
+    /// run for `executor_solvers` and for every model the user brought.
+    pub fn runs_executor(&self, identity: &SolverIdentity, executor: crate::sim::Executor) -> bool {
         executor == crate::sim::Executor::Direct
             || self.executor_solvers.is_empty()
-            || self.executor_solvers.iter().any(|s| s == solver)
+            || identity.is_users_model()
+            || self.executor_solvers.contains(&identity.base_solver)
     }
 
     /// The local-balance plan of this configuration for a simulator planning `sim_waypoints`.

@@ -207,7 +207,7 @@ impl Runner<'_> {
         let executors: Vec<Executor> = executors
             .iter()
             .copied()
-            .filter(|&e| self.cfg.runs_executor(&solver.name(), e))
+            .filter(|&e| self.cfg.runs_executor(identity, e))
             .collect();
         let labels: Vec<String> = executors
             .iter()
@@ -362,12 +362,12 @@ pub fn run(
         options.resume,
     )?;
     let indices = options.shard.indices(cfg.scenes);
-    let episodes_per_suite: usize = solvers
+    let episodes_per_suite: usize = identities
         .iter()
-        .map(|s| {
+        .map(|id| {
             executors
                 .iter()
-                .filter(|&&e| cfg.runs_executor(&s.name(), e))
+                .filter(|&&e| cfg.runs_executor(id, e))
                 .count()
         })
         .sum();
