@@ -268,14 +268,17 @@ fn check_pushes(names: &[&str]) {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// The SO-101 joined when the prediction distance became the fastest point's travel per step
+/// (`EngineConfig::fastest_point_speed`): with 10 mm it sank 8.3 mm into the box at impact
+/// (seed 7), 0.13 mm now.
 #[test]
-fn omx_and_ur5_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_lever() {
-    check_pushes(&["omx", "ur5"]);
+fn omx_ur5_and_so101_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_lever() {
+    check_pushes(&["omx", "ur5", "so101"]);
 }
 
 /// Fails today: see docs/robots.md ("Contacts").
 #[test]
-#[ignore = "issue 22: the SO-101 sinks 8.3 mm into the box (seed 7); the Panda's contact moment is 47% over its torque limit (seed 5) and it does not stop at the box (seeds 7, 11)"]
-fn so101_and_panda_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_lever() {
-    check_pushes(&["so101", "panda"]);
+#[ignore = "issue 22: the Panda's contact moment is 47% over its torque limit (seed 5) and it does not stop at the box (seeds 7, 11)"]
+fn panda_pushed_into_a_box_penetrates_le_2mm_with_force_torque_over_lever() {
+    check_pushes(&["panda"]);
 }

@@ -77,11 +77,32 @@ pub struct EngineConfig {
     pub contact_hz: f32,
     /// Damping ratio of the contact softness (rapier's default ζ = 10, for piles and stacks).
     pub contact_damping: f32,
-    /// Speculative-contact distance (m). It must exceed a link's travel in one step, or the
-    /// link is already inside the obstacle when its contact first exists: a link driven at full
-    /// torque reaches ~2 m/s, 9 mm per 1/240 s step, and the 2 mm that `length_unit` 0.1 implies
-    /// let it sink 4 mm at impact (tests/sim_contacts.rs).
+    /// Speculative-contact distance (m), at least. It must exceed a link's travel in one step,
+    /// or the link is already inside the obstacle when its contact first exists: a link driven
+    /// at full torque reaches ~2 m/s, 9 mm per 1/240 s step, and the 2 mm that `length_unit`
+    /// 0.1 implies let it sink 4 mm at impact (tests/sim_contacts.rs).
     pub prediction_distance: f32,
+    /// The fastest a point of the arm moves (m/s): the largest joint speed limit times the
+    /// reach. The prediction distance is at least its travel in one step; the SO-101 (10 rad/s)
+    /// sank 8 mm into a box at impact with 10 mm.
+    pub fastest_point_speed: f32,
+}
+
+impl EngineConfig {
+    /// The defaults, with the fastest point speed of an arm whose joints turn at most
+    /// `max_joint_speed` (rad/s) and whose tool reaches `reach` (m) from the base.
+    pub fn for_arm(max_joint_speed: f64, reach: f64) -> Self {
+        EngineConfig {
+            fastest_point_speed: (max_joint_speed * reach) as f32,
+            ..EngineConfig::default()
+        }
+    }
+
+    /// The speculative-contact distance at step `dt` (s).
+    pub fn prediction_at(&self, dt: f64) -> f32 {
+        self.prediction_distance
+            .max(self.fastest_point_speed * dt as f32)
+    }
 }
 
 impl Default for EngineConfig {
@@ -97,6 +118,7 @@ impl Default for EngineConfig {
             contact_hz: 240.0,
             contact_damping: 10.0,
             prediction_distance: 0.01,
+            fastest_point_speed: 0.0,
         }
     }
 }
@@ -638,7 +660,7 @@ fn integration_parameters(sc: &EngineConfig, dt: f64) -> IntegrationParameters {
         num_solver_iterations: sc.substeps,
         num_internal_pgs_iterations: sc.pgs_iterations,
         length_unit: sc.length_unit,
-        normalized_prediction_distance: sc.prediction_distance / sc.length_unit,
+        normalized_prediction_distance: sc.prediction_at(dt) / sc.length_unit,
         contact_softness: softness,
         static_contact_softness: softness,
         ..IntegrationParameters::default()

@@ -38,7 +38,10 @@ impl SimConfig {
             waypoints: 20,
             timeout: 3.0,
             servo: ServoConfig::for_chain(chain),
-            engine: EngineConfig::default(),
+            engine: EngineConfig::for_arm(
+                chain.max_velocity.iter().copied().fold(0.0, f64::max),
+                crate::sim::scenes::generate::reach(chain),
+            ),
             runaway_velocity: 100.0,
             executor: ExecutorConfig::default(),
         }
