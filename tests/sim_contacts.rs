@@ -192,8 +192,14 @@ fn push_into_a_box(
         }
         let (q, v) = w.joint_state();
         if !(q[0] > 0.0 && q[0] < 0.3) {
+            // How far the held joints gave way (they are commanded to stay at the start).
+            let yielded: Vec<String> = (1..c.dof())
+                .map(|k| format!("{:.3}", q[k] - start[k]))
+                .collect();
             return Err(format!(
-                "{name} (seed {seed}): joint 1 did not stop at the box: {q:?}"
+                "{name} (seed {seed}): joint 1 did not stop at the box: q1 = {:.3}; held joints 2.. moved by [{}] rad",
+                q[0],
+                yielded.join(", ")
             ));
         }
         if v[0].abs() >= 0.01 {
@@ -276,9 +282,12 @@ fn omx_ur5_and_so101_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_l
     check_pushes(&["omx", "ur5", "so101"]);
 }
 
-/// Fails today: see docs/robots.md ("Contacts").
+/// Fails today: see docs/robots.md ("Contacts"). Seed 7: the wrist (joint 6, 12 N·m) gives way
+/// by 1.4 rad under joint 1's 87 N·m and the arm slides past the box; seed 11: no joint gives
+/// way and the arm passes the box, which was placed beside the tool point (between the open
+/// fingers, on no link); seed 5: the moment is 47% over, not understood.
 #[test]
-#[ignore = "issue 22: the Panda's contact moment is 47% over its torque limit (seed 5) and it does not stop at the box (seeds 7, 11)"]
+#[ignore = "issue 22: the Panda's contact moment is 47% over its torque limit (seed 5); its wrist gives way (seed 7); the box beside its tool point misses the arm (seed 11)"]
 fn panda_pushed_into_a_box_penetrates_le_2mm_with_force_torque_over_lever() {
     check_pushes(&["panda"]);
 }
