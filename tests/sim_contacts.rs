@@ -284,8 +284,8 @@ fn omx_ur5_and_so101_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_l
 
 /// Fails today: see docs/robots.md ("Contacts"). Seed 7: the wrist (joint 6, 12 N·m) gives way
 /// by 1.4 rad under joint 1's 87 N·m and the arm slides past the box; seed 11: no joint gives
-/// way and the arm passes the box, which was placed beside the tool point (between the open
-/// fingers, on no link); seed 5: the moment is 47% over, not understood.
+/// way and the arm passes the box, which was placed beside the tool point (between the
+/// fingertips, on no link); seed 5: the moment is 47% over, not understood.
 #[test]
 #[ignore = "issue 22: the Panda's contact moment is 47% over its torque limit (seed 5); its wrist gives way (seed 7); the box beside its tool point misses the arm (seed 11)"]
 fn panda_pushed_into_a_box_penetrates_le_2mm_with_force_torque_over_lever() {
