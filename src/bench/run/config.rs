@@ -51,9 +51,9 @@ pub struct BenchConfig {
     /// and is always included): direct | nullspace | planned | filtered | planned+filtered.
     pub executors: Vec<String>,
     /// Solvers that run the executors other than `direct` (empty = every solver; a user's model
-    /// always does). The default
-    /// trims the grid to analytic, DLS, the upstream IKNet and one seed of each zoo architecture
-    /// (the gain per executor for every IKNet architecture) to keep the bench's time budget.
+    /// always does). The default trims the grid to analytic, DLS, the upstream IKNet and one seed
+    /// of each zoo architecture (the gain per executor for every IKNet architecture) to keep the
+    /// bench's time budget.
     pub executor_solvers: Vec<String>,
 }
 
