@@ -78,7 +78,7 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
     let mut solvers: Vec<&str> = board.iter().map(|r| &r[col("solver")]).collect();
     solvers.sort();
     // analytic, DLS and the first seed of each zoo architecture also run the default executors
-    // (config `executor_solvers`).
+    // (config `executor_solvers`), and so does the user's model (the untrained checkpoint).
     assert_eq!(
         solvers,
         [
@@ -95,7 +95,10 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
             "improved-s1+planned",
             "improved-s1+planned+filtered",
             "improved-s2",
-            "untrained"
+            "untrained",
+            "untrained+filtered",
+            "untrained+planned",
+            "untrained+planned+filtered"
         ]
     );
     // The ranking rule, checked on the file: success ascending in rank means success
@@ -141,7 +144,7 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
     // Correlation across solvers: one point per solver, and the pooled scope holds all rows.
     let models = read_csv(&out.join("correlation_models.csv"));
     // One point per solver: the study reads the `direct` rows only (executor rows reuse their
-    // solver's attributions), so the 6 executor rows of the 5 solvers are not points.
+    // solver's attributions), so the 9 executor rows of the 5 solvers are not points.
     assert_eq!(models.len(), 5);
     let corr = read_csv(&out.join("correlation.csv"));
     let marginal = corr
