@@ -237,10 +237,6 @@ fn sanity_rule_panda_static() {
 }
 
 #[test]
-#[ignore = "fails narrowly at 200 scenes: 97.8% success, 1 collision in 92 straight scenes (1.1%; \
-            scene 77); the 1,000-scene results/reference-panda holds (98.0% / 0.7% on 444), \
-            docs/robots.md, \
-            \"The sanity rule per arm\""]
 fn sanity_rule_panda_dynamic() {
     sanity_rule("panda", "dynamic");
 }
@@ -265,9 +261,6 @@ fn sanity_rule_reference_ur5_urdf_as_a_users_urdf() {
 }
 
 #[test]
-#[ignore = "fails: 93.9% success with 4.1% collisions on 98 straight dynamic scenes; the UR5 runs \
-            up to 0.5 s behind the set-point path its certificate assumes it tracks (scene 17 \
-            arrives at 1.0 s, certified at 0.49 s), docs/robots.md, \"The sanity rule per arm\""]
 fn sanity_rule_ur5_dynamic() {
     sanity_rule("ur5", "dynamic");
 }

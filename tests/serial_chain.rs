@@ -275,3 +275,76 @@ fn gravity_torques_are_minus_the_potential_energy_gradient() {
         }
     }
 }
+
+/// The diagonal of the joint-space mass matrix against the kinetic energy of finite-differenced
+/// link motions (each link's centre-of-mass velocity and angular velocity under a unit speed of
+/// one joint), on every shipped arm.
+#[test]
+fn axis_inertias_are_twice_the_kinetic_energy_of_a_unit_joint_speed() {
+    use iknet_bench::kinematics::{ArmChain, Joints};
+    use nalgebra::Point3;
+    for robot in SHIPPED.iter() {
+        let model = load_urdf(&robot.urdf_path()).unwrap();
+        let chain = ArmChain::new(&model, &ToolFrame::Link(robot.tool_link.into()), HOLD).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let h = 1e-6;
+        for _ in 0..50 {
+            let q = Joints::from_fn(chain.dof(), |k| {
+                rng.random_range(chain.lower[k]..=chain.upper[k])
+            });
+            let m = chain.axis_inertias(&q);
+            for k in 0..chain.dof() {
+                let (mut qp, mut qm) = (q, q);
+                qp[k] += h;
+                qm[k] -= h;
+                let (fp, _) = chain.frames(&qp);
+                let (fm, _) = chain.frames(&qm);
+                let energy: f64 = chain
+                    .masses
+                    .iter()
+                    .map(|b| {
+                        let (p, n) = (&fp[b.attached_after], &fm[b.attached_after]);
+                        let v = (p * Point3::from(b.com) - n * Point3::from(b.com)) / (2.0 * h);
+                        let w = (p.rotation * n.rotation.inverse()).scaled_axis() / (2.0 * h);
+                        let world = p.rotation.to_rotation_matrix();
+                        let inertia = world.matrix() * b.inertia * world.matrix().transpose();
+                        0.5 * b.mass * v.norm_squared() + 0.5 * w.dot(&(inertia * w))
+                    })
+                    .sum();
+                let fd = 2.0 * energy;
+                assert!(
+                    (m[k] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "{}: joint {k}: {} vs {fd}",
+                    robot.name,
+                    m[k]
+                );
+            }
+        }
+    }
+}
+
+/// A link's inertia is turned into its joint's frame: a body whose inertial frame is turned by
+/// π/2 about z carries its URDF iyy about the joint's x axis, plus m·d² of its offset (by hand).
+#[test]
+fn axis_inertia_of_a_turned_inertial_frame_by_hand() {
+    use iknet_bench::kinematics::{ArmChain, Joints};
+    let urdf = r#"<robot name="turned">
+      <link name="base"/>
+      <link name="arm">
+        <inertial><origin xyz="0 0.2 0.1" rpy="0 0 1.5707963267948966"/><mass value="2"/>
+          <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.05"/></inertial>
+      </link>
+      <link name="tip"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+        <axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="t" type="fixed"><parent link="arm"/><child link="tip"/>
+        <origin xyz="0 0.3 0"/></joint>
+    </robot>"#;
+    let model = parse_urdf(urdf, Path::new("turned.urdf")).unwrap();
+    let chain = ArmChain::new(&model, &ToolFrame::Link("tip".into()), HOLD).unwrap();
+    let expected = 0.03 + 2.0 * (0.2f64.powi(2) + 0.1f64.powi(2));
+    for q in [-0.7, 0.0, 0.4] {
+        let m = chain.axis_inertias(&Joints::from([q]));
+        assert!((m[0] - expected).abs() < 1e-12, "{} vs {expected}", m[0]);
+    }
+}

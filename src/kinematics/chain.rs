@@ -249,6 +249,29 @@ impl ArmChain {
         })
     }
 
+    /// The diagonal of the joint-space mass matrix at `q` (kg·m²): for joint k, the inertia of
+    /// everything it carries about its axis with the other joints held, Σ zₖᵀ I z_k + m |zₖ × (c − oₖ)|²
+    /// over the links beyond it (`tests/kinematics_truth.rs` checks it against the kinetic energy
+    /// of finite-differenced link motions).
+    pub fn axis_inertias(&self, q: &[f64]) -> Joints {
+        let (frames, _) = self.frames(q);
+        Joints::from_fn(self.dof(), |k| {
+            let f = &frames[k + 1];
+            let z = f.rotation * self.f64c.axis[k].into_inner();
+            self.masses
+                .iter()
+                .filter(|m| m.attached_after > k)
+                .map(|m| {
+                    let frame = &frames[m.attached_after];
+                    let c = frame * nalgebra::Point3::from(m.com);
+                    let lever = z.cross(&(c.coords - f.translation.vector));
+                    let axis_local = frame.rotation.inverse() * z;
+                    axis_local.dot(&(m.inertia * axis_local)) + m.mass * lever.norm_squared()
+                })
+                .sum()
+        })
+    }
+
     /// Geometric Jacobian of the tool frame (rows: linear x, y, z, angular x, y, z; one column
     /// per joint) in world axes.
     pub fn jacobian(&self, q: &[f64]) -> Matrix6xX<f64> {

@@ -5,7 +5,7 @@
 use super::pose::{canonical_quaternion, Pose};
 use crate::error::{Error, Result};
 use crate::robot::{Joint, JointKind, RobotModel};
-use nalgebra::{DMatrix, Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 /// A link that moves with the chain: `offset` places it relative to the frame after chain joint
 /// `attached_after − 1` (0 = the fixed base, k = after the k-th moving joint's motion).
@@ -17,13 +17,15 @@ pub struct ChainLink {
     pub offset: Isometry3<f64>,
 }
 
-/// A point mass that moves with the chain: a link's mass at its centre of mass, placed as
-/// [`ChainLink`]s are (`com` in the frame after chain joint `attached_after − 1`).
+/// A link's mass that moves with the chain, placed as [`ChainLink`]s are (`com` and `inertia`
+/// in the frame after chain joint `attached_after − 1`).
 #[derive(Debug, Clone)]
 pub struct ChainMass {
     pub attached_after: usize,
     pub com: Vector3<f64>,
     pub mass: f64,
+    /// The link's rotational inertia about its centre of mass (kg·m²), in that frame's axes.
+    pub inertia: Matrix3<f64>,
 }
 
 /// One moving joint on the tool path; its position is `multiplier · q[dof] + offset`.
@@ -130,10 +132,17 @@ impl SerialChain {
             .enumerate()
             .filter(|(_, l)| l.inertial.mass > 0.0)
             .filter_map(|(i, l)| {
-                placement[i].map(|(after, offset)| ChainMass {
-                    attached_after: after,
-                    com: (offset * l.inertial.origin).translation.vector,
-                    mass: l.inertial.mass,
+                placement[i].map(|(after, offset)| {
+                    let at = offset * l.inertial.origin;
+                    let r = at.rotation.to_rotation_matrix();
+                    let [xx, xy, xz, yy, yz, zz] = l.inertial.inertia;
+                    let local = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+                    ChainMass {
+                        attached_after: after,
+                        com: at.translation.vector,
+                        mass: l.inertial.mass,
+                        inertia: r.matrix() * local * r.matrix().transpose(),
+                    }
                 })
             })
             .collect();

@@ -120,6 +120,7 @@ impl SimContext {
         let gen = GenConfig::for_chain(&chain, &exact);
         let generator = SceneGenerator::new(exact.clone(), geometry.clone(), gen);
         let mut config = SimConfig::new(&chain);
+        config.servo = crate::sim::servo::ServoConfig::for_arm(&chain, &exact);
         config.executor.geometry = Some(crate::sim::executor::SharedGeometry(std::sync::Arc::new(
             geometry.clone(),
         )));

@@ -5,6 +5,7 @@
 use crate::kinematics::{ArmChain, Joints};
 use crate::sim::geometry::ArmGeometry;
 use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
+use crate::sim::servo::ServoConfig;
 use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -150,4 +151,193 @@ pub fn time_path(path: &[Joints], max_velocity: f64) -> TimedPath {
         out.push((t, *q));
     }
     out
+}
+
+/// Times a joint-space polyline as `servo`'s set-points can follow it: at its speed limit, and
+/// within its acceleration limits when it has them.
+pub fn time_path_for(path: &[Joints], servo: &ServoConfig) -> TimedPath {
+    match &servo.max_acceleration {
+        None => time_path(path, servo.max_velocity),
+        Some(acc) => time_path_accelerated(path, servo.max_velocity, acc),
+    }
+}
+
+/// Sample spacing of an accelerated timing (s); the set-point interpolates linearly between.
+const PROFILE_STEP: f64 = 0.01;
+
+/// Times a joint-space polyline so that a set-point following it stays on it: each segment
+/// starts and ends at rest, with a trapezoidal (or triangular) speed profile along it that keeps
+/// every joint within `max_velocity` and its own acceleration limit; sampled every
+/// [`PROFILE_STEP`] or closer.
+pub fn time_path_accelerated(
+    path: &[Joints],
+    max_velocity: f64,
+    max_acceleration: &Joints,
+) -> TimedPath {
+    let Some(first) = path.first() else {
+        return vec![];
+    };
+    let mut out = vec![(0.0, *first)];
+    let mut t0 = 0.0;
+    for w in path.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        // Along the segment's parameter s ∈ [0, 1], the binding joint sets each limit.
+        let limit = |per_joint: &dyn Fn(usize) -> f64| {
+            (0..a.len())
+                .map(|k| per_joint(k) / (b[k] - a[k]).abs())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let speed = limit(&|_| max_velocity);
+        let accel = limit(&|k| max_acceleration[k]);
+        if !speed.is_finite() {
+            continue; // a repeated point
+        }
+        let Profile { ramp, total } = Profile::new(speed, accel);
+        let steps = (total / PROFILE_STEP).ceil().max(1.0) as usize;
+        for i in 1..steps {
+            let t = total * i as f64 / steps as f64;
+            let s = progress(t, ramp, total, accel);
+            out.push((t0 + t, a.zip_map(b, |x, y| x + (y - x) * s)));
+        }
+        out.push((t0 + total, *b));
+        t0 += total;
+    }
+    out
+}
+
+/// A rest-to-rest move over unit length at acceleration `accel` and top speed `speed`: the
+/// length of each ramp and the whole move (s).
+struct Profile {
+    ramp: f64,
+    total: f64,
+}
+
+impl Profile {
+    fn new(speed: f64, accel: f64) -> Self {
+        if speed * speed / accel >= 1.0 {
+            // Triangular: top speed is never reached.
+            let ramp = (1.0 / accel).sqrt();
+            Profile {
+                ramp,
+                total: 2.0 * ramp,
+            }
+        } else {
+            let ramp = speed / accel;
+            Profile {
+                ramp,
+                total: 1.0 / speed + ramp,
+            }
+        }
+    }
+}
+
+/// How far along a [`Profile`] (0..1) the move is at time `t`.
+fn progress(t: f64, ramp: f64, total: f64, accel: f64) -> f64 {
+    let s = if t <= ramp {
+        0.5 * accel * t * t
+    } else if t >= total - ramp {
+        let r = total - t;
+        1.0 - 0.5 * accel * r * r
+    } else {
+        0.5 * accel * ramp * ramp + accel * ramp * (t - ramp)
+    };
+    s.clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn j(a: [f64; 3]) -> Joints {
+        Joints::from(a)
+    }
+
+    /// The accelerated timing against the polyline it times: every sample lies on its segment,
+    /// each segment's vertices are reached at rest, and finite differences of a finely resampled
+    /// path keep every joint within its speed and acceleration limits; each segment's duration
+    /// is the rest-to-rest minimum of its binding joint, computed here by stepping a bang-bang
+    /// move until it stops (no formula shared with the code).
+    #[test]
+    fn accelerated_timing_stays_on_the_path_within_its_limits() {
+        let path = vec![
+            j([0.0, 0.0, 0.0]),
+            j([1.5, -0.2, 0.3]),
+            j([1.5, 0.1, 0.3]),
+            j([0.2, 0.1, -0.9]),
+        ];
+        let (vmax, acc) = (3.0, j([10.0, 4.0, 25.0]));
+        let timed = time_path_accelerated(&path, vmax, &acc);
+        let vertex_times: Vec<f64> = path
+            .iter()
+            .map(|v| {
+                timed
+                    .iter()
+                    .find(|(_, q)| q == v)
+                    .expect("every vertex is a sample")
+                    .0
+            })
+            .collect();
+        for (i, w) in path.windows(2).enumerate() {
+            // Brute force: the binding joint accelerates until it must brake, at 1 µs steps.
+            let dt = 1e-6;
+            let minimum = (0..3)
+                .filter(|&k| w[1][k] != w[0][k])
+                .map(|k| {
+                    let (d, a) = ((w[1][k] - w[0][k]).abs(), acc[k]);
+                    let (mut x, mut v, mut t) = (0.0, 0.0, 0.0);
+                    while x < d {
+                        let brake = v * v / (2.0 * a) >= d - x;
+                        v = if brake {
+                            (v - a * dt).max(1e-3)
+                        } else {
+                            (v + a * dt).min(vmax)
+                        };
+                        x += v * dt;
+                        t += dt;
+                    }
+                    t
+                })
+                .fold(0.0, f64::max);
+            let took = vertex_times[i + 1] - vertex_times[i];
+            assert!(
+                (took - minimum).abs() < 1e-3,
+                "segment {i}: {took} s vs {minimum} s"
+            );
+        }
+        let fine: Vec<Joints> = (0..=4000)
+            .map(|i| {
+                crate::sim::scenes::waypoints::path_at(
+                    &timed,
+                    timed.last().unwrap().0 * i as f64 / 4000.0,
+                )
+            })
+            .collect();
+        let h = timed.last().unwrap().0 / 4000.0;
+        for w in fine.windows(3) {
+            for k in 0..3 {
+                let v = (w[2][k] - w[0][k]) / (2.0 * h);
+                let a = (w[2][k] - 2.0 * w[1][k] + w[0][k]) / (h * h);
+                assert!(v.abs() <= vmax * 1.001, "joint {k}: {v} rad/s");
+                // Linear interpolation between samples concentrates acceleration at them.
+                assert!(
+                    a.abs() <= acc[k] * (PROFILE_STEP / h) * 1.01 + 1e-9,
+                    "joint {k}: {a}"
+                );
+            }
+        }
+        for (t, q) in &timed {
+            let i = vertex_times
+                .partition_point(|v| v < t)
+                .clamp(1, path.len() - 1);
+            let (a, b) = (&path[i - 1], &path[i]);
+            let along = (0..3).find(|&k| a[k] != b[k]).unwrap();
+            let u = (q[along] - a[along]) / (b[along] - a[along]);
+            for k in 0..3 {
+                assert!(
+                    (q[k] - (a[k] + u * (b[k] - a[k]))).abs() < 1e-12,
+                    "off the segment at {t}"
+                );
+            }
+        }
+    }
 }

@@ -30,6 +30,32 @@ pub fn max_gravity_torques(chain: &ArmChain) -> Joints {
     worst
 }
 
+/// Share of a joint's spare torque (its effort limit less its largest gravity torque) that a
+/// set-point's acceleration may demand: the rest is left for the coupling with the other joints'
+/// motion, which the diagonal inertia ignores.
+pub const ACCELERATION_SHARE: f64 = 0.5;
+
+/// Per joint, the set-point acceleration its servo can follow (rad/s²): [`ACCELERATION_SHARE`] ×
+/// (effort − largest gravity torque) / largest inertia about its axis, the largest over
+/// `GRAVITY_SAMPLES` configurations drawn as in [`max_gravity_torques`]. A joint whose gravity
+/// torque exceeds its effort somewhere keeps a tenth of its effort for acceleration.
+pub fn max_accelerations(chain: &ArmChain) -> Joints {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+    let mut inertia = chain.zeros();
+    for _ in 0..GRAVITY_SAMPLES {
+        let q = Joints::from_fn(chain.dof(), |k| {
+            rng.random_range(chain.lower[k]..=chain.upper[k])
+        });
+        inertia = inertia.zip_map(&chain.axis_inertias(&q), f64::max);
+    }
+    let gravity = max_gravity_torques(chain);
+    Joints::from_fn(chain.dof(), |k| {
+        let spare = (chain.max_effort[k] - gravity[k]).max(0.1 * chain.max_effort[k]);
+        ACCELERATION_SHARE * spare / inertia[k]
+    })
+}
+
 #[derive(Debug, Clone)]
 pub struct ServoConfig {
     /// PD gains of each joint's force-based motor (N·m/rad, N·m·s/rad).
@@ -40,6 +66,11 @@ pub struct ServoConfig {
     /// Set-point rate limit (rad/s), the slowest joint's URDF velocity limit, so a path timed
     /// by it is followed by every joint.
     pub max_velocity: f64,
+    /// Per joint, the set-point acceleration limit (rad/s², [`max_accelerations`]), or `None`:
+    /// the set-point's speed then jumps, which a light arm follows (the OpenManipulator-X, whose
+    /// reference runs were made so) and a heavy one does not (the UR5 left its planned path by up
+    /// to 0.6 rad, docs/physics.md).
+    pub max_acceleration: Option<Joints>,
     /// Advance to the next waypoint once every joint is this close to the current one (rad)…
     pub waypoint_tolerance: f64,
     /// …or after this long on it (s).
@@ -82,6 +113,17 @@ impl ServoConfig {
         )
     }
 
+    /// [`ServoConfig::for_chain`] with the set-point acceleration limited per joint
+    /// ([`max_accelerations`]) on every arm but the OpenManipulator-X, whose committed runs
+    /// predate the limit (`exact`: the arm's exact solver, which tells it apart).
+    pub fn for_arm(chain: &ArmChain, exact: &crate::solvers::ExactIk) -> Self {
+        let mut servo = Self::for_chain(chain);
+        if !exact.is_paper_arm() {
+            servo.max_acceleration = Some(max_accelerations(chain));
+        }
+        servo
+    }
+
     /// The given PD gains and motor limits with the tuned follower and settling thresholds.
     pub fn with_gains_and_limits(
         stiffness: Joints,
@@ -94,6 +136,7 @@ impl ServoConfig {
             damping,
             max_torque,
             max_velocity,
+            max_acceleration: None,
             waypoint_tolerance: 0.02,
             waypoint_budget: 0.25,
             settle_tolerance: 0.002,
@@ -111,6 +154,12 @@ pub struct WaypointFollower {
     waypoints: Vec<Joints>,
     current: usize,
     setpoint: Joints,
+    /// The set-point's velocity (rad/s): kept between steps when its acceleration is limited.
+    velocity: Joints,
+    /// Per joint, the range of the start and the waypoints: an accelerated set-point that
+    /// overshoots a waypoint stays in it, so never beyond a joint limit it could not reach.
+    lowest: Joints,
+    highest: Joints,
     time_on_current: f64,
     elapsed: f64,
     /// Longest stay on one waypoint (s): the configured budget, shortened so that all of them fit
@@ -126,10 +175,16 @@ impl WaypointFollower {
         let budget = cfg
             .waypoint_budget
             .min(deadline / waypoints.len().max(1) as f64);
+        let (lowest, highest) = waypoints.iter().fold((start, start), |(lo, hi), w| {
+            (lo.zip_map(w, f64::min), hi.zip_map(w, f64::max))
+        });
         WaypointFollower {
             waypoints,
             current: 0,
             setpoint: start,
+            velocity: Joints::zeros(start.len()),
+            lowest,
+            highest,
             time_on_current: 0.0,
             elapsed: 0.0,
             budget,
@@ -163,9 +218,16 @@ impl WaypointFollower {
         self.time_on_current += dt;
         self.elapsed += dt;
         let close = (0..q.len()).all(|k| (q[k] - wp[k]).abs() <= cfg.waypoint_tolerance);
-        if !self.on_last()
-            && ((self.setpoint_reached() && close) || self.time_on_current >= self.budget)
-        {
+        // An accelerated set-point passes through a waypoint rather than landing on it, without
+        // waiting for the arm (which would make it stop at every waypoint): the hold below
+        // still stops it when the arm lags.
+        let passed = match cfg.max_acceleration {
+            None => self.setpoint_reached() && close,
+            Some(_) => {
+                (0..q.len()).all(|k| (self.setpoint[k] - wp[k]).abs() <= cfg.waypoint_tolerance)
+            }
+        };
+        if !self.on_last() && (passed || self.time_on_current >= self.budget) {
             self.current += 1;
             self.time_on_current = 0.0;
         }
@@ -174,12 +236,21 @@ impl WaypointFollower {
         }
         let lagging = (0..q.len()).any(|k| (q[k] - self.setpoint[k]).abs() > cfg.hold_error);
         if lagging {
-            return (self.setpoint, Joints::zeros(q.len()));
+            self.velocity = Joints::zeros(q.len());
+            return (self.setpoint, self.velocity);
         }
         let wp = self.waypoints[self.current];
-        let step = cfg.max_velocity * dt;
-        let mut vel = Joints::zeros(q.len());
-        for k in 0..q.len() {
+        match &cfg.max_acceleration {
+            None => self.step_at_speed(&wp, dt, cfg.max_velocity),
+            Some(acc) => self.step_accelerated(&wp, dt, cfg.max_velocity, acc),
+        }
+        (self.setpoint, self.velocity)
+    }
+
+    /// Every joint at the speed limit towards `wp`, landing exactly on it.
+    fn step_at_speed(&mut self, wp: &Joints, dt: f64, max_velocity: f64) {
+        let step = max_velocity * dt;
+        for k in 0..wp.len() {
             let d = (wp[k] - self.setpoint[k]).clamp(-step, step);
             // Land exactly on the waypoint so "reached" is an equality, not a tolerance.
             self.setpoint[k] = if (wp[k] - self.setpoint[k]).abs() <= step {
@@ -187,9 +258,43 @@ impl WaypointFollower {
             } else {
                 self.setpoint[k] + d
             };
-            vel[k] = d / dt;
+            self.velocity[k] = d / dt;
         }
-        (self.setpoint, vel)
+    }
+
+    /// Every joint towards `wp` along the joint-space line (the farthest joint at the speed
+    /// limit), each joint's velocity changing by at most its acceleration limit per step:
+    /// through intermediate waypoints at speed, braking onto the last one and landing exactly
+    /// on it.
+    fn step_accelerated(&mut self, wp: &Joints, dt: f64, max_velocity: f64, acc: &Joints) {
+        let last = self.on_last();
+        let longest = (0..wp.len())
+            .map(|k| (wp[k] - self.setpoint[k]).abs())
+            .fold(0.0, f64::max);
+        let duration = (longest / max_velocity).max(dt);
+        for k in 0..wp.len() {
+            let d = wp[k] - self.setpoint[k];
+            let a = acc[k];
+            let mut wanted = d / duration;
+            if last {
+                // The fastest speed from which steps that each lose a·dt still stop within d
+                // (the continuous √(2ad) overshoots by about half a step's travel).
+                let braking = a * dt * ((0.25 + 2.0 * d.abs() / (a * dt * dt)).sqrt() - 0.5);
+                wanted = wanted.clamp(-braking, braking);
+            }
+            let v = self.velocity[k] + (wanted - self.velocity[k]).clamp(-a * dt, a * dt);
+            let next = self.setpoint[k] + v * dt;
+            if last && d.abs() <= a * dt * dt && v.abs() <= a * dt {
+                self.setpoint[k] = wp[k];
+                self.velocity[k] = 0.0;
+            } else if !(self.lowest[k]..=self.highest[k]).contains(&next) {
+                self.setpoint[k] = next.clamp(self.lowest[k], self.highest[k]);
+                self.velocity[k] = 0.0;
+            } else {
+                self.setpoint[k] = next;
+                self.velocity[k] = v;
+            }
+        }
     }
 }
 
@@ -254,5 +359,86 @@ mod tests {
             prev = sp;
         }
         assert_eq!(prev, [1.0, -1.0, 0.0, 0.5]);
+    }
+
+    fn accelerated_config() -> ServoConfig {
+        let mut cfg = test_config();
+        cfg.max_acceleration = Some(j([20.0, 5.0, 40.0, 10.0]));
+        cfg
+    }
+
+    /// An accelerated set-point, followed exactly (as the certificate assumes): every joint's
+    /// velocity changes by at most its limit per step (finite differences of the set-points),
+    /// the speed stays within the limit, the set-point never leaves the waypoints' range, and it
+    /// lands exactly on the last waypoint at rest.
+    #[test]
+    fn accelerated_setpoint_keeps_its_limits_and_lands_on_the_last_waypoint() {
+        let cfg = accelerated_config();
+        let acc = cfg.max_acceleration.unwrap();
+        let dt = 1.0 / 240.0;
+        let wps: Vec<Joints> = (1..=10)
+            .map(|i| {
+                let u = i as f64 / 10.0;
+                j([u, -0.5 * u, (3.0 * u).sin() * 0.4, 1.0 - u])
+            })
+            .collect();
+        let start = j([0.0, 0.0, 0.0, 1.0]);
+        let mut f = WaypointFollower::new(start, wps.clone(), 3.0, &cfg);
+        let (mut prev, mut prev_v) = (start, Joints::zeros(4));
+        let mut landed_at = None;
+        for step in 0..720 {
+            let (sp, v) = f.update(&prev, dt, &cfg);
+            for k in 0..4 {
+                let fd = (sp[k] - prev[k]) / dt;
+                assert!(v[k].abs() <= 4.8 + 1e-9, "joint {k} at {} rad/s", v[k]);
+                let landing = f.on_last() && sp[k] == wps.last().unwrap()[k] && v[k] == 0.0;
+                let on_bound = sp[k] == f.lowest[k] || sp[k] == f.highest[k];
+                if !landing && !on_bound {
+                    assert!(
+                        (fd - v[k]).abs() < 1e-9,
+                        "joint {k}, step {step}: {fd} vs {}",
+                        v[k]
+                    );
+                    assert!(
+                        (v[k] - prev_v[k]).abs() <= acc[k] * dt + 1e-9,
+                        "joint {k}, step {step}"
+                    );
+                }
+                assert!((f.lowest[k]..=f.highest[k]).contains(&sp[k]));
+            }
+            if f.on_last() && f.setpoint_reached() && landed_at.is_none() {
+                landed_at = Some(step);
+            }
+            (prev, prev_v) = (sp, v);
+        }
+        assert!(landed_at.is_some(), "never landed on the last waypoint");
+        assert_eq!(prev, *wps.last().unwrap());
+        assert_eq!(prev_v, Joints::zeros(4));
+    }
+
+    /// The same moves without the limit jump to full speed in one step (what a heavy arm cannot
+    /// follow): the accelerated follower is slower to arrive, but by no more than its ramps.
+    #[test]
+    fn accelerated_setpoint_arrives_later_by_its_ramps() {
+        let dt = 1.0 / 240.0;
+        let arrival = |cfg: &ServoConfig| {
+            let mut f = WaypointFollower::new(j([0.0; 4]), vec![j([1.2, 0.0, 0.0, 0.0])], 3.0, cfg);
+            let mut q = j([0.0; 4]);
+            (1..=720)
+                .find(|_| {
+                    q = f.update(&q, dt, cfg).0;
+                    f.setpoint_reached()
+                })
+                .unwrap() as f64
+                * dt
+        };
+        let (plain, accelerated) = (arrival(&test_config()), arrival(&accelerated_config()));
+        // Rest to rest at 20 rad/s²: 1.2 / 4.8 + 4.8 / 20 s.
+        let ideal = 1.2 / 4.8 + 4.8 / 20.0;
+        assert!((plain - 1.2 / 4.8).abs() <= 2.0 * dt, "{plain}");
+        assert!(
+            accelerated >= ideal - 2.0 * dt && accelerated <= ideal + 0.05,
+            "{accelerated} vs {ideal}"
+        );
     }
 }

@@ -220,7 +220,7 @@ pub fn scene_is_dynamic(scene: &Scene) -> bool {
 }
 
 enum Source {
-    Direct(DirectSource),
+    Direct(Box<DirectSource>),
     Planned(Box<PlannedSource>),
 }
 
@@ -293,23 +293,23 @@ impl Commander {
                 Source::Planned(Box::new(planned))
             } else {
                 stats.plan_time_ms = planned.plan_time_ms;
-                Source::Direct(DirectSource::new(
+                Source::Direct(Box::new(DirectSource::new(
                     start,
                     targets,
                     setup.timeout,
                     setup.servo,
-                ))
+                )))
             }
         } else {
             if kind.planned() {
                 stats.plan_status = PlanStatus::GoalInCollision;
             }
-            Source::Direct(DirectSource::new(
+            Source::Direct(Box::new(DirectSource::new(
                 start,
                 targets,
                 setup.timeout,
                 setup.servo,
-            ))
+            )))
         };
         let filter = if kind.filtered() {
             Some(SafetyFilter::new(setup.chain, need()?, start, &cfg.filter))

@@ -10,7 +10,7 @@
 use super::{scene_is_dynamic, ExecutorConfig, Observation};
 use crate::kinematics::{ArmChain, Joints};
 use crate::sim::geometry::ArmGeometry;
-use crate::sim::planner::{plan_path, time_path, PlannerConfig};
+use crate::sim::planner::{plan_path, time_path_for, PlannerConfig};
 use crate::sim::scenes::motion::Motion;
 use crate::sim::scenes::scene::{Obstacle, ObstacleShape, Scene};
 use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath};
@@ -196,7 +196,7 @@ impl PlannedSource {
                 ) else {
                     continue;
                 };
-                let timed = time_path(&path, self.servo.max_velocity);
+                let timed = time_path_for(&path, &self.servo);
                 // The tree's own edges are checked only at its vertices: check the whole path.
                 let floor = if margin > 0.0 {
                     CHECKED_SHARE * margin

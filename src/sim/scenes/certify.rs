@@ -10,7 +10,7 @@
 //!   continuously against the obstacles' motion at the times the arm gets there.
 use crate::kinematics::{ArmChain, Joints};
 use crate::sim::geometry::ArmGeometry;
-use crate::sim::planner::{plan_path, time_path, PlannerConfig};
+use crate::sim::planner::{plan_path, time_path_for, PlannerConfig};
 use crate::sim::scenes::certificate::{Certificate, ReferencePath, Stratum};
 use crate::sim::scenes::scene::Scene;
 use crate::sim::scenes::timed_clearance::ClearanceProbe;
@@ -203,7 +203,7 @@ impl Certifier {
                 ) else {
                     continue;
                 };
-                let timed = time_path(&path, c.servo.max_velocity);
+                let timed = time_path_for(&path, &c.servo);
                 if timed.last().is_some_and(|(t, _)| *t > c.horizon) {
                     continue;
                 }

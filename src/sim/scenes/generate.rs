@@ -19,6 +19,7 @@ use crate::sim::scenes::motion::{Glide, Motion};
 use crate::sim::scenes::scene::{Obstacle, ObstacleShape, Scene, Suite};
 use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath};
 use crate::sim::scenes::waypoints::{exact_targets, executor_path, path_at, waypoints_between};
+use crate::sim::servo::ServoConfig;
 use crate::solvers::{ExactIk, IkStatus};
 use crate::util::seed::rng_for;
 use nalgebra::{Isometry3, Vector3};
@@ -159,6 +160,7 @@ impl SceneGenerator {
     pub fn new(ik: ExactIk, geometry: ArmGeometry, config: GenConfig) -> Self {
         let chain = ik.chain().clone();
         let mut cert = CertConfig::for_chain(&chain);
+        cert.servo = ServoConfig::for_arm(&chain, &ik);
         cert.horizon = config.horizon;
         cert.goal_margin *= config.scale;
         cert.path_margin *= config.scale;
