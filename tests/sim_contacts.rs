@@ -129,8 +129,9 @@ const PUSH_SEEDS: [u64; 4] = [5, 6, 7, 11];
 
 /// The contact check for any shipped arm: its first joint (vertical in all four) pushes the arm
 /// at full torque into a box placed beside it, as above. The configuration: among draws (seeded
-/// by `seed`) free of self-collision and above the table, the one whose tool point lies farthest
-/// from the first joint's axis. Returns what failed.
+/// by `seed`) free of self-collision and above the table, the one whose push point (the tool
+/// point, or the elbow of an arm with weaker wrist joints) lies farthest from the first joint's
+/// axis with a box placement clear of the arm. Returns what failed.
 fn push_into_a_box(
     ctx: &iknet_bench::sim::SimContext,
     name: &str,
@@ -144,12 +145,20 @@ fn push_into_a_box(
         let axis_point = frames[1].translation.vector;
         let axis = frames[1].rotation * c.joint_origin(0).1.into_inner();
         assert!(axis.z.abs() > 1.0 - 1e-9, "{name}: joint 1 is not vertical");
+        // Where the arm meets the box: the tool point, or on an arm whose later joints are
+        // weaker than joint 1 (the Panda's wrist: 12 vs 87 N·m), the origin of the last joint as
+        // strong as it, so that only joints that can hold joint 1's push carry the contact.
+        let weaker = (1..c.dof()).find(|&k| c.max_effort[k] < c.max_effort[0]);
+        let push_point = |q: &Joints| match weaker {
+            Some(k) => c.frames(q).0[k].translation.vector,
+            None => c.fk(q).position,
+        };
         let radial = |p: Vector3<f64>| {
             let d = p - axis_point;
             (d - axis * d.dot(&axis)).norm()
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let start = (0..400)
+        let mut starts: Vec<Joints> = (0..400)
             .map(|_| Joints::from_fn(c.dof(), |k| rng.random_range(c.lower[k]..=c.upper[k])))
             .map(|q| Joints::from_fn(c.dof(), |k| if k == 0 { 0.0 } else { q[k] }))
             .filter(|q| {
@@ -160,21 +169,43 @@ fn push_into_a_box(
                 (0..poses.len()).all(|i| !moving(i) || poses[i].translation.z > high)
                     && ctx.geometry.self_clearance(&poses) > 0.003
             })
-            .max_by(|a, b| radial(c.fk(a).position).total_cmp(&radial(c.fk(b).position)))
-            .unwrap_or_else(|| panic!("{name}: no start above the table free of self-collision"));
-        // The box: beside the tool point, 0.3 rad further round joint 1's axis.
-        let tip = c.fk(&start).position;
-        let turn = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), 0.3);
-        let centre = axis_point + turn * (tip - axis_point);
+            .collect();
+        starts.sort_by(|a, b| radial(push_point(b)).total_cmp(&radial(push_point(a))));
+        // The box: beside the push point, turned round joint 1's axis until it clears the arm
+        // at the start by 1 cm × scale (from 0.3 rad, before joint 1's target of 1.2 rad).
         let s = ctx.generator.config.scale;
-        let mut scene = common::obstacle_free_scene(start);
-        scene.obstacles.push(Obstacle {
-            shape: ObstacleShape::Box {
-                half_extents: [0.02 * s, 0.02 * s, 0.04 * s],
-            },
-            base: centre,
-            motion: Motion::Static,
-        });
+        let box_at = |start: &Joints, angle: f64| {
+            let turn =
+                nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+            let mut scene = common::obstacle_free_scene(*start);
+            scene.obstacles.push(Obstacle {
+                shape: ObstacleShape::Box {
+                    half_extents: [0.02 * s, 0.02 * s, 0.04 * s],
+                },
+                base: axis_point + turn * (push_point(start) - axis_point),
+                motion: Motion::Static,
+            });
+            scene
+        };
+        let clear = |scene: &iknet_bench::sim::Scene| {
+            iknet_bench::sim::scenes::timed_clearance::ClearanceProbe::new(c, &ctx.geometry, scene)
+                .clearance(&scene.start, 0.0)
+                > 0.01 * s
+        };
+        // The start farthest out (by its push point) that has such a placement.
+        let scene = starts
+            .iter()
+            .find_map(|q| {
+                (0..12)
+                    .map(|i| box_at(q, 0.3 + 0.05 * i as f64))
+                    .find(clear)
+            })
+            .unwrap_or_else(|| {
+                panic!(
+                    "{name}: no start above the table free of self-collision with a box beside it"
+                )
+            });
+        let start = scene.start;
         let mut w = SimWorld::build(&ctx.template, &scene, dt).unwrap();
         let ev = EventCollector::default();
         let mut clearance = ClearanceMeter::new(&w);
@@ -282,12 +313,12 @@ fn omx_ur5_and_so101_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_l
     check_pushes(&["omx", "ur5", "so101"]);
 }
 
-/// Fails today: see docs/robots.md ("Contacts"). Seed 7: the wrist (joint 6, 12 N·m) gives way
-/// by 1.4 rad under joint 1's 87 N·m and the arm slides past the box; seed 11: no joint gives
-/// way and the arm passes the box, which was placed beside the tool point (between the
-/// fingertips, on no link); seed 5: the moment is 47% over, not understood.
+/// Fails narrowly: with the box beside the elbow (the last joint as strong as joint 1), seeds 5,
+/// 6 and 11 pass (moments 87.9, 90.8 and 99.5 N·m vs 87; penetration ≤ 0.17 mm); seed 7's
+/// moment is 68.9 N·m, 21% under. The moment counts normal impulses only; friction may carry
+/// the rest (not measured). See docs/robots.md ("Contacts").
 #[test]
-#[ignore = "issue 22: the Panda's contact moment is 47% over its torque limit (seed 5); its wrist gives way (seed 7); the box beside its tool point misses the arm (seed 11)"]
+#[ignore = "issue 22: seed 7's contact moment is 21% under the Panda's torque limit (68.9 vs 87 N·m); seeds 5, 6 and 11 pass"]
 fn panda_pushed_into_a_box_penetrates_le_2mm_with_force_torque_over_lever() {
     check_pushes(&["panda"]);
 }
