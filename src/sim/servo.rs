@@ -14,20 +14,22 @@ pub const GRAVITY_HOLD_ERROR: f64 = 0.9e-3;
 /// Configurations sampled for each joint's largest gravity torque.
 const GRAVITY_SAMPLES: u64 = 4096;
 
-/// Per joint, the largest gravity torque over `GRAVITY_SAMPLES` configurations drawn uniformly
-/// within the limits (ChaCha8, seed 0).
-pub fn max_gravity_torques(chain: &ArmChain) -> Joints {
+/// `GRAVITY_SAMPLES` configurations drawn uniformly within the limits (ChaCha8, seed 0).
+fn sampled_configurations(chain: &ArmChain) -> impl Iterator<Item = Joints> + '_ {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
-    let mut worst = chain.zeros();
-    for _ in 0..GRAVITY_SAMPLES {
-        let q = Joints::from_fn(chain.dof(), |k| {
+    (0..GRAVITY_SAMPLES).map(move |_| {
+        Joints::from_fn(chain.dof(), |k| {
             rng.random_range(chain.lower[k]..=chain.upper[k])
-        });
-        let tau = chain.gravity_torques(&q);
-        worst = worst.zip_map(&tau, |w, t| w.max(t.abs()));
-    }
-    worst
+        })
+    })
+}
+
+/// Per joint, the largest gravity torque over the [`sampled_configurations`].
+pub fn max_gravity_torques(chain: &ArmChain) -> Joints {
+    sampled_configurations(chain).fold(chain.zeros(), |worst, q| {
+        worst.zip_map(&chain.gravity_torques(&q), |w, t| w.max(t.abs()))
+    })
 }
 
 /// Share of a joint's spare torque (its effort limit less its largest gravity torque) that a
@@ -36,19 +38,13 @@ pub fn max_gravity_torques(chain: &ArmChain) -> Joints {
 pub const ACCELERATION_SHARE: f64 = 0.5;
 
 /// Per joint, the set-point acceleration its servo can follow (rad/s²): [`ACCELERATION_SHARE`] ×
-/// (effort − largest gravity torque) / largest inertia about its axis, the largest over
-/// `GRAVITY_SAMPLES` configurations drawn as in [`max_gravity_torques`]. A joint whose gravity
-/// torque exceeds its effort somewhere keeps a tenth of its effort for acceleration.
+/// (effort − largest gravity torque) / largest inertia about its axis, both over the
+/// [`sampled_configurations`]. A joint whose gravity torque exceeds its effort somewhere keeps
+/// a tenth of its effort for acceleration.
 pub fn max_accelerations(chain: &ArmChain) -> Joints {
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
-    let mut inertia = chain.zeros();
-    for _ in 0..GRAVITY_SAMPLES {
-        let q = Joints::from_fn(chain.dof(), |k| {
-            rng.random_range(chain.lower[k]..=chain.upper[k])
-        });
-        inertia = inertia.zip_map(&chain.axis_inertias(&q), f64::max);
-    }
+    let inertia = sampled_configurations(chain).fold(chain.zeros(), |worst, q| {
+        worst.zip_map(&chain.axis_inertias(&q), f64::max)
+    });
     let gravity = max_gravity_torques(chain);
     Joints::from_fn(chain.dof(), |k| {
         let spare = (chain.max_effort[k] - gravity[k]).max(0.1 * chain.max_effort[k]);
