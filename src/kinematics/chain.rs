@@ -232,28 +232,28 @@ impl ArmChain {
     /// The torque gravity (9.81 m/s² along −z) exerts about each joint at `q` (N·m): for joint k,
     /// Σ over the masses it carries of (z_k × (c − o_k)) · m g.
     pub fn gravity_torques(&self, q: &[f64]) -> Joints {
-        let (frames, _) = self.frames(q);
         let g = Vector3::new(0.0, 0.0, -9.81);
-        Joints::from_fn(self.dof(), |k| {
-            let f = &frames[k + 1];
-            let z = f.rotation * self.f64c.axis[k].into_inner();
-            self.masses
-                .iter()
-                .filter(|m| m.attached_after > k)
-                .map(|m| {
-                    let c = frames[m.attached_after] * nalgebra::Point3::from(m.com);
-                    z.cross(&(c.coords - f.translation.vector))
-                        .dot(&(g * m.mass))
-                })
-                .sum()
-        })
+        self.sum_over_carried(q, |z, r, _, m| z.cross(r).dot(&(g * m.mass)))
     }
 
     /// The diagonal of the joint-space mass matrix at `q` (kg·m²): for joint k, the inertia of
-    /// everything it carries about its axis with the other joints held, Σ zₖᵀ I z_k + m |zₖ × (c − oₖ)|²
-    /// over the links beyond it (`tests/kinematics_truth.rs` checks it against the kinetic energy
-    /// of finite-differenced link motions).
+    /// everything it carries about its axis with the other joints held, Σ zₖᵀ I zₖ + m |zₖ × (c − oₖ)|²
+    /// over the links beyond it (`tests/serial_chain.rs` checks it against the kinetic energy of
+    /// finite-differenced link motions).
     pub fn axis_inertias(&self, q: &[f64]) -> Joints {
+        self.sum_over_carried(q, |z, r, frame, m| {
+            let axis_local = frame.rotation.inverse() * z;
+            axis_local.dot(&(m.inertia * axis_local)) + m.mass * z.cross(r).norm_squared()
+        })
+    }
+
+    /// Per joint k at `q`: Σ `term`(zₖ, c − oₖ, the mass's frame, the mass) over the masses joint
+    /// k carries (zₖ its world axis, oₖ its origin, c the mass's centre).
+    fn sum_over_carried(
+        &self,
+        q: &[f64],
+        term: impl Fn(&Vector3<f64>, &Vector3<f64>, &Isometry3<f64>, &ChainMass) -> f64,
+    ) -> Joints {
         let (frames, _) = self.frames(q);
         Joints::from_fn(self.dof(), |k| {
             let f = &frames[k + 1];
@@ -264,9 +264,7 @@ impl ArmChain {
                 .map(|m| {
                     let frame = &frames[m.attached_after];
                     let c = frame * nalgebra::Point3::from(m.com);
-                    let lever = z.cross(&(c.coords - f.translation.vector));
-                    let axis_local = frame.rotation.inverse() * z;
-                    axis_local.dot(&(m.inertia * axis_local)) + m.mass * lever.norm_squared()
+                    term(&z, &(c.coords - f.translation.vector), frame, m)
                 })
                 .sum()
         })
