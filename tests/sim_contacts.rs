@@ -238,7 +238,8 @@ fn push_into_a_box(
         }
         // The moment of the contact forces about joint 1's axis balances its torque limit.
         let box_handle = w.obstacles[0].collider;
-        let mut moment = 0.0;
+        // The moment of the whole contact force (normal and friction) and of its normal part.
+        let (mut moment, mut normal_moment) = (0.0, 0.0);
         let mut force = Vector3::zeros();
         let moving = |l: usize| {
             let name = &ctx.template.link_names[l];
@@ -260,11 +261,13 @@ fn push_into_a_box(
             let sign = if pair.collider1 == h { -1.0 } else { 1.0 };
             for m in pair.solver_manifolds() {
                 let n = m.data.normal;
-                let n = Vector3::new(n.x as f64, n.y as f64, n.z as f64) * sign;
+                let n = Vector3::new(n.x as f64, n.y as f64, n.z as f64);
                 for p in &m.points {
-                    let f = n * (p.data.impulse as f64 / dt);
+                    let f = (n * p.data.impulse as f64 + friction_impulse(n, &p.data)) * sign / dt;
                     let wp = c1.position() * p.local_p1;
                     let wp = Vector3::new(wp.x as f64, wp.y as f64, wp.z as f64);
+                    normal_moment += (wp - axis_point).cross(&(n * sign)).dot(&axis)
+                        * (p.data.impulse as f64 / dt);
                     moment += (wp - axis_point).cross(&f).dot(&axis);
                     force += f;
                 }
@@ -272,7 +275,7 @@ fn push_into_a_box(
         }
         let tau = c.max_effort[0];
         println!(
-            "{name} (seed {seed}): start {start:?}, stopped at q1 = {:.3} rad; |F| = {:.1} N, moment {moment:.2} N·m vs τ1 {tau} N·m; penetration {:.3} mm",
+            "{name} (seed {seed}): start {start:?}, stopped at q1 = {:.3} rad; |F| = {:.1} N, moment {moment:.2} N·m (normal part {normal_moment:.2}) vs τ1 {tau} N·m; penetration {:.3} mm",
             q[0],
             force.norm(),
             worst_pen * 1e3
@@ -292,6 +295,32 @@ fn push_into_a_box(
     }
 }
 
+/// The total friction impulse of a contact point in world space, in the sense of `n` (the
+/// manifold normal; the impulses act on collider 1 along −n). rapier keeps the total tangent
+/// impulse only in the solver's tangent basis (`tangent_impulse`), which it does not store; the
+/// last substep's impulse is kept in that basis and in world space (`warmstart_tangent_*`), which
+/// fixes the basis: in the tangent plane, with d = −n and t₂ = d × t₁, the world vector of
+/// (A, B) is [(Aa + Bb) w + (Ba − Ab) d × w] / (a² + b²) for the last substep's (a, b) ↦ w.
+fn friction_impulse(n: Vector3<f64>, data: &ContactData) -> Vector3<f64> {
+    let (a, b) = (
+        data.warmstart_tangent_impulse[0] as f64,
+        data.warmstart_tangent_impulse[1] as f64,
+    );
+    let (big_a, big_b) = (
+        data.tangent_impulse[0] as f64,
+        data.tangent_impulse[1] as f64,
+    );
+    let w = data.warmstart_tangent_world;
+    let w = Vector3::new(w.x as f64, w.y as f64, w.z as f64);
+    let norm2 = a * a + b * b;
+    if norm2 == 0.0 {
+        return Vector3::zeros();
+    }
+    let d = -n;
+    // The world vector acts along d's sense; `n`'s sense is its negative.
+    -((big_a * a + big_b * b) * w + (big_b * a - big_a * b) * d.cross(&w)) / norm2
+}
+
 fn check_pushes(names: &[&str]) {
     let mut failures = Vec::new();
     for name in names {
@@ -307,18 +336,10 @@ fn check_pushes(names: &[&str]) {
 
 /// The SO-101 joined when the prediction distance became the fastest point's travel per step
 /// (`EngineConfig::fastest_point_speed`): with 10 mm it sank 8.3 mm into the box at impact
-/// (seed 7), 0.13 mm now.
+/// (seed 7), 0.13 mm now. The Panda joined when the moment counted friction: with normal impulses
+/// alone its seed 7 carried 68.9 of 87 N·m; with friction every arm and seed balances its torque
+/// limit within 0.2 % (docs/robots.md, "Contacts").
 #[test]
-fn omx_ur5_and_so101_pushed_into_a_box_penetrate_le_2mm_with_force_torque_over_lever() {
-    check_pushes(&["omx", "ur5", "so101"]);
-}
-
-/// Fails narrowly: with the box beside the elbow (the last joint as strong as joint 1), seeds 5,
-/// 6 and 11 pass (moments 87.9, 90.8 and 99.5 N·m vs 87; penetration ≤ 0.17 mm); seed 7's
-/// moment is 68.9 N·m, 21% under. The moment counts normal impulses only; friction may carry
-/// the rest (not measured). See docs/robots.md ("Contacts").
-#[test]
-#[ignore = "issue 22: seed 7's contact moment is 21% under the Panda's torque limit (68.9 vs 87 N·m); seeds 5, 6 and 11 pass"]
-fn panda_pushed_into_a_box_penetrates_le_2mm_with_force_torque_over_lever() {
-    check_pushes(&["panda"]);
+fn every_shipped_arm_pushed_into_a_box_penetrates_le_2mm_with_force_torque_over_lever() {
+    check_pushes(&["omx", "so101", "ur5", "panda"]);
 }

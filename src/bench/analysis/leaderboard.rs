@@ -303,6 +303,15 @@ pub fn per_architecture(entries: &[LeaderboardRow]) -> Vec<ArchitectureSummary> 
     out
 }
 
+/// A mean local entropy, or "–" for a solver that was not attributed (its mean is NaN).
+fn entropy_cell(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
+    } else {
+        format!("{v:.3}")
+    }
+}
+
 fn ci_cell(v: f64, lo: f64, hi: f64) -> String {
     format!("{v:.1} [{lo:.1}, {hi:.1}]")
 }
@@ -379,18 +388,23 @@ pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<
                 format!("{success:.1} / {collision:.1} (n={scenes})")
             }
         }));
-        row.push(format!("{:.3}", e.local_entropy_mean));
+        row.push(entropy_cell(e.local_entropy_mean));
         t.push(row);
     }
-    let mut blocks = vec![
-        Block::Paragraph(format!(
-            "Ranked by success (final error ≤ 5 mm and no contact). Solvers in one rank group do \
-             not differ significantly in success on the same scenes (exact McNemar, Holm-corrected \
-             over all pairs, α = {RANK_GROUP_ALPHA}). Δ vs {reference}: paired difference in success, \
-             95% scene-bootstrap CI."
-        )),
-        Block::Table(t),
-    ];
+    let mut intro = format!(
+        "Ranked by success (final error ≤ 5 mm and no contact). Solvers in one rank group do \
+         not differ significantly in success on the same scenes (exact McNemar, Holm-corrected \
+         over all pairs, α = {RANK_GROUP_ALPHA}). Δ vs {reference}: paired difference in success, \
+         95% scene-bootstrap CI."
+    );
+    if entries.iter().any(|e| e.local_entropy_mean.is_nan()) {
+        intro.push_str(
+            " Local entropy –: no scene of the solver was attributed (on arms other than the \
+             OpenManipulator-X the exact solver, a reference of the balance study, is not \
+             explained).",
+        );
+    }
+    let mut blocks = vec![Block::Paragraph(intro), Block::Table(t)];
     blocks.extend(planning_blocks(entries));
     if !archs.is_empty() {
         blocks.push(Block::Paragraph(
@@ -577,6 +591,40 @@ mod tests {
             text.contains("| net+planned | 10 | 50.0 | 0.0 | 20.0 | 10.0 | 40.0 / 20.0 |"),
             "{text}"
         );
+    }
+
+    /// A solver with no attributed scene shows "–" and the reason, not "NaN"; a table where
+    /// every solver was attributed does not carry the sentence.
+    #[test]
+    fn an_unattributed_solver_shows_a_dash_for_local_entropy() {
+        let mut table = Vec::new();
+        for i in 0..6 {
+            let mut exact = row("reference", i, 0.0, false, Stratum::Straight);
+            exact.local.local_entropy = f64::NAN;
+            let mut net = row("net", i, 1.0, false, Stratum::Straight);
+            net.local.local_entropy = 0.5;
+            table.extend([exact, net]);
+        }
+        let e = compute(&table, 1, 100).unwrap();
+        let text = crate::bench::report::document::to_markdown(&blocks(&e, &[]));
+        let line = |name: &str| {
+            text.lines()
+                .find(|l| l.contains(&format!("| {name} |")))
+                .unwrap()
+                .to_string()
+        };
+        assert!(line("reference").ends_with("| – |"), "{text}");
+        assert!(line("net").ends_with("| 0.500 |"), "{text}");
+        assert!(!text.contains("NaN") && text.contains("no scene of the solver was attributed"));
+        let attributed: Vec<BenchSceneRow> = table
+            .into_iter()
+            .filter(|r| r.scene.solver == "net")
+            .collect();
+        let text = crate::bench::report::document::to_markdown(&blocks(
+            &compute(&attributed, 1, 100).unwrap(),
+            &[],
+        ));
+        assert!(!text.contains("attributed"), "{text}");
     }
 
     #[test]

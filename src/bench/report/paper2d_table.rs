@@ -78,14 +78,50 @@ pub fn blocks(rows: &[Paper2dRow]) -> Vec<Block> {
             r.top_permutation_features.clone(),
         ]
     });
-    vec![
+    let mut blocks = vec![
         Block::Paragraph(
             "Published (paper §5.1, Fig. 16; 10 scenarios, one obstacle set shown):".into(),
         ),
         Block::Table(published),
-        Block::Paragraph(
+    ];
+    if rows.is_empty() {
+        blocks.push(Block::Paragraph(NOT_MEASURED.into()));
+    } else {
+        blocks.push(Block::Paragraph(
             "Measured here (same protocol: links [2.0, 1.8, 1.5, 1.0], cumulative-angle FK, target fed as (x, y, 0) with the identity quaternion):".into(),
-        ),
-        Block::Table(measured),
-    ]
+        ));
+        blocks.push(Block::Table(measured));
+    }
+    blocks
+}
+
+/// What `paper2d.md` says when no solver ran the protocol (another arm, or no scenario counts).
+const NOT_MEASURED: &str = "Not measured in this run: the planar protocol feeds the paper's \
+     4-joint arm, so it runs on the OpenManipulator-X only, with the `paper2d_scenarios` counts \
+     of the bench configuration.";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::report::document::to_markdown;
+
+    #[test]
+    fn an_empty_run_says_why_instead_of_an_empty_table() {
+        let text = to_markdown(&blocks(&[]));
+        assert!(text.contains("Not measured in this run"), "{text}");
+        assert!(!text.contains("Measured here"), "{text}");
+        let row = Paper2dRow {
+            solver: "analytic".into(),
+            scenarios: 10,
+            mean_clearance: 1.0,
+            worst_clearance: 0.5,
+            mean_target_error: 0.0,
+            collisions: 0,
+            top_shap_features: String::new(),
+            top_permutation_features: String::new(),
+        };
+        let text = to_markdown(&blocks(&[row]));
+        assert!(text.contains("| analytic | 10 | 1.0000 |"), "{text}");
+        assert!(!text.contains("Not measured"), "{text}");
+    }
 }
