@@ -127,6 +127,8 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
     assert_eq!(num(analytic, "success_diff_vs_analytic_pp"), 0.0);
     let md = std::fs::read_to_string(out.join("leaderboard.md")).unwrap();
     assert!(md.contains("Per architecture"), "{md}");
+    // The summary names every other solver's gap to the exact one.
+    assert!(md.contains("Every other solver against analytic"), "{md}");
     assert!(md.contains("| improved | 2 |"), "{md}");
 
     // Accuracy: the exact solver is exact; the untrained net is far off.

@@ -64,6 +64,15 @@ fn bench_runs_on_every_new_arm_with_its_exact_solver_and_records_the_robot() {
         assert!(scenes.contains(",reference,"), "{robot}: solver_kind");
         let board = read(&out.join("leaderboard.md"));
         assert!(board.contains("Δ success vs reference"), "{robot}");
+        // The summary comes first; the unattributed exact solver shows –, never NaN.
+        assert!(
+            board.starts_with("Success: final error ≤ 5 mm"),
+            "{robot}: {board}"
+        );
+        assert!(
+            board.contains("Sanity rule") && !board.contains("NaN"),
+            "{robot}: {board}"
+        );
         let accuracy = read(&out.join("accuracy.md"));
         assert!(accuracy.contains("gap to reference"), "{robot}");
         // The exact solver's attributions are skipped (see `bench::run::attributed`); DLS's

@@ -3,6 +3,7 @@
 //! the correlations, the Markdown views, the figures, `summary.json` and `report.html`; Markdown
 //! and HTML are both rendered from the same blocks. A missing input is an error naming the file.
 pub mod document;
+pub mod headline;
 pub mod leaderboard_figures;
 pub mod merge;
 pub mod paper2d_table;
@@ -99,10 +100,6 @@ pub fn report(
 
     let entries = leaderboard::compute(&table, cfg.seed, cfg.bootstrap_resamples)?;
     let archs = leaderboard::per_architecture(&entries);
-    let board = leaderboard::blocks(&entries, &archs);
-    let board_md = document::to_markdown(&board);
-    write_text(out, "leaderboard.md", &board_md)?;
-    csv_rows::write_rows(&out.join("leaderboard.csv"), &entries)?;
     let study = balance_analysis::balance_analysis(
         &table,
         cfg.bootstrap_resamples,
@@ -110,6 +107,11 @@ pub fn report(
         cfg.seed,
         out,
     )?;
+    let headline = headline::blocks(&entries, study.summary.lines().next());
+    let board = leaderboard::blocks(&entries, &archs);
+    let board_md = document::to_markdown(&[headline.clone(), board.clone()].concat());
+    write_text(out, "leaderboard.md", &board_md)?;
+    csv_rows::write_rows(&out.join("leaderboard.csv"), &entries)?;
     let accuracy_blocks = accuracy::blocks(&accuracy_rows);
     let accuracy_md = document::to_markdown(&accuracy_blocks);
     write_text(out, "accuracy.md", &accuracy_md)?;
@@ -142,6 +144,7 @@ pub fn report(
         &figures::clearance_distribution_svg(&table, &entries)?,
     )?;
     let sections = [
+        ("Summary", headline),
         ("Leaderboard", board),
         ("Balance versus safety", study.blocks.clone()),
         ("IK accuracy", accuracy_blocks),
