@@ -38,16 +38,15 @@ pub fn max_gravity_torques(chain: &ArmChain) -> Joints {
 pub const ACCELERATION_SHARE: f64 = 0.5;
 
 /// Per joint, the set-point acceleration its servo can follow (rad/s²): [`ACCELERATION_SHARE`] ×
-/// (effort − largest gravity torque) / largest inertia about its axis, both over the
-/// [`sampled_configurations`]. A joint whose gravity torque exceeds its effort somewhere keeps
-/// a tenth of its effort for acceleration.
-pub fn max_accelerations(chain: &ArmChain) -> Joints {
+/// (effort − largest gravity torque, `max_gravity` from [`max_gravity_torques`]) / largest
+/// inertia about its axis over the [`sampled_configurations`]. A joint whose gravity torque
+/// exceeds its effort somewhere keeps a tenth of its effort for acceleration.
+pub fn max_accelerations(chain: &ArmChain, max_gravity: &Joints) -> Joints {
     let inertia = sampled_configurations(chain).fold(chain.zeros(), |worst, q| {
         worst.zip_map(&chain.axis_inertias(&q), f64::max)
     });
-    let gravity = max_gravity_torques(chain);
     Joints::from_fn(chain.dof(), |k| {
-        let spare = (chain.max_effort[k] - gravity[k]).max(0.1 * chain.max_effort[k]);
+        let spare = (chain.max_effort[k] - max_gravity[k]).max(0.1 * chain.max_effort[k]);
         ACCELERATION_SHARE * spare / inertia[k]
     })
 }
@@ -92,8 +91,12 @@ impl ServoConfig {
     /// within 1 mrad; the OpenManipulator-X's gains are the saturation rule's); the set-point
     /// rate is the slowest joint's velocity limit.
     pub fn for_chain(chain: &ArmChain) -> Self {
-        let gravity = max_gravity_torques(chain);
-        let stiffness = chain.max_effort.zip_map(&gravity, |e, g| {
+        Self::for_gravity(chain, &max_gravity_torques(chain))
+    }
+
+    /// [`ServoConfig::for_chain`] given the chain's [`max_gravity_torques`].
+    fn for_gravity(chain: &ArmChain, gravity: &Joints) -> Self {
+        let stiffness = chain.max_effort.zip_map(gravity, |e, g| {
             (e / SATURATION_ERROR).max(g / GRAVITY_HOLD_ERROR)
         });
         let slowest = chain
@@ -113,9 +116,10 @@ impl ServoConfig {
     /// ([`max_accelerations`]) on every arm but the OpenManipulator-X, whose committed runs
     /// predate the limit (`exact`: the arm's exact solver, which tells it apart).
     pub fn for_arm(chain: &ArmChain, exact: &crate::solvers::ExactIk) -> Self {
-        let mut servo = Self::for_chain(chain);
+        let gravity = max_gravity_torques(chain);
+        let mut servo = Self::for_gravity(chain, &gravity);
         if !exact.is_paper_arm() {
-            servo.max_acceleration = Some(max_accelerations(chain));
+            servo.max_acceleration = Some(max_accelerations(chain, &gravity));
         }
         servo
     }

@@ -303,12 +303,13 @@ pub fn per_architecture(entries: &[LeaderboardRow]) -> Vec<ArchitectureSummary> 
     out
 }
 
-/// A mean local entropy, or "–" for a solver that was not attributed (its mean is NaN).
-fn entropy_cell(v: f64) -> String {
-    if v.is_nan() {
-        "–".into()
+/// `v` with `decimals` decimals, or "–" where it is missing (NaN: a solver that was not
+/// attributed, or a row that does not plan).
+fn value_or_dash(v: f64, decimals: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.decimals$}")
     } else {
-        format!("{v:.3}")
+        "–".into()
     }
 }
 
@@ -388,7 +389,7 @@ pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<
                 format!("{success:.1} / {collision:.1} (n={scenes})")
             }
         }));
-        row.push(entropy_cell(e.local_entropy_mean));
+        row.push(value_or_dash(e.local_entropy_mean, 3));
         t.push(row);
     }
     let mut intro = format!(
@@ -436,13 +437,7 @@ fn planning_blocks(entries: &[LeaderboardRow]) -> Vec<Block> {
     if planned.is_empty() {
         return Vec::new();
     }
-    let cell = |v: f64| {
-        if v.is_finite() {
-            format!("{v:.1}")
-        } else {
-            "–".into()
-        }
-    };
+    let cell = |v: f64| value_or_dash(v, 1);
     let t = Table::new(&[
         "solver",
         "scenes",

@@ -55,6 +55,13 @@ fn of_executor(entries: &[LeaderboardRow], executor: Executor) -> Vec<&Leaderboa
     entries.iter().filter(|e| e.executor == executor).collect()
 }
 
+/// The exact solver's row among one executor's `rows`.
+fn exact_row<'a>(rows: &[&'a LeaderboardRow], exact: &str) -> Option<&'a LeaderboardRow> {
+    rows.iter()
+        .find(|e| e.identity.base_solver == exact)
+        .copied()
+}
+
 /// The executors that ran, in `Executor::ALL` order.
 fn executors(entries: &[LeaderboardRow]) -> Vec<Executor> {
     Executor::ALL
@@ -79,12 +86,9 @@ fn winners(entries: &[LeaderboardRow], exact: &str) -> Table {
             .filter(|e| e.rank_group == best.rank_group)
             .map(|e| e.solver.as_str())
             .collect();
-        let exact_cell = rows
-            .iter()
-            .find(|e| e.identity.base_solver == exact)
-            .map_or("did not run".into(), |e| {
-                format!("{:.1} ({})", e.success_5mm_pct, e.rank_group)
-            });
+        let exact_cell = exact_row(&rows, exact).map_or("did not run".into(), |e| {
+            format!("{:.1} ({})", e.success_5mm_pct, e.rank_group)
+        });
         t.push(vec![
             x.name().into(),
             best.solver.clone(),
@@ -109,7 +113,7 @@ fn sanity_sentence(entries: &[LeaderboardRow], exact: &str) -> String {
         .into_iter()
         .filter_map(|x| {
             let rows = of_executor(entries, x);
-            let e = rows.iter().find(|e| e.identity.base_solver == exact)?;
+            let e = exact_row(&rows, exact)?;
             (e.rank_group != rows[0].rank_group).then(|| {
                 format!(
                     "{}: {} leads with {:.1}% (group {}), {exact} {:.1}% (group {})",
