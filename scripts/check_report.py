@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Opens report.html files in headless Chromium, as a reader at 1280 px would, and checks what
-they see: every figure (inline SVG or image) loads with a non-zero size inside the page, nothing
-makes the page scroll sideways (wide tables scroll inside their own box), and no script error.
+they see: every figure (inline SVG or image) loads with a non-zero size inside the page once every
+fold is opened, nothing makes the page scroll sideways (wide tables scroll inside their own box),
+every sortable table sorts when its first header is clicked, and no script error.
 
     scripts/check_report.py results/reference/report.html [...]
     scripts/check_report.py --self-test   # a broken page must fail every check
@@ -25,7 +26,22 @@ HEAD_PROBE = """<script>window.__reportErrors=[];
 window.addEventListener('error',function(e){window.__reportErrors.push(String(e.message||e.type)+' '+String((e.target&&e.target.src)||''))},true);</script>"""
 
 BODY_PROBE = """<script>(function(){
+function key(s){var m=s.trim().match(/^[-+]?[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?/i);return m?parseFloat(m[0]):null}
+function sorts(t){
+  var before=Array.prototype.map.call(t.tBodies[0].rows,function(r){return r.cells[0]?r.cells[0].textContent:''});
+  t.tHead.rows[0].cells[0].click();
+  var after=Array.prototype.map.call(t.tBodies[0].rows,function(r){return r.cells[0]?r.cells[0].textContent:''});
+  if(after.length!==before.length)return false;
+  for(var i=1;i<after.length;i++){var a=key(after[i-1]),b=key(after[i]);
+    if(a!==null&&b!==null&&a>b)return false;if(a===null&&b!==null)return false;}
+  return true;
+}
 function check(){
+  document.querySelectorAll('details').forEach(function(d){d.open=true});
+  var unsorted=[];
+  document.querySelectorAll('table.sortable').forEach(function(t,i){
+    if(t.tBodies.length&&t.tBodies[0].rows.length>2&&t.tHead&&!sorts(t))unsorted.push('table '+i+' ('+t.tHead.rows[0].cells[0].textContent+')');
+  });
   var width=document.documentElement.clientWidth;
   var figures=[],bad=[];
   document.querySelectorAll('svg,img').forEach(function(el){
@@ -39,7 +55,8 @@ function check(){
   var out=document.createElement('pre');
   out.id='report-check';
   out.textContent=JSON.stringify({errors:window.__reportErrors,viewport:width,
-    scroll_width:document.documentElement.scrollWidth,figures:figures.length,bad_figures:bad});
+    scroll_width:document.documentElement.scrollWidth,figures:figures.length,bad_figures:bad,
+    sortable:document.querySelectorAll('table.sortable').length,unsorted:unsorted});
   document.body.appendChild(out);
 }
 if(document.readyState==='complete')check();else window.addEventListener('load',check);
@@ -47,7 +64,9 @@ if(document.readyState==='complete')check();else window.addEventListener('load',
 
 BROKEN_PAGE = """<!DOCTYPE html><html><head><meta charset="utf-8"></head><body>
 <div style="width:2000px">too wide</div><img src="missing.png" alt="missing">
-<svg width="0" height="0"></svg><script>undefinedFunction();</script></body></html>"""
+<svg width="0" height="0"></svg><script>undefinedFunction();</script>
+<table class="sortable"><thead><tr><th>n</th></tr></thead><tbody><tr><td>3</td></tr><tr><td>1</td></tr><tr><td>2</td></tr></tbody></table>
+<details><summary>folded</summary><svg width="0" height="0"></svg></details></body></html>"""
 
 
 def chromium():
@@ -90,6 +109,8 @@ def failures(result):
         out.append(f"the page scrolls sideways: {result['scroll_width']} px wide in a {result['viewport']} px window")
     if result["bad_figures"]:
         out.append(f"figures not shown inside the page: {result['bad_figures']}")
+    if result["unsorted"]:
+        out.append(f"tables that do not sort on a click of their first header: {result['unsorted']}")
     return out
 
 
@@ -105,7 +126,7 @@ def check_file(browser, path):
         return False
     bad = failures(result)
     status = "ok" if not bad else "FAILED"
-    print(f"{path}: {status}: {result['figures']} figures, page {result['scroll_width']} px in {result['viewport']} px, {len(result['errors'])} script errors")
+    print(f"{path}: {status}: {result['figures']} figures, {result['sortable']} sortable tables, page {result['scroll_width']} px in {result['viewport']} px, {len(result['errors'])} script errors")
     for b in bad:
         print(f"  {b}")
     return not bad
@@ -119,7 +140,7 @@ def self_test(browser):
         print(f"self-test: the probe did not report ({err})")
         return False
     bad = failures(result)
-    want = ["script or load errors", "scrolls sideways", "figures not shown"]
+    want = ["script or load errors", "scrolls sideways", "figures not shown", "do not sort"]
     missed = [w for w in want if not any(w in b for b in bad)]
     print(f"self-test: the broken page fails {len(want) - len(missed)} of {len(want)} checks" + (f"; missed: {missed}" if missed else ""))
     return not missed

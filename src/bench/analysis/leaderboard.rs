@@ -346,7 +346,10 @@ pub fn blocks(entries: &[LeaderboardRow], archs: &[ArchitectureSummary]) -> Vec<
     for e in entries {
         let mut row = vec![
             format!("{} ({})", e.rank, e.rank_group),
-            e.solver.clone(),
+            match e.identity.is_users_model() {
+                true => format!("{} (yours)", e.solver),
+                false => e.solver.clone(),
+            },
             e.scenes.to_string(),
             ci_cell(e.success_5mm_pct, e.success_5mm_ci_lo, e.success_5mm_ci_hi),
             format!("{:.1}", e.success_10mm_pct),

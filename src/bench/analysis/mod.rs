@@ -5,3 +5,5 @@ pub mod balance_designs;
 pub mod balance_study;
 pub mod failure_attribution;
 pub mod leaderboard;
+pub mod pairwise;
+pub mod worst_scenes;

@@ -174,7 +174,10 @@ fn others_table(entries: &[LeaderboardRow], exact: &str) -> Table {
             });
         t.push(vec![
             e.solver.clone(),
-            kind_name(e.identity.solver_kind).into(),
+            match e.identity.is_users_model() {
+                true => "your model".into(),
+                false => kind_name(e.identity.solver_kind).into(),
+            },
             format!("{:.1}", e.success_5mm_pct),
             format!(
                 "{:.1} [{:.1}, {:.1}]",

@@ -1,10 +1,13 @@
 //! Leaderboard figures: success and collision rate per solver with their Wilson CIs, the
 //! final-error vs collision Pareto chart, and the distribution of per-scene minimum clearance per
-//! solver (box: p25–p75, whiskers p5–p95, median).
+//! solver (box: p25–p75, whiskers p5–p95, median), success and collision per stratum, and what
+//! each executor changes per solver.
+use crate::bench::analysis::leaderboard::STRATA;
 use crate::error::{Error, Result};
-use crate::figures::common::{category_label, svg_document, Area, DrawError};
+use crate::figures::common::{category_label, series_colour, svg_document, Area, DrawError};
 use crate::schema::bench_scenes::BenchSceneRow;
 use crate::schema::leaderboard::LeaderboardRow;
+use crate::sim::{Executor, Stratum};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
@@ -14,6 +17,10 @@ type RowChart<'a, 'b> =
 fn figure_error(e: DrawError) -> Error {
     Error::from(e).context("figure")
 }
+
+/// Width of the solver names left of a chart with one row per solver (fits
+/// `improved-s1+planned+filtered`).
+const ROW_LABEL_PX: u32 = 190;
 
 /// Document size of a chart with one row per solver.
 fn rows_size(entries: &[LeaderboardRow]) -> (u32, u32) {
@@ -34,7 +41,7 @@ fn solver_rows_chart<'a, 'b>(
         .caption(caption, ("sans-serif", 20))
         .margin(10)
         .x_label_area_size(30)
-        .y_label_area_size(120)
+        .y_label_area_size(ROW_LABEL_PX)
         .build_cartesian_2d(x, -0.5..n as f64 - 0.5)?;
     let names: Vec<String> = entries.iter().map(|e| e.solver.clone()).collect();
     chart
@@ -97,19 +104,178 @@ pub fn success_bars_svg(entries: &[LeaderboardRow]) -> Result<String> {
     )
 }
 
-/// Final error (median, log scale) against collision rate, one labelled point per solver; the
-/// solvers no other solver beats on both axes (the Pareto front) are joined by a line.
-pub fn pareto_svg(entries: &[LeaderboardRow]) -> Result<String> {
+/// A stratum's (success %, collision %) of one leaderboard row; NaN where it has no scene.
+fn stratum_rates(e: &LeaderboardRow, stratum: Stratum) -> (f64, f64) {
+    let (n, success, collision) = match stratum {
+        Stratum::Straight => (
+            e.straight_scenes,
+            e.straight_success_5mm_pct,
+            e.straight_collision_pct,
+        ),
+        Stratum::Detour => (
+            e.detour_scenes,
+            e.detour_success_5mm_pct,
+            e.detour_collision_pct,
+        ),
+        Stratum::Narrow => (
+            e.narrow_scenes,
+            e.narrow_success_5mm_pct,
+            e.narrow_collision_pct,
+        ),
+        Stratum::Infeasible => (0, f64::NAN, f64::NAN),
+    };
+    match n {
+        0 => (f64::NAN, f64::NAN),
+        _ => (success, collision),
+    }
+}
+
+/// One panel per stratum of the certificate: success (upper bar) and collision (lower bar) per
+/// solver, so a reader sees where each solver's failures are.
+pub fn strata_svg(entries: &[LeaderboardRow]) -> Result<String> {
+    let (w, h) = rows_size(entries);
+    svg_document((w + 700, h), |root| {
+        let panels = root.split_evenly((1, STRATA.len()));
+        for (panel, &stratum) in panels.iter().zip(&STRATA) {
+            let caption = format!("{} scenes: success / collision %", stratum.as_str());
+            let mut chart = solver_rows_chart(panel, entries, &caption, 0.0..100.0, "% of scenes")?;
+            for (k, (offset, colour)) in
+                [(0.0, RGBColor(70, 130, 180)), (0.4, RGBColor(214, 39, 40))]
+                    .into_iter()
+                    .enumerate()
+            {
+                chart.draw_series(entries.iter().enumerate().filter_map(|(i, e)| {
+                    let rate = [stratum_rates(e, stratum).0, stratum_rates(e, stratum).1][k];
+                    let y = i as f64 - 0.4 + offset;
+                    rate.is_finite()
+                        .then(|| Rectangle::new([(0.0, y), (rate, y + 0.38)], colour.filled()))
+                }))?;
+            }
+        }
+        Ok(())
+    })
+    .map_err(figure_error)
+}
+
+/// A base solver and its rows' (executor, success %, collision %).
+type ExecutorGroup = (String, Vec<(Executor, f64, f64)>);
+
+/// The base solvers that ran more than one executor, in leaderboard order of their best row,
+/// each with its rows' (executor, success %, collision %).
+fn executor_groups(entries: &[LeaderboardRow]) -> Vec<ExecutorGroup> {
+    let mut groups: Vec<ExecutorGroup> = Vec::new();
+    for e in entries {
+        let point = (e.executor, e.success_5mm_pct, e.collision_pct);
+        match groups
+            .iter_mut()
+            .find(|(s, _)| *s == e.identity.base_solver)
+        {
+            Some((_, points)) => points.push(point),
+            None => groups.push((e.identity.base_solver.clone(), vec![point])),
+        }
+    }
+    groups.retain(|(_, points)| points.len() > 1);
+    for (_, points) in &mut groups {
+        points.sort_by_key(|p| Executor::ALL.iter().position(|x| *x == p.0));
+    }
+    groups
+}
+
+const EXECUTOR_X_MAX: f64 = 140.0;
+
+/// What each executor changes: per solver that ran several, success (left) and collision
+/// (right) under every executor, one colour per executor, joined by a line from `direct`.
+pub fn executor_effect_svg(entries: &[LeaderboardRow]) -> Result<String> {
+    let groups = executor_groups(entries);
+    let names: Vec<String> = groups.iter().map(|g| g.0.clone()).collect();
+    let n = names.len().max(1);
+    svg_document((1200, 90 + 34 * n as u32), |root| {
+        let panels = root.split_evenly((1, 2));
+        for (p, panel) in panels.iter().enumerate() {
+            let caption = ["Success % per executor", "Collision % per executor"][p];
+            let mut chart = ChartBuilder::on(panel)
+                .caption(caption, ("sans-serif", 20))
+                .margin(10)
+                .x_label_area_size(30)
+                .y_label_area_size(ROW_LABEL_PX)
+                // Past 100 % is the legend's room, clear of the dots.
+                .build_cartesian_2d(0.0..EXECUTOR_X_MAX, -0.5..n as f64 - 0.5)?;
+            chart
+                .configure_mesh()
+                .disable_y_mesh()
+                .y_labels(n + 1)
+                .y_label_formatter(&|v| category_label(&names, *v))
+                .x_label_formatter(&|v| match *v <= 100.0 {
+                    true => format!("{v:.0}"),
+                    false => String::new(),
+                })
+                .x_desc("% of scenes")
+                .draw()?;
+            let value = |q: &(Executor, f64, f64)| if p == 0 { q.1 } else { q.2 };
+            for (i, (_, points)) in groups.iter().enumerate() {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    points
+                        .iter()
+                        .map(|q| (value(q), i as f64))
+                        .collect::<Vec<_>>(),
+                    RGBColor(160, 160, 160).stroke_width(1),
+                )))?;
+            }
+            for executor in Executor::ALL {
+                let k = Executor::ALL
+                    .iter()
+                    .position(|x| *x == executor)
+                    .unwrap_or(0);
+                let colour = series_colour(k);
+                let dots: Vec<(f64, f64)> = groups
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(i, (_, points))| {
+                        points
+                            .iter()
+                            .filter(move |q| q.0 == executor)
+                            .map(move |q| (value(q), i as f64))
+                    })
+                    .collect();
+                if dots.is_empty() {
+                    continue;
+                }
+                chart
+                    .draw_series(dots.into_iter().map(|d| Circle::new(d, 6, colour.filled())))?
+                    .label(executor.name())
+                    .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()?;
+        }
+        Ok(())
+    })
+    .map_err(figure_error)
+}
+
+/// A log-scale x against a percentage y, one labelled point per solver, with the solvers no
+/// other beats on both axes (lower x; lower or, with `higher_y_better`, higher y) joined.
+struct FrontChart<'a> {
+    caption: &'a str,
+    x_desc: &'a str,
+    y_desc: &'a str,
+    higher_y_better: bool,
+}
+
+fn front_svg(
+    entries: &[LeaderboardRow],
+    spec: &FrontChart,
+    point: &dyn Fn(&LeaderboardRow) -> (f64, f64),
+) -> Result<String> {
     let pts: Vec<(f64, f64, &str)> = entries
         .iter()
-        .filter(|e| e.final_error_mm_median.is_finite() && e.collision_pct.is_finite())
-        .map(|e| {
-            (
-                e.final_error_mm_median.max(1e-4),
-                e.collision_pct,
-                e.solver.as_str(),
-            )
-        })
+        .map(|e| (point(e), e.solver.as_str()))
+        .filter(|((x, y), _)| x.is_finite() && y.is_finite())
+        .map(|((x, y), name)| (x.max(1e-4), y, name))
         .collect();
     let (lo, hi) = pts.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
         (lo.min(p.0), hi.max(p.0))
@@ -120,13 +286,12 @@ pub fn pareto_svg(entries: &[LeaderboardRow]) -> Result<String> {
         (lo / 2.0, hi * 2.0)
     };
     let ymax = pts.iter().map(|p| p.1).fold(10.0f64, f64::max) * 1.1;
-    let front = pareto_front(&pts);
+    let sign = if spec.higher_y_better { -1.0 } else { 1.0 };
+    let oriented: Vec<(f64, f64, &str)> = pts.iter().map(|p| (p.0, sign * p.1, p.2)).collect();
+    let front = pareto_front(&oriented);
     svg_document((900, 520), |root| {
         let mut chart = ChartBuilder::on(root)
-            .caption(
-                "Final error vs collision rate (lower left is better; line: Pareto front)",
-                ("sans-serif", 20),
-            )
+            .caption(spec.caption, ("sans-serif", 20))
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(60)
@@ -136,8 +301,8 @@ pub fn pareto_svg(entries: &[LeaderboardRow]) -> Result<String> {
             .x_labels(6)
             .x_label_formatter(&|v| crate::figures::common::tick(*v, if *v < 1.0 { 3 } else { 1 }))
             .max_light_lines(1)
-            .x_desc("median final error (mm, log scale)")
-            .y_desc("collision rate (%)")
+            .x_desc(spec.x_desc)
+            .y_desc(spec.y_desc)
             .draw()?;
         chart.draw_series(LineSeries::new(
             front.iter().map(|&i| (pts[i].0, pts[i].1)),
@@ -151,6 +316,34 @@ pub fn pareto_svg(entries: &[LeaderboardRow]) -> Result<String> {
         Ok(())
     })
     .map_err(figure_error)
+}
+
+/// Final error (median, log scale) against collision rate, one labelled point per solver; the
+/// solvers no other solver beats on both axes (the Pareto front) are joined by a line.
+pub fn pareto_svg(entries: &[LeaderboardRow]) -> Result<String> {
+    let spec = FrontChart {
+        caption: "Final error vs collision rate (lower left is better; line: Pareto front)",
+        x_desc: "median final error (mm, log scale)",
+        y_desc: "collision rate (%)",
+        higher_y_better: false,
+    };
+    front_svg(entries, &spec, &|e| {
+        (e.final_error_mm_median, e.collision_pct)
+    })
+}
+
+/// Accuracy against safety: median IK error (log scale) against success, one point per solver
+/// row, the Pareto front joined (upper left is better).
+pub fn accuracy_vs_success_svg(entries: &[LeaderboardRow]) -> Result<String> {
+    let spec = FrontChart {
+        caption: "Success vs IK error (upper left is better; line: Pareto front)",
+        x_desc: "median IK error of the solver's answers (mm, log scale)",
+        y_desc: "success 5 mm (%)",
+        higher_y_better: true,
+    };
+    front_svg(entries, &spec, &|e| {
+        (e.ik_error_mm_median, e.success_5mm_pct)
+    })
 }
 
 /// Indices of the points not dominated on (x, y) both lower-is-better, sorted by x.
@@ -243,6 +436,41 @@ pub fn clearance_distribution_svg(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn row(base: &str, executor: Executor, success: f64) -> LeaderboardRow {
+        let mut r = LeaderboardRow {
+            solver: base.to_string(),
+            executor,
+            success_5mm_pct: success,
+            ..LeaderboardRow::default()
+        };
+        r.identity.base_solver = base.to_string();
+        r
+    }
+
+    #[test]
+    fn executor_groups_keep_solvers_with_several_executors_in_executor_order() {
+        let entries = [
+            row("a", Executor::Planned, 90.0),
+            row("b", Executor::Direct, 80.0),
+            row("a", Executor::Direct, 70.0),
+            row("a", Executor::PlannedFiltered, 60.0),
+        ];
+        let groups = executor_groups(&entries);
+        assert_eq!(groups.len(), 1, "b ran one executor only");
+        let order: Vec<Executor> = groups[0].1.iter().map(|p| p.0).collect();
+        assert_eq!(
+            order,
+            [
+                Executor::Direct,
+                Executor::Planned,
+                Executor::PlannedFiltered
+            ]
+        );
+        let svg = executor_effect_svg(&entries).unwrap();
+        assert!(svg.matches("<circle").count() >= 6, "3 dots per panel");
+        assert!(strata_svg(&entries).unwrap().contains("narrow scenes"));
+    }
 
     #[test]
     fn the_pareto_front_keeps_only_undominated_solvers() {

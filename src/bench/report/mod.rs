@@ -8,8 +8,10 @@ pub mod leaderboard_figures;
 pub mod merge;
 pub mod paper2d_table;
 pub mod robots;
+pub mod solver_pages;
 use crate::bench::analysis::balance_analysis;
 use crate::bench::analysis::leaderboard;
+use crate::bench::analysis::pairwise;
 use crate::bench::report::document::{Block, Table};
 use crate::bench::run::accuracy;
 use crate::bench::run::Shard;
@@ -26,7 +28,7 @@ use crate::schema::zoo::ZooRow;
 use crate::util::atomic_file::write_bytes_atomically;
 use crate::util::csv_rows::{self, CsvRow};
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 /// Columns of the latency table (from `timings.csv`).
@@ -107,9 +109,23 @@ pub fn report(
         cfg.seed,
         out,
     )?;
-    let headline = headline::blocks(&entries, study.summary.lines().next());
-    let board = leaderboard::blocks(&entries, &archs);
-    let board_md = document::to_markdown(&[headline.clone(), board.clone()].concat());
+    let comparisons = pairwise::compare_user_models(&table, cfg.seed, cfg.bootstrap_resamples)?;
+    let mut headline = headline::blocks(&entries, study.summary.lines().next());
+    headline.extend(
+        pairwise::sentences(&comparisons)
+            .into_iter()
+            .map(Block::Paragraph),
+    );
+    write_figures(out, &table, &entries)?;
+    let board = with_figures_after_first_table(leaderboard::blocks(&entries, &archs), out);
+    let board_md = document::to_markdown(
+        &[
+            headline.clone(),
+            pairwise::blocks(&comparisons),
+            board.clone(),
+        ]
+        .concat(),
+    );
     write_text(out, "leaderboard.md", &board_md)?;
     csv_rows::write_rows(&out.join("leaderboard.csv"), &entries)?;
     let accuracy_blocks = accuracy::blocks(&accuracy_rows);
@@ -127,26 +143,27 @@ pub fn report(
     )?));
     let latency_md = document::to_markdown(&latency);
 
-    write_text(
-        out,
-        "success_rate.svg",
-        &figures::success_bars_svg(&entries)?,
-    )?;
-    write_text(
-        out,
-        "collision_rate.svg",
-        &figures::collision_bars_svg(&entries)?,
-    )?;
-    write_text(out, "pareto.svg", &figures::pareto_svg(&entries)?)?;
-    write_text(
-        out,
-        "clearance_distribution.svg",
-        &figures::clearance_distribution_svg(&table, &entries)?,
-    )?;
+    let failures: Vec<crate::schema::failure_attribution::FailureRow> =
+        read_required(out, "failure_attribution.csv")?;
+    let latency_rows: Vec<crate::schema::accuracy::LatencyRow> =
+        read_required(out, "accuracy_latency.csv")?;
+    let pages = solver_pages::blocks(&solver_pages::RunFiles {
+        table: &table,
+        entries: &entries,
+        accuracy: &accuracy_rows,
+        latency: &latency_rows,
+        timings: &timings,
+        failures: &failures,
+        dir: out,
+    });
+    write_text(out, "solvers.md", &document::to_markdown(&pages))?;
+    let mut balance = study.blocks.clone();
+    balance.extend(present_figures(out, &BALANCE_FIGURES));
     let sections = [
         ("Summary", headline),
+        ("Your models compared", pairwise::blocks(&comparisons)),
         ("Leaderboard", board),
-        ("Balance versus safety", study.blocks.clone()),
+        ("Balance versus safety", balance),
         ("IK accuracy", accuracy_blocks),
         ("Zoo networks (training)", zoo_blocks),
         ("Paper protocol (paper2d)", paper2d_blocks),
@@ -154,12 +171,13 @@ pub fn report(
             "Latency and timings (wall clock, machine dependent)",
             latency,
         ),
+        ("Per solver", pages),
     ];
     let title = match &cfg.robot {
         Some(robot) => format!("iknet-bench report: {robot}"),
         None => "iknet-bench report".to_string(),
     };
-    write_html(out, &title, &sections, &report_figures(out, &entries))?;
+    write_html(out, &title, &sections)?;
     let summary = serde_json::json!({
         "crate_version": env!("CARGO_PKG_VERSION"),
         "git_commit": env!("IKNET_BENCH_BUILD_COMMIT"),
@@ -189,146 +207,128 @@ pub fn report(
     ))
 }
 
-/// The figures of `report.html`, in order: bench charts, scene renders, per-solver heatmaps.
-fn report_figures(
+/// The leaderboard's figures (file, caption), written by [`write_figures`].
+const LEADERBOARD_FIGURES: [(&str, &str); 7] = [
+    ("success_rate.svg", "Success rate per solver"),
+    ("collision_rate.svg", "Collision rate per solver"),
+    (
+        "accuracy_vs_success.svg",
+        "Success vs IK error (Pareto: the solvers no other beats on both)",
+    ),
+    ("pareto.svg", "Final error vs collision rate (Pareto)"),
+    (
+        "strata.svg",
+        "Success and collisions per stratum of the certificate",
+    ),
+    (
+        "executor_effect.svg",
+        "What each executor changes per solver",
+    ),
+    ("clearance_distribution.svg", "Clearance distributions"),
+];
+
+/// The balance study's figures, drawn by the study when it has the data for them.
+const BALANCE_FIGURES: [(&str, &str); 3] = [
+    (
+        "balance_forest.svg",
+        "Balance ↔ safety: effects of every design (forest plot)",
+    ),
+    (
+        "balance_vs_clearance.svg",
+        "Balance vs clearance (one point per solver)",
+    ),
+    (
+        "failure_profile.svg",
+        "Failure attribution: mean profile of failed vs succeeded scenes",
+    ),
+];
+
+fn write_figures(
     out: &Path,
+    table: &[crate::schema::bench_scenes::BenchSceneRow],
     entries: &[crate::schema::leaderboard::LeaderboardRow],
-) -> Vec<(String, PathBuf)> {
-    let mut figures: Vec<(String, PathBuf)> = vec![
-        ("Success rate".into(), out.join("success_rate.svg")),
-        (
-            "Final error vs collision rate (Pareto)".into(),
-            out.join("pareto.svg"),
-        ),
-        ("Collision rate".into(), out.join("collision_rate.svg")),
-        (
-            "Clearance distributions".into(),
-            out.join("clearance_distribution.svg"),
-        ),
-    ];
-    for (caption, file) in [
-        (
-            "Balance ↔ safety: effects of every design (forest plot)",
-            "balance_forest.svg",
-        ),
-        (
-            "Failure attribution: mean profile of failed vs succeeded scenes",
-            "failure_profile.svg",
-        ),
-    ] {
-        if out.join(file).is_file() {
-            figures.push((caption.into(), out.join(file)));
-        }
-    }
-    let balance = out.join("balance_vs_clearance.svg");
-    if balance.is_file() {
-        // Absent when fewer than two solvers give a line fit.
-        figures.push((
-            "Balance vs clearance (one point per solver)".into(),
-            balance,
-        ));
-    }
-    // Step-by-step renders of a few scenes (paper Figs. 10–15), when `bench` produced them.
-    if let Ok(dir) = std::fs::read_dir(out.join("renders")) {
-        let mut renders: Vec<PathBuf> = dir
-            .filter_map(|e| e.ok())
-            .map(|e| e.path())
-            .filter(|p| p.extension().is_some_and(|x| x == "svg"))
-            .collect();
-        renders.sort();
-        for r in renders {
-            let name = r
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("")
-                .to_string();
-            figures.push((format!("Scene render: {name}"), r));
-        }
-    }
-    for e in entries {
-        // Executor rows (`solver+executor`) share their solver's attributions: no folder.
-        let heatmap = out
-            .join("xai")
-            .join(&e.solver)
-            .join("importance_heatmap.svg");
-        if heatmap.is_file() {
-            figures.push((format!("{}: normalised SHAP importance", e.solver), heatmap));
-        }
-    }
-    figures
+) -> Result<()> {
+    write_text(
+        out,
+        "success_rate.svg",
+        &figures::success_bars_svg(entries)?,
+    )?;
+    write_text(
+        out,
+        "collision_rate.svg",
+        &figures::collision_bars_svg(entries)?,
+    )?;
+    write_text(
+        out,
+        "accuracy_vs_success.svg",
+        &figures::accuracy_vs_success_svg(entries)?,
+    )?;
+    write_text(out, "pareto.svg", &figures::pareto_svg(entries)?)?;
+    write_text(out, "strata.svg", &figures::strata_svg(entries)?)?;
+    write_text(
+        out,
+        "executor_effect.svg",
+        &figures::executor_effect_svg(entries)?,
+    )?;
+    write_text(
+        out,
+        "clearance_distribution.svg",
+        &figures::clearance_distribution_svg(table, entries)?,
+    )
 }
+
+/// Figure blocks for the files of `list` that exist in `out`.
+fn present_figures(out: &Path, list: &[(&str, &str)]) -> Vec<Block> {
+    list.iter()
+        .filter(|(file, _)| out.join(file).is_file())
+        .map(|(file, caption)| Block::figure(*caption, *file))
+        .collect()
+}
+
+/// The leaderboard's blocks with its figures right below its main table.
+fn with_figures_after_first_table(mut board: Vec<Block>, out: &Path) -> Vec<Block> {
+    let at = board
+        .iter()
+        .position(|b| matches!(b, Block::Table(_)))
+        .map_or(board.len(), |i| i + 1);
+    let figures = present_figures(out, &LEADERBOARD_FIGURES);
+    board.splice(at..at, figures);
+    board
+}
+
+/// Sorts a table by the clicked column (numbers by value, then text; a second click reverses).
+const SORT_SCRIPT: &str = "<script>document.querySelectorAll('table.sortable').forEach(function(t){\
+var hs=t.tHead.rows[0].cells;Array.prototype.forEach.call(hs,function(th,i){th.title='click to sort';\
+th.addEventListener('click',function(){var b=t.tBodies[0],rows=Array.prototype.slice.call(b.rows),\
+dir=th.getAttribute('data-sort')==='asc'?-1:1;Array.prototype.forEach.call(hs,function(h){h.removeAttribute('data-sort')});\
+th.setAttribute('data-sort',dir>0?'asc':'desc');function key(r){var s=r.cells[i]?r.cells[i].textContent.trim():'';\
+var m=s.match(/^[-+]?[0-9]+(\\.[0-9]+)?(e[-+]?[0-9]+)?/i);return m?parseFloat(m[0]):s}\
+rows.sort(function(p,q){var x=key(p),y=key(q),xn=typeof x==='number',yn=typeof y==='number';\
+if(xn&&yn)return dir*(x-y);if(xn!==yn)return xn?-1:1;return dir*x.localeCompare(y)});\
+rows.forEach(function(r){b.appendChild(r)})})})});</script>";
 
 const STYLE: &str = "body{font-family:sans-serif;margin:2em auto;max-width:1240px;padding:0 1em}\
 h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}\
 .table{overflow-x:auto}table{border-collapse:collapse;font-size:12px}\
-th,td{border:1px solid #ccc;padding:2px 6px;text-align:left}th{background:#eee}\
-figure{margin:1em 0}figure svg{max-width:100%;height:auto}\
+th,td{border:1px solid #ccc;padding:2px 6px;text-align:left}th{background:#eee;cursor:pointer}\
+th[data-sort=asc]::after{content:' ▲'}th[data-sort=desc]::after{content:' ▼'}\
+details.fold{margin:.6em 0}details.fold>summary{cursor:pointer;font-weight:bold;color:#235}\
+.figures{display:grid;grid-template-columns:repeat(auto-fit,minmax(540px,1fr));gap:1em;align-items:start}\
+figure{margin:0}.figures figure.wide{grid-column:1/-1}figure svg{max-width:100%;height:auto}\
 figcaption{font-size:13px;color:#444}";
 
-/// A self-contained `report.html`: the sections, then the SVG figures inlined (no external
-/// files or scripts). Every figure scales to the page width.
-fn write_html(
-    out: &Path,
-    title: &str,
-    sections: &[(&str, Vec<Block>)],
-    figures: &[(String, PathBuf)],
-) -> Result<()> {
+/// A self-contained `report.html`: the sections with their figures inlined and the sorting
+/// script (no external files or scripts: it works offline from `file://`).
+fn write_html(out: &Path, title: &str, sections: &[(&str, Vec<Block>)]) -> Result<()> {
     let title = document::escape_html(title);
     let mut html = format!(
         "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width\"><title>{title}</title><style>{STYLE}</style></head><body><h1>{title}</h1>\n"
     );
-    for (title, blocks) in sections {
-        html.push_str(&document::section_html(title, blocks));
+    // A section without blocks (no model of the user's ran) is left out.
+    for (title, blocks) in sections.iter().filter(|(_, b)| !b.is_empty()) {
+        html.push_str(&document::section_html(title, blocks, out)?);
     }
-    html.push_str("<h2>Figures</h2>\n");
-    for (caption, path) in figures {
-        let svg = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        let body = svg.find("<svg").map(|i| &svg[i..]).unwrap_or(&svg);
-        html.push_str(&format!(
-            "<figure>{}<figcaption>{}</figcaption></figure>\n",
-            responsive_svg(body),
-            document::escape_html(caption)
-        ));
-    }
+    html.push_str(SORT_SCRIPT);
     html.push_str("</body></html>\n");
     write_text(out, "report.html", &html)
-}
-
-/// Gives an inline SVG a viewBox from its width/height, so CSS can scale it to the page.
-fn responsive_svg(svg: &str) -> String {
-    let Some(end) = svg.find('>') else {
-        return svg.to_string();
-    };
-    let open = &svg[..end];
-    if open.contains("viewBox") {
-        return svg.to_string();
-    }
-    let attr = |name: &str| -> Option<f64> {
-        let key = format!(" {name}=\"");
-        let start = open.find(&key)? + key.len();
-        let len = open[start..].find('"')?;
-        open[start..start + len].trim_end_matches("px").parse().ok()
-    };
-    match (attr("width"), attr("height")) {
-        (Some(w), Some(h)) => format!("{open} viewBox=\"0 0 {w} {h}\"{}", &svg[end..]),
-        _ => svg.to_string(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn svgs_get_a_view_box_so_they_scale() {
-        let s = responsive_svg("<svg width=\"1600\" height=\"400\" xmlns=\"x\"><g/></svg>");
-        assert!(
-            s.starts_with(
-                "<svg width=\"1600\" height=\"400\" xmlns=\"x\" viewBox=\"0 0 1600 400\">"
-            ),
-            "{s}"
-        );
-        let kept = "<svg viewBox=\"0 0 1 1\"></svg>";
-        assert_eq!(responsive_svg(kept), kept);
-    }
 }

@@ -1,6 +1,7 @@
 //! The bench pipeline: zoo → accuracy → static and dynamic suites for every solver (`scenes.csv`)
 //! → global attributions → the paper2d table → renders, then the report stage, which reads only
 //! the files written here (so `merge` of shard folders reports exactly like one run).
+use crate::bench::analysis::worst_scenes;
 use crate::bench::report::paper2d_table;
 use crate::bench::report::{self, StageTimes};
 use crate::bench::run::accuracy;
@@ -12,7 +13,7 @@ use crate::error::{Context, Error, Result};
 use crate::explain::{explain, ExplainConfig};
 use crate::kinematics::{ArmChain, ToolFrame};
 use crate::robot::RobotModel;
-use crate::schema::bench_scenes::SolverIdentity;
+use crate::schema::bench_scenes::{self, SolverIdentity};
 use crate::schema::zoo::ZooRow;
 use crate::sim::{SimContext, Suite};
 use crate::solvers::registry::{default_upstream_path, resolve_on};
@@ -300,7 +301,8 @@ fn global_attribution(
 /// Step-by-step renders (paper Figs. 10–15, in 3-D truth): the first scene of each suite for the
 /// analytic solver, the upstream IKNet and the first seed of each architecture, executed
 /// `direct`; and for the analytic solver under `planned+filtered` (its planned path and the
-/// filter's interventions drawn), named by its leaderboard row.
+/// filter's interventions drawn), named by its leaderboard row; and every solver's worst scene
+/// under `direct` (see [`worst_scenes`]).
 fn render_scenes(
     cfg: &BenchConfig,
     direct: &SimContext,
@@ -345,6 +347,21 @@ fn render_scenes(
                 )?;
             }
         }
+    }
+    let table = bench_scenes::read(&out.join("scenes.csv"))?;
+    for s in solvers {
+        let name = s.name();
+        let rows = bench_scenes::of_solver(&table, &name);
+        let Some(row) = worst_scenes::worst(&rows, 1).first().map(|r| &r.scene) else {
+            continue;
+        };
+        let file = dir.join(format!("{}-{}-{name}.svg", row.suite.name(), row.index));
+        if file.is_file() {
+            continue;
+        }
+        let scene = direct.generator.generate(row.suite, cfg.seed, row.index)?;
+        let (r, trace) = direct.run_traced(s.as_ref(), &scene)?;
+        scene_render::render_episode(&file, direct, &scene, &trace, &r)?;
     }
     Ok(())
 }
