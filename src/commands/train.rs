@@ -8,7 +8,7 @@ use std::path::Path;
 /// The `train` subcommand's flags.
 #[derive(Debug, Clone, clap::Args)]
 pub struct TrainArgs {
-    /// original | improved | focused
+    /// original | improved | focused (the paper's) | mlp (a plain ReLU MLP baseline)
     #[arg(long)]
     pub arch: String,
     /// Training seed: names the dataset, the initial weights, the shuffling and the dropout masks
@@ -20,9 +20,10 @@ pub struct TrainArgs {
     /// Largest number of epochs (early stopping usually ends sooner)
     #[arg(long, default_value_t = 200)]
     pub epochs: usize,
-    /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE)
-    #[arg(long, default_value = "fk")]
-    pub loss: String,
+    /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE); default fk for the
+    /// paper's architectures, joint for mlp
+    #[arg(long)]
+    pub loss: Option<String>,
     /// How the first layer sees the orientation: quaternion (the paper's) | rot6d (the
     /// rotation matrix's first two columns, continuous in the rotation; `nets::input_encoding`)
     #[arg(long, default_value = "quaternion")]

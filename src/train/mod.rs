@@ -17,7 +17,7 @@ use std::path::Path;
 /// One training run's settings (the `train` subcommand's flags, and the zoo's members).
 #[derive(Debug, Clone)]
 pub struct TrainSettings {
-    /// original | improved | focused
+    /// original | improved | focused | mlp
     pub arch: String,
     /// Names the dataset, the initial weights, the shuffling and the dropout masks.
     pub seed: u64,
@@ -25,8 +25,9 @@ pub struct TrainSettings {
     pub samples: usize,
     /// Largest number of epochs (early stopping usually ends sooner).
     pub max_epochs: usize,
-    /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE)
-    pub loss: String,
+    /// fk (eq. 5 through differentiable FK) | joint (joint-space MSE); None = the
+    /// architecture's [`default_objective`]
+    pub loss: Option<String>,
     /// quaternion | rot6d (see `nets::architectures::input_encoding`).
     pub input_encoding: String,
     /// Show the per-epoch progress bar (the training curve CSV is written either way).
@@ -72,21 +73,27 @@ impl Drop for IntraOpThreadsGuard {
 
 /// The paper's layer widths of the architecture named `name`.
 pub fn arch_spec(name: &str) -> Result<ArchSpec> {
-    Ok(match Architecture::parse(name)? {
-        Architecture::Original => ArchSpec::original(),
-        Architecture::Improved => ArchSpec::improved(),
-        Architecture::Focused => ArchSpec::focused(),
-    })
+    Ok(ArchSpec::of(Architecture::parse(name)?))
+}
+
+/// What an architecture trains on unless told otherwise (and always in the zoo): the paper's
+/// pose loss (eq. 5) for its three, the plain joint-space MSE for the MLP baseline.
+pub fn default_objective(arch: Architecture) -> Objective {
+    match arch {
+        Architecture::Mlp => Objective::JointMse,
+        Architecture::Original | Architecture::Improved | Architecture::Focused => Objective::Pose,
+    }
 }
 
 /// Trains one model and writes its folder. Split: 80% train, 10% validation, 10% test, from one
 /// dataset whose seed is derived from the training seed (so a seed names the whole run).
 pub fn train_model(chain: &ArmChain, args: &TrainSettings, out: &Path) -> Result<EvalReport> {
     let spec = arch_spec(&args.arch)?.with_input(InputEncoding::parse(&args.input_encoding)?);
-    let objective = match args.loss.as_str() {
-        "fk" => Objective::Pose,
-        "joint" => Objective::JointMse,
-        other => return Err(Error::unknown_name("loss", other, "fk or joint")),
+    let objective = match args.loss.as_deref() {
+        None => default_objective(spec.architecture),
+        Some("fk") => Objective::Pose,
+        Some("joint") => Objective::JointMse,
+        Some(other) => return Err(Error::unknown_name("loss", other, "fk or joint")),
     };
     if args.samples < 100 {
         return Err(Error::Invalid("--samples must be at least 100".into()));

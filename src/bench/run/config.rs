@@ -112,6 +112,7 @@ impl Default for BenchConfig {
                 "improved-s1",
                 "focused-s1",
                 "original-s1",
+                "mlp-s1",
             ]
             .map(String::from)
             .to_vec(),

@@ -7,7 +7,6 @@ use crate::bench::zoo::manifest::{ManifestMember, ZooManifest, MEMBER_FILES};
 use crate::error::{Error, Result};
 use crate::kinematics::ArmChain;
 use crate::nets::import::checkpoint::load_metadata;
-use crate::nets::training::config::Objective;
 use crate::nets::training::loss::LossConfig;
 use crate::nets::Architecture;
 use crate::nets::InputEncoding;
@@ -129,7 +128,7 @@ pub fn ensure_zoo(
                     seed: m.seed,
                     samples,
                     max_epochs: epochs,
-                    loss: "fk".into(),
+                    loss: None,
                     input_encoding: recipe.input.name().into(),
                     show_progress: true,
                 };
@@ -229,7 +228,7 @@ fn train_in_subprocesses(
             .args(["--samples", &recipe.samples.to_string()])
             .args(["--epochs", &recipe.epochs.to_string()])
             .args(["--input-encoding", recipe.input.name()])
-            .args(["--loss", "fk", "--no-progress"])
+            .arg("--no-progress")
             .arg("--out")
             .arg(&m.folder)
             .stdin(Stdio::null())
@@ -379,9 +378,10 @@ fn check_member(folder: &Path, arch: &str, seed: u64, recipe: &ZooRecipe) -> Res
             recipe.input.name()
         ));
     }
-    if meta.training.objective != Some(Objective::Pose) {
+    let zoo_objective = crate::train::default_objective(meta.arch.architecture);
+    if meta.training.objective != Some(zoo_objective) {
         return mismatch(format!(
-            "trained with objective {:?}, the zoo uses the pose loss (eq. 5)",
+            "trained with objective {:?}, the zoo trains {trained_arch} on {zoo_objective:?}",
             meta.training.objective
         ));
     }

@@ -16,21 +16,26 @@ pub enum Architecture {
     Original,
     Improved,
     Focused,
+    /// Not the paper's: the plain baseline a reviewer asks for (a ReLU MLP, no dropout, trained
+    /// on the joint-space MSE), beside the paper's three in the zoo.
+    Mlp,
 }
 
 impl Architecture {
-    pub const ALL: [Architecture; 3] = [
+    pub const ALL: [Architecture; 4] = [
         Architecture::Original,
         Architecture::Improved,
         Architecture::Focused,
+        Architecture::Mlp,
     ];
 
-    /// The architecture's name in files and flags (`original`, `improved`, `focused`).
+    /// The architecture's name in files and flags (`original`, `improved`, `focused`, `mlp`).
     pub fn as_str(self) -> &'static str {
         match self {
             Architecture::Original => "original",
             Architecture::Improved => "improved",
             Architecture::Focused => "focused",
+            Architecture::Mlp => "mlp",
         }
     }
 
@@ -39,7 +44,7 @@ impl Architecture {
             .into_iter()
             .find(|a| a.as_str() == name)
             .ok_or_else(|| {
-                crate::Error::unknown_name("architecture", name, "original, improved or focused")
+                crate::Error::unknown_name("architecture", name, "original, improved, focused or mlp")
             })
     }
 }
@@ -86,6 +91,17 @@ impl ArchSpec {
         }
     }
 
+    /// The plain baseline: 256 → 256 → 256, ReLU, no dropout (the MLP a user exported in the
+    /// issue that asked for it, trained here by the zoo's data and budget rules).
+    pub fn mlp() -> Self {
+        Self {
+            architecture: Architecture::Mlp,
+            hidden: vec![256, 256, 256],
+            dropout: 0.0,
+            input: InputEncoding::Quaternion,
+        }
+    }
+
     /// The same network with another input encoding.
     pub fn with_input(mut self, input: InputEncoding) -> Self {
         self.input = input;
@@ -96,6 +112,7 @@ impl ArchSpec {
             Architecture::Original => Self::original(),
             Architecture::Improved => Self::improved(),
             Architecture::Focused => Self::focused(),
+            Architecture::Mlp => Self::mlp(),
         }
     }
 
@@ -111,7 +128,9 @@ impl ArchSpec {
             );
         }
         let ok = match self.architecture {
-            Architecture::Original | Architecture::Improved => !self.hidden.is_empty(),
+            Architecture::Original | Architecture::Improved | Architecture::Mlp => {
+                !self.hidden.is_empty()
+            }
             Architecture::Focused => self.hidden.len() == 3,
         };
         if !ok {

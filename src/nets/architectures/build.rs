@@ -9,7 +9,8 @@ impl ArchSpec {
     pub fn build(&self, p: &nn::Path) -> Result<Box<dyn IkModule>> {
         self.validate()?;
         Ok(match self.architecture {
-            Architecture::Original => {
+            // The plain MLP is the Original's layer stack with other widths and no dropout.
+            Architecture::Original | Architecture::Mlp => {
                 Box::new(crate::nets::architectures::original::OriginalIkNet::new(
                     p,
                     self.input,

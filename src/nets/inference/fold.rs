@@ -192,7 +192,7 @@ impl FoldedNet {
         let (im, is) = (&im[..], &is[..]);
         let (om, os) = (&norm.output_mean[..], &norm.output_std[..]);
         let graph = match spec.architecture {
-            Architecture::Original => {
+            Architecture::Original | Architecture::Mlp => {
                 let n = spec.hidden.len() + 1;
                 let mut layers = Vec::with_capacity(n);
                 for i in 0..n {
