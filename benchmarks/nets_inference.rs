@@ -4,10 +4,16 @@
 //! zero ReLU activations, so its cost depends on the input (and on how sparse the trained
 //! net's activations are; `benchmarks/solvers.rs` measures the trained zoo). One intra-op
 //! libtorch thread, as in the harness.
+//!
+//! `onnx_predict_batch{1,1024}`: ONNX files through tract and through the native kernels they
+//! fold into (`nets::import::onnx_fold`): the plain-MLP fixture `tests/fixtures/onnx/mlp_std.onnx`
+//! (7 → 32 → 32 → 4, as torch.onnx.export writes it), the upstream `iknet.onnx` when present,
+//! and any files listed in `IKNET_BENCH_ONNX` (comma-separated paths, e.g. your own export).
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use iknet_bench::nets::architectures::arch::ArchSpec;
 use iknet_bench::nets::architectures::model::{IkNet, PoseToJoints};
 use iknet_bench::nets::architectures::normalization::Normalization;
+use iknet_bench::nets::import::onnx::OnnxNet;
 use iknet_bench::nets::training::torch_fk::open_manipulator_x;
 use iknet_bench::nets::training::train::synthetic_dataset;
 use iknet_bench::util::reference::upstream_dir;
@@ -68,5 +74,71 @@ fn inference(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, inference);
+/// (label, tract-only net, folded net) for every ONNX file under test that folds.
+fn onnx_under_test() -> Vec<(String, OnnxNet, OnnxNet)> {
+    let mut files =
+        vec![std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures/onnx/mlp_std.onnx")];
+    let upstream = upstream_dir().join("iknet.onnx");
+    if upstream.is_file() {
+        files.push(upstream);
+    } else {
+        eprintln!(
+            "NOTICE: {} absent; upstream ONNX not benchmarked",
+            upstream.display()
+        );
+    }
+    if let Ok(list) = std::env::var("IKNET_BENCH_ONNX") {
+        files.extend(list.split(',').filter(|s| !s.is_empty()).map(Into::into));
+    }
+    let mut out = Vec::new();
+    for file in files {
+        let label = file
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let folded = OnnxNet::load(&file).expect("ONNX model");
+        if !folded.is_folded() {
+            eprintln!(
+                "NOTICE: {} is not folded ({}); tract only",
+                file.display(),
+                folded.fold_refusal().unwrap_or("?")
+            );
+        }
+        let tract = OnnxNet::load(&file).expect("ONNX model").without_folding();
+        out.push((label, tract, folded));
+    }
+    out
+}
+
+fn onnx_inference(c: &mut Criterion) {
+    iknet_bench::nets::configure_for_rayon_workers().expect("thread setup");
+    let fk = open_manipulator_x();
+    let (poses, _) = synthetic_dataset(&fk, 1024, 11).expect("dataset");
+    let nets = onnx_under_test();
+    for batch in [1usize, 1024] {
+        let mut g = c.benchmark_group(format!("onnx_predict_batch{batch}"));
+        g.throughput(Throughput::Elements(batch as u64));
+        for (label, tract, folded) in &nets {
+            let mut runs = vec![("tract", tract)];
+            if folded.is_folded() {
+                runs.push(("folded", folded));
+            }
+            for (path, net) in runs {
+                let id = BenchmarkId::new(label.as_str(), path);
+                g.bench_with_input(id, &batch, |b, &n| {
+                    let mut i = 0;
+                    b.iter(|| {
+                        i = (i + n) % poses.len();
+                        let batch = &poses[i.min(poses.len() - n)..][..n];
+                        black_box(net.predict(black_box(batch)).expect("predict"))
+                    })
+                });
+            }
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, inference, onnx_inference);
 criterion_main!(benches);

@@ -44,7 +44,11 @@ impl Architecture {
             .into_iter()
             .find(|a| a.as_str() == name)
             .ok_or_else(|| {
-                crate::Error::unknown_name("architecture", name, "original, improved, focused or mlp")
+                crate::Error::unknown_name(
+                    "architecture",
+                    name,
+                    "original, improved, focused or mlp",
+                )
             })
     }
 }

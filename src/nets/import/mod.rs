@@ -2,6 +2,7 @@
 //! upstream IKNet's weights.
 pub mod checkpoint;
 pub mod onnx;
+pub mod onnx_fold;
 pub mod pth;
 pub mod torchscript;
 pub mod upstream;

@@ -5,9 +5,17 @@
 //! re-typed with a symbolic batch, and run pose by pose (or B at a time) only when its graph
 //! cannot take one. Every failure — unreadable bytes, an unsupported operator, other
 //! shapes — is an [`Error::ModelFile`] naming the file.
+//!
+//! A graph that is a plain MLP (MatMul/Gemm + bias, ReLU, per-feature standardisations; see
+//! [`onnx_fold`](crate::nets::import::onnx_fold)) is folded into the native f32 kernels and
+//! runs there, with the same bits on every CPU and several times tract's throughput; its
+//! inference path says "from ONNX". Every other graph runs on tract, and
+//! [`OnnxNet::fold_refusal`] says why it was not folded.
 use crate::error::{Error, Result};
 use crate::kinematics::{Joints, MAX_JOINTS};
 use crate::nets::architectures::model::PoseToJoints;
+use crate::nets::import::onnx_fold;
+use crate::nets::inference::fold::FoldedNet;
 use std::path::{Path, PathBuf};
 use tract_onnx::prelude::*;
 use tract_onnx::tract_hir::internal::DimLike;
@@ -32,7 +40,25 @@ pub struct OnnxNet {
     outputs: usize,
     name: String,
     path: PathBuf,
+    /// The graph folded into the native kernels, when it is a plain MLP; `predict` uses it.
+    folded: Option<FoldedNet>,
+    /// Why `folded` is `None`.
+    refusal: Option<String>,
 }
+
+/// Largest |folded − tract| accepted on the load-time probe poses, relative to 1 + |tract|:
+/// a safety net against a graph the recogniser misread (the tests bound the real difference,
+/// f32 rounding, far tighter).
+const PROBE_AGREEMENT: f64 = 1e-3;
+
+/// Poses checked at load: the probe of every model, then a few spread over a typical arm's
+/// workspace (the fold check compares them between tract and the folded net).
+const PROBES: [[f64; 7]; 4] = [
+    [0.2, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0],
+    [0.15, 0.1, 0.2, 0.0, 0.3826834, 0.0, 0.9238795],
+    [-0.1, 0.25, 0.05, 0.1, 0.2, -0.3, 0.9273618],
+    [0.3, -0.2, 0.35, -0.5, 0.5, 0.5, 0.5],
+];
 
 fn model_error(path: &Path, message: impl Into<String>) -> Error {
     Error::ModelFile {
@@ -141,10 +167,12 @@ impl OnnxNet {
         let plan = plan_model
             .into_runnable()
             .map_err(|e| model_error(path, format!("cannot be planned: {e:#}")))?;
-        let net = Self {
+        let mut net = Self {
             plan,
             batching,
             outputs,
+            folded: None,
+            refusal: None,
             name: format!(
                 "onnx:{}",
                 path.file_stem()
@@ -153,14 +181,68 @@ impl OnnxNet {
             ),
             path: path.to_path_buf(),
         };
-        let probe = net.predict(&[[0.2, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]])?;
+        let probe = net.predict_tract(&PROBES[..1])?;
         if probe[0].iter().any(|v| !v.is_finite()) {
             return Err(model_error(
                 path,
                 "gives non-finite joints for a probe pose",
             ));
         }
+        match net.fold() {
+            Ok(folded) => net.folded = Some(folded),
+            Err(why) => net.refusal = Some(why),
+        }
         Ok(net)
+    }
+
+    /// The graph folded into the native kernels, or why not.
+    fn fold(&self) -> std::result::Result<FoldedNet, String> {
+        if self.batching == Batching::Single {
+            return Err("the graph takes one pose at a time".into());
+        }
+        let proto = tract_onnx::onnx()
+            .proto_model_for_path(&self.path)
+            .map_err(|e| format!("{e:#}"))?;
+        let folded = onnx_fold::fold(&proto)?;
+        if folded.n_outputs() != self.outputs {
+            return Err(format!(
+                "the folded net answers {} values, tract {}",
+                folded.n_outputs(),
+                self.outputs
+            ));
+        }
+        let mut mine = Vec::with_capacity(PROBES.len());
+        folded.predict_joints_into(&PROBES, &mut mine);
+        let theirs = self.predict_tract(&PROBES).map_err(|e| e.to_string())?;
+        for (a, b) in mine.iter().zip(&theirs) {
+            for (x, y) in a.iter().zip(b.iter()) {
+                let close = (x - y).abs() <= PROBE_AGREEMENT * (1.0 + y.abs());
+                if !close {
+                    return Err(format!(
+                        "the folded net disagrees with tract on a probe pose ({x} vs {y})"
+                    ));
+                }
+            }
+        }
+        Ok(folded)
+    }
+
+    /// Whether `predict` runs the graph folded into the native kernels (else tract).
+    pub fn is_folded(&self) -> bool {
+        self.folded.is_some()
+    }
+
+    /// Why the graph is not folded (`None` when it is).
+    pub fn fold_refusal(&self) -> Option<&str> {
+        self.refusal.as_deref()
+    }
+
+    /// The same model with `predict` on tract (for comparisons and benchmarks).
+    pub fn without_folding(mut self) -> Self {
+        if self.folded.take().is_some() {
+            self.refusal = Some("folding turned off".into());
+        }
+        self
     }
 
     pub fn batching(&self) -> Batching {
@@ -197,8 +279,9 @@ impl OnnxNet {
     }
 }
 
-impl PoseToJoints for OnnxNet {
-    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
+impl OnnxNet {
+    /// Non-finite input is an error naming the pose and field.
+    fn check_finite(&self, poses: &[[f64; 7]]) -> Result<()> {
         for (i, p) in poses.iter().enumerate() {
             if let Some(k) = p.iter().position(|v| !v.is_finite()) {
                 return Err(model_error(
@@ -207,6 +290,12 @@ impl PoseToJoints for OnnxNet {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Prediction by tract, whether or not the graph is folded.
+    pub fn predict_tract(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
+        self.check_finite(poses)?;
         let flat = |ps: &[[f64; 7]]| -> Vec<f32> {
             ps.iter()
                 .flat_map(|p| p.iter().map(|&v| v as f32))
@@ -238,6 +327,18 @@ impl PoseToJoints for OnnxNet {
             .map(|c| Joints::from_fn(c.len(), |k| c[k] as f64))
             .collect())
     }
+}
+
+impl PoseToJoints for OnnxNet {
+    fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
+        let Some(folded) = &self.folded else {
+            return self.predict_tract(poses);
+        };
+        self.check_finite(poses)?;
+        let mut out = Vec::with_capacity(poses.len());
+        folded.predict_joints_into(poses, &mut out);
+        Ok(out)
+    }
 
     fn outputs(&self) -> usize {
         self.outputs
@@ -248,6 +349,12 @@ impl PoseToJoints for OnnxNet {
     }
 
     fn inference_path(&self) -> String {
+        if self.folded.is_some() {
+            return format!(
+                "folded f32 ({}) from ONNX",
+                crate::nets::inference::gemm::kernel_name()
+            );
+        }
         let how = match self.batching {
             Batching::Symbolic => "batched".to_string(),
             Batching::Single => "pose by pose".to_string(),

@@ -7,6 +7,7 @@
 //! `gemm`, also beats libtorch's per-op GEMMs on large batches (no per-op tensor creation,
 //! bias/residual/ReLU fused into each layer's store, activations kept in L2 by chunking).
 use crate::error::{bail_as, err_as, Result};
+use crate::kinematics::{Joints, MAX_JOINTS};
 use crate::nets::architectures::arch::{ArchSpec, Architecture, InputEncoding};
 use crate::nets::architectures::normalization::Normalization;
 use crate::nets::inference::gemm::{Packed, Residual};
@@ -16,7 +17,7 @@ use tch::{nn, Tensor};
 
 /// y = W x + b in f64, W row-major [out][in]; the form in which folding is done.
 #[derive(Clone, Debug)]
-struct Affine {
+pub(crate) struct Affine {
     n_in: usize,
     n_out: usize,
     w: Vec<f64>,
@@ -24,6 +25,71 @@ struct Affine {
 }
 
 impl Affine {
+    /// From row-major weights w[o * n_in + i] and bias b[o].
+    pub(crate) fn new(n_in: usize, n_out: usize, w: Vec<f64>, b: Vec<f64>) -> Self {
+        assert_eq!(
+            w.len(),
+            n_in * n_out,
+            "weights of a {n_in} -> {n_out} layer"
+        );
+        assert_eq!(b.len(), n_out, "bias of a {n_in} -> {n_out} layer");
+        Self { n_in, n_out, w, b }
+    }
+
+    /// y = x on n values.
+    pub(crate) fn identity(n: usize) -> Self {
+        let mut w = vec![0.0; n * n];
+        for i in 0..n {
+            w[i * n + i] = 1.0;
+        }
+        Self::new(n, n, w, vec![0.0; n])
+    }
+
+    pub(crate) fn n_in(&self) -> usize {
+        self.n_in
+    }
+
+    pub(crate) fn n_out(&self) -> usize {
+        self.n_out
+    }
+
+    /// Whether every weight and bias is finite.
+    pub(crate) fn is_finite(&self) -> bool {
+        self.w.iter().chain(&self.b).all(|v| v.is_finite())
+    }
+
+    /// Composes a following y' = V y + c (V row-major [n_out'][self.n_out]):
+    /// y' = (V W) x + (V b + c), each sum over the middle index in increasing order. After
+    /// `identity` this is exactly (V, c): every sum has one nonzero term, a product by 1.
+    pub(crate) fn then_linear(self, n_out: usize, v: &[f64], c: &[f64]) -> Self {
+        let mid = self.n_out;
+        assert_eq!(v.len(), n_out * mid);
+        assert_eq!(c.len(), n_out);
+        let mut w = vec![0.0; n_out * self.n_in];
+        let mut b = vec![0.0; n_out];
+        for o in 0..n_out {
+            let row = &v[o * mid..(o + 1) * mid];
+            for i in 0..self.n_in {
+                w[o * self.n_in + i] = (0..mid).map(|k| row[k] * self.w[k * self.n_in + i]).sum();
+            }
+            b[o] = row.iter().zip(&self.b).map(|(r, s)| r * s).sum::<f64>() + c[o];
+        }
+        Self::new(self.n_in, n_out, w, b)
+    }
+
+    /// Composes a following per-output y'_o = scale_o · y_o + shift_o.
+    pub(crate) fn then_scale_shift(mut self, scale: &[f64], shift: &[f64]) -> Self {
+        assert_eq!(scale.len(), self.n_out);
+        assert_eq!(shift.len(), self.n_out);
+        for o in 0..self.n_out {
+            for i in 0..self.n_in {
+                self.w[o * self.n_in + i] *= scale[o];
+            }
+            self.b[o] = self.b[o] * scale[o] + shift[o];
+        }
+        self
+    }
+
     fn from_vars(vars: &HashMap<String, Tensor>, prefix: &str) -> Result<Self> {
         let w = get(vars, &format!("{prefix}.weight"))?;
         let b = get(vars, &format!("{prefix}.bias"))?;
@@ -252,6 +318,46 @@ impl FoldedNet {
                 }
             }
         };
+        Ok(Self::with_graph(graph, spec.input))
+    }
+
+    /// A plain MLP on raw poses: `layers[0]` takes the 7 pose values (x, y, z, qx, qy, qz,
+    /// qw), a ReLU follows every layer but the last, and the last answers 1 to
+    /// [`MAX_JOINTS`] joints (the ONNX import folds its recognised graphs into this).
+    pub(crate) fn from_affine_chain(layers: &[Affine]) -> Result<Self> {
+        let (Some(first), Some(last)) = (layers.first(), layers.last()) else {
+            bail_as!(Model, "an MLP needs at least one layer");
+        };
+        if first.n_in != 7 {
+            bail_as!(
+                Model,
+                "the first layer takes {} inputs, not a pose's 7",
+                first.n_in
+            );
+        }
+        if !(1..=MAX_JOINTS).contains(&last.n_out) {
+            bail_as!(
+                Model,
+                "the last layer answers {} values; expected 1 to {MAX_JOINTS} joints",
+                last.n_out
+            );
+        }
+        for (k, pair) in layers.windows(2).enumerate() {
+            if pair[0].n_out != pair[1].n_in {
+                bail_as!(
+                    Model,
+                    "layer {k} answers {} values but layer {} takes {}",
+                    pair[0].n_out,
+                    k + 1,
+                    pair[1].n_in
+                );
+            }
+        }
+        let graph = Graph::Chain(layers.iter().map(pack).collect());
+        Ok(Self::with_graph(graph, InputEncoding::Quaternion))
+    }
+
+    fn with_graph(graph: Graph, input: InputEncoding) -> Self {
         let widths: Vec<usize> = match &graph {
             Graph::Chain(l) => l.iter().map(|d| d.out_pad.max(d.n_in)).collect(),
             Graph::Residual {
@@ -266,11 +372,7 @@ impl FoldedNet {
         // One row stride for every buffer; a multiple of 16 keeps rows 64-byte aligned
         // relative to each other.
         let ld = widths.into_iter().max().unwrap_or(16).div_ceil(16) * 16;
-        Ok(Self {
-            graph,
-            input: spec.input,
-            ld,
-        })
+        Self { graph, input, ld }
     }
 
     /// One pose (already checked finite) → joints.
@@ -280,27 +382,48 @@ impl FoldedNet {
         out[0]
     }
 
-    /// Poses (already checked finite) → joints, appended to `out`, CHUNK poses at a time.
-    /// Large batches spread their chunks over rayon's pool; the chunk boundaries, hence every
-    /// result bit, are the same as in the serial loop, whatever the thread count.
+    /// Poses (already checked finite) → the OpenManipulator-X's 4 joints, appended to `out`
+    /// (see [`Self::predict_rows_into`]).
     pub fn predict_into(&self, poses: &[[f64; 7]], out: &mut Vec<[f64; 4]>) {
+        self.predict_rows_into(poses, out, |r| {
+            [r[0] as f64, r[1] as f64, r[2] as f64, r[3] as f64]
+        });
+    }
+
+    /// Poses (already checked finite) → [`Self::n_outputs`] joints each, appended to `out`
+    /// (see [`Self::predict_rows_into`]).
+    pub fn predict_joints_into(&self, poses: &[[f64; 7]], out: &mut Vec<Joints>) {
+        let n = self.n_outputs();
+        self.predict_rows_into(poses, out, |r| Joints::from_fn(n, |k| r[k] as f64));
+    }
+
+    /// Poses (already checked finite) → `row(output row)` appended to `out`, CHUNK poses at a
+    /// time; the row slice holds the last layer's padded outputs (at least 16 values). Large
+    /// batches spread their chunks over rayon's pool; the chunk boundaries, hence every
+    /// result bit, are the same as in the serial loop, whatever the thread count.
+    fn predict_rows_into<T: Send>(
+        &self,
+        poses: &[[f64; 7]],
+        out: &mut Vec<T>,
+        row: impl Fn(&[f32]) -> T + Sync,
+    ) {
         use rayon::prelude::*;
         if poses.len() >= PARALLEL_MIN_POSES && rayon::current_num_threads() > 1 {
-            let parts: Vec<Vec<[f64; 4]>> = poses
+            let parts: Vec<Vec<T>> = poses
                 .par_chunks(CHUNK)
                 .map(|chunk| {
                     let mut part = Vec::with_capacity(chunk.len());
-                    self.predict_serial(chunk, &mut part);
+                    self.predict_serial(chunk, &mut part, &row);
                     part
                 })
                 .collect();
             out.extend(parts.into_iter().flatten());
         } else {
-            self.predict_serial(poses, out);
+            self.predict_serial(poses, out, &row);
         }
     }
 
-    fn predict_serial(&self, poses: &[[f64; 7]], out: &mut Vec<[f64; 4]>) {
+    fn predict_serial<T>(&self, poses: &[[f64; 7]], out: &mut Vec<T>, row: impl Fn(&[f32]) -> T) {
         let ld = self.ld;
         SCRATCH.with(|s| {
             let mut s = s.borrow_mut();
@@ -321,10 +444,7 @@ impl FoldedNet {
                 }
                 let res = self.run(&mut s, n);
                 let y = &s[res];
-                out.extend((0..n).map(|p| {
-                    let r = &y[p * ld..p * ld + 4];
-                    [r[0] as f64, r[1] as f64, r[2] as f64, r[3] as f64]
-                }));
+                out.extend((0..n).map(|p| row(&y[p * ld..(p + 1) * ld])));
             }
         })
     }
@@ -392,7 +512,7 @@ impl FoldedNet {
         }
     }
 
-    /// Output count sanity (the last layer must produce 4 joints).
+    /// Values answered per pose (the native architectures: the OpenManipulator-X's 4 joints).
     pub fn n_outputs(&self) -> usize {
         match &self.graph {
             Graph::Chain(l) => l.last().map_or(0, |d| d.n_out),
