@@ -164,4 +164,44 @@ fn bench_ranks_classical_trained_and_untrained_solvers_together() {
     );
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("<h2>IK accuracy</h2>") && !html.contains("<p># "));
+
+    // The user's model (the untrained checkpoint) is marked and compared pairwise with the
+    // exact solver and both zoo members, on the same 8 scenes.
+    assert!(md.contains("| untrained (yours) |"), "{md}");
+    assert!(md.contains("untrained (yours, direct): "), "{md}");
+    for other in ["analytic", "improved-s1", "improved-s2"] {
+        assert!(
+            md.contains(&format!("| untrained | {other} | ")),
+            "no comparison with {other}: {md}"
+        );
+    }
+    assert!(html.contains("<h2>Your models compared</h2>"));
+    // Figures sit in the leaderboard's section (before the next section), every table sorts.
+    let leaderboard = &html[html.find("<h2>Leaderboard</h2>").unwrap()..];
+    let leaderboard = &leaderboard[..leaderboard[5..].find("<h2>").unwrap() + 5];
+    for figure in [
+        "strata.svg",
+        "executor_effect.svg",
+        "accuracy_vs_success.svg",
+    ] {
+        assert!(out.join(figure).is_file(), "{figure}");
+    }
+    assert!(leaderboard.matches("<figure").count() >= 7, "{leaderboard}");
+    assert!(html.contains("<table class=\"sortable\">") && html.contains("<script>"));
+    // A section per solver, with the worst scene of each solver that failed one rendered.
+    let solvers_md = std::fs::read_to_string(out.join("solvers.md")).unwrap();
+    for solver in ["analytic", "dls", "improved-s1", "improved-s2", "untrained"] {
+        assert!(
+            solvers_md.contains(&format!("**{solver}: ")),
+            "{solver}: {solvers_md}"
+        );
+    }
+    let renders: Vec<String> = std::fs::read_dir(out.join("renders"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert!(
+        renders.iter().any(|f| f.ends_with("-untrained.svg")),
+        "the untrained net's worst scene is drawn: {renders:?}"
+    );
 }
