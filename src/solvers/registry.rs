@@ -134,6 +134,15 @@ fn load_safetensors(weights: &Path) -> Result<IkNet> {
     Ok(net)
 }
 
+/// The dropout rate of the native network `spec` names (`None` when it names none, or a file
+/// that cannot be loaded: resolving it reports that).
+pub fn native_dropout(spec: &str) -> Option<f64> {
+    load_native(spec)
+        .ok()
+        .flatten()
+        .map(|(net, _)| net.spec().dropout)
+}
+
 /// A native network (upstream, `.pth`, model folder, `.safetensors`) with its label; `None`
 /// for a spec that names none of these (TorchScript, ONNX, a missing file).
 fn load_native(spec: &str) -> Result<Option<(IkNet, String)>> {

@@ -13,6 +13,7 @@ use crate::error::Result;
 use crate::evaluation::{evaluate, EvalReport};
 use crate::kinematics::ArmChain;
 use crate::schema::accuracy::AccuracyRow;
+use crate::solvers::registry::native_dropout;
 use crate::solvers::IkSolver;
 use crate::util::csv_rows;
 use crate::util::messages::note;
@@ -94,9 +95,15 @@ fn is_native_network(spec: &str) -> bool {
         )
 }
 
+/// Whether a spec gets an MC-dropout variant: a native network with dropout sites (one that
+/// cannot be loaded keeps its variant, so that resolving it names the problem).
+fn has_mc_variant(spec: &str) -> bool {
+    is_native_network(spec) && native_dropout(spec).is_none_or(|d| d > 0.0)
+}
+
 /// The accuracy stage's solver specs: each configured spec, and after every network its
-/// `+mc<N>` variant (native networks) and its `+refine` variant. Classical solvers and specs
-/// that already carry a variant suffix are kept as they are.
+/// `+mc<N>` variant (native networks with dropout) and its `+refine` variant. Classical
+/// solvers and specs that already carry a variant suffix are kept as they are.
 pub fn specs_with_variants(specs: &[String]) -> Vec<String> {
     let mut out = Vec::new();
     for s in specs {
@@ -104,7 +111,7 @@ pub fn specs_with_variants(specs: &[String]) -> Vec<String> {
         if REFERENCE_SOLVERS.contains(&s.as_str()) || s == "dls" || s.contains('+') {
             continue;
         }
-        if is_native_network(s) {
+        if has_mc_variant(s) {
             out.push(format!("{s}+mc{ACCURACY_MC_MASKS}"));
         }
         out.push(format!("{s}+refine"));
@@ -260,6 +267,32 @@ mod tests {
                 "x.pth+mc10",
                 "x.pth+refine",
                 "y+refine"
+            ]
+        );
+    }
+
+    #[test]
+    fn a_network_without_dropout_gets_no_mc_variant() {
+        use crate::nets::import::checkpoint::{save_checkpoint, Provenance};
+        use crate::nets::{ArchSpec, IkNet, Normalization};
+        let dir = tempfile::tempdir().unwrap();
+        let mut specs = Vec::new();
+        for (name, arch) in [("mlp", ArchSpec::mlp()), ("improved", ArchSpec::improved())] {
+            let mut net = IkNet::new(&arch, Normalization::identity(), name).unwrap();
+            net.finalize().unwrap();
+            let path = dir.path().join(format!("{name}.safetensors"));
+            save_checkpoint(&net, &Provenance::default(), &path).unwrap();
+            specs.push(path.display().to_string());
+        }
+        let (mlp, improved) = (&specs[0], &specs[1]);
+        assert_eq!(
+            specs_with_variants(&specs),
+            [
+                mlp.clone(),
+                format!("{mlp}+refine"),
+                improved.clone(),
+                format!("{improved}+mc10"),
+                format!("{improved}+refine"),
             ]
         );
     }
