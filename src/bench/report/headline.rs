@@ -29,6 +29,9 @@ pub fn blocks(entries: &[LeaderboardRow], balance_verdict: Option<&str>) -> Vec<
         Block::Table(winners(entries, exact)),
         Block::Paragraph(sanity_sentence(entries, exact)),
     ];
+    if let Some(why) = networks_sentence(entries, exact) {
+        out.push(Block::Paragraph(why));
+    }
     let others = others_table(entries, exact);
     out.push(Block::Paragraph(if others.rows.is_empty() {
         "No other solver ran beside the exact one.".into()
@@ -138,6 +141,80 @@ fn sanity_sentence(entries: &[LeaderboardRow], exact: &str) -> String {
             broken.join("; ")
         )
     }
+}
+
+/// The networks against the exact solver under `direct`, in two sentences: the best network
+/// and who shares the exact solver's rank group; for the others, whether most of each one's
+/// gap is misses without contact (accuracy) or extra collisions (safety).
+fn networks_sentence(entries: &[LeaderboardRow], exact: &str) -> Option<String> {
+    let direct = of_executor(entries, Executor::Direct);
+    let reference = exact_row(&direct, exact)?;
+    let nets: Vec<&LeaderboardRow> = direct
+        .iter()
+        .copied()
+        .filter(|e| e.identity.solver_kind == SolverKind::Network)
+        .collect();
+    let best = nets.first()?;
+    let mut s = format!(
+        "Networks under direct: the best, {} (median IK error {:.2} mm), succeeds in {:.1}%, \
+         {:+.1} pp [{:.1}, {:.1}] against {exact}",
+        best.solver,
+        best.ik_error_mm_median,
+        best.success_5mm_pct,
+        best.success_diff_vs_analytic_pp,
+        best.success_diff_ci_lo,
+        best.success_diff_ci_hi
+    );
+    let (tied, behind): (Vec<&LeaderboardRow>, Vec<&LeaderboardRow>) = nets
+        .iter()
+        .partition(|e| e.rank_group == reference.rank_group);
+    s += &match tied.len() {
+        0 => format!("; no network is in {exact}'s rank group."),
+        n => format!(
+            "; {n} of {} networks share {exact}'s rank group ({}).",
+            nets.len(),
+            names(&tied)
+        ),
+    };
+    if behind.is_empty() {
+        return Some(s);
+    }
+    // The gap to the exact solver, split into extra collisions and the rest (misses).
+    let extra_collisions = |e: &LeaderboardRow| e.collision_pct - reference.collision_pct;
+    let gap = |e: &LeaderboardRow| reference.success_5mm_pct - e.success_5mm_pct;
+    let (accuracy, safety): (Vec<&LeaderboardRow>, Vec<&LeaderboardRow>) = behind
+        .iter()
+        .partition(|e| gap(e) - extra_collisions(e) >= extra_collisions(e));
+    let (lo, hi) = behind
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| {
+            (lo.min(gap(e)), hi.max(gap(e)))
+        });
+    let group = |rows: &[&LeaderboardRow], what: &str| match rows.len() {
+        0 => None,
+        n => Some(format!("{what} for {n} ({})", names(rows))),
+    };
+    let causes: Vec<String> = [
+        group(&accuracy, "misses without contact (accuracy)"),
+        group(&safety, "extra collisions (safety)"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let trail = match behind.len() {
+        1 => format!("The other one trails it by {hi:.1} pp"),
+        n => format!("The other {n} trail it by {lo:.1}–{hi:.1} pp"),
+    };
+    s += &format!(" {trail}; most of the gap is {}.", causes.join(", and "));
+    Some(s)
+}
+
+/// Solver names, comma-separated.
+fn names(rows: &[&LeaderboardRow]) -> String {
+    rows.iter()
+        .map(|e| e.solver.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Percent of the failed scenes (100 − success) that `pct` (a percent of all scenes) makes up.
@@ -250,6 +327,43 @@ mod tests {
         );
     }
 
+    /// Exact solver 70% success with 25% collisions; `close` ties with it; `blurry` loses 30 pp
+    /// with 1 pp more collisions (accuracy); `reckless` loses 12 pp with 10 more (safety).
+    #[test]
+    fn the_networks_gap_is_split_into_accuracy_and_safety() {
+        let mut exact = row("analytic", Executor::Direct, 1, 70.0);
+        exact.collision_pct = 25.0;
+        let net = |name: &str, group, success, collisions, diff| {
+            let mut e = row(name, Executor::Direct, group, success);
+            e.identity.solver_kind = SolverKind::Network;
+            e.collision_pct = collisions;
+            e.success_diff_vs_analytic_pp = diff;
+            e.ik_error_mm_median = 1.5;
+            e
+        };
+        let entries = vec![
+            net("close", 1, 71.0, 25.0, 1.0),
+            exact,
+            row("dls", Executor::Direct, 1, 69.0),
+            net("reckless", 2, 58.0, 35.0, -12.0),
+            net("blurry", 3, 40.0, 26.0, -30.0),
+        ];
+        let text = to_markdown(&blocks(&entries, None));
+        assert!(
+            text.contains(
+                "Networks under direct: the best, close (median IK error 1.50 mm), succeeds in \
+                 71.0%, +1.0 pp [0.0, 0.0] against analytic; 1 of 3 networks share analytic's \
+                 rank group (close). The other 2 trail it by 12.0–30.0 pp; most of the gap is \
+                 misses without contact (accuracy) for 1 (blurry), and extra collisions \
+                 (safety) for 1 (reckless)."
+            ),
+            "{text}"
+        );
+        // Without networks there is nothing to say about them.
+        let classical = to_markdown(&blocks(&entries[1..3], None));
+        assert!(!classical.contains("Networks under direct"), "{classical}");
+    }
+
     /// 60% success, 40% failed: 10 points of near misses and 20 of collisions are 25% and 50%
     /// of the failures; the planned+filtered row's success and goals in collision beside it.
     #[test]
@@ -265,11 +379,20 @@ mod tests {
         let text = to_markdown(&blocks(&entries, None));
         assert!(
             text.contains(
-                "| net | network | 60.0 | -30.0 [0.0, 0.0] | 4.50 | 25 / 50 | 85.0 (3.0) |"
+                "| net | your model | 60.0 | -30.0 [0.0, 0.0] | 4.50 | 25 / 50 | 85.0 (3.0) |"
+            ),
+            "{text}"
+        );
+        // One network behind the exact solver, mostly by its collisions (20 of the 30 pp).
+        assert!(
+            text.contains(
+                "The other one trails it by 30.0 pp; most of the gap is extra collisions \
+                 (safety) for 1 (net)."
             ),
             "{text}"
         );
         let alone = to_markdown(&blocks(&entries[1..2], None));
+        assert!(!alone.contains("Networks under direct"), "{alone}");
         assert!(alone.contains("No other solver ran"), "{alone}");
     }
 }
