@@ -126,7 +126,8 @@ fn committed_zoo_reproduces_the_reference_accuracy_rows() {
         }
         compared += 1;
     }
-    // Nine networks × (raw, +mc10, +refine) × three sets.
-    assert_eq!(compared, 81);
+    // (The paper's nine networks × (raw, +mc10, +refine) + three dropout-free MLPs × (raw,
+    // +refine)) × three sets.
+    assert_eq!(compared, (9 * 3 + 3 * 2) * 3);
     assert!(Path::new(&root().join("results/reference/zoo.csv")).is_file());
 }
