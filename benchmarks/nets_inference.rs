@@ -9,7 +9,10 @@
 //! fold into (`nets::import::onnx_fold`): the plain-MLP fixture `tests/fixtures/onnx/mlp_std.onnx`
 //! (7 → 32 → 32 → 4, as torch.onnx.export writes it), the upstream `iknet.onnx` when present,
 //! and any files listed in `IKNET_BENCH_ONNX` (comma-separated paths, e.g. your own export).
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::measurement::WallTime;
+use criterion::{
+    black_box, criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion, Throughput,
+};
 use iknet_bench::nets::architectures::arch::ArchSpec;
 use iknet_bench::nets::architectures::model::{IkNet, PoseToJoints};
 use iknet_bench::nets::architectures::normalization::Normalization;
@@ -52,6 +55,24 @@ fn nets_under_test(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Vec<(String, IkNe
     out
 }
 
+/// `net.predict` on `batch` consecutive poses, walking through `poses` batch by batch.
+fn bench_predict(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    id: BenchmarkId,
+    batch: usize,
+    net: &dyn PoseToJoints,
+    poses: &[[f64; 7]],
+) {
+    g.bench_with_input(id, &batch, |b, &n| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + n) % poses.len();
+            let batch = &poses[i.min(poses.len() - n)..][..n];
+            black_box(net.predict(black_box(batch)).expect("predict"))
+        })
+    });
+}
+
 fn inference(c: &mut Criterion) {
     iknet_bench::nets::configure_for_rayon_workers().expect("thread setup");
     let fk = open_manipulator_x();
@@ -61,14 +82,13 @@ fn inference(c: &mut Criterion) {
         let mut g = c.benchmark_group(format!("nets_predict_batch{batch}"));
         g.throughput(Throughput::Elements(batch as u64));
         for (name, net) in &nets {
-            g.bench_with_input(BenchmarkId::from_parameter(name), &batch, |b, &n| {
-                let mut i = 0;
-                b.iter(|| {
-                    i = (i + n) % poses.len();
-                    let batch = &poses[i.min(poses.len() - n)..][..n];
-                    black_box(net.predict(black_box(batch)).expect("predict"))
-                })
-            });
+            bench_predict(
+                &mut g,
+                BenchmarkId::from_parameter(name),
+                batch,
+                net,
+                &poses,
+            );
         }
         g.finish();
     }
@@ -126,14 +146,7 @@ fn onnx_inference(c: &mut Criterion) {
             }
             for (path, net) in runs {
                 let id = BenchmarkId::new(label.as_str(), path);
-                g.bench_with_input(id, &batch, |b, &n| {
-                    let mut i = 0;
-                    b.iter(|| {
-                        i = (i + n) % poses.len();
-                        let batch = &poses[i.min(poses.len() - n)..][..n];
-                        black_box(net.predict(black_box(batch)).expect("predict"))
-                    })
-                });
+                bench_predict(&mut g, id, batch, net, &poses);
             }
         }
         g.finish();
