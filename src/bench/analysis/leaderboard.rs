@@ -608,11 +608,11 @@ mod tests {
         let line = |name: &str| {
             text.lines()
                 .find(|l| l.contains(&format!("| {name} |")))
-                .unwrap()
+                .unwrap_or_else(|| panic!("no row of {name}: {text}"))
                 .to_string()
         };
         assert!(line("reference").ends_with("| – |"), "{text}");
-        assert!(line("net").ends_with("| 0.500 |"), "{text}");
+        assert!(line("net (yours)").ends_with("| 0.500 |"), "{text}");
         assert!(!text.contains("NaN") && text.contains("no scene of the solver was attributed"));
         let attributed: Vec<BenchSceneRow> = table
             .into_iter()

@@ -449,7 +449,7 @@ mod tests {
                 .to_string()
         };
         let first = ensure_zoo(arm(&chain), dir.path(), &all, &[1], &tiny(200), 2, false).unwrap();
-        assert_eq!(first.len(), 3);
+        assert_eq!(first.len(), Architecture::ALL.len());
         // Same recipe: reused as is.
         let stamp = |p: &Path| std::fs::read(p.join(MODEL_FILE)).unwrap();
         let before = stamp(&first[1]);
@@ -525,6 +525,6 @@ mod tests {
         let manifest = ZooManifest::read(dir.path()).unwrap().unwrap();
         let entry = manifest.member("improved-s1").unwrap();
         assert!(entry.training_seconds.is_some_and(|t| t > 0.0));
-        assert_eq!(manifest.members.len(), 3);
+        assert_eq!(manifest.members.len(), Architecture::ALL.len());
     }
 }
