@@ -111,9 +111,12 @@ impl OnnxNet {
         if !path.is_file() {
             return Err(model_error(path, "no such ONNX file"));
         }
-        let model = tract_onnx::onnx()
-            .model_for_path(path)
-            .map_err(|e| model_error(path, format!("not a readable ONNX model: {e:#}")))?;
+        // Parsed once: tract's model and the recogniser of plain MLPs both read the proto.
+        let onnx = tract_onnx::onnx();
+        let unreadable =
+            |e: TractError| model_error(path, format!("not a readable ONNX model: {e:#}"));
+        let proto = onnx.proto_model_for_path(path).map_err(unreadable)?;
+        let model = onnx.model_for_proto_model(&proto).map_err(unreadable)?;
         let (n_in, n_out) = (model.inputs.len(), model.outputs.len());
         if n_in != 1 || n_out != 1 {
             return Err(model_error(
@@ -188,7 +191,7 @@ impl OnnxNet {
                 "gives non-finite joints for a probe pose",
             ));
         }
-        match net.fold() {
+        match net.fold(&proto) {
             Ok(folded) => net.folded = Some(folded),
             Err(why) => net.refusal = Some(why),
         }
@@ -196,14 +199,11 @@ impl OnnxNet {
     }
 
     /// The graph folded into the native kernels, or why not.
-    fn fold(&self) -> std::result::Result<FoldedNet, String> {
+    fn fold(&self, proto: &tract_onnx::pb::ModelProto) -> std::result::Result<FoldedNet, String> {
         if self.batching == Batching::Single {
             return Err("the graph takes one pose at a time".into());
         }
-        let proto = tract_onnx::onnx()
-            .proto_model_for_path(&self.path)
-            .map_err(|e| format!("{e:#}"))?;
-        let folded = onnx_fold::fold(&proto)?;
+        let folded = onnx_fold::fold(proto)?;
         if folded.n_outputs() != self.outputs {
             return Err(format!(
                 "the folded net answers {} values, tract {}",
