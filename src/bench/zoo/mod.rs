@@ -110,6 +110,11 @@ pub fn ensure_zoo(
         missing.len(),
         dir.display()
     ));
+    let cwd = std::env::current_dir().unwrap_or_default();
+    let checkout = Path::new(env!("CARGO_MANIFEST_DIR"));
+    if let Some(hint) = committed_zoo_elsewhere(dir, &cwd, checkout) {
+        note(&hint);
+    }
     let seconds = match trainer_executable() {
         Some(exe) if jobs > 1 && missing.len() > 1 => {
             train_in_subprocesses(&exe, arm.urdf, &missing, recipe, jobs)?
@@ -188,6 +193,26 @@ struct Member {
     arch: &'static str,
     seed: u64,
     folder: PathBuf,
+}
+
+/// A hint when a relative `dir` is absent under `cwd` but `checkout` (the checkout that built
+/// this binary) has it: run from another folder, the default `models/zoo` would otherwise train
+/// the whole zoo anew (an hour or more) without saying that the committed one was one `cd` away.
+fn committed_zoo_elsewhere(dir: &Path, cwd: &Path, checkout: &Path) -> Option<String> {
+    if dir.is_absolute() || cwd.join(dir).exists() {
+        return None;
+    }
+    let committed = checkout.join(dir);
+    committed.join(manifest::MANIFEST_FILE).is_file().then(|| {
+        format!(
+            "note: {} does not exist under the current folder, so it is trained from scratch; \
+             the committed zoo is {} (run from the checkout, or stop and set zoo_dir = \"{}\" \
+             in a --config file)",
+            dir.display(),
+            committed.display(),
+            committed.display()
+        )
+    })
 }
 
 /// The running binary, if it is `iknet-bench` (and so has the `train` subcommand).
@@ -435,6 +460,29 @@ mod tests {
             epochs: 1,
             input: InputEncoding::Quaternion,
         }
+    }
+
+    #[test]
+    fn an_absent_relative_zoo_names_the_committed_one() {
+        let checkout = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let zoo = Path::new("models/zoo");
+        let elsewhere = tempfile::tempdir().unwrap();
+        let hint = committed_zoo_elsewhere(zoo, elsewhere.path(), checkout).expect("a hint");
+        assert!(
+            hint.contains(&checkout.join(zoo).display().to_string()),
+            "{hint}"
+        );
+        // In the checkout, as an absolute path, or where nothing is committed: no hint.
+        assert_eq!(committed_zoo_elsewhere(zoo, checkout, checkout), None);
+        assert_eq!(
+            committed_zoo_elsewhere(&checkout.join(zoo), elsewhere.path(), checkout),
+            None
+        );
+        let nothing = Path::new("models/no-such-zoo");
+        assert_eq!(
+            committed_zoo_elsewhere(nothing, elsewhere.path(), checkout),
+            None
+        );
     }
 
     #[test]
