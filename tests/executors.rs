@@ -131,9 +131,9 @@ fn nullspace_refinement_finds_the_clearest_pitch_of_a_brute_force_sweep() {
         "refined clearance {c}, brute-force best {best:?}"
     );
     assert!(
-        (refined.pitch_change - best.1).abs() <= 0.2f64.to_radians(),
+        (refined.family_change - best.1).abs() <= 0.2f64.to_radians(),
         "refined pitch change {} vs brute-force {}",
-        refined.pitch_change.to_degrees(),
+        refined.family_change.to_degrees(),
         best.1.to_degrees()
     );
     assert!((refined.clearance_gain - (c - c0)).abs() < 1e-12);
@@ -229,9 +229,9 @@ fn nullspace_refinement_finds_a_kink_between_two_obstacles_to_a_fine_sweep() {
     );
     assert!(c >= best - 2e-5, "refined clearance {c}, sweep best {best}");
     assert!(
-        (refined.pitch_change - best_dp).abs() <= 0.2f64.to_radians(),
+        (refined.family_change - best_dp).abs() <= 0.2f64.to_radians(),
         "refined pitch change {}°, sweep {}°",
-        refined.pitch_change.to_degrees(),
+        refined.family_change.to_degrees(),
         best_dp.to_degrees()
     );
     let moved = (ctx.chain.fk(&refined.joints).position - ctx.chain.fk(&goal).position).norm();

@@ -42,7 +42,7 @@ pub struct SimFlags {
     /// How the solver's answers reach the servos: direct | nullspace | planned | filtered | planned+filtered.
     #[arg(long, default_value = "direct")]
     pub executor: String,
-    /// The tolerance task: the target's approach pitch may vary by ±--pitch-tolerance-deg (used by the `nullspace` executor). Without it (paper-compatible) the tolerance is 0 and `nullspace` equals `direct`.
+    /// The tolerance task: the target's approach pitch may vary by ±--pitch-tolerance-deg (used by the `nullspace` executor). Without it (paper-compatible) the tolerance is 0 and `nullspace` equals `direct` on a planar arm (the OMX); a 7-joint arm's goal moves along its self-motion and other arms' goal to its clearest branch, the full pose kept, either way.
     #[arg(long)]
     pub tolerance_task: bool,
     /// Approach-pitch tolerance ±Δ of the tolerance task (degrees).

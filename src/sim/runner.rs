@@ -378,6 +378,7 @@ impl<'a> Episode<'a> {
             &cfg.executor,
             EpisodeSetup {
                 chain,
+                exact,
                 scene,
                 targets,
                 timeout: cfg.timeout,

@@ -2,8 +2,10 @@
 //! measures; the executor decides what to command at every control step.
 //!
 //! - `direct`: the waypoint follower on the solver's per-waypoint answers (the paper's executor).
-//! - `nullspace`: `direct` towards a goal refined along the position task's null space (the
-//!   approach pitch within ±Δ that maximises clearance, `nullspace.rs`).
+//! - `nullspace`: `direct` towards a goal refined along a 1-D family of answers to the clearest
+//!   member: on a planar arm the approach pitch within ±Δ of the tolerance task (`nullspace.rs`),
+//!   on a 7-joint arm its self-motion with the full pose kept (`self_motion.rs`); on an arm with
+//!   finitely many answers per pose, the branch whose approach is clearest (`branches.rs`).
 //! - `planned`: a seeded RRT-Connect path from the start to the solver's goal configuration,
 //!   timed at the servo speed limit; dynamic scenes replan at a fixed rate (`planned.rs`).
 //! - `filtered` / `planned+filtered`: a control-barrier-function safety filter on the commanded
@@ -11,10 +13,12 @@
 //!
 //! Executors see the obstacles only through an [`Observation`]: their poses at the current time
 //! and a velocity from the last two poses, never their scripts.
+pub mod branches;
 pub mod direct;
 pub mod filter;
 pub mod nullspace;
 pub mod planned;
+pub mod self_motion;
 
 use super::distance::Shape;
 use super::geometry::{obstacle_shape, ArmGeometry};
@@ -23,6 +27,7 @@ use super::servo::ServoConfig;
 use crate::error::{Error, Result};
 use crate::kinematics::{ArmChain, Joints};
 use crate::sim::scenes::scene::Scene;
+use crate::solvers::ExactIk;
 use direct::DirectSource;
 use filter::{FilterConfig, SafetyFilter};
 use nalgebra::Vector3;
@@ -137,7 +142,8 @@ pub struct ExecutionStats {
     pub replans: usize,
     /// Time during which the safety filter modified the command (s).
     pub filter_active_s: f64,
-    /// Change of the goal's approach pitch by the null-space refinement (degrees; 0 without it).
+    /// Change of the goal along its family by the null-space refinement (degrees; 0 without it):
+    /// the approach pitch, the self-motion's driver joint, or a branch switch's largest joint change.
     pub nullspace_pitch_deg: f64,
     /// Clearance gained at the goal by the null-space refinement (mm; 0 without it).
     pub nullspace_gain_mm: f64,
@@ -236,6 +242,8 @@ pub struct Commander {
 /// What the executor needs to know about the episode.
 pub struct EpisodeSetup<'a> {
     pub chain: &'a ArmChain,
+    /// The robot's exact solver (the `nullspace` executor's branches).
+    pub exact: &'a ExactIk,
     pub scene: &'a Scene,
     /// The solver's answers for the waypoints, clamped into the joint limits (last = goal).
     pub targets: Vec<Joints>,
@@ -270,14 +278,20 @@ impl Commander {
         }
         if kind == Executor::Nullspace {
             let g = need()?;
-            let refined = nullspace::refine_goal(
+            let approach_from = match targets.len() {
+                1 => setup.scene.start,
+                n => targets[n - 2],
+            };
+            let refined = nullspace::refine(
                 setup.chain,
                 &g,
                 setup.observation,
+                setup.exact,
+                &approach_from,
                 &solver_goal,
                 &cfg.nullspace,
             );
-            stats.nullspace_pitch_deg = refined.pitch_change.to_degrees();
+            stats.nullspace_pitch_deg = refined.family_change.to_degrees();
             stats.nullspace_gain_mm = refined.clearance_gain * 1000.0;
             *targets.last_mut().expect("checked above") = refined.joints;
         }

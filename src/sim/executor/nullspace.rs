@@ -7,18 +7,21 @@
 //! grid finds the local maxima of the minimum clearance h and a golden-section search refines the
 //! highest (h is a minimum of smooth pair distances, so its maximum is often a kink where two pairs
 //! tie: a bracketing search needs no gradient there, where gradient steps only zig-zag).
+use super::branches::clearest_branch;
 use super::filter::clearance;
+use super::self_motion::SelfMotion;
 use super::Observation;
 use crate::kinematics::{ArmChain, Joints, Pose, N_JOINTS};
 use crate::sim::geometry::ArmGeometry;
 use crate::solvers::analytic::PlanarGeometry;
+use crate::solvers::ExactIk;
 use nalgebra::{Matrix3x4, Matrix4, UnitQuaternion, Vector3, Vector4};
 use std::f64::consts::TAU;
 
 #[derive(Debug, Clone)]
 pub struct NullspaceConfig {
-    /// Approach-pitch tolerance ±Δ (rad): 0 leaves the goal as the solver gave it (then
-    /// `nullspace` equals `direct`).
+    /// Approach-pitch tolerance ±Δ (rad) of a planar arm: 0 leaves its goal as the solver gave
+    /// it (then `nullspace` equals `direct`).
     pub pitch_tolerance: f64,
     /// Grid points on each side of the solver's pitch.
     pub grid: usize,
@@ -26,6 +29,12 @@ pub struct NullspaceConfig {
     pub resolution: f64,
     /// Local maxima of the grid refined (the highest first).
     pub peaks: usize,
+    /// On a 7-joint arm: how far (rad) the self-motion's driver joint may move from the solver's
+    /// goal (the full pose is kept, so no tolerance task is needed; 0 leaves the goal as given).
+    pub self_motion_range: f64,
+    /// On an arm without a 1-D family (finitely many answers per pose): how much clearer (m) a
+    /// branch's approach must be to replace the solver's goal; negative disables branch choice.
+    pub branch_margin: f64,
 }
 
 impl Default for NullspaceConfig {
@@ -35,6 +44,8 @@ impl Default for NullspaceConfig {
             grid: 6,
             resolution: 0.1f64.to_radians(),
             peaks: 2,
+            self_motion_range: SELF_MOTION_RANGE,
+            branch_margin: BRANCH_MARGIN,
         }
     }
 }
@@ -49,11 +60,20 @@ impl NullspaceConfig {
     }
 }
 
+/// The self-motion range of the default configuration (rad): the final segment of a `direct`
+/// path swings the arm by about this much beyond the solver's goal, well within the episode.
+pub const SELF_MOTION_RANGE: f64 = 0.25;
+
+/// The branch margin of the default configuration (m): a switch must buy clearly more room than
+/// the clearance sampling's own error along a segment.
+pub const BRANCH_MARGIN: f64 = 0.002;
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Refined {
     pub joints: Joints,
-    /// Pitch change from the solver's goal (rad).
-    pub pitch_change: f64,
+    /// Change along the family from the solver's goal (rad): the approach pitch on a planar arm,
+    /// the driver joint on a 7-joint arm's self-motion.
+    pub family_change: f64,
     /// Clearance gained (m).
     pub clearance_gain: f64,
 }
@@ -173,7 +193,63 @@ impl<'a> PitchFamily<'a> {
     }
 }
 
-/// The goal moved along the null space to the pitch within ±Δ that maximises clearance.
+/// The solver's goal refined for the `nullspace` executor: along its 1-D family where there is
+/// one ([`refine_goal`]: a planar or a 7-joint arm), else to the branch of the same pose whose approach from `from` (the
+/// previous waypoint's answer) is clearest ([`clearest_branch`]).
+pub fn refine(
+    chain: &ArmChain,
+    geometry: &ArmGeometry,
+    observation: &Observation,
+    exact: &ExactIk,
+    from: &Joints,
+    goal: &Joints,
+    cfg: &NullspaceConfig,
+) -> Refined {
+    let continuous = chain.dof() == 7 || PlanarGeometry::from_chain(chain).is_ok();
+    let branch = (!continuous && cfg.branch_margin >= 0.0)
+        .then(|| {
+            clearest_branch(
+                chain,
+                geometry,
+                observation,
+                exact,
+                from,
+                goal,
+                cfg.branch_margin,
+            )
+        })
+        .flatten();
+    branch.unwrap_or_else(|| refine_goal(chain, geometry, observation, goal, cfg))
+}
+
+/// The 1-D goal family `refine_goal` searches, by its offset from the solver's goal.
+enum Family<'a> {
+    /// A planar arm's tolerance task, with the goal's pitch.
+    Pitch(PitchFamily<'a>, f64),
+    /// A 7-joint arm's self-motion.
+    SelfMotion(SelfMotion<'a>),
+}
+
+impl Family<'_> {
+    fn at(&self, offset: f64) -> Option<Joints> {
+        match self {
+            Family::Pitch(f, p0) => f.at(p0 + offset),
+            Family::SelfMotion(f) => f.at(offset),
+        }
+    }
+
+    /// How far `q` lies along the family from `goal` (rad).
+    fn change(&self, goal: &Joints, q: &Joints) -> f64 {
+        match self {
+            Family::Pitch(_, p0) => pitch(q) - p0,
+            Family::SelfMotion(f) => q[f.driver()] - goal[f.driver()],
+        }
+    }
+}
+
+/// The goal moved along the null space to the pitch within ±Δ that maximises clearance (on a
+/// 7-joint arm: along its self-motion, the driver joint within ±`self_motion_range`; "pitch"
+/// below stands for the family's offset).
 ///
 /// A grid of `2 grid + 1` pitches, outwards from the solver's on each side until the family leaves
 /// the joint limits or the workspace (pitches beyond are not reachable along the null space),
@@ -189,26 +265,34 @@ pub fn refine_goal(
 ) -> Refined {
     let unchanged = Refined {
         joints: *goal,
-        pitch_change: 0.0,
+        family_change: 0.0,
         clearance_gain: 0.0,
     };
-    if cfg.pitch_tolerance <= 0.0 || cfg.grid == 0 {
+    let self_motion = SelfMotion::through(chain, goal);
+    let tolerance = match self_motion {
+        Some(_) => cfg.self_motion_range,
+        None => cfg.pitch_tolerance,
+    };
+    if tolerance <= 0.0 || cfg.grid == 0 {
         return unchanged;
     }
     let start = clearance(chain, geometry, observation, goal);
-    let Some(family) = PitchFamily::through(chain, goal).filter(|_| start.is_finite()) else {
-        return unchanged; // a non-planar chain, or no obstacle present: nothing to clear
+    let family = match self_motion {
+        Some(f) => Some(Family::SelfMotion(f)),
+        None => PitchFamily::through(chain, goal).map(|f| Family::Pitch(f, pitch(goal))),
     };
-    let p0 = pitch(goal);
+    let Some(family) = family.filter(|_| start.is_finite()) else {
+        return unchanged; // no 1-D family here, or no obstacle present: nothing to clear
+    };
     let sample = |dp: f64| {
-        let q = family.at(p0 + dp)?;
+        let q = family.at(dp)?;
         Some((dp, q, clearance(chain, geometry, observation, &q)))
     };
-    let step = cfg.pitch_tolerance / cfg.grid as f64;
+    let step = tolerance / cfg.grid as f64;
     let mut grid = vec![(0.0, *goal, start)];
     let mut ends = [0.0, 0.0];
     for (side, end) in [-1.0, 1.0].into_iter().zip(&mut ends) {
-        *end = side * cfg.pitch_tolerance;
+        *end = side * tolerance;
         for i in 1..=cfg.grid {
             match sample(side * i as f64 * step) {
                 Some(s) => grid.push(s),
@@ -273,7 +357,7 @@ pub fn refine_goal(
     }
     Refined {
         joints: q,
-        pitch_change: pitch(&q) - p0,
+        family_change: family.change(goal, &q),
         clearance_gain: c - start,
     }
 }

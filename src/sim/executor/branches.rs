@@ -1,0 +1,80 @@
+//! The `nullspace` executor on an arm with finitely many answers per pose (the UR5's eight
+//! branches, the SO-101's four): the goal becomes the branch of the solver's own pose whose
+//! final approach stays clearest. Every candidate reaches the pose the solver's goal reaches, so
+//! the solver's accuracy is kept; only the arm's shape changes.
+//!
+//! A branch is scored by the smallest obstacle clearance along the straight joint-space segment
+//! from the previous waypoint's answer to it (the segment the waypoint follower's set-point
+//! takes), minus infinity when the segment's configurations touch themselves: a branch that is
+//! clear at the goal but swings the arm through an obstacle to get there is no better.
+use super::filter::clearance;
+use super::nullspace::Refined;
+use super::Observation;
+use crate::kinematics::{ArmChain, Joints};
+use crate::sim::geometry::ArmGeometry;
+use crate::solvers::ExactIk;
+
+/// Largest joint change (rad) between two scored configurations of a segment.
+const SEGMENT_STEP: f64 = 0.02;
+/// Self-clearance (m) every scored configuration keeps.
+const SELF_MARGIN: f64 = 0.0;
+
+/// The branch of `goal`'s pose whose approach from `from` keeps the largest clearance, when it
+/// beats the goal's own approach by more than `margin` (m); `None` when no branch does or
+/// nothing is near (no obstacle).
+pub fn clearest_branch(
+    chain: &ArmChain,
+    geometry: &ArmGeometry,
+    observation: &Observation,
+    exact: &ExactIk,
+    from: &Joints,
+    goal: &Joints,
+    margin: f64,
+) -> Option<Refined> {
+    let own = approach_clearance(chain, geometry, observation, from, goal);
+    if own == f64::INFINITY {
+        return None; // no obstacle in the scene
+    }
+    let pose = chain.fk(goal);
+    let (best, score) = exact
+        .solve_all(&pose)
+        .into_iter()
+        .filter(|q| chain.within_limits(q, 0.0))
+        .map(|q| {
+            let s = approach_clearance(chain, geometry, observation, from, &q);
+            (q, s)
+        })
+        .fold(None, |best: Option<(Joints, f64)>, (q, s)| match best {
+            Some((_, b)) if b >= s => best,
+            _ => Some((q, s)),
+        })?;
+    (score > own + margin).then(|| Refined {
+        joints: best,
+        family_change: (0..goal.len()).fold(0.0f64, |m, k| m.max((best[k] - goal[k]).abs())),
+        clearance_gain: clearance(chain, geometry, observation, &best)
+            - clearance(chain, geometry, observation, goal),
+    })
+}
+
+/// The smallest obstacle clearance (m) along the straight joint-space segment `from` → `to`,
+/// both ends included; −∞ if any of its configurations collides with itself.
+pub fn approach_clearance(
+    chain: &ArmChain,
+    geometry: &ArmGeometry,
+    observation: &Observation,
+    from: &Joints,
+    to: &Joints,
+) -> f64 {
+    let span = (0..to.len()).fold(0.0f64, |m, k| m.max((to[k] - from[k]).abs()));
+    let steps = (span / SEGMENT_STEP).ceil().max(1.0) as usize;
+    let mut lowest = f64::INFINITY;
+    for i in 0..=steps {
+        let u = i as f64 / steps as f64;
+        let q = from.zip_map(to, |a, b| a + u * (b - a));
+        if !geometry.self_clear(&geometry.shape_poses(chain, &q), SELF_MARGIN) {
+            return f64::NEG_INFINITY;
+        }
+        lowest = lowest.min(clearance(chain, geometry, observation, &q));
+    }
+    lowest
+}
