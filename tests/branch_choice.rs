@@ -4,7 +4,7 @@
 //! along finer segments.
 mod common;
 use iknet_bench::kinematics::{ArmChain, Joints};
-use iknet_bench::sim::executor::branches::approach_clearance;
+use iknet_bench::sim::executor::branches::{approach_clearance, Approach};
 use iknet_bench::sim::executor::nullspace::{refine, NullspaceConfig};
 use iknet_bench::sim::executor::Observation;
 use iknet_bench::sim::scenes::motion::Motion;
@@ -31,6 +31,14 @@ fn shoulder_scene(ctx: &SimContext, goal: &Joints) -> Scene {
             motion: Motion::Static,
         }],
     )
+}
+
+/// The approach from `from` with no span limit.
+fn approach(from: Joints) -> Approach {
+    Approach {
+        from,
+        max_span: f64::INFINITY,
+    }
 }
 
 fn observe(scene: &Scene) -> Observation {
@@ -122,7 +130,7 @@ fn the_chosen_branch_has_the_clearest_approach_of_an_independent_enumeration() {
         &ctx.geometry,
         &obs,
         &ctx.exact,
-        &start,
+        &approach(start),
         &goal,
         &cfg,
     );
@@ -170,7 +178,7 @@ fn the_chosen_branch_has_the_clearest_approach_of_an_independent_enumeration() {
 }
 
 #[test]
-fn without_an_obstacle_or_with_branch_choice_off_the_goal_stays() {
+fn without_an_obstacle_with_branch_choice_off_or_out_of_reach_the_goal_stays() {
     let ctx = common::shipped_context("ur5");
     let goal = Joints::from_slice(&GOAL);
     let start = Joints::from_slice(&START);
@@ -181,7 +189,7 @@ fn without_an_obstacle_or_with_branch_choice_off_the_goal_stays() {
         &ctx.geometry,
         &observe(&empty),
         &ctx.exact,
-        &start,
+        &approach(start),
         &goal,
         &cfg,
     );
@@ -196,9 +204,26 @@ fn without_an_obstacle_or_with_branch_choice_off_the_goal_stays() {
         &ctx.geometry,
         &observe(&scene),
         &ctx.exact,
-        &start,
+        &approach(start),
         &goal,
         &off,
+    );
+    assert_eq!((r.joints, r.family_change), (goal, 0.0));
+    // A span that admits only the goal's own branch (the clearer ones turn the shoulder by half
+    // a turn) leaves it too.
+    let own_span = (0..6).fold(0.0f64, |m, k| m.max((goal[k] - start[k]).abs()));
+    let short = Approach {
+        from: start,
+        max_span: own_span + 0.1,
+    };
+    let r = refine(
+        &ctx.chain,
+        &ctx.geometry,
+        &observe(&scene),
+        &ctx.exact,
+        &short,
+        &goal,
+        &cfg,
     );
     assert_eq!((r.joints, r.family_change), (goal, 0.0));
 }

@@ -18,19 +18,44 @@ use crate::solvers::ExactIk;
 const SEGMENT_STEP: f64 = 0.02;
 /// Self-clearance (m) every scored configuration keeps.
 const SELF_MARGIN: f64 = 0.0;
+/// Share of the episode's timeout a branch's segment may take at the set-point speed limit: a
+/// switch that turns a joint most of a full turn would not settle in time (UR5 static scenes 12
+/// and 29 of seed 0 timed out after 345° and 325° switches when any span was allowed).
+pub const SEGMENT_TIME_SHARE: f64 = 0.4;
 
-/// The branch of `goal`'s pose whose approach from `from` keeps the largest clearance, when it
-/// beats the goal's own approach by more than `margin` (m); `None` when no branch does or
-/// nothing is near (no obstacle).
+/// Where the goal's final segment starts, and how far it may go.
+#[derive(Debug, Clone, Copy)]
+pub struct Approach {
+    /// The previous waypoint's answer (the start for a single waypoint).
+    pub from: Joints,
+    /// The largest change of any joint (rad) along the segment.
+    pub max_span: f64,
+}
+
+impl Approach {
+    /// The segment from `from` that takes at most [`SEGMENT_TIME_SHARE`] of `timeout` (s) at
+    /// `max_velocity` (rad/s).
+    pub fn within(from: Joints, max_velocity: f64, timeout: f64) -> Self {
+        Approach {
+            from,
+            max_span: max_velocity * timeout * SEGMENT_TIME_SHARE,
+        }
+    }
+}
+
+/// The branch of `goal`'s pose whose approach keeps the largest clearance, among those within
+/// the approach's span, when it beats the goal's own approach by more than `margin` (m); `None`
+/// when no branch does or nothing is near (no obstacle).
 pub fn clearest_branch(
     chain: &ArmChain,
     geometry: &ArmGeometry,
     observation: &Observation,
     exact: &ExactIk,
-    from: &Joints,
+    approach: &Approach,
     goal: &Joints,
     margin: f64,
 ) -> Option<Refined> {
+    let from = &approach.from;
     let own = approach_clearance(chain, geometry, observation, from, goal);
     if own == f64::INFINITY {
         return None; // no obstacle in the scene
@@ -39,7 +64,7 @@ pub fn clearest_branch(
     let (best, score) = exact
         .solve_all(&pose)
         .into_iter()
-        .filter(|q| chain.within_limits(q, 0.0))
+        .filter(|q| chain.within_limits(q, 0.0) && span(from, q) <= approach.max_span)
         .map(|q| {
             let s = approach_clearance(chain, geometry, observation, from, &q);
             (q, s)
@@ -50,7 +75,7 @@ pub fn clearest_branch(
         })?;
     (score > own + margin).then(|| Refined {
         joints: best,
-        family_change: (0..goal.len()).fold(0.0f64, |m, k| m.max((best[k] - goal[k]).abs())),
+        family_change: span(goal, &best),
         clearance_gain: clearance(chain, geometry, observation, &best)
             - clearance(chain, geometry, observation, goal),
     })
@@ -65,8 +90,7 @@ pub fn approach_clearance(
     from: &Joints,
     to: &Joints,
 ) -> f64 {
-    let span = (0..to.len()).fold(0.0f64, |m, k| m.max((to[k] - from[k]).abs()));
-    let steps = (span / SEGMENT_STEP).ceil().max(1.0) as usize;
+    let steps = (span(from, to) / SEGMENT_STEP).ceil().max(1.0) as usize;
     let mut lowest = f64::INFINITY;
     for i in 0..=steps {
         let u = i as f64 / steps as f64;
@@ -77,4 +101,9 @@ pub fn approach_clearance(
         lowest = lowest.min(clearance(chain, geometry, observation, &q));
     }
     lowest
+}
+
+/// The largest joint change between `a` and `b` (rad).
+fn span(a: &Joints, b: &Joints) -> f64 {
+    (0..a.len()).fold(0.0f64, |m, k| m.max((b[k] - a[k]).abs()))
 }

@@ -278,16 +278,18 @@ impl Commander {
         }
         if kind == Executor::Nullspace {
             let g = need()?;
-            let approach_from = match targets.len() {
+            let from = match targets.len() {
                 1 => setup.scene.start,
                 n => targets[n - 2],
             };
+            let approach =
+                branches::Approach::within(from, setup.servo.max_velocity, setup.timeout);
             let refined = nullspace::refine(
                 setup.chain,
                 &g,
                 setup.observation,
                 setup.exact,
-                &approach_from,
+                &approach,
                 &solver_goal,
                 &cfg.nullspace,
             );

@@ -7,7 +7,7 @@
 //! grid finds the local maxima of the minimum clearance h and a golden-section search refines the
 //! highest (h is a minimum of smooth pair distances, so its maximum is often a kink where two pairs
 //! tie: a bracketing search needs no gradient there, where gradient steps only zig-zag).
-use super::branches::clearest_branch;
+use super::branches::{clearest_branch, Approach};
 use super::filter::clearance;
 use super::self_motion::SelfMotion;
 use super::Observation;
@@ -201,7 +201,7 @@ pub fn refine(
     geometry: &ArmGeometry,
     observation: &Observation,
     exact: &ExactIk,
-    from: &Joints,
+    approach: &Approach,
     goal: &Joints,
     cfg: &NullspaceConfig,
 ) -> Refined {
@@ -213,7 +213,7 @@ pub fn refine(
                 geometry,
                 observation,
                 exact,
-                from,
+                approach,
                 goal,
                 cfg.branch_margin,
             )
