@@ -247,7 +247,7 @@ fn run(cli: Cli) -> iknet_bench::Result<String> {
                 out: &out,
             },
         ),
-        Command::Train { args, out } => commands::train::train(&urdf, &args, &out),
+        Command::Train { args, out } => commands::train::train(&robot()?, &args, &out),
         Command::Eval { solver, data, json } => {
             commands::eval::eval_spec(&robot()?, &solver, &data, json.as_deref())
         }

@@ -10,7 +10,7 @@ fn untrained_checkpoint(dir: &std::path::Path) -> std::path::PathBuf {
     tch::manual_seed(7);
     let mut net = IkNet::new(
         &ArchSpec::improved(),
-        Normalization::identity(),
+        Normalization::identity(4),
         "untrained",
     )
     .unwrap();

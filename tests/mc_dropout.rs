@@ -15,7 +15,7 @@ fn net(arch: Architecture, dropout: f64) -> IkNet {
         ..ArchSpec::of(arch)
     };
     tch::manual_seed(3);
-    let mut n = IkNet::new(&spec, Normalization::identity(), "net").unwrap();
+    let mut n = IkNet::new(&spec, Normalization::identity(4), "net").unwrap();
     n.finalize().unwrap();
     n
 }

@@ -1,7 +1,6 @@
 //! `train`: one IKNet trained into a model folder.
 use crate::error::Result;
-use crate::kinematics::ArmChain;
-use crate::robot::load_urdf;
+use crate::commands::robot::Robot;
 use crate::train::{train_model, TrainSettings};
 use std::path::Path;
 
@@ -47,8 +46,9 @@ impl From<&TrainArgs> for TrainSettings {
     }
 }
 
-pub fn train(urdf: &Path, args: &TrainArgs, out: &Path) -> Result<String> {
-    let chain = ArmChain::from_model(&load_urdf(urdf)?, 0.0)?;
+/// Trains on `robot`'s chain (its tool frame, its joint limits).
+pub fn train(robot: &Robot, args: &TrainArgs, out: &Path) -> Result<String> {
+    let chain = robot.arm_chain()?;
     let report = train_model(&chain, &TrainSettings::from(args), out)?;
     Ok(format!(
         "model written to {}\n{}",

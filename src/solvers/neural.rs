@@ -123,15 +123,16 @@ pub fn torch_fk(chain: &ArmChain) -> Result<TorchFk> {
     TorchFk::from_chain(chain)
 }
 
-/// A seeded random initialisation of an architecture as a solver: for benchmarks, whose cost
-/// depends on the architecture and not on trained weights.
+/// A seeded random initialisation of an architecture (answering the OpenManipulator-X's
+/// joints) as a solver: for benchmarks, whose cost depends on the architecture and not on
+/// trained weights.
 pub fn seeded_untrained(
     spec: &crate::nets::ArchSpec,
     name: &str,
     seed: i64,
 ) -> Result<Box<dyn IkSolver>> {
     tch::manual_seed(seed);
-    let mut n = crate::nets::IkNet::new(spec, crate::nets::Normalization::identity(), name)
+    let mut n = crate::nets::IkNet::new(spec, crate::nets::Normalization::identity(crate::kinematics::N_JOINTS), name)
         .map_err(|e| Error::Solver {
             solver: name.into(),
             source: Box::new(e),

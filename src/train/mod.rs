@@ -112,7 +112,7 @@ pub fn train_model(chain: &ArmChain, args: &TrainSettings, out: &Path) -> Result
     let n_train = args.samples * 8 / 10;
     let n_val = args.samples / 10;
     let poses: Vec<[f64; 7]> = rows.iter().map(|r| r.pose).collect();
-    let joints: Vec<[f64; 4]> = rows.iter().map(|r| r.joints.as4()).collect();
+    let joints: Vec<crate::kinematics::Joints> = rows.iter().map(|r| r.joints).collect();
     let train_set = Dataset {
         poses: &poses[..n_train],
         joints: &joints[..n_train],

@@ -278,7 +278,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let mut specs = Vec::new();
         for (name, arch) in [("mlp", ArchSpec::mlp()), ("improved", ArchSpec::improved())] {
-            let mut net = IkNet::new(&arch, Normalization::identity(), name).unwrap();
+            let mut net = IkNet::new(&arch, Normalization::identity(4), name).unwrap();
             net.finalize().unwrap();
             let path = dir.path().join(format!("{name}.safetensors"));
             save_checkpoint(&net, &Provenance::default(), &path).unwrap();

@@ -4,9 +4,8 @@ pub use crate::nets::architectures::input_encoding::InputEncoding;
 use serde::{Deserialize, Serialize};
 use tch::{nn, Tensor};
 
-/// Number of pose inputs (x, y, z, qx, qy, qz, qw) and joint outputs.
+/// Number of pose inputs (x, y, z, qx, qy, qz, qw); the joint outputs are the robot's.
 pub const POSE_DIM: i64 = 7;
-pub const JOINT_DIM: i64 = 4;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -5,9 +5,18 @@ use crate::nets::architectures::arch::{ArchSpec, Architecture, IkModule};
 use tch::nn;
 
 impl ArchSpec {
-    /// Builds the module with its variables under `p` (initialised per Table 1).
-    pub fn build(&self, p: &nn::Path) -> Result<Box<dyn IkModule>> {
+    /// Builds the module answering `joints` joints with its variables under `p` (initialised
+    /// per Table 1).
+    pub fn build(&self, p: &nn::Path, joints: usize) -> Result<Box<dyn IkModule>> {
         self.validate()?;
+        if !(1..=crate::kinematics::MAX_JOINTS).contains(&joints) {
+            crate::error::bail_as!(
+                Model,
+                "ArchSpec: {joints} joint outputs (1 to {} supported)",
+                crate::kinematics::MAX_JOINTS
+            );
+        }
+        let joints = joints as i64;
         Ok(match self.architecture {
             // The plain MLP is the Original's layer stack with other widths and no dropout.
             Architecture::Original | Architecture::Mlp => {
@@ -16,6 +25,7 @@ impl ArchSpec {
                     self.input,
                     &self.hidden,
                     self.dropout,
+                    joints,
                 ))
             }
             Architecture::Improved => {
@@ -24,6 +34,7 @@ impl ArchSpec {
                     self.input,
                     &self.hidden,
                     self.dropout,
+                    joints,
                 ))
             }
             Architecture::Focused => {
@@ -32,19 +43,20 @@ impl ArchSpec {
                     self.input,
                     &self.hidden,
                     self.dropout,
+                    joints,
                 ))
             }
         })
     }
 
-    /// Every variable name with its shape, as `build` creates them; used to validate
-    /// checkpoints before loading.
-    pub fn expected_shapes(&self) -> Result<Vec<(String, Vec<i64>)>> {
+    /// Every variable name with its shape, as `build` creates them for `joints` outputs; used
+    /// to validate checkpoints before loading.
+    pub fn expected_shapes(&self, joints: usize) -> Result<Vec<(String, Vec<i64>)>> {
         // Building draws initial weights from libtorch's global RNG; hold the lock so a
         // concurrent seeded training run is not perturbed.
         let _guard = crate::nets::architectures::model::torch_rng_lock();
         let vs = nn::VarStore::new(tch::Device::Cpu);
-        let _m = self.build(&vs.root())?;
+        let _m = self.build(&vs.root(), joints)?;
         let mut v: Vec<(String, Vec<i64>)> = vs
             .variables()
             .into_iter()

@@ -1,7 +1,7 @@
 //! Focused IKNet (paper eq. 4): separate position (x,y,z) and orientation (quaternion)
 //! branches, concatenated, then two fully connected layers and a linear output.
 use crate::nets::architectures::arch::{
-    kaiming_linear, Dropout, IkModule, InputEncoding, JOINT_DIM,
+    kaiming_linear, Dropout, IkModule, InputEncoding,
 };
 use tch::{nn, Tensor};
 
@@ -18,8 +18,14 @@ pub struct FocusedIkNet {
 }
 
 impl FocusedIkNet {
-    /// `hidden = [branch, fc1, fc2]`.
-    pub fn new(p: &nn::Path, input: InputEncoding, hidden: &[i64], dropout: f64) -> Self {
+    /// `hidden = [branch, fc1, fc2]`; `joints` outputs.
+    pub fn new(
+        p: &nn::Path,
+        input: InputEncoding,
+        hidden: &[i64],
+        dropout: f64,
+        joints: i64,
+    ) -> Self {
         let orient_width = input.orientation_width() as i64;
         let (branch, w1, w2) = (hidden[0], hidden[1], hidden[2]);
         Self {
@@ -27,7 +33,7 @@ impl FocusedIkNet {
             orient: kaiming_linear(p / "orient", orient_width, branch),
             fc1: kaiming_linear(p / "fc1", 2 * branch, w1),
             fc2: kaiming_linear(p / "fc2", w1, w2),
-            output: kaiming_linear(p / "output", w2, JOINT_DIM),
+            output: kaiming_linear(p / "output", w2, joints),
             dropout,
             orient_width,
         }

@@ -1,6 +1,6 @@
 //! Improved IKNet (paper eqs. 2–3): input block Linear+BN+ReLU, residual blocks, linear output.
 use crate::nets::architectures::arch::{
-    batch_norm, kaiming_linear, Dropout, IkModule, InputEncoding, JOINT_DIM,
+    batch_norm, kaiming_linear, Dropout, IkModule, InputEncoding,
 };
 use tch::{nn, Tensor};
 
@@ -47,7 +47,14 @@ pub struct ImprovedIkNet {
 }
 
 impl ImprovedIkNet {
-    pub fn new(p: &nn::Path, input: InputEncoding, hidden: &[i64], dropout: f64) -> Self {
+    /// `joints` outputs.
+    pub fn new(
+        p: &nn::Path,
+        input: InputEncoding,
+        hidden: &[i64],
+        dropout: f64,
+        joints: i64,
+    ) -> Self {
         let blocks = (0..hidden.len())
             .map(|i| {
                 let in_dim = hidden[i.saturating_sub(1)];
@@ -61,7 +68,7 @@ impl ImprovedIkNet {
             output: kaiming_linear(
                 p / "output",
                 *hidden.last().expect("validated non-empty"),
-                JOINT_DIM,
+                joints,
             ),
         }
     }

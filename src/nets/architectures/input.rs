@@ -8,11 +8,31 @@ pub fn poses_to_tensor(poses: &[[f64; 7]]) -> Result<Tensor> {
     rows_to_tensor(poses, |i, k| format!("pose {i} field {}", POSE_FIELDS[k]))
 }
 
-/// Joints [N][4] → f32 tensor [N,4]; rejects NaN/∞ naming the row and joint.
-pub fn joints_to_tensor(joints: &[[f64; 4]]) -> Result<Tensor> {
-    rows_to_tensor(joints, |i, k| {
-        format!("joint sample {i} {}", JOINT_FIELDS[k])
-    })
+/// Joint samples → f32 tensor [N, J]; rejects NaN/∞ naming the row and joint, and samples of
+/// different lengths.
+pub fn joints_to_tensor(joints: &[Joints]) -> Result<Tensor> {
+    let width = joints.first().map_or(0, |q| q.len());
+    let mut flat = Vec::with_capacity(joints.len() * width);
+    for (i, q) in joints.iter().enumerate() {
+        if q.len() != width {
+            bail_as!(
+                Model,
+                "joint sample {i} has {} joints, the first {width}",
+                q.len()
+            );
+        }
+        for (k, &v) in q.iter().enumerate() {
+            if !v.is_finite() {
+                bail_as!(
+                    Model,
+                    "joint sample {i} {} is not finite ({v})",
+                    JOINT_FIELDS.get(k).map_or(format!("joint{}", k + 1), |f| f.to_string())
+                );
+            }
+            flat.push(v as f32);
+        }
+    }
+    Ok(Tensor::from_slice(&flat).view([joints.len() as i64, width as i64]))
 }
 
 /// Rows [N][W] → f32 tensor [N,W]; the first non-finite value is reported as
@@ -33,23 +53,8 @@ fn rows_to_tensor<const W: usize>(
     Ok(Tensor::from_slice(&flat).view([rows.len() as i64, W as i64]))
 }
 
-/// f32/f64 tensor [N,4] → Vec<[f64;4]>, checking the shape.
-pub fn tensor_to_joints(t: &Tensor) -> Result<Vec<[f64; 4]>> {
-    let size = t.size();
-    if size.len() != 2 || size[1] != 4 {
-        bail_as!(
-            Model,
-            "expected network output of shape [N, 4], got {size:?}"
-        );
-    }
-    Ok(tensor_to_configurations(t)?
-        .iter()
-        .map(|q| q.as4())
-        .collect())
-}
-
 /// f32/f64 tensor [N,J] → one configuration of J joints per row, 1 ≤ J ≤ [`MAX_JOINTS`].
-pub fn tensor_to_configurations(t: &Tensor) -> Result<Vec<Joints>> {
+pub fn tensor_to_joints(t: &Tensor) -> Result<Vec<Joints>> {
     let size = t.size();
     if size.len() != 2 || !(1..=MAX_JOINTS as i64).contains(&size[1]) {
         bail_as!(

@@ -98,7 +98,7 @@ impl IkNet {
     ) -> Result<Self> {
         norm.validate()?;
         let vs = nn::VarStore::new(tch::Device::Cpu);
-        let module = spec.build(&vs.root())?;
+        let module = spec.build(&vs.root(), norm.joints())?;
         Ok(Self {
             spec: spec.clone(),
             in_mean: row(&norm.input_mean),
@@ -134,7 +134,7 @@ impl IkNet {
         &mut self.vs
     }
 
-    /// Raw f32 poses [N,7] → f32 joints [N,4] in training mode (dropout on, batch-norm batch
+    /// Raw f32 poses [N,7] → f32 joints [N,J] in training mode (dropout on, batch-norm batch
     /// statistics, running statistics updated). &mut because it updates BN state.
     pub fn forward_train(&mut self, poses: &Tensor) -> Tensor {
         self.folded = None;
@@ -158,7 +158,7 @@ impl IkNet {
         self.module.dropout()
     }
 
-    /// Raw f32 poses [N,7] → f32 joints [N,4] in eval mode, autograd-capable.
+    /// Raw f32 poses [N,7] → f32 joints [N,J] in eval mode, autograd-capable.
     pub fn forward_eval(&self, poses: &Tensor) -> Tensor {
         self.forward_impl(poses, false)
     }
@@ -182,7 +182,7 @@ impl IkNet {
     }
 
     /// Prediction through libtorch only (no folded fast path), for large batches and checks.
-    pub fn predict_tch(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
+    pub fn predict_tch(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
         let x = poses_to_tensor(poses)?;
         let y = tch::no_grad(|| self.forward_eval(&x));
         tensor_to_joints(&y)
@@ -192,7 +192,7 @@ impl IkNet {
     /// seeded dropout masks (stream `mc-dropout` of `seed`, pass k = item k) and batch norm in
     /// eval mode. One mask per pass and site is shared by every pose of the batch, so a pose's
     /// answer does not depend on the batch it arrives in. Error for a network without dropout.
-    pub fn predict_mc(&self, poses: &[[f64; 7]], masks: usize, seed: u64) -> Result<Vec<[f64; 4]>> {
+    pub fn predict_mc(&self, poses: &[[f64; 7]], masks: usize, seed: u64) -> Result<Vec<Joints>> {
         use rand::Rng;
         let p = self.module.dropout();
         if p <= 0.0 {
@@ -240,7 +240,7 @@ impl IkNet {
     }
 
     /// Prediction through the folded f32 path only; error if `finalize` was not called.
-    pub fn predict_folded(&self, poses: &[[f64; 7]]) -> Result<Vec<[f64; 4]>> {
+    pub fn predict_folded(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
         let Some(f) = &self.folded else {
             bail_as!(Model, "{}: predict_folded before finalize()", self.name)
         };
@@ -250,23 +250,22 @@ impl IkNet {
             }
         }
         let mut out = Vec::with_capacity(poses.len());
-        f.predict_into(poses, &mut out);
+        f.predict_joints_into(poses, &mut out);
         Ok(out)
     }
 }
 
 impl PoseToJoints for IkNet {
     fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>> {
-        let joints = if self.folded.is_some() {
+        if self.folded.is_some() {
             self.predict_folded(poses)
         } else {
             self.predict_tch(poses)
-        }?;
-        Ok(joints.into_iter().map(Joints::from).collect())
+        }
     }
-    /// The native architectures answer the OpenManipulator-X's four joints.
+    /// The joints of the robot it was trained for (its normalisation's width).
     fn outputs(&self) -> usize {
-        4
+        self.norm.joints()
     }
     fn name(&self) -> String {
         self.name.clone()
@@ -289,7 +288,7 @@ impl PoseJacobian for IkNet {
     }
 }
 
-/// Jacobian [N×4×7] of a per-sample function f: [N,7] → [N,4] by one backward pass per
+/// Jacobian [N×J×7] of a per-sample function f: [N,7] → [N,J] by one backward pass per
 /// output joint (samples are independent in eval mode, so summing over the batch is exact).
 pub fn jacobian_of(poses: &[[f64; 7]], f: impl Fn(&Tensor) -> Result<Tensor>) -> Result<Vec<f64>> {
     let n = poses.len();

@@ -11,11 +11,18 @@ pub struct OriginalIkNet {
 }
 
 impl OriginalIkNet {
-    pub fn new(p: &nn::Path, input: InputEncoding, hidden: &[i64], dropout: f64) -> Self {
+    /// `joints` outputs.
+    pub fn new(
+        p: &nn::Path,
+        input: InputEncoding,
+        hidden: &[i64],
+        dropout: f64,
+        joints: i64,
+    ) -> Self {
         let seq = p / "layers";
         let mut dims = vec![input.width() as i64];
         dims.extend_from_slice(hidden);
-        dims.push(crate::nets::architectures::arch::JOINT_DIM);
+        dims.push(joints);
         let layers = dims
             .windows(2)
             .enumerate()

@@ -206,7 +206,7 @@ pub fn load_checkpoint(weights: &Path) -> crate::Result<(IkNet, CheckpointMeta)>
         .collect();
     let expected = meta
         .arch
-        .expected_shapes()
+        .expected_shapes(meta.normalization.joints())
         .map_err(|e| CheckpointError::Other {
             path: wpath.clone(),
             message: e.to_string(),

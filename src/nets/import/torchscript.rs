@@ -2,7 +2,7 @@
 //! of a native network to TorchScript by tracing (no Python needed).
 use crate::error::{bail_as, Context, Result};
 use crate::kinematics::{Joints, MAX_JOINTS};
-use crate::nets::architectures::input::{poses_to_tensor, tensor_to_configurations};
+use crate::nets::architectures::input::{poses_to_tensor, tensor_to_joints};
 use crate::nets::architectures::model::{jacobian_of, IkNet, PoseJacobian, PoseToJoints};
 use std::path::{Path, PathBuf};
 use tch::{CModule, Tensor};
@@ -79,7 +79,7 @@ impl PoseToJoints for TorchScriptSolver {
                 poses.len()
             );
         }
-        tensor_to_configurations(&y)
+        tensor_to_joints(&y)
     }
     fn outputs(&self) -> usize {
         self.outputs

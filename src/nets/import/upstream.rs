@@ -17,8 +17,10 @@ pub fn load_upstream(path: &Path) -> Result<IkNet> {
         .into_iter()
         .collect();
     let spec = ArchSpec::original();
-    let mut net = IkNet::new(&spec, Normalization::identity(), UPSTREAM_NAME)?;
-    let expected = spec.expected_shapes()?;
+    // The upstream IKNet answers the OpenManipulator-X's joints.
+    let joints = crate::kinematics::N_JOINTS;
+    let mut net = IkNet::new(&spec, Normalization::identity(joints), UPSTREAM_NAME)?;
+    let expected = spec.expected_shapes(joints)?;
     for (name, shape) in &expected {
         let t = tensors
             .get(name)

@@ -375,21 +375,6 @@ impl FoldedNet {
         Self { graph, input, ld }
     }
 
-    /// One pose (already checked finite) → joints.
-    pub fn predict_one(&self, pose: &[f64; 7]) -> [f64; 4] {
-        let mut out = Vec::with_capacity(1);
-        self.predict_into(std::slice::from_ref(pose), &mut out);
-        out[0]
-    }
-
-    /// Poses (already checked finite) → the OpenManipulator-X's 4 joints, appended to `out`
-    /// (see [`Self::predict_rows_into`]).
-    pub fn predict_into(&self, poses: &[[f64; 7]], out: &mut Vec<[f64; 4]>) {
-        self.predict_rows_into(poses, out, |r| {
-            [r[0] as f64, r[1] as f64, r[2] as f64, r[3] as f64]
-        });
-    }
-
     /// Poses (already checked finite) → [`Self::n_outputs`] joints each, appended to `out`
     /// (see [`Self::predict_rows_into`]).
     pub fn predict_joints_into(&self, poses: &[[f64; 7]], out: &mut Vec<Joints>) {
@@ -512,7 +497,7 @@ impl FoldedNet {
         }
     }
 
-    /// Values answered per pose (the native architectures: the OpenManipulator-X's 4 joints).
+    /// Values answered per pose (the robot's joints).
     pub fn n_outputs(&self) -> usize {
         match &self.graph {
             Graph::Chain(l) => l.last().map_or(0, |d| d.n_out),

@@ -247,9 +247,9 @@ mod tests {
         let plg = PoseLossGrad::new(&fk, &cfg);
         for (seed, spread) in [(1, 0.0), (2, 0.3), (3, 1.0)] {
             let pred = joints(&fk, 128, seed, spread);
-            let truth_joints: Vec<[f64; 4]> = joints(&fk, 128, seed + 100, 0.0)
+            let truth_joints: Vec<Joints> = joints(&fk, 128, seed + 100, 0.0)
                 .chunks_exact(4)
-                .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64, c[3] as f64])
+                .map(|c| Joints::from_fn(4, |k| c[k] as f64))
                 .collect();
             let mut targets = fk.poses_f64(&truth_joints).unwrap();
             // Some targets with a non-unit quaternion (the loss normalises them) and a
@@ -291,9 +291,9 @@ mod tests {
         let cfg = LossConfig::default();
         let plg = PoseLossGrad::new(&fk, &cfg);
         let pred = joints(&fk, 16, 7, 0.0);
-        let q: Vec<[f64; 4]> = pred
+        let q: Vec<Joints> = pred
             .chunks_exact(4)
-            .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64, c[3] as f64])
+            .map(|c| Joints::from_fn(4, |k| c[k] as f64))
             .collect();
         let mut targets = fk.poses_f64(&q).unwrap();
         targets.iter_mut().for_each(|t| t[0] += 0.01);

@@ -7,7 +7,7 @@
 //! conversion. Positions are accumulated by rotating each constant origin offset by the
 //! quaternion accumulated so far.
 use crate::error::{bail_as, Result};
-use crate::kinematics::{ArmChain, N_JOINTS};
+use crate::kinematics::{ArmChain, Joints};
 use tch::{Kind, Tensor};
 
 /// One revolute joint as it appears in a URDF: fixed origin (parent→joint frame), unit axis
@@ -139,7 +139,7 @@ impl TorchFk {
     /// (fixed joints already folded in), so the differentiable FK is the arm every other
     /// kinematic routine uses.
     pub fn from_chain(chain: &ArmChain) -> Result<Self> {
-        let joints = (0..N_JOINTS)
+        let joints = (0..chain.dof())
             .map(|k| {
                 let (origin, axis) = chain.joint_origin(k);
                 let (r, p, y) = origin.rotation.euler_angles();
@@ -182,10 +182,18 @@ impl TorchFk {
         )
     }
 
-    /// Poses (x, y, z, qx, qy, qz, qw), w ≥ 0, of 4-joint vectors, computed in f64.
-    pub fn poses_f64(&self, joints: &[[f64; 4]]) -> Result<Vec<[f64; 7]>> {
-        let flat: Vec<f64> = joints.iter().flatten().copied().collect();
-        let t = Tensor::from_slice(&flat).view([joints.len() as i64, 4]);
+    /// Poses (x, y, z, qx, qy, qz, qw), w ≥ 0, of joint vectors of the chain's length,
+    /// computed in f64.
+    pub fn poses_f64(&self, joints: &[Joints]) -> Result<Vec<[f64; 7]>> {
+        let flat: Vec<f64> = joints.iter().flat_map(|q| q.iter()).copied().collect();
+        if flat.len() != joints.len() * self.dof() {
+            bail_as!(
+                Model,
+                "TorchFk::poses_f64: joint vectors must have {} entries",
+                self.dof()
+            );
+        }
+        let t = Tensor::from_slice(&flat).view([joints.len() as i64, self.dof() as i64]);
         let (pos, quat) = self.forward(&t)?;
         let pose = Tensor::cat(&[pos, quat], 1)
             .to_kind(Kind::Double)
@@ -271,8 +279,7 @@ mod tests {
         let chain = ArmChain::from_model(&model, 0.0).unwrap();
         let fk = TorchFk::from_chain(&chain).unwrap();
         let joints = sample_joints(&chain.lower, &chain.upper, 500, 17);
-        let arrays: Vec<[f64; 4]> = joints.iter().map(|q| q.as4()).collect();
-        let poses = fk.poses_f64(&arrays).unwrap();
+        let poses = fk.poses_f64(&joints).unwrap();
         for (q, got) in joints.iter().zip(&poses) {
             // Both canonicalise the quaternion to w ≥ 0, so all seven components compare directly.
             let want = chain.fk(q).to_array();

@@ -5,6 +5,7 @@
 //! (also drives dropout) and a ChaCha8 RNG seeded with `seed` for shuffling; with one
 //! intra-op thread the same seed and data give bit-identical weights.
 use crate::error::{bail_as, err_as, Context, Result};
+use crate::kinematics::Joints;
 use crate::nets::architectures::arch::ArchSpec;
 use crate::nets::architectures::input::{joints_to_tensor, poses_to_tensor};
 use crate::nets::architectures::model::IkNet;
@@ -25,7 +26,7 @@ use tch::{nn, Tensor};
 #[derive(Clone, Copy, Debug)]
 pub struct Dataset<'a> {
     pub poses: &'a [[f64; 7]],
-    pub joints: &'a [[f64; 4]],
+    pub joints: &'a [Joints],
 }
 
 impl Dataset<'_> {
@@ -284,7 +285,7 @@ pub fn train(
     let norm = if cfg.normalize {
         Normalization::from_data(train_set.poses, train_set.joints)?
     } else {
-        Normalization::identity()
+        Normalization::identity(fk.dof())
     };
     let train_data = SplitTensors::new(train_set)?;
     let val_data = SplitTensors::new(val_set)?;
@@ -350,27 +351,16 @@ pub fn train(
 }
 
 /// Poses and the joints that produce them.
-pub type PosesAndJoints = (Vec<[f64; 7]>, Vec<[f64; 4]>);
+pub type PosesAndJoints = (Vec<[f64; 7]>, Vec<Joints>);
 
 /// Seeded synthetic dataset: joints drawn by the project's one sampler
 /// ([`crate::datasets::generate::sample_joints`]) within the FK's limits, poses from this
 /// differentiable FK in f64.
 pub fn synthetic_dataset(fk: &TorchFk, n: usize, seed: u64) -> Result<PosesAndJoints> {
-    if fk.dof() != 4 {
-        bail_as!(
-            Training,
-            "synthetic_dataset: expected a 4-joint chain, got {}",
-            fk.dof()
-        );
-    }
     let spec = fk.joints();
-    let lower = [0, 1, 2, 3].map(|k| spec[k].lower);
-    let upper = [0, 1, 2, 3].map(|k| spec[k].upper);
-    let joints: Vec<[f64; 4]> =
-        crate::datasets::generate::sample_joints(&lower.into(), &upper.into(), n, seed)
-            .iter()
-            .map(|q| q.as4())
-            .collect();
+    let lower = Joints::from_fn(spec.len(), |k| spec[k].lower);
+    let upper = Joints::from_fn(spec.len(), |k| spec[k].upper);
+    let joints = crate::datasets::generate::sample_joints(&lower, &upper, n, seed);
     let poses = fk.poses_f64(&joints)?;
     Ok((poses, joints))
 }
