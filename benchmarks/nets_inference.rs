@@ -13,6 +13,7 @@ use criterion::measurement::WallTime;
 use criterion::{
     black_box, criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion, Throughput,
 };
+use iknet_bench::kinematics::Joints;
 use iknet_bench::nets::architectures::arch::ArchSpec;
 use iknet_bench::nets::architectures::model::{IkNet, PoseToJoints};
 use iknet_bench::nets::architectures::normalization::Normalization;
@@ -21,7 +22,7 @@ use iknet_bench::nets::training::torch_fk::open_manipulator_x;
 use iknet_bench::nets::training::train::synthetic_dataset;
 use iknet_bench::util::reference::upstream_dir;
 
-fn nets_under_test(poses: &[[f64; 7]], joints: &[[f64; 4]]) -> Vec<(String, IkNet)> {
+fn nets_under_test(poses: &[[f64; 7]], joints: &[Joints]) -> Vec<(String, IkNet)> {
     let mut out = Vec::new();
     for (seed, spec) in [
         ArchSpec::original(),

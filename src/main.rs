@@ -14,9 +14,9 @@ use std::path::PathBuf;
 )]
 struct Cli {
     /// The robot: omx | so101 | ur5 | panda (shipped in robots/) or any URDF file (alias
-    /// --urdf). Default: omx. `dataset generate`, `fk`, `ik`, `eval`, `simulate`, `scene` and
-    /// `bench` work for any serial chain (with any model answering its joints); `train` and
-    /// `explain` need the 4-DoF OMX so far.
+    /// --urdf). Default: omx. `dataset generate`, `fk`, `ik`, `train`, `eval`, `simulate`,
+    /// `scene` and `bench` work for any serial chain (with any model answering its joints);
+    /// `explain` needs the 4-DoF OMX so far.
     #[arg(long, global = true, alias = "urdf", value_name = "NAME|PATH.urdf")]
     robot: Option<String>,
     /// The link whose pose IK solves for (default: the shipped robot's TCP frame; for a user URDF,

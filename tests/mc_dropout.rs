@@ -25,7 +25,7 @@ fn poses() -> Vec<[f64; 7]> {
     generate(&chain, 20, 4).iter().map(|r| r.pose).collect()
 }
 
-fn max_diff(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
+fn max_diff(a: &[iknet_bench::kinematics::Joints], b: &[iknet_bench::kinematics::Joints]) -> f64 {
     a.iter()
         .zip(b)
         .flat_map(|(x, y)| (0..4).map(move |j| (x[j] - y[j]).abs()))

@@ -1,6 +1,6 @@
 //! `train`: one IKNet trained into a model folder.
-use crate::error::Result;
 use crate::commands::robot::Robot;
+use crate::error::Result;
 use crate::train::{train_model, TrainSettings};
 use std::path::Path;
 

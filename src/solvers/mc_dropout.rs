@@ -3,7 +3,7 @@
 //! this variant shows what averaging sub-networks buys, beside it in the accuracy tables.
 use super::{IkSolution, IkSolver};
 use crate::error::{Error, Result};
-use crate::kinematics::{Joints, Pose};
+use crate::kinematics::Pose;
 use crate::nets::IkNet;
 
 /// Master seed of the masks: fixed, so `+mc<N>` names one deterministic solver.
@@ -34,8 +34,6 @@ impl IkSolver for McDropout {
                 solver: self.name(),
                 source: Box::new(e),
             })?;
-        Ok(super::neural::ok_solutions(
-            joints.into_iter().map(Joints::from).collect(),
-        ))
+        Ok(super::neural::ok_solutions(joints))
     }
 }

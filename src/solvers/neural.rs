@@ -132,11 +132,15 @@ pub fn seeded_untrained(
     seed: i64,
 ) -> Result<Box<dyn IkSolver>> {
     tch::manual_seed(seed);
-    let mut n = crate::nets::IkNet::new(spec, crate::nets::Normalization::identity(crate::kinematics::N_JOINTS), name)
-        .map_err(|e| Error::Solver {
-            solver: name.into(),
-            source: Box::new(e),
-        })?;
+    let mut n = crate::nets::IkNet::new(
+        spec,
+        crate::nets::Normalization::identity(crate::kinematics::N_JOINTS),
+        name,
+    )
+    .map_err(|e| Error::Solver {
+        solver: name.into(),
+        source: Box::new(e),
+    })?;
     n.finalize().map_err(|e| Error::Solver {
         solver: name.into(),
         source: Box::new(e),

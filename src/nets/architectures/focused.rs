@@ -1,8 +1,6 @@
 //! Focused IKNet (paper eq. 4): separate position (x,y,z) and orientation (quaternion)
 //! branches, concatenated, then two fully connected layers and a linear output.
-use crate::nets::architectures::arch::{
-    kaiming_linear, Dropout, IkModule, InputEncoding,
-};
+use crate::nets::architectures::arch::{kaiming_linear, Dropout, IkModule, InputEncoding};
 use tch::{nn, Tensor};
 
 #[derive(Debug)]

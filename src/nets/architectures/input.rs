@@ -26,7 +26,9 @@ pub fn joints_to_tensor(joints: &[Joints]) -> Result<Tensor> {
                 bail_as!(
                     Model,
                     "joint sample {i} {} is not finite ({v})",
-                    JOINT_FIELDS.get(k).map_or(format!("joint{}", k + 1), |f| f.to_string())
+                    JOINT_FIELDS
+                        .get(k)
+                        .map_or(format!("joint{}", k + 1), |f| f.to_string())
                 );
             }
             flat.push(v as f32);

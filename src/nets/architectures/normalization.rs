@@ -20,7 +20,10 @@ pub struct Normalization {
 }
 
 /// Per-column mean and population std of `rows`, each `width` wide.
-fn mean_std<'a>(rows: impl Iterator<Item = &'a [f64]> + Clone, width: usize) -> (Vec<f64>, Vec<f64>) {
+fn mean_std<'a>(
+    rows: impl Iterator<Item = &'a [f64]> + Clone,
+    width: usize,
+) -> (Vec<f64>, Vec<f64>) {
     let n = rows.clone().count() as f64;
     let mut mean = vec![0.0; width];
     for r in rows.clone() {

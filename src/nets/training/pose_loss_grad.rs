@@ -224,7 +224,7 @@ mod tests {
     ) -> (f64, Vec<f64>) {
         let p64: Vec<f64> = pred.iter().map(|&v| v as f64).collect();
         let x = Tensor::from_slice(&p64)
-            .view([-1, 4])
+            .view([-1, fk.dof() as i64])
             .set_requires_grad(true);
         let flat: Vec<f64> = targets.iter().flatten().copied().collect();
         let t = Tensor::from_slice(&flat).view([-1, 7]);
@@ -232,6 +232,38 @@ mod tests {
         loss.backward();
         let g = Vec::<f64>::try_from(x.grad().to_kind(Kind::Double).view([-1])).unwrap();
         (loss.double_value(&[]), g)
+    }
+
+    /// The 5-, 6- and 7-joint arms: value and gradient against autograd as on the
+    /// OpenManipulator-X, with some predictions beyond the joint limits.
+    #[test]
+    fn value_and_gradient_equal_the_autograd_loss_on_every_shipped_arm() {
+        for name in ["so101", "ur5", "panda"] {
+            let (_, fk) = crate::nets::training::torch_fk::shipped(name);
+            let cfg = LossConfig::default();
+            let plg = PoseLossGrad::new(&fk, &cfg);
+            let dof = fk.dof();
+            let pred = joints(&fk, 64, 5, 0.3);
+            let truth: Vec<Joints> = joints(&fk, 64, 105, 0.0)
+                .chunks_exact(dof)
+                .map(|c| Joints::from_fn(dof, |k| c[k] as f64))
+                .collect();
+            let targets = fk.poses_f64(&truth).unwrap();
+            let mut grad = vec![0.0f32; pred.len()];
+            let got = plg.evaluate(&pred, &targets, Some(&mut grad)).unwrap();
+            let (want, want_grad) = autograd_truth(&fk, &cfg, &pred, &targets);
+            assert!(got.e_limit > 0.0, "{name}: no limit violation exercised");
+            assert!(
+                (got.total - want).abs() / want.abs() < 1e-9,
+                "{name}: loss {} vs {want}",
+                got.total
+            );
+            let scale = want_grad.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+            for (k, (g, w)) in grad.iter().zip(&want_grad).enumerate() {
+                let d = (*g as f64 - w).abs();
+                assert!(d <= 1e-5 * scale, "{name}: grad[{k}] {g} vs autograd {w}");
+            }
+        }
     }
 
     #[test]

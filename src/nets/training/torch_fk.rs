@@ -267,10 +267,42 @@ pub fn open_manipulator_x() -> TorchFk {
     TorchFk::from_chain(&chain).expect("a parsed chain is a valid TorchFk")
 }
 
+/// A shipped robot's chain (its TCP frame) and its differentiable FK, for tests.
+#[cfg(test)]
+pub(crate) fn shipped(name: &str) -> (ArmChain, TorchFk) {
+    use crate::kinematics::{SerialChain, SideJoints, ToolFrame};
+    let r = crate::robot::registry::shipped(name).expect("a shipped robot");
+    let model = crate::robot::load_urdf(&r.urdf_path()).expect("its URDF parses");
+    let tool = ToolFrame::Link(r.tool_link.into());
+    let serial = SerialChain::from_model(&model, &tool, SideJoints { opening: 0.0 }).unwrap();
+    let chain = ArmChain::from_serial(serial).unwrap();
+    let fk = TorchFk::from_chain(&chain).unwrap();
+    (chain, fk)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::datasets::generate::sample_joints;
+
+    /// Every shipped arm's differentiable FK reproduces its chain's f64 FK (an independent
+    /// implementation: frames composed as isometries, not quaternion products on tensors).
+    #[test]
+    fn every_shipped_arm_matches_its_chain_fk() {
+        for name in ["so101", "ur5", "panda"] {
+            let (chain, fk) = shipped(name);
+            assert_eq!(fk.dof(), chain.dof());
+            let joints = sample_joints(&chain.lower, &chain.upper, 500, 23);
+            let poses = fk.poses_f64(&joints).unwrap();
+            for (q, got) in joints.iter().zip(&poses) {
+                let want = chain.fk(q).to_array();
+                for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+                    let d = (g - w).abs();
+                    assert!(d <= 1e-9, "{name} {q:?}: pose component {k} off by {d}");
+                }
+            }
+        }
+    }
 
     /// The differentiable FK reproduces the parsed chain's f64 FK on random joints.
     #[test]
