@@ -1,6 +1,5 @@
 //! `train --robot R` on the 5-, 6- and 7-joint arms: a model folder that answers R's joints,
-//! byte-reproducible for a seed, evaluated on R's data, refused by an arm with another number
-//! of joints.
+//! byte-reproducible for a seed, evaluated on R's data, refused by an arm with other joints.
 mod common;
 use common::run;
 
@@ -76,8 +75,39 @@ fn every_shipped_arm_trains_a_model_of_its_own_joints() {
         ]);
         assert!(ok && text.contains("on 50 rows"), "{robot}: {text}");
     }
-    // An SO-101 model on the UR5: refused, naming both counts.
+    // The model records the joints it answers; one recorded for other joints is refused.
     let so101 = dir.path().join("so101-a");
+    let meta = std::fs::read_to_string(so101.join("model.json")).unwrap();
+    assert!(
+        meta.contains("\"joint_names\"") && meta.contains("\"shoulder_pan\""),
+        "{meta}"
+    );
+    let renamed = dir.path().join("so101-renamed");
+    std::fs::create_dir(&renamed).unwrap();
+    std::fs::copy(
+        so101.join("model.safetensors"),
+        renamed.join("model.safetensors"),
+    )
+    .unwrap();
+    std::fs::write(
+        renamed.join("model.json"),
+        meta.replace("\"shoulder_pan\"", "\"pan\""),
+    )
+    .unwrap();
+    let (ok, text) = run(&[
+        "--robot",
+        "so101",
+        "eval",
+        "--solver",
+        renamed.to_str().unwrap(),
+        "--data",
+        dir.path().join("so101.csv").to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && text.contains("was trained for the joints pan,"),
+        "{text}"
+    );
+    // An SO-101 model on the UR5: refused, naming both counts.
     let data = dir.path().join("ur5.csv");
     let (ok, text) = run(&[
         "--robot",

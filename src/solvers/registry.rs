@@ -98,20 +98,31 @@ pub fn resolve(spec: &str, chain: &ArmChain) -> Result<Box<dyn IkSolver>> {
     }
 }
 
-/// A network must answer as many joints as the robot has.
+/// A network must answer as many joints as the robot has, and the robot's joints when it
+/// records which it answers.
 fn check_outputs(net: &dyn PoseToJoints, chain: &ArmChain, path: &Path) -> Result<()> {
-    if net.outputs() == chain.dof() {
-        return Ok(());
+    if net.outputs() != chain.dof() {
+        return Err(Error::ModelFile {
+            path: path.into(),
+            message: format!(
+                "answers {} joints per pose; this robot has {} ({})",
+                net.outputs(),
+                chain.dof(),
+                chain.joint_names.join(", ")
+            ),
+        });
     }
-    Err(Error::ModelFile {
-        path: path.into(),
-        message: format!(
-            "answers {} joints per pose; this robot has {} ({})",
-            net.outputs(),
-            chain.dof(),
-            chain.joint_names.join(", ")
-        ),
-    })
+    if let Some(names) = net.joint_names().filter(|n| **n != chain.joint_names[..]) {
+        return Err(Error::ModelFile {
+            path: path.into(),
+            message: format!(
+                "was trained for the joints {}; this robot has {}",
+                names.join(", "),
+                chain.joint_names.join(", ")
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn neural_err(path: &Path, e: impl Into<Error>) -> Error {

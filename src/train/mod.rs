@@ -162,6 +162,11 @@ pub fn train_model(chain: &ArmChain, args: &TrainSettings, out: &Path) -> Result
             recipe: Some(recipe(args.samples, &cfg)),
         },
     };
-    save_checkpoint(&outcome.net, &prov, &out.join(MODEL_FILE))?;
+    let mut net = outcome.net;
+    // The OpenManipulator-X's joints go unrecorded, so its checkpoints keep their bytes.
+    if chain.joint_names[..] != crate::kinematics::JOINT_FIELDS[..] {
+        net.set_joint_names(Some(chain.joint_names.clone()));
+    }
+    save_checkpoint(&net, &prov, &out.join(MODEL_FILE))?;
     Ok(report)
 }

@@ -16,6 +16,10 @@ pub trait PoseToJoints: Send + Sync {
     fn predict(&self, poses: &[[f64; 7]]) -> Result<Vec<Joints>>;
     /// How many joints it answers per pose (checked against the robot's when resolved).
     fn outputs(&self) -> usize;
+    /// The URDF joints it answers, when it records them (checked against the robot's).
+    fn joint_names(&self) -> Option<&[String]> {
+        None
+    }
     fn name(&self) -> String;
     /// Which code computes `predict` (reported beside every timing).
     fn inference_path(&self) -> String {
@@ -40,6 +44,9 @@ pub struct IkNet {
     spec: ArchSpec,
     norm: Normalization,
     name: String,
+    /// The URDF joints answered, for a network trained on an arm other than the
+    /// OpenManipulator-X (`None`: its `joint1`..`joint4`).
+    joint_names: Option<Vec<String>>,
     vs: nn::VarStore,
     module: Box<dyn crate::nets::architectures::arch::IkModule>,
     in_mean: Tensor,
@@ -107,6 +114,7 @@ impl IkNet {
             out_std: row(&norm.output_std),
             norm,
             name: name.into(),
+            joint_names: None,
             vs,
             module,
             folded: None,
@@ -124,6 +132,10 @@ impl IkNet {
     }
     pub fn set_name(&mut self, name: impl Into<String>) {
         self.name = name.into();
+    }
+    /// Records the URDF joints the network answers (`None` for the OpenManipulator-X's).
+    pub fn set_joint_names(&mut self, names: Option<Vec<String>>) {
+        self.joint_names = names;
     }
     pub fn var_store(&self) -> &nn::VarStore {
         &self.vs
@@ -266,6 +278,9 @@ impl PoseToJoints for IkNet {
     /// The joints of the robot it was trained for (its normalisation's width).
     fn outputs(&self) -> usize {
         self.norm.joints()
+    }
+    fn joint_names(&self) -> Option<&[String]> {
+        self.joint_names.as_deref()
     }
     fn name(&self) -> String {
         self.name.clone()

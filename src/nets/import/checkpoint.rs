@@ -32,6 +32,10 @@ pub struct CheckpointMeta {
     pub name: String,
     pub arch: ArchSpec,
     pub normalization: Normalization,
+    /// The URDF joints the network answers, in order; absent for the OpenManipulator-X's
+    /// `joint1`..`joint4` (every checkpoint from before training on other arms).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_names: Option<Vec<String>>,
     /// How the weights came about (the caller's `Provenance` but its crate version).
     #[serde(flatten)]
     pub training: Training,
@@ -126,6 +130,7 @@ pub fn save_checkpoint(
         name: net.name_str().to_string(),
         arch: net.spec().clone(),
         normalization: net.normalization().clone(),
+        joint_names: crate::nets::PoseToJoints::joint_names(net).map(|n| n.to_vec()),
         training: prov.training.clone(),
         weights_sha256: sha256_file(tmp_w.path())?,
     };
@@ -252,6 +257,7 @@ pub fn load_checkpoint(weights: &Path) -> crate::Result<(IkNet, CheckpointMeta)>
                 message: e.to_string(),
             }
         })?;
+    net.set_joint_names(meta.joint_names.clone());
     let other = |m: String| CheckpointError::Other {
         path: wpath.clone(),
         message: m,

@@ -8,7 +8,6 @@
 //! takes), minus infinity when the segment's configurations touch themselves: a branch that is
 //! clear at the goal but swings the arm through an obstacle to get there is no better.
 use super::filter::clearance;
-use super::nullspace::Refined;
 use super::Observation;
 use crate::kinematics::{ArmChain, Joints};
 use crate::sim::geometry::ArmGeometry;
@@ -22,6 +21,16 @@ const SELF_MARGIN: f64 = 0.0;
 /// switch that turns a joint most of a full turn would not settle in time (UR5 static scenes 12
 /// and 29 of seed 0 timed out after 345° and 325° switches when any span was allowed).
 pub const SEGMENT_TIME_SHARE: f64 = 0.4;
+
+/// The branch chosen for the goal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Branch {
+    pub joints: Joints,
+    /// Its largest joint change from the solver's goal (rad).
+    pub change: f64,
+    /// Obstacle clearance gained at the goal (m).
+    pub clearance_gain: f64,
+}
 
 /// Where the goal's final segment starts, and how far it may go.
 #[derive(Debug, Clone, Copy)]
@@ -54,7 +63,7 @@ pub fn clearest_branch(
     approach: &Approach,
     goal: &Joints,
     margin: f64,
-) -> Option<Refined> {
+) -> Option<Branch> {
     let from = &approach.from;
     let own = approach_clearance(chain, geometry, observation, from, goal);
     if own == f64::INFINITY {
@@ -73,9 +82,9 @@ pub fn clearest_branch(
             Some((_, b)) if b >= s => best,
             _ => Some((q, s)),
         })?;
-    (score > own + margin).then(|| Refined {
+    (score > own + margin).then(|| Branch {
         joints: best,
-        family_change: span(goal, &best),
+        change: span(goal, &best),
         clearance_gain: clearance(chain, geometry, observation, &best)
             - clearance(chain, geometry, observation, goal),
     })

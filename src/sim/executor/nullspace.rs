@@ -219,7 +219,14 @@ pub fn refine(
             )
         })
         .flatten();
-    branch.unwrap_or_else(|| refine_goal(chain, geometry, observation, goal, cfg))
+    match branch {
+        Some(b) => Refined {
+            joints: b.joints,
+            family_change: b.change,
+            clearance_gain: b.clearance_gain,
+        },
+        None => refine_goal(chain, geometry, observation, goal, cfg),
+    }
 }
 
 /// The 1-D goal family `refine_goal` searches, by its offset from the solver's goal.
