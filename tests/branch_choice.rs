@@ -9,7 +9,7 @@ use iknet_bench::sim::executor::nullspace::{refine, NullspaceConfig};
 use iknet_bench::sim::executor::Observation;
 use iknet_bench::sim::scenes::motion::Motion;
 use iknet_bench::sim::{Obstacle, ObstacleShape, Scene, SimContext};
-use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
+use nalgebra::{DMatrix, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
@@ -41,18 +41,6 @@ fn approach(from: Joints) -> Approach {
     }
 }
 
-fn observe(scene: &Scene) -> Observation {
-    let mut o = Observation::new(scene);
-    o.sense(scene, 0.0, 1.0 / 240.0);
-    o
-}
-
-fn pose_error(target: &Isometry3<f64>, tool: &Isometry3<f64>) -> DVector<f64> {
-    let dp = target.translation.vector - tool.translation.vector;
-    let dr = (target.rotation * tool.rotation.inverse()).scaled_axis();
-    DVector::from_column_slice(&[dp.x, dp.y, dp.z, dr.x, dr.y, dr.z])
-}
-
 /// `q` with every angle wrapped into (−π, π] (UR joints span ±2π: one branch, two angles).
 fn wrapped(q: &Joints) -> Joints {
     Joints::from_fn(q.len(), |k| {
@@ -82,7 +70,7 @@ fn answers(chain: &ArmChain, goal: &Joints) -> Vec<Joints> {
         let mut q = Joints::from_fn(6, |_| rng.random_range(-PI..PI));
         for _ in 0..100 {
             let (tool, j) = chain.tool_and_jacobian(&q);
-            let e = pose_error(&target, &tool);
+            let e = common::pose_twist_error(&target, &tool);
             if e.norm() <= 1e-12 {
                 break;
             }
@@ -96,7 +84,9 @@ fn answers(chain: &ArmChain, goal: &Joints) -> Vec<Joints> {
             }
         }
         let tool = chain.tool_and_jacobian(&q).0;
-        if pose_error(&target, &tool).norm() <= 1e-10 && !found.iter().any(|f| same_branch(f, &q)) {
+        if common::pose_twist_error(&target, &tool).norm() <= 1e-10
+            && !found.iter().any(|f| same_branch(f, &q))
+        {
             found.push(wrapped(&q));
         }
     }
@@ -121,7 +111,7 @@ fn the_chosen_branch_has_the_clearest_approach_of_an_independent_enumeration() {
     let goal = Joints::from_slice(&GOAL);
     let start = Joints::from_slice(&START);
     let scene = shoulder_scene(&ctx, &goal);
-    let obs = observe(&scene);
+    let obs = common::observe(&scene);
     let all = answers(&ctx.chain, &goal);
     assert_eq!(all.len(), 8, "a regular UR5 pose has eight branches");
     let cfg = NullspaceConfig::default();
@@ -187,7 +177,7 @@ fn without_an_obstacle_with_branch_choice_off_or_out_of_reach_the_goal_stays() {
     let r = refine(
         &ctx.chain,
         &ctx.geometry,
-        &observe(&empty),
+        &common::observe(&empty),
         &ctx.exact,
         &approach(start),
         &goal,
@@ -202,7 +192,7 @@ fn without_an_obstacle_with_branch_choice_off_or_out_of_reach_the_goal_stays() {
     let r = refine(
         &ctx.chain,
         &ctx.geometry,
-        &observe(&scene),
+        &common::observe(&scene),
         &ctx.exact,
         &approach(start),
         &goal,
@@ -219,7 +209,7 @@ fn without_an_obstacle_with_branch_choice_off_or_out_of_reach_the_goal_stays() {
     let r = refine(
         &ctx.chain,
         &ctx.geometry,
-        &observe(&scene),
+        &common::observe(&scene),
         &ctx.exact,
         &short,
         &goal,

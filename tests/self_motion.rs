@@ -7,7 +7,6 @@ use iknet_bench::kinematics::{ArmChain, Joints};
 use iknet_bench::sim::executor::filter::clearance;
 use iknet_bench::sim::executor::nullspace::{refine_goal, NullspaceConfig};
 use iknet_bench::sim::executor::self_motion::SelfMotion;
-use iknet_bench::sim::executor::Observation;
 use iknet_bench::sim::{Obstacle, ObstacleShape, Scene, SimContext};
 use nalgebra::{DMatrix, DVector, Isometry3};
 
@@ -53,23 +52,11 @@ fn elbow_scene(ctx: &SimContext, goal: &Joints) -> Scene {
     )
 }
 
-fn observe(scene: &Scene) -> Observation {
-    let mut o = Observation::new(scene);
-    o.sense(scene, 0.0, 1.0 / 240.0);
-    o
-}
-
-fn pose_error(target: &Isometry3<f64>, tool: &Isometry3<f64>) -> DVector<f64> {
-    let dp = target.translation.vector - tool.translation.vector;
-    let dr = (target.rotation * tool.rotation.inverse()).scaled_axis();
-    DVector::from_column_slice(&[dp.x, dp.y, dp.z, dr.x, dr.y, dr.z])
-}
-
 /// Minimum-norm corrections q += J⁺e on all joints until the pose is held to 1e-11.
 fn correct(chain: &ArmChain, q: &mut Joints, target: &Isometry3<f64>) {
     for _ in 0..30 {
         let (tool, j) = chain.tool_and_jacobian(q);
-        let e = pose_error(target, &tool);
+        let e = common::pose_twist_error(target, &tool);
         if e.norm() <= 1e-11 {
             return;
         }
@@ -115,7 +102,7 @@ fn the_refined_goal_keeps_the_pose_and_is_the_clearest_of_an_independent_sweep()
     let ctx = common::shipped_context("panda");
     let goal = Joints::from_slice(&GOAL);
     let scene = elbow_scene(&ctx, &goal);
-    let obs = observe(&scene);
+    let obs = common::observe(&scene);
     let cfg = NullspaceConfig::default();
     let family = SelfMotion::through(&ctx.chain, &goal).expect("a regular goal");
     let d = family.driver();
@@ -176,13 +163,19 @@ fn without_a_range_or_an_obstacle_the_goal_is_left_as_given() {
         self_motion_range: 0.0,
         ..NullspaceConfig::default()
     };
-    let r = refine_goal(&ctx.chain, &ctx.geometry, &observe(&scene), &goal, &off);
+    let r = refine_goal(
+        &ctx.chain,
+        &ctx.geometry,
+        &common::observe(&scene),
+        &goal,
+        &off,
+    );
     assert_eq!((r.joints, r.family_change), (goal, 0.0));
     let empty = common::static_scene(&ctx.chain, Joints::from_slice(&START), goal, vec![]);
     let r = refine_goal(
         &ctx.chain,
         &ctx.geometry,
-        &observe(&empty),
+        &common::observe(&empty),
         &goal,
         &NullspaceConfig::default(),
     );

@@ -92,3 +92,21 @@ pub fn shipped_context(name: &str) -> iknet_bench::sim::SimContext {
     let tool = iknet_bench::kinematics::ToolFrame::Link(r.tool_link.into());
     iknet_bench::sim::SimContext::with_tool(model, &tool, None).unwrap()
 }
+
+/// The obstacles of `scene` as sensed at t = 0 (what an executor sees when an episode starts).
+pub fn observe(scene: &iknet_bench::sim::Scene) -> iknet_bench::sim::executor::Observation {
+    let mut o = iknet_bench::sim::executor::Observation::new(scene);
+    o.sense(scene, 0.0, 1.0 / 240.0);
+    o
+}
+
+/// The first-order twist from `tool` to `target`: position difference, then the rotation
+/// vector of target · tool⁻¹ (the geometric Jacobian's rows), for tests' own IK iterations.
+pub fn pose_twist_error(
+    target: &nalgebra::Isometry3<f64>,
+    tool: &nalgebra::Isometry3<f64>,
+) -> nalgebra::DVector<f64> {
+    let dp = target.translation.vector - tool.translation.vector;
+    let dr = (target.rotation * tool.rotation.inverse()).scaled_axis();
+    nalgebra::DVector::from_column_slice(&[dp.x, dp.y, dp.z, dr.x, dr.y, dr.z])
+}
