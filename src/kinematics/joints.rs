@@ -77,6 +77,11 @@ impl Joints {
         self.zip_map(other, |a, b| a - b)
     }
 
+    /// The largest change of any joint between `self` and `other` (the max-norm distance).
+    pub fn max_change(&self, other: &Joints) -> f64 {
+        (0..self.len()).fold(0.0f64, |m, k| m.max((other[k] - self[k]).abs()))
+    }
+
     /// The first four values, for the 4-DoF arm's closed forms and networks.
     pub fn as4(&self) -> [f64; 4] {
         debug_assert_eq!(self.len(), 4);

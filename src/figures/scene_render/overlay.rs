@@ -29,7 +29,7 @@ pub(super) fn densify(path: &[Joints], max_step: f64) -> Vec<Joints> {
     let mut out: Vec<Joints> = path.first().copied().into_iter().collect();
     for w in path.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let widest = (0..a.len()).fold(0.0f64, |m, k| m.max((b[k] - a[k]).abs()));
+        let widest = a.max_change(&b);
         let n = ((widest / max_step).ceil() as usize).max(1);
         for i in 1..=n {
             let u = i as f64 / n as f64;

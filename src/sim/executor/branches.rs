@@ -1,6 +1,6 @@
 //! The `nullspace` executor on an arm with finitely many answers per pose (the UR5's eight
-//! branches; the SO-101's, of which its joint limits usually leave one): the goal becomes the branch of the solver's own pose whose
-//! final approach stays clearest. Every candidate reaches the pose the solver's goal reaches, so
+//! branches; the SO-101's, of which its joint limits usually leave one): the goal becomes the
+//! branch of the solver's own pose whose final approach stays clearest. Every candidate reaches the pose the solver's goal reaches, so
 //! the solver's accuracy is kept; only the arm's shape changes.
 //!
 //! A branch is scored by the smallest obstacle clearance along the straight joint-space segment
@@ -73,7 +73,7 @@ pub fn clearest_branch(
     let (best, score) = exact
         .solve_all(&pose)
         .into_iter()
-        .filter(|q| chain.within_limits(q, 0.0) && span(from, q) <= approach.max_span)
+        .filter(|q| from.max_change(q) <= approach.max_span)
         .map(|q| {
             let s = approach_clearance(chain, geometry, observation, from, &q);
             (q, s)
@@ -84,7 +84,7 @@ pub fn clearest_branch(
         })?;
     (score > own + margin).then(|| Branch {
         joints: best,
-        change: span(goal, &best),
+        change: goal.max_change(&best),
         clearance_gain: clearance(chain, geometry, observation, &best)
             - clearance(chain, geometry, observation, goal),
     })
@@ -99,7 +99,7 @@ pub fn approach_clearance(
     from: &Joints,
     to: &Joints,
 ) -> f64 {
-    let steps = (span(from, to) / SEGMENT_STEP).ceil().max(1.0) as usize;
+    let steps = (from.max_change(to) / SEGMENT_STEP).ceil().max(1.0) as usize;
     let mut lowest = f64::INFINITY;
     for i in 0..=steps {
         let u = i as f64 / steps as f64;
@@ -110,9 +110,4 @@ pub fn approach_clearance(
         lowest = lowest.min(clearance(chain, geometry, observation, &q));
     }
     lowest
-}
-
-/// The largest joint change between `a` and `b` (rad).
-fn span(a: &Joints, b: &Joints) -> f64 {
-    (0..a.len()).fold(0.0f64, |m, k| m.max((b[k] - a[k]).abs()))
 }

@@ -157,9 +157,8 @@ impl<'a> PitchFamily<'a> {
             branch: 0,
         };
         let error = |f: &PitchFamily| {
-            f.unlimited(pitch(goal)).map_or(f64::INFINITY, |q| {
-                (0..q.len()).fold(0.0f64, |m, k| m.max((q[k] - goal[k]).abs()))
-            })
+            f.unlimited(pitch(goal))
+                .map_or(f64::INFINITY, |q| goal.max_change(&q))
         };
         let e0 = error(&family);
         family.branch = 1;
