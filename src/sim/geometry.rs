@@ -176,6 +176,34 @@ impl ArmGeometry {
         best
     }
 
+    /// Indices into `shapes` of every pair of shapes on links checked against each other.
+    pub fn checked_shape_pairs(&self) -> Vec<(usize, usize)> {
+        let n = self.shapes.len();
+        (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .filter(|&(i, j)| self.checks(self.shapes[i].chain_link, self.shapes[j].chain_link))
+            .collect()
+    }
+
+    /// The distance of shapes `i` and `j` at `poses`, or, where their bounding spheres
+    /// (`spheres`, from [`ArmGeometry::shape_spheres`]) keep `exact_below` apart, the spheres'
+    /// gap: a lower bound, exact wherever the distance is below `exact_below`.
+    pub fn shape_gap(
+        &self,
+        poses: &[Isometry3<f64>],
+        spheres: &[(Vector3<f64>, f64)],
+        (i, j): (usize, usize),
+        exact_below: f64,
+    ) -> f64 {
+        let gap = (spheres[i].0 - spheres[j].0).norm() - spheres[i].1 - spheres[j].1;
+        if gap >= exact_below {
+            gap
+        } else {
+            let (a, b) = (&self.shapes[i], &self.shapes[j]);
+            distance(&poses[i], &a.shape, &poses[j], &b.shape)
+        }
+    }
+
     /// Whether the checked link pairs stay `margin` apart: [`ArmGeometry::self_clearance`] with
     /// the exact query only for pairs whose bounding spheres come that close (most never do).
     pub fn self_clear(&self, poses: &[Isometry3<f64>], margin: f64) -> bool {

@@ -4,7 +4,7 @@
 //! servo speed limit and re-checks it continuously against the obstacles' motion.
 use crate::kinematics::{ArmChain, Joints};
 use crate::sim::geometry::ArmGeometry;
-use crate::sim::scenes::timed_clearance::{ClearanceProbe, TimedPath, MIN_STEP};
+use crate::sim::scenes::timed_clearance::{joint_reach, ClearanceProbe, TimedPath, MIN_STEP};
 use crate::sim::servo::ServoConfig;
 use rand::Rng;
 use rand::SeedableRng;
@@ -19,6 +19,19 @@ pub struct PlannerConfig {
     pub max_tries: usize,
     /// Smallest distance between non-adjacent links of the arm along the path (m).
     pub self_margin: f64,
+}
+
+impl PlannerConfig {
+    /// The executor's planner for a chain of `dof` joints: the sampling rounds double per joint
+    /// beyond four (the OpenManipulator-X's 500). With 500 the planned executor found no path to
+    /// the exact solver's goal in 9 of 200 static UR5 scenes and 23 of 200 Panda scenes that
+    /// have one; with 2,000 and 4,000 in 0 and 2 (docs/executors.md).
+    pub fn for_dof(dof: usize) -> Self {
+        PlannerConfig {
+            max_tries: 500 << dof.saturating_sub(4).min(6),
+            ..PlannerConfig::default()
+        }
+    }
 }
 
 impl Default for PlannerConfig {
@@ -79,60 +92,136 @@ pub fn plan_path(
     if out.last() != Some(goal) {
         out.push(*goal);
     }
-    Some(shortcut(probe, out, margin, horizon))
+    let shortcut = Shortcut {
+        chain,
+        geometry,
+        probe,
+        margin,
+        self_margin: cfg.self_margin,
+        horizon,
+        reach: joint_reach(chain, geometry),
+    };
+    let out = shortcut.apply(out);
+    // The tree's edges are checked at their vertices only: a path through the arm's own links
+    // between two of them is no path (the obstacles are checked continuously by the callers).
+    out.windows(2)
+        .all(|w| shortcut.self_clear(&w[0], &w[1]))
+        .then_some(out)
 }
 
-/// Greedy deterministic shortcutting: from each kept vertex jump to the farthest of a few later
-/// vertices (the last, then halving the span) whose straight joint-space segment stays clear
-/// (checked continuously over the horizon). Logarithmically many segment checks per vertex.
-fn shortcut(probe: &ClearanceProbe, path: Vec<Joints>, margin: f64, horizon: f64) -> Vec<Joints> {
-    let mut out = vec![path[0]];
-    let mut i = 0;
-    while i + 1 < path.len() {
-        let mut next = i + 1;
-        let mut candidates = Vec::new();
-        let mut span = path.len() - 1 - i;
-        while span >= 2 {
-            candidates.push(i + span);
-            span /= 2;
-        }
-        for j in candidates {
-            if segment_clear_always(probe, &path[i], &path[j], margin, horizon) {
-                next = j;
-                break;
-            }
-        }
-        out.push(path[next]);
-        i = next;
-    }
-    out
-}
-
-/// A joint-space segment clear of every obstacle at every time, checked continuously: the
-/// clearance over the whole horizon (a lower bound for every time, exact to the time sampling)
-/// lets the check skip the link motion it leaves above the margin, and at least 1 mm.
-fn segment_clear_always(
-    probe: &ClearanceProbe,
-    a: &Joints,
-    b: &Joints,
+/// What a shortcut must keep: the obstacles at every time of the horizon, and the arm's own
+/// checked link pairs, both continuously along the new segment.
+struct Shortcut<'a> {
+    chain: &'a ArmChain,
+    geometry: &'a ArmGeometry,
+    probe: &'a ClearanceProbe<'a>,
     margin: f64,
+    self_margin: f64,
     horizon: f64,
-) -> bool {
-    let dq = b.sub(a);
-    let length = probe.arm_motion_bound(&dq);
-    let mut u = 0.0;
-    loop {
-        let q = a.zip_map(&dq, |a, d| a + d * u);
-        // An infinite cap: no time is skipped above the running minimum, so the value bounds
-        // the clearance at every time.
-        let c = probe.min_over_time(&q, 0.0, horizon, f64::INFINITY, margin);
-        if c < margin {
-            return false;
+    /// Per joint: how far its rotation can swing any point of the arm (m).
+    reach: Joints,
+}
+
+impl Shortcut<'_> {
+    /// Greedy deterministic shortcutting: from each kept vertex jump to the farthest of a few
+    /// later vertices (the last, then halving the span) whose straight joint-space segment stays
+    /// clear. Logarithmically many segment checks per vertex.
+    fn apply(&self, path: Vec<Joints>) -> Vec<Joints> {
+        let mut out = vec![path[0]];
+        let mut i = 0;
+        while i + 1 < path.len() {
+            let mut next = i + 1;
+            let mut candidates = Vec::new();
+            let mut span = path.len() - 1 - i;
+            while span >= 2 {
+                candidates.push(i + span);
+                span /= 2;
+            }
+            for j in candidates {
+                if self.clear_always(&path[i], &path[j]) && self.self_clear(&path[i], &path[j]) {
+                    next = j;
+                    break;
+                }
+            }
+            out.push(path[next]);
+            i = next;
         }
-        if u >= 1.0 || length <= 0.0 {
-            return true;
+        out
+    }
+
+    /// A joint-space segment clear of every obstacle at every time, checked continuously: the
+    /// clearance over the whole horizon (a lower bound for every time, exact to the time
+    /// sampling) lets the check skip the link motion it leaves above the margin, and at least
+    /// 1 mm.
+    fn clear_always(&self, a: &Joints, b: &Joints) -> bool {
+        let (probe, margin) = (self.probe, self.margin);
+        let dq = b.sub(a);
+        let length = probe.arm_motion_bound(&dq);
+        let mut u = 0.0;
+        loop {
+            let q = a.zip_map(&dq, |a, d| a + d * u);
+            // An infinite cap: no time is skipped above the running minimum, so the value bounds
+            // the clearance at every time.
+            let c = probe.min_over_time(&q, 0.0, self.horizon, f64::INFINITY, margin);
+            if c < margin {
+                return false;
+            }
+            if u >= 1.0 || length <= 0.0 {
+                return true;
+            }
+            u = (u + (c - margin).max(MIN_STEP) / length).min(1.0);
         }
-        u = (u + (c - margin).max(MIN_STEP) / length).min(1.0);
+    }
+
+    /// A joint-space segment along which the checked link pairs stay `self_margin` apart,
+    /// checked continuously. Seen from one link, another moves only with the joints between
+    /// them, by at most their reach times their change (joint 1 moves no pair of the arm's own
+    /// links apart), so after a check each pair may wait until that motion has used up its
+    /// distance above the margin (and at least 1 mm).
+    fn self_clear(&self, a: &Joints, b: &Joints) -> bool {
+        let dq = b.sub(a);
+        let links = &self.chain.links;
+        let shapes = &self.geometry.shapes;
+        let pairs: Vec<((usize, usize), f64)> = self
+            .geometry
+            .checked_shape_pairs()
+            .into_iter()
+            .map(|(i, j)| {
+                let (x, y) = (
+                    links[shapes[i].chain_link].attached_after,
+                    links[shapes[j].chain_link].attached_after,
+                );
+                let between = x.min(y)..x.max(y);
+                (
+                    (i, j),
+                    between.map(|k| self.reach[k] * dq[k].abs()).sum::<f64>(),
+                )
+            })
+            .collect();
+        let mut u: f64 = 0.0;
+        loop {
+            let q = a.zip_map(&dq, |a, d| a + d * u);
+            let poses = self.geometry.shape_poses(self.chain, &q);
+            let spheres = self.geometry.shape_spheres(&poses);
+            let mut step = f64::INFINITY;
+            for &(pair, motion) in &pairs {
+                // Exact wherever the rest of the segment could bring the pair below the margin.
+                let left = motion * (1.0 - u);
+                let d = self
+                    .geometry
+                    .shape_gap(&poses, &spheres, pair, self.self_margin + left);
+                if d < self.self_margin {
+                    return false;
+                }
+                if motion > 0.0 {
+                    step = step.min((d - self.self_margin).max(MIN_STEP) / motion);
+                }
+            }
+            if u >= 1.0 || !step.is_finite() {
+                return true;
+            }
+            u = (u + step).min(1.0);
+        }
     }
 }
 

@@ -43,7 +43,10 @@ impl SimConfig {
                 crate::sim::scenes::generate::reach(chain),
             ),
             runaway_velocity: 100.0,
-            executor: ExecutorConfig::default(),
+            executor: ExecutorConfig {
+                planner: crate::sim::planner::PlannerConfig::for_dof(chain.dof()),
+                ..ExecutorConfig::default()
+            },
         }
     }
 

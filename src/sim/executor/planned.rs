@@ -49,6 +49,12 @@ impl PlanStatus {
 /// Planning attempts (fresh seeds) per plan before giving up.
 const ATTEMPTS: u64 = 3;
 
+/// Sampling rounds per attempt of a replan (dynamic scenes, up to 20 a second): the
+/// OpenManipulator-X's budget, whatever the chain's. A replan that fails is retried at the next
+/// tick; the chain's full budget there had tripled the planning time of the Panda's dynamic
+/// episodes (200 scenes: 5.7 → 18–25 s) for one more success in 200.
+const REPLAN_TRIES: usize = 500;
+
 /// Share of the planning margin the whole timed path must keep when checked continuously (the
 /// tree's own edges are checked only at their vertices).
 const CHECKED_SHARE: f64 = 0.6;
@@ -171,6 +177,10 @@ impl PlannedSource {
     /// speed limit; `None` if the goal is blocked now or no path was found.
     fn plan(&mut self, from: &Joints, observation: &Observation) -> Option<TimedPath> {
         let started = Instant::now();
+        let mut planner = self.planner.clone();
+        if self.steps > 0 {
+            planner.max_tries = planner.max_tries.min(REPLAN_TRIES);
+        }
         let snap = snapshot(&self.scene, observation, self.lookahead);
         let probe = ClearanceProbe::new(&self.chain, &self.geometry, &snap);
         let goal_clearance = probe.clearance(&self.goal, 0.0);
@@ -191,7 +201,7 @@ impl PlannedSource {
                     &self.goal,
                     margin,
                     0.0,
-                    &self.planner,
+                    &planner,
                     seed,
                 ) else {
                     continue;
