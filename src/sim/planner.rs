@@ -101,12 +101,7 @@ pub fn plan_path(
         horizon,
         reach: joint_reach(chain, geometry),
     };
-    let out = shortcut.apply(out);
-    // The tree's edges are checked at their vertices only: a path through the arm's own links
-    // between two of them is no path (the obstacles are checked continuously by the callers).
-    out.windows(2)
-        .all(|w| shortcut.self_clear(&w[0], &w[1]))
-        .then_some(out)
+    shortcut.apply(out)
 }
 
 /// What a shortcut must keep: the obstacles at every time of the horizon, and the arm's own
@@ -125,8 +120,10 @@ struct Shortcut<'a> {
 impl Shortcut<'_> {
     /// Greedy deterministic shortcutting: from each kept vertex jump to the farthest of a few
     /// later vertices (the last, then halving the span) whose straight joint-space segment stays
-    /// clear. Logarithmically many segment checks per vertex.
-    fn apply(&self, path: Vec<Joints>) -> Vec<Joints> {
+    /// clear. Logarithmically many segment checks per vertex. `None` when a tree edge kept
+    /// instead passes through the arm's own links: the tree checked only its vertices against
+    /// them (the callers check the obstacles along the whole path).
+    fn apply(&self, path: Vec<Joints>) -> Option<Vec<Joints>> {
         let mut out = vec![path[0]];
         let mut i = 0;
         while i + 1 < path.len() {
@@ -137,16 +134,18 @@ impl Shortcut<'_> {
                 candidates.push(i + span);
                 span /= 2;
             }
-            for j in candidates {
-                if self.clear_always(&path[i], &path[j]) && self.self_clear(&path[i], &path[j]) {
-                    next = j;
-                    break;
-                }
+            let shortcut = candidates.into_iter().find(|&j| {
+                self.clear_always(&path[i], &path[j]) && self.self_clear(&path[i], &path[j])
+            });
+            match shortcut {
+                Some(j) => next = j,
+                None if !self.self_clear(&path[i], &path[next]) => return None,
+                None => {}
             }
             out.push(path[next]);
             i = next;
         }
-        out
+        Some(out)
     }
 
     /// A joint-space segment clear of every obstacle at every time, checked continuously: the
