@@ -174,9 +174,9 @@ impl Shortcut<'_> {
 
     /// A joint-space segment along which the checked link pairs stay `self_margin` apart,
     /// checked continuously. Seen from one link, another moves only with the joints between
-    /// them, by at most their reach times their change (joint 1 moves no pair of the arm's own
-    /// links apart), so after a check each pair may wait until that motion has used up its
-    /// distance above the margin (and at least 1 mm).
+    /// them, by at most their reach times their change (joint 1 moves only pairs with the base),
+    /// so after a check each pair may wait until that motion has used up its distance above the
+    /// margin (and at least 1 mm).
     fn self_clear(&self, a: &Joints, b: &Joints) -> bool {
         let dq = b.sub(a);
         let links = &self.chain.links;

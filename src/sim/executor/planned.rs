@@ -51,8 +51,8 @@ const ATTEMPTS: u64 = 3;
 
 /// Sampling rounds per attempt of a replan (dynamic scenes, up to 20 a second): the
 /// OpenManipulator-X's budget, whatever the chain's. A replan that fails is retried at the next
-/// tick; the chain's full budget there had tripled the planning time of the Panda's dynamic
-/// episodes (200 scenes: 5.7 → 18–25 s) for one more success in 200.
+/// tick; the chain's full budget there raised the planning time of 200 dynamic Panda episodes
+/// from 16.7 to 24.6 s for one more success.
 const REPLAN_TRIES: usize = 500;
 
 /// Share of the planning margin the whole timed path must keep when checked continuously (the
