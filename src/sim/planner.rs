@@ -100,8 +100,26 @@ pub fn plan_path(
         self_margin: cfg.self_margin,
         horizon,
         reach: joint_reach(chain, geometry),
+        self_pairs: self_pairs(chain, geometry),
     };
     shortcut.apply(out)
+}
+
+/// The checked shape pairs of `geometry`, each with the joints between the two shapes' links
+/// (those that move one relative to the other).
+fn self_pairs(
+    chain: &ArmChain,
+    geometry: &ArmGeometry,
+) -> Vec<((usize, usize), std::ops::Range<usize>)> {
+    let after = |shape: usize| chain.links[geometry.shapes[shape].chain_link].attached_after;
+    geometry
+        .checked_shape_pairs()
+        .into_iter()
+        .map(|(i, j)| {
+            let (x, y) = (after(i), after(j));
+            ((i, j), x.min(y)..x.max(y))
+        })
+        .collect()
 }
 
 /// What a shortcut must keep: the obstacles at every time of the horizon, and the arm's own
@@ -115,6 +133,8 @@ struct Shortcut<'a> {
     horizon: f64,
     /// Per joint: how far its rotation can swing any point of the arm (m).
     reach: Joints,
+    /// The checked shape pairs, each with the joints that move one shape relative to the other.
+    self_pairs: Vec<((usize, usize), std::ops::Range<usize>)>,
 }
 
 impl Shortcut<'_> {
@@ -127,7 +147,6 @@ impl Shortcut<'_> {
         let mut out = vec![path[0]];
         let mut i = 0;
         while i + 1 < path.len() {
-            let mut next = i + 1;
             let mut candidates = Vec::new();
             let mut span = path.len() - 1 - i;
             while span >= 2 {
@@ -137,11 +156,11 @@ impl Shortcut<'_> {
             let shortcut = candidates.into_iter().find(|&j| {
                 self.clear_always(&path[i], &path[j]) && self.self_clear(&path[i], &path[j])
             });
-            match shortcut {
-                Some(j) => next = j,
-                None if !self.self_clear(&path[i], &path[next]) => return None,
-                None => {}
-            }
+            let next = match shortcut {
+                Some(j) => j,
+                None if !self.self_clear(&path[i], &path[i + 1]) => return None,
+                None => i + 1,
+            };
             out.push(path[next]);
             i = next;
         }
@@ -179,22 +198,12 @@ impl Shortcut<'_> {
     /// margin (and at least 1 mm).
     fn self_clear(&self, a: &Joints, b: &Joints) -> bool {
         let dq = b.sub(a);
-        let links = &self.chain.links;
-        let shapes = &self.geometry.shapes;
         let pairs: Vec<((usize, usize), f64)> = self
-            .geometry
-            .checked_shape_pairs()
-            .into_iter()
-            .map(|(i, j)| {
-                let (x, y) = (
-                    links[shapes[i].chain_link].attached_after,
-                    links[shapes[j].chain_link].attached_after,
-                );
-                let between = x.min(y)..x.max(y);
-                (
-                    (i, j),
-                    between.map(|k| self.reach[k] * dq[k].abs()).sum::<f64>(),
-                )
+            .self_pairs
+            .iter()
+            .map(|(pair, between)| {
+                let motion = between.clone().map(|k| self.reach[k] * dq[k].abs()).sum();
+                (*pair, motion)
             })
             .collect();
         let mut u: f64 = 0.0;

@@ -1,7 +1,8 @@
 //! The `nullspace` executor on an arm with finitely many answers per pose (the UR5's eight
 //! branches; the SO-101's, of which its joint limits usually leave one): the goal becomes the
-//! branch of the solver's own pose whose final approach stays clearest. Every candidate reaches the pose the solver's goal reaches, so
-//! the solver's accuracy is kept; only the arm's shape changes.
+//! branch of the solver's own pose whose final approach stays clearest. Every candidate reaches
+//! the pose the solver's goal reaches, so the solver's accuracy is kept; only the arm's shape
+//! changes.
 //!
 //! A branch is scored by the smallest obstacle clearance along the straight joint-space segment
 //! from the previous waypoint's answer to it (the segment the waypoint follower's set-point
